@@ -1,0 +1,51 @@
+//! # grasp-core
+//!
+//! The shared vocabulary of floatgrasp, below every other crate: math aliases (all `f64`),
+//! [`Pose`], [`Twist`], [`Wrench`], [`Contact`] and [`ContactModel`], the pinhole
+//! [`Camera`], the reticulum's [`SurfaceGrid`], and the [`GraspQualityIndex`] trait that
+//! lets a user swap the planner's quality index (thesis Sec. 3.4: "any index that works on a
+//! discretised surface can replace the proposed one").
+//!
+//! Conventions (design.md §3): SI units; frames are named in every doc comment (`base` =
+//! hand palm, `object`, `camera`, `world`); twists and wrenches are `[linear; angular]`;
+//! surface normals point **out of** the object and a finger pushes along **−normal**.
+//!
+//! ```
+//! use grasp_core::{Contact, ContactModel, Point3, Vector3, Wrench};
+//!
+//! // A hard-finger contact on the +x face of a unit cube, normal pointing out.
+//! let c = Contact::new(
+//!     Point3::new(0.5, 0.0, 0.0),
+//!     Vector3::new(1.0, 0.0, 0.0),
+//!     ContactModel::HardFinger { friction: 0.5 },
+//! )
+//! .unwrap();
+//! // Pushing along -normal with 2 N gives a pure force on the object (no torque about 0).
+//! let w = Wrench::from_force_at(c.push_direction().into_inner() * 2.0, &c.position, &Point3::origin());
+//! assert_eq!(w.force, Vector3::new(-2.0, 0.0, 0.0));
+//! assert_eq!(w.torque, Vector3::zeros());
+//! ```
+
+mod camera;
+mod contact;
+mod error;
+mod math;
+pub mod parry_bridge;
+mod pose;
+mod quality_index;
+mod surface_grid;
+mod twist;
+mod wrench;
+
+pub use camera::Camera;
+pub use contact::{Contact, ContactModel};
+pub use error::CoreError;
+pub use math::{
+    Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3, Vector6,
+    skew,
+};
+pub use pose::{Pose, pose_from_xyz_rpy};
+pub use quality_index::{GraspQualityIndex, GraspQuery};
+pub use surface_grid::SurfaceGrid;
+pub use twist::Twist;
+pub use wrench::Wrench;

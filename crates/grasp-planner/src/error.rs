@@ -1,0 +1,20 @@
+//! The crate's error type.
+
+/// Errors of `grasp-planner`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlannerError {
+    /// A parameter was NaN, infinite or out of its admissible range.
+    #[error("invalid parameter {name} = {value}: {expected}")]
+    InvalidParameter {
+        /// Which parameter.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The admissible range, in words.
+        expected: &'static str,
+    },
+    /// An error from the shared vocabulary crate.
+    #[error(transparent)]
+    Core(#[from] grasp_core::CoreError),
+}

@@ -1,0 +1,126 @@
+//! Distance queries between fingers, the palm and external shapes.
+//!
+//! The *palm* is every link that belongs to no finger chain. Adjacent links (parent and
+//! child across one joint) are never tested against each other: they touch by
+//! construction, as in an SRDF's disabled adjacent pairs. Links shared by two fingers (a
+//! common knuckle) count for neither in a finger–finger query. Distances are in metres and
+//! 0 for touching or interpenetrating shapes; `None` means one side has no collision shape.
+
+use grasp_core::Pose;
+use grasp_core::parry_bridge::{parry, to_parry_pose};
+use parry::shape::Shape;
+
+use crate::error::HandError;
+use crate::hand::Hand;
+
+impl Hand {
+    fn adjacent(&self, a: usize, b: usize) -> bool {
+        let links = self.links();
+        let parent_of = |l: usize| links[l].parent_joint.map(|j| self.joints()[j].parent);
+        parent_of(a) == Some(b) || parent_of(b) == Some(a)
+    }
+
+    fn is_palm_link(&self, l: usize) -> bool {
+        !self.fingers().iter().any(|f| f.links.contains(&l))
+    }
+
+    fn check_poses(&self, poses: &[Pose]) -> Result<(), HandError> {
+        if poses.len() != self.links().len() {
+            return Err(HandError::DimensionMismatch {
+                what: "link poses",
+                expected: self.links().len(),
+                found: poses.len(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Smallest distance over link pairs `(a, b)` accepted by `pair_ok`.
+    fn min_distance(
+        &self,
+        poses: &[Pose],
+        left: &[usize],
+        right: &[usize],
+        pair_ok: impl Fn(usize, usize) -> bool,
+    ) -> Option<f64> {
+        let mut best: Option<f64> = None;
+        for &a in left {
+            for sa in &self.links()[a].collision {
+                let pa = to_parry_pose(&(poses[a] * sa.origin));
+                for &b in right {
+                    if !pair_ok(a, b) {
+                        continue;
+                    }
+                    for sb in &self.links()[b].collision {
+                        let pb = to_parry_pose(&(poses[b] * sb.origin));
+                        if let Ok(d) =
+                            parry::query::distance(&pa, sa.shape.as_ref(), &pb, sb.shape.as_ref())
+                        {
+                            best = Some(best.map_or(d.distance, |x: f64| x.min(d.distance)));
+                        }
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// Distance between fingers `a` and `b`, given the link poses of
+    /// [`Hand::link_poses`].
+    pub fn finger_finger_distance(
+        &self,
+        poses: &[Pose],
+        a: usize,
+        b: usize,
+    ) -> Result<Option<f64>, HandError> {
+        self.check_poses(poses)?;
+        let (fa, fb) = (self.finger(a)?, self.finger(b)?);
+        let only_a: Vec<usize> = fa
+            .links
+            .iter()
+            .copied()
+            .filter(|l| !fb.links.contains(l))
+            .collect();
+        let only_b: Vec<usize> = fb
+            .links
+            .iter()
+            .copied()
+            .filter(|l| !fa.links.contains(l))
+            .collect();
+        Ok(self.min_distance(poses, &only_a, &only_b, |x, y| !self.adjacent(x, y)))
+    }
+
+    /// Distance between finger `f` and the palm links.
+    pub fn finger_palm_distance(&self, poses: &[Pose], f: usize) -> Result<Option<f64>, HandError> {
+        self.check_poses(poses)?;
+        let finger = self.finger(f)?;
+        let palm: Vec<usize> = (0..self.links().len())
+            .filter(|&l| self.is_palm_link(l))
+            .collect();
+        Ok(self.min_distance(poses, &finger.links, &palm, |x, y| !self.adjacent(x, y)))
+    }
+
+    /// Distance between finger `f` and an external parry `shape` whose frame is at
+    /// `shape_pose` in `base` (an object, the table, an obstacle).
+    pub fn finger_shape_distance(
+        &self,
+        poses: &[Pose],
+        f: usize,
+        shape: &dyn Shape,
+        shape_pose: &Pose,
+    ) -> Result<Option<f64>, HandError> {
+        self.check_poses(poses)?;
+        let finger = self.finger(f)?;
+        let ps = to_parry_pose(shape_pose);
+        let mut best: Option<f64> = None;
+        for &l in &finger.links {
+            for s in &self.links()[l].collision {
+                let pl = to_parry_pose(&(poses[l] * s.origin));
+                if let Ok(d) = parry::query::distance(&pl, s.shape.as_ref(), &ps, shape) {
+                    best = Some(best.map_or(d.distance, |x: f64| x.min(d.distance)));
+                }
+            }
+        }
+        Ok(best)
+    }
+}

@@ -1,0 +1,350 @@
+//! The [`Hand`]: kinematic tree, fingers, configuration spaces.
+
+use std::collections::HashMap;
+
+use grasp_core::Pose;
+
+use crate::collision_geometry::LoadWarning;
+use crate::error::HandError;
+use crate::finger::{Finger, Frame};
+use crate::joint::Joint;
+use crate::link::Link;
+
+/// A multi-fingered hand loaded from URDF.
+///
+/// **Frames.** `base` is the palm link's frame ([`HandOptions::palm_link`](crate::HandOptions),
+/// default the URDF root). Every pose, position and Jacobian this crate returns is expressed
+/// in `base`, in metres and radians.
+///
+/// **Configurations.** The *full* configuration `q` has one entry per movable joint
+/// (revolute, continuous, prismatic) in URDF declaration order ([`Hand::joint_names`]),
+/// including joints that `<mimic>` others. The *actuated* configuration has one entry per
+/// movable joint that mimics nothing ([`Hand::actuated_joints`]); [`Hand::expand_actuated`]
+/// maps it to a full one through `q_j = multiplier · q_master + offset` (resolved
+/// transitively for mimic chains).
+#[derive(Debug, Clone)]
+pub struct Hand {
+    name: String,
+    links: Vec<Link>,
+    joints: Vec<Joint>,
+    order: Vec<usize>,
+    root: usize,
+    palm: usize,
+    fingers: Vec<Finger>,
+    warnings: Vec<LoadWarning>,
+    dof_joints: Vec<usize>,
+    actuated: Vec<usize>,
+    dof_source: Vec<(usize, f64, f64)>,
+    max_chain: usize,
+}
+
+impl Hand {
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn assemble(
+        name: String,
+        links: Vec<Link>,
+        joints: Vec<Joint>,
+        order: Vec<usize>,
+        root: usize,
+        palm: usize,
+        mut fingers: Vec<Finger>,
+        warnings: Vec<LoadWarning>,
+    ) -> Result<Hand, HandError> {
+        let dof_joints: Vec<usize> = joints
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| j.dof.is_some())
+            .map(|(i, _)| i)
+            .collect();
+        let actuated: Vec<usize> = dof_joints
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| joints[**j].mimic.is_none())
+            .map(|(d, _)| d)
+            .collect();
+        let act_of_dof: HashMap<usize, usize> =
+            actuated.iter().enumerate().map(|(a, &d)| (d, a)).collect();
+        // Resolve each dof to (actuated index, multiplier, offset), following mimic chains.
+        let dof_source: Vec<(usize, f64, f64)> = dof_joints
+            .iter()
+            .map(|&j| {
+                let (mut mult, mut off, mut cur) = (1.0, 0.0, j);
+                while let Some(m) = joints[cur].mimic {
+                    off += mult * m.offset;
+                    mult *= m.multiplier;
+                    cur = m.master;
+                }
+                let d = joints[cur].dof.expect("masters are movable");
+                (act_of_dof[&d], mult, off)
+            })
+            .collect();
+        for f in &mut fingers {
+            f.actuated.clear();
+            f.coupling.clear();
+            for &j in &f.joints {
+                let (a, m, _) = dof_source[joints[j].dof.expect("chain joints are movable")];
+                let local = match f.actuated.iter().position(|&x| x == a) {
+                    Some(p) => p,
+                    None => {
+                        f.actuated.push(a);
+                        f.actuated.len() - 1
+                    }
+                };
+                f.coupling.push((local, m));
+            }
+        }
+        let max_chain = fingers.iter().map(|f| f.joints.len()).max().unwrap_or(0);
+        Ok(Hand {
+            name,
+            links,
+            joints,
+            order,
+            root,
+            palm,
+            fingers,
+            warnings,
+            dof_joints,
+            actuated,
+            dof_source,
+            max_chain,
+        })
+    }
+
+    /// The URDF robot name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// All links, in URDF order.
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+
+    /// All joints, in URDF order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// The fingers.
+    pub fn fingers(&self) -> &[Finger] {
+        &self.fingers
+    }
+
+    /// A finger by index, or [`HandError::FingerIndex`].
+    pub fn finger(&self, index: usize) -> Result<&Finger, HandError> {
+        self.fingers.get(index).ok_or(HandError::FingerIndex {
+            index,
+            count: self.fingers.len(),
+        })
+    }
+
+    /// A finger's index by name.
+    pub fn finger_index(&self, name: &str) -> Option<usize> {
+        self.fingers.iter().position(|f| f.name == name)
+    }
+
+    /// The root link's index.
+    pub fn root_link(&self) -> usize {
+        self.root
+    }
+
+    /// The palm link's index (the `base` frame).
+    pub fn palm_link(&self) -> usize {
+        self.palm
+    }
+
+    /// A link's index by name.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// A joint's index by name.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// What the loader worked around (missing meshes, skipped shapes).
+    pub fn warnings(&self) -> &[LoadWarning] {
+        &self.warnings
+    }
+
+    /// Length of the full configuration vector.
+    pub fn dof(&self) -> usize {
+        self.dof_joints.len()
+    }
+
+    /// The joint index of each full-configuration entry.
+    pub fn dof_joints(&self) -> &[usize] {
+        &self.dof_joints
+    }
+
+    /// Names of the full configuration's joints, in order.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.dof_joints
+            .iter()
+            .map(|&j| self.joints[j].name.as_str())
+            .collect()
+    }
+
+    /// The full-configuration indices of the actuated joints (those that mimic nothing).
+    pub fn actuated_joints(&self) -> &[usize] {
+        &self.actuated
+    }
+
+    /// The joint of full-configuration entry `dof`.
+    pub fn dof_joint(&self, dof: usize) -> &Joint {
+        &self.joints[self.dof_joints[dof]]
+    }
+
+    /// Largest number of joints in one finger chain.
+    pub fn max_chain_len(&self) -> usize {
+        self.max_chain
+    }
+
+    pub(crate) fn dof_source(&self, dof: usize) -> (usize, f64, f64) {
+        self.dof_source[dof]
+    }
+
+    /// Checks a full configuration's length and finiteness.
+    pub fn check_configuration(&self, q: &[f64]) -> Result<(), HandError> {
+        if q.len() != self.dof() {
+            return Err(HandError::DimensionMismatch {
+                what: "configuration",
+                expected: self.dof(),
+                found: q.len(),
+            });
+        }
+        if q.iter().any(|v| !v.is_finite()) {
+            return Err(HandError::NonFiniteInput {
+                what: "configuration",
+            });
+        }
+        Ok(())
+    }
+
+    /// Checks that every joint of a full configuration is within its limits.
+    pub fn check_limits(&self, q: &[f64]) -> Result<(), HandError> {
+        self.check_configuration(q)?;
+        for (d, &v) in q.iter().enumerate() {
+            let j = self.dof_joint(d);
+            if v < j.limits.lower || v > j.limits.upper {
+                return Err(HandError::JointLimit {
+                    joint: j.name.clone(),
+                    value: v,
+                    lower: j.limits.lower,
+                    upper: j.limits.upper,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The full configuration of an actuated one (applies every `<mimic>`).
+    pub fn expand_actuated(&self, q_actuated: &[f64], q_full: &mut [f64]) -> Result<(), HandError> {
+        if q_actuated.len() != self.actuated.len() {
+            return Err(HandError::DimensionMismatch {
+                what: "actuated configuration",
+                expected: self.actuated.len(),
+                found: q_actuated.len(),
+            });
+        }
+        if q_full.len() != self.dof() {
+            return Err(HandError::DimensionMismatch {
+                what: "configuration",
+                expected: self.dof(),
+                found: q_full.len(),
+            });
+        }
+        for (d, out) in q_full.iter_mut().enumerate() {
+            let (a, m, o) = self.dof_source[d];
+            *out = m * q_actuated[a] + o;
+        }
+        Ok(())
+    }
+
+    /// Re-derives every mimic joint of `q` from its (transitive) master, in place.
+    pub fn apply_mimic(&self, q: &mut [f64]) {
+        for d in 0..q.len().min(self.dof()) {
+            let (a, m, o) = self.dof_source[d];
+            let master = self.actuated[a];
+            if master != d {
+                q[d] = m * q[master] + o;
+            }
+        }
+    }
+
+    /// The actuated part of a full configuration.
+    pub fn actuated_of(&self, q_full: &[f64]) -> Vec<f64> {
+        self.actuated.iter().map(|&d| q_full[d]).collect()
+    }
+
+    /// The configuration with every joint at the middle of its range (0 for unbounded
+    /// joints), mimic joints derived from their masters.
+    pub fn mid_configuration(&self) -> Vec<f64> {
+        let mut q: Vec<f64> = (0..self.dof())
+            .map(|d| self.dof_joint(d).limits.mid())
+            .collect();
+        self.apply_mimic(&mut q);
+        q
+    }
+
+    /// The full configuration from a map joint name → value: joints the map omits are 0,
+    /// except mimic joints it omits, which follow their masters. Errors on unknown names or
+    /// non-finite values.
+    pub fn configuration_from_map(
+        &self,
+        values: &HashMap<String, f64>,
+    ) -> Result<Vec<f64>, HandError> {
+        let mut q = vec![0.0; self.dof()];
+        let mut given = vec![false; self.dof()];
+        for (name, &v) in values {
+            let j = self
+                .joint_index(name)
+                .ok_or_else(|| HandError::UnknownJoint {
+                    joint: name.clone(),
+                })?;
+            let d = self.joints[j].dof.ok_or_else(|| HandError::UnknownJoint {
+                joint: name.clone(),
+            })?;
+            if !v.is_finite() {
+                return Err(HandError::NonFiniteInput {
+                    what: "joint value",
+                });
+            }
+            q[d] = v;
+            given[d] = true;
+        }
+        for d in 0..self.dof() {
+            let (a, m, o) = self.dof_source[d];
+            let master = self.actuated[a];
+            if master != d && !given[d] {
+                q[d] = m * q[master] + o;
+            }
+        }
+        Ok(q)
+    }
+
+    /// The pose of every link in `base` (URDF order), for the full configuration `q`.
+    pub fn link_poses(&self, q: &[f64]) -> Result<Vec<Pose>, HandError> {
+        self.check_configuration(q)?;
+        let mut frames = vec![Frame::IDENTITY; self.links.len()];
+        for &j in &self.order {
+            let joint = &self.joints[j];
+            let value = joint.dof.map_or(0.0, |d| q[d]);
+            let child = Frame::from_pose(&(joint.origin * joint.motion(value)));
+            frames[joint.child] = frames[joint.parent].compose(&child);
+        }
+        let palm_inv = if self.palm == self.root {
+            None
+        } else {
+            Some(frames[self.palm].to_pose().inverse())
+        };
+        Ok(frames
+            .into_iter()
+            .map(|f| match &palm_inv {
+                Some(inv) => inv * f.to_pose(),
+                None => f.to_pose(),
+            })
+            .collect())
+    }
+}

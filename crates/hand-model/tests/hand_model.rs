@@ -1,0 +1,885 @@
+//! Integration tests of `hand-model` against analytic cases, finite differences, the bundled
+//! DEXMART-like hands and the real third-party URDFs in `fixtures/third_party/`.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use grasp_core::{Matrix3, Point3, Vector3};
+use hand_model::{
+    FingertipKinematics, Hand, HandError, HandOptions, IkParams, IkWorkspace, LoadWarning,
+    singularity_measures,
+};
+use nalgebra::Matrix6xX;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn fixture(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(rel)
+}
+
+fn load(rel: &str) -> Hand {
+    Hand::from_urdf_file(fixture(rel), &HandOptions::default())
+        .unwrap_or_else(|e| panic!("{rel}: {e}"))
+}
+
+fn all_hands() -> Vec<(&'static str, Hand)> {
+    vec![
+        ("dexmart_like", load("hands/dexmart_like.urdf")),
+        (
+            "dexmart_like_coupled",
+            load("hands/dexmart_like_coupled.urdf"),
+        ),
+        ("allegro", load("third_party/allegro_hand_right.urdf")),
+        ("schunk_svh", load("third_party/schunk_svh_hand_right.urdf")),
+    ]
+}
+
+/// A random actuated configuration within limits, expanded through the mimic couplings.
+fn random_q(hand: &Hand, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let act: Vec<f64> = hand
+        .actuated_joints()
+        .iter()
+        .map(|&d| {
+            let l = hand.dof_joint(d).limits;
+            if l.is_bounded() {
+                rng.random_range(l.lower..=l.upper)
+            } else {
+                rng.random_range(-3.0..3.0)
+            }
+        })
+        .collect();
+    let mut q = vec![0.0; hand.dof()];
+    hand.expand_actuated(&act, &mut q).unwrap();
+    q
+}
+
+/// Angular velocity ω with `Ṙ Rᵀ = S(ω)` from `R(+h)` and `R(−h)` (central difference).
+fn angular_fd(rp: &Matrix3, rm: &Matrix3, h: f64) -> Vector3 {
+    let s = (rp - rm) / (2.0 * h) * (0.5 * (rp + rm)).transpose();
+    Vector3::new(
+        0.5 * (s[(2, 1)] - s[(1, 2)]),
+        0.5 * (s[(0, 2)] - s[(2, 0)]),
+        0.5 * (s[(1, 0)] - s[(0, 1)]),
+    )
+}
+
+const PLANAR_3R: &str = r#"<robot name="planar3">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.5 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="0.3 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="t" type="fixed"><parent link="l3"/><child link="tip"/><origin xyz="0.2 0 0"/></joint>
+</robot>"#;
+
+#[test]
+fn planar_three_link_chain_matches_closed_form() {
+    let hand = Hand::from_urdf_str(PLANAR_3R, &HandOptions::default()).unwrap();
+    assert_eq!(hand.fingers().len(), 1);
+    let (l1, l2, l3) = (0.5, 0.3, 0.2);
+    let mut kin = FingertipKinematics::new(&hand);
+    for q in [[0.0, 0.0, 0.0], [0.3, -0.7, 1.1], [2.0, 1.5, -2.5]] {
+        hand.fingertip_kinematics(&q, &mut kin).unwrap();
+        let (a1, a12, a123) = (q[0], q[0] + q[1], q[0] + q[1] + q[2]);
+        let x = l1 * a1.cos() + l2 * a12.cos() + l3 * a123.cos();
+        let y = l1 * a1.sin() + l2 * a12.sin() + l3 * a123.sin();
+        let p = kin.tip_position(0);
+        assert!(
+            (p - Point3::new(x, y, 0.0)).norm() < 1e-14,
+            "{p} vs ({x}, {y})"
+        );
+        let pose = kin.tip_pose(0);
+        assert!(
+            (pose.rotation.angle()
+                - a123
+                    .rem_euclid(std::f64::consts::TAU)
+                    .min(std::f64::consts::TAU - a123.rem_euclid(std::f64::consts::TAU)))
+            .abs()
+                < 1e-12
+        );
+        // Analytic Jacobian: d x/d q1 = -y, d y/d q1 = x, etc.; angular z = 1.
+        let j = kin.jacobian(0);
+        let expect_dx = [-y, -(l2 * a12.sin() + l3 * a123.sin()), -l3 * a123.sin()];
+        let expect_dy = [x, l2 * a12.cos() + l3 * a123.cos(), l3 * a123.cos()];
+        for k in 0..3 {
+            assert!((j[(0, k)] - expect_dx[k]).abs() < 1e-14);
+            assert!((j[(1, k)] - expect_dy[k]).abs() < 1e-14);
+            assert!(j[(2, k)].abs() < 1e-15 && j[(3, k)].abs() < 1e-15 && j[(4, k)].abs() < 1e-15);
+            assert!((j[(5, k)] - 1.0).abs() < 1e-15);
+        }
+    }
+    // Stretched out the chain is singular in the radial direction.
+    hand.fingertip_kinematics(&[0.0, 0.0, 0.0], &mut kin)
+        .unwrap();
+    let m = singularity_measures(kin.jacobian(0));
+    assert!(m.min_singular_value < 1e-12 && m.manipulability < 1e-12);
+}
+
+#[test]
+fn every_fingertip_jacobian_matches_central_differences() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let h = 1e-6;
+    for (name, hand) in all_hands() {
+        let mut kin = FingertipKinematics::new(&hand);
+        for _ in 0..100 {
+            let q = random_q(&hand, &mut rng);
+            hand.fingertip_kinematics(&q, &mut kin).unwrap();
+            for (f, finger) in hand.fingers().iter().enumerate() {
+                let j = kin.jacobian(f);
+                for (k, &joint) in finger.joints.iter().enumerate() {
+                    let d = hand.joints()[joint].dof.unwrap();
+                    let (mut qp, mut qm) = (q.clone(), q.clone());
+                    qp[d] += h;
+                    qm[d] -= h;
+                    let tp = hand.fingertip_pose(f, &qp).unwrap();
+                    let tm = hand.fingertip_pose(f, &qm).unwrap();
+                    let lin = (tp.translation.vector - tm.translation.vector) / (2.0 * h);
+                    let rp = *tp.rotation.to_rotation_matrix().matrix();
+                    let rm = *tm.rotation.to_rotation_matrix().matrix();
+                    let ang = angular_fd(&rp, &rm, h);
+                    for r in 0..3 {
+                        assert!(
+                            (j[(r, k)] - lin[r]).abs() < 1e-6,
+                            "{name}/{}: J_P[{r},{k}] {} vs fd {}",
+                            finger.name,
+                            j[(r, k)],
+                            lin[r]
+                        );
+                        assert!(
+                            (j[(r + 3, k)] - ang[r]).abs() < 1e-6,
+                            "{name}/{}: J_O[{r},{k}] {} vs fd {}",
+                            finger.name,
+                            j[(r + 3, k)],
+                            ang[r]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn actuated_jacobian_matches_differences_through_the_couplings() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let h = 1e-6;
+    for (name, hand) in all_hands() {
+        let mut kin = FingertipKinematics::new(&hand);
+        let mut red = Matrix6xX::zeros(0);
+        for _ in 0..20 {
+            let q = random_q(&hand, &mut rng);
+            let act = hand.actuated_of(&q);
+            hand.fingertip_kinematics(&q, &mut kin).unwrap();
+            for (f, finger) in hand.fingers().iter().enumerate() {
+                kin.actuated_jacobian(finger, f, &mut red);
+                // Reduced = full × coupling matrix C.
+                let mut c = nalgebra::DMatrix::zeros(finger.chain_len(), finger.actuated.len());
+                for (k, &(a, m)) in finger.coupling.iter().enumerate() {
+                    c[(k, a)] = m;
+                }
+                let prod = kin.jacobian(f) * &c;
+                assert!((prod - &red).norm() < 1e-14);
+                for (a, &ga) in finger.actuated.iter().enumerate() {
+                    let (mut ap, mut am) = (act.clone(), act.clone());
+                    ap[ga] += h;
+                    am[ga] -= h;
+                    let (mut qp, mut qm) = (q.clone(), q.clone());
+                    hand.expand_actuated(&ap, &mut qp).unwrap();
+                    hand.expand_actuated(&am, &mut qm).unwrap();
+                    let tp = hand.fingertip_pose(f, &qp).unwrap().translation.vector;
+                    let tm = hand.fingertip_pose(f, &qm).unwrap().translation.vector;
+                    let lin = (tp - tm) / (2.0 * h);
+                    for r in 0..3 {
+                        assert!(
+                            (red[(r, a)] - lin[r]).abs() < 1e-6,
+                            "{name}/{}: {} vs {}",
+                            finger.name,
+                            red[(r, a)],
+                            lin[r]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn mimic_joints_follow_multiplier_and_offset() {
+    let hand = load("hands/dexmart_like_coupled.urdf");
+    assert_eq!(hand.dof(), 20);
+    assert_eq!(hand.actuated_joints().len(), 15);
+    let names = hand.joint_names();
+    let pip = names.iter().position(|n| *n == "index_pip").unwrap();
+    let dip = names.iter().position(|n| *n == "index_dip").unwrap();
+    let mut q = hand.mid_configuration();
+    q[pip] = 1.2;
+    hand.apply_mimic(&mut q);
+    assert!((q[dip] - 1.2 * 45.0 / 85.0).abs() < 1e-9);
+    // The index finger has 4 chain joints but 3 actuated variables.
+    let f = hand.finger_index("index").unwrap();
+    assert_eq!(hand.fingers()[f].chain_len(), 4);
+    assert_eq!(hand.fingers()[f].actuated.len(), 3);
+
+    // Schunk SVH: 20 revolute joints, 11 mimic, 9 actuated; offsets applied.
+    let svh = load("third_party/schunk_svh_hand_right.urdf");
+    assert_eq!(svh.dof(), 20);
+    assert_eq!(svh.actuated_joints().len(), 9);
+    let act: Vec<f64> = (0..9).map(|i| 0.05 * i as f64 + 0.1).collect();
+    let mut q = vec![0.0; 20];
+    svh.expand_actuated(&act, &mut q).unwrap();
+    let mut mimics = 0;
+    for d in 0..20 {
+        let j = svh.dof_joint(d);
+        if let Some(m) = j.mimic {
+            mimics += 1;
+            let master = svh.joints()[m.master].dof.unwrap();
+            assert!(
+                (q[d] - (m.multiplier * q[master] + m.offset)).abs() < 1e-12,
+                "{}",
+                j.name
+            );
+        }
+    }
+    assert_eq!(mimics, 11);
+}
+
+#[test]
+fn real_third_party_files_load_despite_their_quirks() {
+    let allegro = load("third_party/allegro_hand_right.urdf");
+    assert_eq!(allegro.fingers().len(), 4);
+    assert_eq!(allegro.dof(), 16);
+    let names: Vec<&str> = allegro.fingers().iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["link_3.0", "link_7.0", "link_11.0", "link_15.0"]);
+    assert!(allegro.fingers().iter().all(|f| f.chain_len() == 4));
+    // Allegro's collision shapes are primitives: no warnings, every finger link has shapes.
+    // Allegro's link collisions are primitives; only the fingertip meshes are missing.
+    assert_eq!(allegro.warnings().len(), 4, "{:?}", allegro.warnings());
+    assert!(
+        allegro
+            .warnings()
+            .iter()
+            .all(|w| matches!(w, LoadWarning::MissingMesh { link, .. } if link.ends_with("_tip")))
+    );
+    assert!(
+        allegro.links()[allegro.link_index("link_1.0").unwrap()]
+            .collision
+            .len()
+            == 1
+    );
+
+    // Schunk SVH: an <origin> directly inside a <link>, and missing collision meshes.
+    let svh = load("third_party/schunk_svh_hand_right.urdf");
+    let mut svh_names: Vec<&str> = svh.fingers().iter().map(|f| f.name.as_str()).collect();
+    svh_names.sort();
+    assert_eq!(svh_names, ["ff", "lf", "mf", "rf", "th"]);
+    assert!(!svh.warnings().is_empty());
+    assert!(
+        svh.warnings()
+            .iter()
+            .all(|w| matches!(w, LoadWarning::MissingMesh { .. }))
+    );
+    let q = svh.mid_configuration();
+    let mut kin = FingertipKinematics::new(&svh);
+    svh.fingertip_kinematics(&q, &mut kin).unwrap();
+    for f in 0..5 {
+        let p = kin.tip_position(f);
+        assert!(
+            p.coords.norm() > 0.05 && p.coords.norm() < 0.35,
+            "{}: {p}",
+            svh.fingers()[f].name
+        );
+    }
+}
+
+#[test]
+fn link_poses_agree_with_the_fingertip_kernel() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for (name, hand) in all_hands() {
+        for _ in 0..10 {
+            let q = random_q(&hand, &mut rng);
+            let poses = hand.link_poses(&q).unwrap();
+            for (f, finger) in hand.fingers().iter().enumerate() {
+                let a = poses[finger.tip_link];
+                let b = hand.fingertip_pose(f, &q).unwrap();
+                assert!(
+                    (a.to_homogeneous() - b.to_homogeneous()).norm() < 1e-12,
+                    "{name}"
+                );
+            }
+        }
+    }
+    // A non-root palm: poses are expressed in that link's frame.
+    // Schunk SVH's root `base_link` holds `right_hand_base_link` turned by −π/2 about z.
+    let opts = HandOptions {
+        palm_link: Some("right_hand_base_link".into()),
+        ..Default::default()
+    };
+    let svh =
+        Hand::from_urdf_file(fixture("third_party/schunk_svh_hand_right.urdf"), &opts).unwrap();
+    let q = svh.mid_configuration();
+    let poses = svh.link_poses(&q).unwrap();
+    let palm = poses[svh.link_index("right_hand_base_link").unwrap()];
+    assert!(palm.to_homogeneous().is_identity(1e-12));
+    let root = poses[svh.link_index("base_link").unwrap()];
+    assert!((root.rotation.angle() - 1.57079).abs() < 1e-9);
+    let root_svh = load("third_party/schunk_svh_hand_right.urdf");
+    for f in 0..5 {
+        let in_root = root_svh.fingertip_pose(f, &q).unwrap();
+        let in_palm = svh.fingertip_pose(f, &q).unwrap();
+        assert!(((root * in_root).to_homogeneous() - in_palm.to_homogeneous()).norm() < 1e-12);
+        assert!(
+            (poses[svh.fingers()[f].tip_link].to_homogeneous() - in_palm.to_homogeneous()).norm()
+                < 1e-12
+        );
+    }
+}
+
+#[test]
+fn dexmart_like_geometry_is_as_documented() {
+    let hand = load("hands/dexmart_like.urdf");
+    let names: Vec<&str> = hand.fingers().iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["thumb", "index", "middle", "ring", "little"]);
+    assert_eq!(hand.dof(), 20);
+    // Straight index finger: tip 18 + 38 + 28 + 28.5 mm beyond the knuckle along its direction.
+    let q = vec![0.0; 20];
+    let f = hand.finger_index("index").unwrap();
+    let tip = hand.fingertip_pose(f, &q).unwrap().translation.vector;
+    let knuckle = Vector3::new(0.027, 0.045, 0.0);
+    assert!(((tip - knuckle).norm() - 0.1125).abs() < 1e-12);
+    let middle = hand
+        .fingertip_pose(hand.finger_index("middle").unwrap(), &q)
+        .unwrap()
+        .translation
+        .vector;
+    assert!(((middle - Vector3::new(0.009, 0.047, 0.0)).norm() - 0.1145).abs() < 1e-12);
+    // Limits as published: abduction ±15°, MCP −5..85°, PIP 0..85°, DIP 0..45°.
+    let deg = std::f64::consts::PI / 180.0;
+    let lim = |n: &str| hand.joints()[hand.joint_index(n).unwrap()].limits;
+    assert!(
+        (lim("index_abd").lower + 15.0 * deg).abs() < 1e-8
+            && (lim("index_abd").upper - 15.0 * deg).abs() < 1e-8
+    );
+    assert!(
+        (lim("middle_mcp").lower + 5.0 * deg).abs() < 1e-8
+            && (lim("middle_mcp").upper - 85.0 * deg).abs() < 1e-8
+    );
+    assert!(
+        (lim("ring_pip").upper - 85.0 * deg).abs() < 1e-8
+            && (lim("little_dip").upper - 45.0 * deg).abs() < 1e-8
+    );
+    // Flexion closes the fingers toward +z (the palm side).
+    let mut bent = q.clone();
+    bent[hand
+        .joint_names()
+        .iter()
+        .position(|n| *n == "index_mcp")
+        .unwrap()] = 1.0;
+    assert!(hand.fingertip_pose(f, &bent).unwrap().translation.z > 0.05);
+    // The palm camera looks out of the palm (+z of base).
+    let poses = hand.link_poses(&q).unwrap();
+    let cam = poses[hand.link_index("palm_camera").unwrap()];
+    assert!((cam.rotation * Vector3::z() - Vector3::z()).norm() < 1e-12);
+    assert!((cam.translation.z - 0.01).abs() < 1e-12);
+}
+
+#[test]
+fn the_thumb_opposes_every_finger() {
+    // For a 10 × 10 grid of MCP/PIP flexions of each finger, IK drives the thumb tip onto that
+    // finger's tip: a pinch must be possible with each of the four fingers.
+    let hand = load("hands/dexmart_like.urdf");
+    let thumb = hand.finger_index("thumb").unwrap();
+    let names = hand.joint_names();
+    let mut ws = IkWorkspace::new(&hand);
+    for finger in ["index", "middle", "ring", "little"] {
+        let f = hand.finger_index(finger).unwrap();
+        let mut pinches = 0;
+        for i in 0..10 {
+            for k in 0..10 {
+                let mut q = hand.mid_configuration();
+                q[names
+                    .iter()
+                    .position(|n| *n == format!("{finger}_mcp"))
+                    .unwrap()] = -0.08 + 1.56 * i as f64 / 9.0;
+                q[names
+                    .iter()
+                    .position(|n| *n == format!("{finger}_pip"))
+                    .unwrap()] = 1.48 * k as f64 / 9.0;
+                let target: Point3 = hand
+                    .fingertip_pose(f, &q)
+                    .unwrap()
+                    .translation
+                    .vector
+                    .into();
+                let info = hand
+                    .solve_fingertip_position(thumb, &target, &mut q, &IkParams::default(), &mut ws)
+                    .unwrap();
+                pinches += usize::from(info.residual < 1e-5);
+            }
+        }
+        assert!(
+            pinches >= 10,
+            "the thumb reaches the {finger} tip in only {pinches}/100 flexions"
+        );
+    }
+}
+
+#[test]
+fn ik_reaches_random_reachable_targets() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2024);
+    for rel in ["hands/dexmart_like.urdf", "hands/dexmart_like_coupled.urdf"] {
+        let hand = load(rel);
+        let mut ws = IkWorkspace::new(&hand);
+        let params = IkParams::default();
+        let (mut reached, mut total, mut iters) = (0, 0, 0);
+        for i in 0..1000 {
+            let f = i % hand.fingers().len();
+            let goal = random_q(&hand, &mut rng);
+            let target: Point3 = hand
+                .fingertip_pose(f, &goal)
+                .unwrap()
+                .translation
+                .vector
+                .into();
+            let mut q = hand.mid_configuration();
+            let info = hand
+                .solve_fingertip_position(f, &target, &mut q, &params, &mut ws)
+                .unwrap();
+            let achieved = hand.fingertip_pose(f, &q).unwrap().translation.vector;
+            assert!(
+                ((achieved - target.coords).norm() - info.residual).abs() < 1e-12,
+                "residual must describe q"
+            );
+            hand.check_limits(&q).unwrap();
+            total += 1;
+            iters += info.iterations;
+            if (achieved - target.coords).norm() < 1e-5 {
+                reached += 1;
+            }
+        }
+        assert!(
+            reached as f64 >= 0.99 * total as f64,
+            "{rel}: reached {reached}/{total}, mean iterations {}",
+            iters / total
+        );
+    }
+}
+
+#[test]
+fn ik_on_an_unreachable_target_reports_the_closest_point() {
+    let hand = load("hands/dexmart_like.urdf");
+    let f = hand.finger_index("index").unwrap();
+    let mut ws = IkWorkspace::new(&hand);
+    let target = Point3::new(0.027, 1.0, 0.0); // a metre away, along the finger's direction
+    let mut q = hand.mid_configuration();
+    let info = hand
+        .solve_fingertip_position(f, &target, &mut q, &IkParams::default(), &mut ws)
+        .unwrap();
+    assert!(!info.converged);
+    // The closest point is the straight finger: 1 m − (0.045 + 0.1125) m away, up to the ±15° abduction splay.
+    let achieved = hand.fingertip_pose(f, &q).unwrap().translation.vector;
+    assert!((info.residual - (achieved - target.coords).norm()).abs() < 1e-12);
+    assert!(
+        (info.residual - (1.0 - 0.045 - 0.1125)).abs() < 2e-3,
+        "residual {}",
+        info.residual
+    );
+    hand.check_limits(&q).unwrap();
+    // Bad inputs are errors, not panics.
+    assert!(matches!(
+        hand.solve_fingertip_position(
+            f,
+            &Point3::new(f64::NAN, 0.0, 0.0),
+            &mut q,
+            &IkParams::default(),
+            &mut ws
+        ),
+        Err(HandError::NonFiniteInput { .. })
+    ));
+    let bad = IkParams {
+        tolerance: -1.0,
+        ..IkParams::default()
+    };
+    assert!(matches!(
+        hand.solve_fingertip_position(f, &target, &mut q, &bad, &mut ws),
+        Err(HandError::InvalidParameter {
+            name: "tolerance",
+            ..
+        })
+    ));
+    assert!(matches!(
+        hand.solve_fingertip_position(9, &target, &mut q, &IkParams::default(), &mut ws),
+        Err(HandError::FingerIndex { index: 9, count: 5 })
+    ));
+    let mut short = vec![0.0; 3];
+    assert!(matches!(
+        hand.solve_fingertip_position(f, &target, &mut short, &IkParams::default(), &mut ws),
+        Err(HandError::DimensionMismatch {
+            expected: 20,
+            found: 3,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn collision_distances_are_geometric() {
+    use grasp_core::parry_bridge::parry::shape::Ball;
+    let hand = load("hands/dexmart_like.urdf");
+    let q = vec![0.0; 20];
+    let poses = hand.link_poses(&q).unwrap();
+    let index = hand.finger_index("index").unwrap();
+    let middle = hand.finger_index("middle").unwrap();
+    // A 1 cm ball 5 cm above the straight index fingertip along +z: distance 5 − 1 − 0.85 cm.
+    let tip = hand.fingertip_pose(index, &q).unwrap().translation.vector;
+    let ball_pose = grasp_core::Pose::translation(tip.x, tip.y, tip.z + 0.05);
+    let d = hand
+        .finger_shape_distance(&poses, index, &Ball::new(0.01), &ball_pose)
+        .unwrap()
+        .unwrap();
+    assert!((d - (0.05 - 0.01 - 0.0085)).abs() < 1e-9, "{d}");
+    // Straight neighbouring fingers are separated; abducting them together closes the gap.
+    let d0 = hand
+        .finger_finger_distance(&poses, index, middle)
+        .unwrap()
+        .unwrap();
+    assert!(d0 > 0.0);
+    let mut q2 = q.clone();
+    let names = hand.joint_names();
+    q2[names.iter().position(|n| *n == "index_abd").unwrap()] = 0.26;
+    q2[names.iter().position(|n| *n == "middle_abd").unwrap()] = -0.26;
+    let d1 = hand
+        .finger_finger_distance(&hand.link_poses(&q2).unwrap(), index, middle)
+        .unwrap()
+        .unwrap();
+    assert!(d1 < d0 && d1 == 0.0, "{d0} -> {d1}");
+    // Curling the index fully brings it onto the palm.
+    let far = hand.finger_palm_distance(&poses, index).unwrap().unwrap();
+    let mut curl = q.clone();
+    for j in ["index_mcp", "index_pip", "index_dip"] {
+        curl[names.iter().position(|n| *n == j).unwrap()] =
+            hand.joints()[hand.joint_index(j).unwrap()].limits.upper;
+    }
+    let near = hand
+        .finger_palm_distance(&hand.link_poses(&curl).unwrap(), index)
+        .unwrap()
+        .unwrap();
+    assert!(near < far, "{far} -> {near}");
+    assert!(matches!(
+        hand.finger_palm_distance(&poses[..3], index),
+        Err(HandError::DimensionMismatch { .. })
+    ));
+}
+
+#[test]
+fn configuration_maps_and_checks() {
+    let hand = load("hands/dexmart_like_coupled.urdf");
+    let mut map = HashMap::new();
+    map.insert("index_pip".to_string(), 0.85);
+    let q = hand.configuration_from_map(&map).unwrap();
+    let names = hand.joint_names();
+    assert!(
+        (q[names.iter().position(|n| *n == "index_dip").unwrap()] - 0.85 * 45.0 / 85.0).abs()
+            < 1e-9
+    );
+    map.insert("no_such_joint".to_string(), 0.0);
+    assert!(matches!(
+        hand.configuration_from_map(&map),
+        Err(HandError::UnknownJoint { .. })
+    ));
+    let mut out = vec![0.0; 20];
+    out[0] = 5.0;
+    assert!(matches!(
+        hand.check_limits(&out),
+        Err(HandError::JointLimit { .. })
+    ));
+    out[0] = f64::NAN;
+    assert!(matches!(
+        hand.check_configuration(&out),
+        Err(HandError::NonFiniteInput { .. })
+    ));
+}
+
+// ---------- malformed input ----------
+
+fn parse(urdf: &str) -> Result<Hand, HandError> {
+    Hand::from_urdf_str(urdf, &HandOptions::default())
+}
+
+const OK_JOINT: &str = r#"<joint name="j" type="revolute"><parent link="a"/><child link="b_tip"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
+
+#[test]
+fn malformed_urdfs_give_the_right_error() {
+    let robot = |body: &str| format!(r#"<robot name="r">{body}</robot>"#);
+    let cases: Vec<(&str, String, fn(&HandError) -> bool)> = vec![
+        (
+            "not xml",
+            "<robot name=\"r\"><link name=\"a\">".to_string(),
+            |e| matches!(e, HandError::MalformedUrdf { .. }),
+        ),
+        ("no links", robot(""), |e| {
+            matches!(e, HandError::NoLinks | HandError::MalformedUrdf { .. })
+        }),
+        (
+            "duplicate link",
+            robot(&format!(
+                r#"<link name="a"/><link name="a"/><link name="b_tip"/>{OK_JOINT}"#
+            )),
+            |e| matches!(e, HandError::DuplicateLink { link } if link == "a"),
+        ),
+        (
+            "unknown child",
+            robot(
+                r#"<link name="a"/><joint name="j" type="fixed"><parent link="a"/><child link="ghost"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::UnknownLink { link, role: "child", .. } if link == "ghost"),
+        ),
+        (
+            "unknown parent",
+            robot(
+                r#"<link name="a"/><joint name="j" type="fixed"><parent link="ghost"/><child link="a"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::UnknownLink { role: "parent", .. }),
+        ),
+        (
+            "two roots",
+            robot(r#"<link name="a"/><link name="b"/>"#),
+            |e| matches!(e, HandError::MultipleRoots { roots } if roots.len() == 2),
+        ),
+        (
+            "cycle",
+            robot(
+                r#"<link name="a"/><link name="b"/>
+            <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+            <joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::Cycle { .. }),
+        ),
+        (
+            "cycle beside a root",
+            robot(
+                r#"<link name="r"/><link name="a"/><link name="b"/>
+            <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+            <joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::Cycle { .. }),
+        ),
+        (
+            "two parents",
+            robot(
+                r#"<link name="a"/><link name="b"/><link name="c"/>
+            <joint name="j1" type="fixed"><parent link="a"/><child link="c"/></joint>
+            <joint name="j2" type="fixed"><parent link="b"/><child link="c"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::LinkWithTwoParents { link, .. } if link == "c"),
+        ),
+        (
+            "inverted limits",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="revolute"><parent link="a"/><child link="b_tip"/><axis xyz="0 0 1"/><limit lower="1" upper="-1" effort="1" velocity="1"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::InvertedLimits { joint, .. } if joint == "j"),
+        ),
+        (
+            "NaN limit",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="revolute"><parent link="a"/><child link="b_tip"/><axis xyz="0 0 1"/><limit lower="nan" upper="1" effort="1" velocity="1"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::NonFinite { field: "limit", .. }),
+        ),
+        (
+            "NaN origin",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="revolute"><parent link="a"/><child link="b_tip"/><origin xyz="0 NaN 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+            ),
+            |e| {
+                matches!(
+                    e,
+                    HandError::NonFinite {
+                        field: "origin xyz",
+                        ..
+                    }
+                )
+            },
+        ),
+        (
+            "zero axis",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="revolute"><parent link="a"/><child link="b_tip"/><axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::ZeroAxis { joint } if joint == "j"),
+        ),
+        (
+            "floating joint",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="floating"><parent link="a"/><child link="b_tip"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::UnsupportedJoint { kind, .. } if kind == "floating"),
+        ),
+        (
+            "planar joint",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="planar"><parent link="a"/><child link="b_tip"/><axis xyz="0 0 1"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::UnsupportedJoint { kind, .. } if kind == "planar"),
+        ),
+        (
+            "mimic of unknown joint",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="revolute"><parent link="a"/><child link="b_tip"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="ghost"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::MimicUnknownJoint { master, .. } if master == "ghost"),
+        ),
+        (
+            "mimic cycle",
+            robot(
+                r#"<link name="a"/><link name="b"/><link name="c_tip"/>
+            <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j2"/></joint>
+            <joint name="j2" type="revolute"><parent link="b"/><child link="c_tip"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j1"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::MimicCycle { .. }),
+        ),
+        (
+            "no movable joints",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="fixed"><parent link="a"/><child link="b_tip"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::NoFingers { .. }),
+        ),
+    ];
+    assert!(cases.len() >= 10);
+    for (what, urdf, ok) in cases {
+        match parse(&urdf) {
+            Ok(_) => panic!("{what}: accepted"),
+            Err(e) => assert!(ok(&e), "{what}: wrong error {e:?}"),
+        }
+    }
+}
+
+#[test]
+fn bad_options_and_files_give_the_right_error() {
+    let urdf = format!(r#"<robot name="r"><link name="a"/><link name="b_tip"/>{OK_JOINT}</robot>"#);
+    let opts = HandOptions {
+        tip_links: Some(vec!["nope".into()]),
+        ..Default::default()
+    };
+    assert!(
+        matches!(Hand::from_urdf_str(&urdf, &opts), Err(HandError::TipLinkMissing { link }) if link == "nope")
+    );
+    let opts = HandOptions {
+        palm_link: Some("nope".into()),
+        ..Default::default()
+    };
+    assert!(matches!(
+        Hand::from_urdf_str(&urdf, &opts),
+        Err(HandError::PalmLinkMissing { .. })
+    ));
+    let opts = HandOptions {
+        palm_link: Some("b_tip".into()),
+        tip_links: Some(vec!["a".into()]),
+        ..Default::default()
+    };
+    assert!(matches!(
+        Hand::from_urdf_str(&urdf, &opts),
+        Err(HandError::TipNotBelowPalm { .. })
+    ));
+    assert!(matches!(
+        Hand::from_urdf_file("/no/such/file.urdf", &HandOptions::default()),
+        Err(HandError::Io { .. })
+    ));
+}
+
+#[test]
+fn collision_meshes_resolve_through_the_package_map_or_warn() {
+    let dir = std::env::temp_dir().join(format!("hand_model_mesh_{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    // A unit tetrahedron as OBJ.
+    std::fs::write(
+        dir.join("meshes/tet.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n",
+    )
+    .unwrap();
+    let urdf = |file: &str| {
+        format!(
+            r#"<robot name="r"><link name="a"><collision><geometry><mesh filename="{file}" scale="0.1 0.1 0.1"/></geometry></collision></link>
+            <link name="b_tip"/>{OK_JOINT}</robot>"#
+        )
+    };
+    let mut packages = HashMap::new();
+    packages.insert("my_hand".to_string(), dir.clone());
+    let opts = HandOptions {
+        packages,
+        ..Default::default()
+    };
+    let hand = Hand::from_urdf_str(&urdf("package://my_hand/meshes/tet.obj"), &opts).unwrap();
+    assert!(hand.warnings().is_empty());
+    let shapes = &hand.links()[0].collision;
+    assert_eq!(shapes.len(), 1);
+    let aabb = shapes[0].shape.compute_local_aabb();
+    assert!((aabb.maxs.x - 0.1).abs() < 1e-6 && aabb.mins.x.abs() < 1e-6);
+    // Relative to base_dir.
+    let opts = HandOptions {
+        base_dir: Some(dir.clone()),
+        ..Default::default()
+    };
+    assert!(
+        Hand::from_urdf_str(&urdf("meshes/tet.obj"), &opts)
+            .unwrap()
+            .warnings()
+            .is_empty()
+    );
+    // Missing: a warning, the link has no shape, loading succeeds.
+    let hand = Hand::from_urdf_str(
+        &urdf("package://other/meshes/tet.obj"),
+        &HandOptions::default(),
+    )
+    .unwrap();
+    assert!(matches!(&hand.warnings()[0], LoadWarning::MissingMesh { link, .. } if link == "a"));
+    assert!(hand.links()[0].collision.is_empty());
+    // Unparsable: a warning too.
+    std::fs::write(dir.join("meshes/bad.stl"), "garbage").unwrap();
+    let opts = HandOptions {
+        base_dir: Some(dir.clone()),
+        ..Default::default()
+    };
+    let hand = Hand::from_urdf_str(&urdf("meshes/bad.stl"), &opts).unwrap();
+    assert!(matches!(&hand.warnings()[0], LoadWarning::BadMesh { .. }));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// The fingertip linear velocity J_P q̇ equals the velocity of the tip point computed
+        /// from the tip twist at any other point: [v_p; ω] shifted is consistent, i.e. the
+        /// Jacobian transforms as a twist (translating the query point by r adds ω × r).
+        #[test]
+        fn jacobian_columns_are_twists(seed in 0u64..10_000, f in 0usize..5) {
+            let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default()).unwrap();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let q = random_q(&hand, &mut rng);
+            let mut kin = FingertipKinematics::new(&hand);
+            hand.fingertip_kinematics(&q, &mut kin).unwrap();
+            let j = kin.jacobian(f);
+            let finger = &hand.fingers()[f];
+            let poses = hand.link_poses(&q).unwrap();
+            for (k, &joint) in finger.joints.iter().enumerate() {
+                // The joint's origin moves with zero velocity under its own joint: v(o_k) = v_tip + ω × (o_k − p) = 0.
+                let jt = &hand.joints()[joint];
+                let o = (poses[jt.parent] * jt.origin).translation.vector;
+                let p = kin.tip_position(f).coords;
+                let v = Vector3::new(j[(0, k)], j[(1, k)], j[(2, k)]);
+                let w = Vector3::new(j[(3, k)], j[(4, k)], j[(5, k)]);
+                prop_assert!((v + w.cross(&(o - p))).norm() < 1e-12);
+                prop_assert!((w.norm() - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+}
