@@ -1,1 +1,27 @@
-//! x
+//! # grasp-pipeline
+//!
+//! The thin facade of floatgrasp: it wires the stages (vision → preshape → recon ⇒ planner →
+//! trajectories → CLIK) together and backs the `grasp` command-line tool. It is the only
+//! crate that spawns long-lived stage threads or knows crossbeam channels, and the only one
+//! whose binary prints to stdout (design.md §2).
+//!
+//! Today it serves `grasp hand`: the JSON report of a hand's fingers, joints, limits,
+//! fingertip poses and Jacobians (design.md §4). The pipeline itself arrives with its
+//! issue.
+//!
+//! ```
+//! use grasp_pipeline::{HandReport, hand_model::{Hand, HandOptions}};
+//! let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default()).unwrap();
+//! let report = HandReport::new(&hand, &hand.mid_configuration()).unwrap();
+//! assert_eq!(report.fingers.len(), 5);
+//! assert_eq!(report.fingers[1].jacobian.len(), 6); // six rows: linear then angular
+//! ```
+
+mod error;
+mod hand_report;
+
+pub use error::PipelineError;
+pub use hand_report::{FingerReport, HandReport};
+
+/// The stage crates, re-exported by the facade (the only crate allowed to).
+pub use {grasp_core, hand_model};

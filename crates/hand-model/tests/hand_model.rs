@@ -326,7 +326,9 @@ fn link_poses_agree_with_the_fingertip_kernel() {
     let palm = poses[svh.link_index("right_hand_base_link").unwrap()];
     assert!(palm.to_homogeneous().is_identity(1e-12));
     let root = poses[svh.link_index("base_link").unwrap()];
-    assert!((root.rotation.angle() - 1.57079).abs() < 1e-9);
+    // The file writes the angle as 1.57079 (not π/2): kept as published.
+    let published_angle = "1.57079".parse::<f64>().unwrap();
+    assert!((root.rotation.angle() - published_angle).abs() < 1e-9);
     let root_svh = load("third_party/schunk_svh_hand_right.urdf");
     for f in 0..5 {
         let in_root = root_svh.fingertip_pose(f, &q).unwrap();
@@ -615,7 +617,8 @@ const OK_JOINT: &str = r#"<joint name="j" type="revolute"><parent link="a"/><chi
 #[test]
 fn malformed_urdfs_give_the_right_error() {
     let robot = |body: &str| format!(r#"<robot name="r">{body}</robot>"#);
-    let cases: Vec<(&str, String, fn(&HandError) -> bool)> = vec![
+    type Case = (&'static str, String, fn(&HandError) -> bool);
+    let cases: Vec<Case> = vec![
         (
             "not xml",
             "<robot name=\"r\"><link name=\"a\">".to_string(),
@@ -879,6 +882,44 @@ mod properties {
                 let w = Vector3::new(j[(3, k)], j[(4, k)], j[(5, k)]);
                 prop_assert!((v + w.cross(&(o - p))).norm() < 1e-12);
                 prop_assert!((w.norm() - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn fingertip_jacobians_agree_with_the_k_crate() {
+    // An independent implementation (openrr's `k`) on the same URDF.
+    let path = fixture("hands/dexmart_like.urdf");
+    let hand = load("hands/dexmart_like.urdf");
+    let chain = k::Chain::<f64>::from_urdf_file(&path).unwrap();
+    let names = hand.joint_names();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut kin = FingertipKinematics::new(&hand);
+    for _ in 0..10 {
+        let q = random_q(&hand, &mut rng);
+        let q_k: Vec<f64> = chain
+            .iter_joints()
+            .map(|j| q[names.iter().position(|n| *n == j.name).unwrap()])
+            .collect();
+        chain.set_joint_positions_unchecked(&q_k);
+        hand.fingertip_kinematics(&q, &mut kin).unwrap();
+        for (f, finger) in hand.fingers().iter().enumerate() {
+            let tip_joint =
+                &hand.joints()[hand.links()[finger.tip_link].parent_joint.unwrap()].name;
+            let serial = k::SerialChain::from_end(chain.find(tip_joint).unwrap());
+            let jk = k::jacobian(&serial);
+            let tk = serial.end_transform();
+            assert!((tk.translation.vector.x - kin.tip_position(f).x).abs() < 1e-12);
+            assert_eq!(jk.ncols(), finger.chain_len());
+            for r in 0..6 {
+                for c in 0..finger.chain_len() {
+                    assert!(
+                        (jk[(r, c)] - kin.jacobian(f)[(r, c)]).abs() < 1e-12,
+                        "{} [{r},{c}]",
+                        finger.name
+                    );
+                }
             }
         }
     }

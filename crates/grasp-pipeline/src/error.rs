@@ -1,0 +1,27 @@
+//! The crate's error type.
+
+/// Errors of the pipeline facade.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PipelineError {
+    /// A hand could not be loaded or queried.
+    #[error(transparent)]
+    Hand(#[from] hand_model::HandError),
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The path.
+        path: std::path::PathBuf,
+        /// The OS error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A JSON input could not be parsed.
+    #[error("{path}: invalid JSON: {message}")]
+    Json {
+        /// The path.
+        path: std::path::PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+}

@@ -1,0 +1,117 @@
+//! End-to-end tests of the `grasp` binary.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use serde_json::Value;
+
+fn grasp(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
+        .args(args)
+        .output()
+        .expect("run grasp");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn fixture(rel: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(rel)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn hand_json_has_the_contract_fields_and_true_values() {
+    let dir = std::env::temp_dir().join(format!("grasp_cli_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let qfile = dir.join("q.json");
+    std::fs::write(&qfile, r#"{"index_mcp": 0.5, "index_pip": 0.25}"#).unwrap();
+    let (ok, stdout, stderr) = grasp(&[
+        "hand",
+        "--urdf",
+        &fixture("hands/dexmart_like.urdf"),
+        "--q",
+        qfile.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    let fingers = v["fingers"].as_array().unwrap();
+    assert_eq!(fingers.len(), 5);
+    let index = fingers.iter().find(|f| f["name"] == "index").unwrap();
+    assert_eq!(
+        index["joints"],
+        serde_json::json!(["index_abd", "index_mcp", "index_pip", "index_dip"])
+    );
+    assert_eq!(index["q"], serde_json::json!([0.0, 0.5, 0.25, 0.0]));
+    assert!((index["lower"][1].as_f64().unwrap() + 5f64.to_radians()).abs() < 1e-8);
+    assert!((index["upper"][3].as_f64().unwrap() - 45f64.to_radians()).abs() < 1e-8);
+    // Tip position: knuckle (0.027, 0.045, 0) rotated by the base yaw; planar flexion by hand.
+    let (l0, l1, l2, l3) = (0.018, 0.038, 0.028, 0.0285);
+    let (a1, a2) = (0.5f64, 0.75f64);
+    let along = l0 + l1 * a1.cos() + (l2 + l3) * a2.cos();
+    let up = l1 * a1.sin() + (l2 + l3) * a2.sin();
+    let yaw = -0.08f64;
+    let expect = [0.027 - along * yaw.sin(), 0.045 + along * yaw.cos(), up];
+    let p = index["tip_position"].as_array().unwrap();
+    for k in 0..3 {
+        assert!(
+            (p[k].as_f64().unwrap() - expect[k]).abs() < 1e-12,
+            "{p:?} vs {expect:?}"
+        );
+    }
+    let jac = index["jacobian"].as_array().unwrap();
+    assert_eq!(jac.len(), 6);
+    assert!(jac.iter().all(|row| row.as_array().unwrap().len() == 4));
+    let rot = index["tip_rotation"].as_array().unwrap();
+    assert_eq!(rot.len(), 3);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn hand_defaults_to_the_bundled_hand_and_reads_real_files() {
+    let (ok, stdout, _) = grasp(&["hand", "--mid"]);
+    assert!(ok);
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["name"], "dexmart_like");
+    assert_eq!(v["dof"], 20);
+    let (ok, stdout, stderr) = grasp(&[
+        "hand",
+        "--urdf",
+        &fixture("third_party/schunk_svh_hand_right.urdf"),
+        "--zero",
+    ]);
+    assert!(ok, "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["actuated_dof"], 9);
+    assert!(
+        !v["warnings"].as_array().unwrap().is_empty(),
+        "missing meshes are reported"
+    );
+}
+
+#[test]
+fn bad_input_is_a_clear_error() {
+    let (ok, stdout, stderr) = grasp(&["hand", "--urdf", "/no/such.urdf"]);
+    assert!(!ok && stdout.is_empty());
+    assert!(stderr.contains("cannot read /no/such.urdf"), "{stderr}");
+    let dir = std::env::temp_dir().join(format!("grasp_cli_bad_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let qfile = dir.join("q.json");
+    std::fs::write(&qfile, r#"{"no_such_joint": 1.0}"#).unwrap();
+    let (ok, _, stderr) = grasp(&["hand", "--q", qfile.to_str().unwrap()]);
+    assert!(
+        !ok && stderr.contains("unknown joint `no_such_joint`"),
+        "{stderr}"
+    );
+    std::fs::write(&qfile, "not json").unwrap();
+    let (ok, _, stderr) = grasp(&["hand", "--q", qfile.to_str().unwrap()]);
+    assert!(!ok && stderr.contains("invalid JSON"), "{stderr}");
+    let (ok, _, _) = grasp(&["hand", "--mid", "--zero"]);
+    assert!(!ok, "conflicting flags are rejected");
+    std::fs::remove_dir_all(&dir).ok();
+}
