@@ -2,7 +2,8 @@
 //!
 //! The shared vocabulary of floatgrasp, below every other crate: math aliases (all `f64`),
 //! [`Pose`], [`Twist`], [`Wrench`], [`Contact`] and [`ContactModel`], the pinhole
-//! [`Camera`], the reticulum's [`SurfaceGrid`], and the [`GraspQualityIndex`] trait that
+//! [`Camera`], the preshaped [`Ellipsoid`], the [`VisualHull`] oracle, the reticulum's
+//! [`SurfaceGrid`], and the [`GraspQualityIndex`] trait that
 //! lets a user swap the planner's quality index (thesis Sec. 3.4: "any index that works on a
 //! discretised surface can replace the proposed one").
 //!
@@ -28,6 +29,7 @@
 
 mod camera;
 mod contact;
+mod ellipsoid;
 mod error;
 mod math;
 pub mod parry_bridge;
@@ -35,17 +37,20 @@ mod pose;
 mod quality_index;
 mod surface_grid;
 mod twist;
+mod visual_hull;
 mod wrench;
 
 pub use camera::Camera;
 pub use contact::{Contact, ContactModel};
+pub use ellipsoid::Ellipsoid;
 pub use error::CoreError;
 pub use math::{
-    Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3, Vector6,
-    skew,
+    Isometry3, Matrix3, Point3, Quaternion, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
+    Vector6, skew,
 };
 pub use pose::{Pose, pose_from_xyz_rpy};
 pub use quality_index::{GraspQualityIndex, GraspQuery};
 pub use surface_grid::SurfaceGrid;
 pub use twist::Twist;
+pub use visual_hull::VisualHull;
 pub use wrench::Wrench;

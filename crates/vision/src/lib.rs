@@ -1,13 +1,59 @@
 //! # vision
 //!
-//! Thesis Sec. 3.2.1–3.2.2: the acquisition stations of the eye-in-hand camera (one top
-//! view and two circles, n_img = 13), images (synthetic renders of a mesh or real photos),
-//! silhouettes by a self-tuned threshold and dilation/erosion, bounding boxes, the
-//! least-squares triangulation of the object's centre and the visual-hull membership test.
+//! Thesis Sec. 3.2.1–3.2.2: the eye-in-hand camera's acquisition stations (one top view and
+//! two circles, n_img = 13), images (synthetic renders of a mesh, or real photos with a
+//! camera file), silhouettes by a self-tuned threshold and dilation/erosion, bounding boxes,
+//! the least-squares triangulation of the object's centre, and the visual-hull membership
+//! oracle ([`SilhouetteHull`], a [`grasp_core::VisualHull`]) that drives the reconstruction.
 //!
-//! **Status:** this crate is scaffolding. Its stage is built by a later issue; until then
-//! it holds its documentation and its error type only, and exports no algorithm.
+//! Frames: `world` is the object mesh's own frame (z up); cameras are optical frames
+//! (z forward, x right, y down) with poses `T_world_camera`. Pixels: origin at the top-left
+//! corner, pixel centres at `i + 0.5`.
+//!
+//! ```
+//! use grasp_core::{Camera, Point3, VisualHull};
+//! use vision::{acquisition_stations, extract_silhouette, render_views, CameraModel, SceneParams,
+//!              SilhouetteHull, SilhouetteParams, StationParams, TriangleMesh};
+//!
+//! let ball = TriangleMesh::uv_sphere(Point3::new(0.0, 0.0, 0.05), 0.05, 24, 48);
+//! let stations = acquisition_stations(&Point3::new(0.0, 0.0, 0.05), &StationParams::default()).unwrap();
+//! let cameras: Vec<CameraModel> = stations
+//!     .iter()
+//!     .map(|s| CameraModel::pinhole(Camera::new(300.0, 300.0, 160.0, 120.0, 320, 240, s.camera_pose).unwrap()))
+//!     .collect();
+//! let views = render_views(&ball, &cameras, &SceneParams::default()).unwrap();
+//! let silhouettes: Vec<_> = views
+//!     .iter()
+//!     .enumerate()
+//!     .map(|(i, v)| extract_silhouette(&v.image, i, &SilhouetteParams::default()).unwrap())
+//!     .collect();
+//! let hull = SilhouetteHull::new(&cameras, &silhouettes).unwrap();
+//! assert!(hull.contains(&Point3::new(0.0, 0.0, 0.05)));
+//! assert!(!hull.contains(&Point3::new(0.0, 0.0, 0.12)));
+//! ```
 
+mod camera_model;
+mod detection;
 mod error;
+mod image_source;
+mod mesh;
+mod renderer;
+mod silhouette;
+mod silhouette_hull;
+mod stations;
+mod triangulation;
+mod view_geometry;
 
+pub use camera_model::{CameraModel, Distortion};
+pub use detection::{Detection, center_over, detect_object};
 pub use error::VisionError;
+pub use image_source::{LoadedView, load_views};
+pub use mesh::TriangleMesh;
+pub use renderer::{RenderedView, SceneParams, Shadow, render_mask, render_views};
+pub use silhouette::{
+    BoundingBox, Polarity, Silhouette, SilhouetteParams, extract_silhouette, mask_iou,
+};
+pub use silhouette_hull::SilhouetteHull;
+pub use stations::{Station, StationKind, StationParams, acquisition_stations, look_at};
+pub use triangulation::{Triangulation, triangulate_rays};
+pub use view_geometry::{boundary_rays, bounding_box_rays, centroid_ray};

@@ -1,0 +1,182 @@
+//! Real images: PNG/JPEG files plus a camera file, so photos from a real eye-in-hand camera
+//! can be fed to the pipeline.
+//!
+//! The camera file is TOML (paths relative to it):
+//!
+//! ```toml
+//! [camera]                       # intrinsics; or: camera_info = "eye.yaml" (ROS camera_info)
+//! fx = 525.0
+//! fy = 525.0
+//! cx = 319.5
+//! cy = 239.5
+//! width = 640
+//! height = 480
+//! distortion = [0.0, 0.0, 0.0, 0.0, 0.0]   # optional plumb_bob k1 k2 p1 p2 k3
+//!
+//! [[view]]
+//! image = "view_00.png"
+//! position = [0.0, 0.0, 0.5]               # camera centre in world (m)
+//! quaternion = [1.0, 0.0, 0.0, 0.0]        # x y z w of R_world_camera (optical frame)
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use grasp_core::{Camera, Pose, Quaternion, Translation3, UnitQuaternion};
+use image::GrayImage;
+use serde::Deserialize;
+
+use crate::camera_model::{CameraModel, Distortion};
+use crate::error::VisionError;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Intrinsics {
+    camera_info: Option<PathBuf>,
+    fx: Option<f64>,
+    fy: Option<f64>,
+    cx: Option<f64>,
+    cy: Option<f64>,
+    width: Option<u32>,
+    height: Option<u32>,
+    distortion: Option<[f64; 5]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ViewEntry {
+    image: PathBuf,
+    position: [f64; 3],
+    quaternion: [f64; 4],
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraFile {
+    camera: Intrinsics,
+    view: Vec<ViewEntry>,
+}
+
+/// One loaded view: its calibrated camera and grayscale image.
+#[derive(Debug, Clone)]
+pub struct LoadedView {
+    /// The camera (intrinsics + pose).
+    pub camera: CameraModel,
+    /// The image, converted to 8-bit gray.
+    pub image: GrayImage,
+}
+
+/// Loads every view listed in a camera file (see the module docs). Errors on unreadable
+/// files, invalid intrinsics, a non-unit quaternion and images whose size differs from the
+/// intrinsics.
+pub fn load_views(camera_file: &Path) -> Result<Vec<LoadedView>, VisionError> {
+    let text = std::fs::read_to_string(camera_file).map_err(|source| VisionError::Io {
+        path: camera_file.to_path_buf(),
+        source,
+    })?;
+    let parse = |message: String| VisionError::Parse {
+        path: camera_file.to_path_buf(),
+        message,
+    };
+    let file: CameraFile = toml::from_str(&text).map_err(|e| parse(e.to_string()))?;
+    let dir = camera_file.parent().unwrap_or(Path::new("."));
+    let base = match &file.camera.camera_info {
+        Some(info) => CameraModel::from_camera_info_file(&dir.join(info), Pose::identity())?,
+        None => {
+            let need = |v: Option<f64>, name: &str| {
+                v.ok_or_else(|| parse(format!("[camera] needs `{name}` (or `camera_info`)")))
+            };
+            let c = &file.camera;
+            let w = c
+                .width
+                .ok_or_else(|| parse("[camera] needs `width`".into()))?;
+            let h = c
+                .height
+                .ok_or_else(|| parse("[camera] needs `height`".into()))?;
+            let pinhole = Camera::new(
+                need(c.fx, "fx")?,
+                need(c.fy, "fy")?,
+                need(c.cx, "cx")?,
+                need(c.cy, "cy")?,
+                w,
+                h,
+                Pose::identity(),
+            )?;
+            let distortion = match c.distortion {
+                Some(d) if d.iter().any(|v| *v != 0.0) => {
+                    if d.iter().any(|v| !v.is_finite()) {
+                        return Err(parse("non-finite distortion coefficient".into()));
+                    }
+                    Distortion::RadialTangential {
+                        k1: d[0],
+                        k2: d[1],
+                        p1: d[2],
+                        p2: d[3],
+                        k3: d[4],
+                    }
+                }
+                _ => Distortion::None,
+            };
+            CameraModel {
+                pinhole,
+                distortion,
+            }
+        }
+    };
+    if file.view.is_empty() {
+        return Err(VisionError::TooFewViews {
+            operation: "loading views",
+            needed: 1,
+            found: 0,
+        });
+    }
+    let mut out = Vec::with_capacity(file.view.len());
+    for (view, entry) in file.view.iter().enumerate() {
+        let [x, y, z, w] = entry.quaternion;
+        let q = Quaternion::new(w, x, y, z);
+        if entry
+            .position
+            .iter()
+            .chain(entry.quaternion.iter())
+            .any(|v| !v.is_finite())
+            || (q.norm() - 1.0).abs() > 1e-6
+        {
+            return Err(parse(format!(
+                "view {view}: position must be finite and quaternion a unit [x, y, z, w]"
+            )));
+        }
+        let pose = Pose::from_parts(
+            Translation3::new(entry.position[0], entry.position[1], entry.position[2]),
+            UnitQuaternion::new_normalize(q),
+        );
+        let path = dir.join(&entry.image);
+        let img = image::open(&path)
+            .map_err(|e| VisionError::Image {
+                path: path.clone(),
+                message: e.to_string(),
+            })?
+            .to_luma8();
+        let camera = CameraModel {
+            pinhole: Camera::new(
+                base.pinhole.fx,
+                base.pinhole.fy,
+                base.pinhole.cx,
+                base.pinhole.cy,
+                base.pinhole.width,
+                base.pinhole.height,
+                pose,
+            )?,
+            distortion: base.distortion,
+        };
+        if img.dimensions() != (camera.pinhole.width, camera.pinhole.height) {
+            return Err(VisionError::ImageSize {
+                view,
+                width: camera.pinhole.width,
+                height: camera.pinhole.height,
+                found_width: img.width(),
+                found_height: img.height(),
+            });
+        }
+        out.push(LoadedView { camera, image: img });
+    }
+    Ok(out)
+}

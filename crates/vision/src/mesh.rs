@@ -1,0 +1,295 @@
+//! Triangle meshes of objects: loading (OBJ, STL), the `--fit-size` scaling, and an exact
+//! point-in-mesh test.
+//!
+//! Placement contract (design.md §4): the `world` frame **is** the mesh's own frame; the only
+//! transformation ever applied is [`TriangleMesh::fit_size`], a uniform scale about the mesh
+//! origin, so every output can be compared with the file directly.
+
+use std::path::Path;
+
+use grasp_core::{Point3, Vector3};
+
+use crate::error::VisionError;
+
+/// An indexed triangle mesh in `world` (= the file's frame), metres after scaling.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TriangleMesh {
+    /// Vertex positions.
+    pub vertices: Vec<Point3>,
+    /// Triangles as vertex indices, counter-clockwise seen from outside for closed meshes.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl TriangleMesh {
+    /// A mesh; errors on no triangles, an index out of range or a non-finite vertex.
+    pub fn new(vertices: Vec<Point3>, triangles: Vec<[u32; 3]>) -> Result<Self, VisionError> {
+        let err = |message: String| VisionError::Mesh {
+            path: "<memory>".into(),
+            message,
+        };
+        if triangles.is_empty() {
+            return Err(err("the mesh has no triangles".into()));
+        }
+        if vertices.iter().any(|v| v.iter().any(|c| !c.is_finite())) {
+            return Err(err("non-finite vertex".into()));
+        }
+        if let Some(t) = triangles
+            .iter()
+            .find(|t| t.iter().any(|&i| i as usize >= vertices.len()))
+        {
+            return Err(err(format!(
+                "triangle {t:?} indexes past the {} vertices",
+                vertices.len()
+            )));
+        }
+        Ok(Self {
+            vertices,
+            triangles,
+        })
+    }
+
+    /// Loads an OBJ (via tobj; missing `.mtl` files are ignored) or STL (via stl_io) file,
+    /// chosen by extension.
+    pub fn load(path: &Path) -> Result<Self, VisionError> {
+        let err = |message: String| VisionError::Mesh {
+            path: path.to_path_buf(),
+            message,
+        };
+        if !path.is_file() {
+            return Err(VisionError::Io {
+                path: path.to_path_buf(),
+                source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such mesh file"),
+            });
+        }
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let (vertices, triangles) =
+            match ext.as_deref() {
+                Some("obj") => {
+                    let opts = tobj::LoadOptions {
+                        triangulate: true,
+                        single_index: true,
+                        ..Default::default()
+                    };
+                    let (models, _materials) =
+                        tobj::load_obj(path, &opts).map_err(|e| err(e.to_string()))?;
+                    let mut vertices = Vec::new();
+                    let mut triangles = Vec::new();
+                    for m in &models {
+                        let base = vertices.len() as u32;
+                        vertices.extend(m.mesh.positions.chunks_exact(3).map(|c| {
+                            Point3::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2]))
+                        }));
+                        triangles.extend(
+                            m.mesh
+                                .indices
+                                .chunks_exact(3)
+                                .map(|t| [base + t[0], base + t[1], base + t[2]]),
+                        );
+                    }
+                    (vertices, triangles)
+                }
+                Some("stl") => {
+                    let mut file = std::fs::File::open(path).map_err(|source| VisionError::Io {
+                        path: path.to_path_buf(),
+                        source,
+                    })?;
+                    let mesh = stl_io::read_stl(&mut file).map_err(|e| err(e.to_string()))?;
+                    let vertices = mesh
+                        .vertices
+                        .iter()
+                        .map(|v| Point3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])))
+                        .collect();
+                    let triangles = mesh
+                        .faces
+                        .iter()
+                        .map(|f| {
+                            [
+                                f.vertices[0] as u32,
+                                f.vertices[1] as u32,
+                                f.vertices[2] as u32,
+                            ]
+                        })
+                        .collect();
+                    (vertices, triangles)
+                }
+                other => {
+                    return Err(err(format!(
+                        "unsupported mesh format {other:?} (OBJ and STL are read)"
+                    )));
+                }
+            };
+        Self::new(vertices, triangles).map_err(|e| match e {
+            VisionError::Mesh { message, .. } => err(message),
+            other => other,
+        })
+    }
+
+    /// Axis-aligned bounds `(min, max)`.
+    pub fn bounds(&self) -> (Point3, Point3) {
+        let mut lo = Point3::from(Vector3::repeat(f64::INFINITY));
+        let mut hi = Point3::from(Vector3::repeat(f64::NEG_INFINITY));
+        for v in &self.vertices {
+            lo = lo.inf(v);
+            hi = hi.sup(v);
+        }
+        (lo, hi)
+    }
+
+    /// Scales uniformly about the mesh origin so the largest bounding-box side is `size` m.
+    /// Returns the factor applied.
+    pub fn fit_size(&mut self, size: f64) -> Result<f64, VisionError> {
+        if !(size.is_finite() && size > 0.0) {
+            return Err(VisionError::InvalidParameter {
+                name: "fit size",
+                value: size,
+                expected: "finite and > 0",
+            });
+        }
+        let (lo, hi) = self.bounds();
+        let side = (hi - lo).max();
+        if side <= 0.0 {
+            return Err(VisionError::Mesh {
+                path: "<memory>".into(),
+                message: "the mesh has zero extent".into(),
+            });
+        }
+        let s = size / side;
+        for v in &mut self.vertices {
+            v.coords *= s;
+        }
+        Ok(s)
+    }
+
+    /// The mean of the vertices.
+    pub fn vertex_centroid(&self) -> Point3 {
+        let sum = self
+            .vertices
+            .iter()
+            .fold(Vector3::zeros(), |a, v| a + v.coords);
+        Point3::from(sum / self.vertices.len() as f64)
+    }
+
+    /// The generalised winding number of `p` (Jacobson et al. 2013): ≈ 1 inside a closed,
+    /// outward-oriented mesh, ≈ 0 outside, and a graceful in-between for meshes with holes.
+    /// Exact O(triangles) sum of signed solid angles (van Oosterom–Strackee).
+    pub fn winding_number(&self, p: &Point3) -> f64 {
+        let mut total = 0.0;
+        for t in &self.triangles {
+            let a = self.vertices[t[0] as usize] - p;
+            let b = self.vertices[t[1] as usize] - p;
+            let c = self.vertices[t[2] as usize] - p;
+            let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
+            let num = a.dot(&b.cross(&c));
+            let den = la * lb * lc + a.dot(&b) * lc + b.dot(&c) * la + c.dot(&a) * lb;
+            total += 2.0 * num.atan2(den);
+        }
+        total / (4.0 * std::f64::consts::PI)
+    }
+
+    /// Whether `p` is inside (winding number > 0.5).
+    pub fn contains(&self, p: &Point3) -> bool {
+        self.winding_number(p) > 0.5
+    }
+
+    /// A UV sphere (for tests and examples): `stacks × slices` quads, outward-oriented.
+    pub fn uv_sphere(center: Point3, radius: f64, stacks: usize, slices: usize) -> Self {
+        let mut vertices = vec![center + Vector3::z() * radius];
+        for i in 1..stacks {
+            let th = std::f64::consts::PI * i as f64 / stacks as f64;
+            for j in 0..slices {
+                let ph = std::f64::consts::TAU * j as f64 / slices as f64;
+                vertices.push(
+                    center
+                        + Vector3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()) * radius,
+                );
+            }
+        }
+        vertices.push(center - Vector3::z() * radius);
+        let ring = |i: usize, j: usize| (1 + (i - 1) * slices + j % slices) as u32;
+        let south = (vertices.len() - 1) as u32;
+        let mut triangles = Vec::new();
+        for j in 0..slices {
+            triangles.push([0, ring(1, j), ring(1, j + 1)]);
+            triangles.push([south, ring(stacks - 1, j + 1), ring(stacks - 1, j)]);
+        }
+        for i in 1..stacks - 1 {
+            for j in 0..slices {
+                triangles.push([ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)]);
+                triangles.push([ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)]);
+            }
+        }
+        Self {
+            vertices,
+            triangles,
+        }
+    }
+
+    /// An axis-aligned box with the given half extents, outward-oriented.
+    pub fn cuboid(center: Point3, half: Vector3) -> Self {
+        let mut vertices = Vec::with_capacity(8);
+        for i in 0..8 {
+            let s = Vector3::new(
+                if i & 1 == 0 { -1.0 } else { 1.0 },
+                if i & 2 == 0 { -1.0 } else { 1.0 },
+                if i & 4 == 0 { -1.0 } else { 1.0 },
+            );
+            vertices.push(center + s.component_mul(&half));
+        }
+        let triangles = vec![
+            [0, 2, 3],
+            [0, 3, 1],
+            [4, 5, 7],
+            [4, 7, 6], // z−, z+
+            [0, 1, 5],
+            [0, 5, 4],
+            [2, 6, 7],
+            [2, 7, 3], // y−, y+
+            [0, 4, 6],
+            [0, 6, 2],
+            [1, 3, 7],
+            [1, 7, 5], // x−, x+
+        ];
+        Self {
+            vertices,
+            triangles,
+        }
+    }
+
+    /// The mesh mapped through an affine map `x ↦ m x + t` (used to make ellipsoids from a
+    /// sphere in tests); orientation is kept when `det m > 0`.
+    pub fn transformed(&self, m: &grasp_core::Matrix3, t: &Vector3) -> Self {
+        Self {
+            vertices: self
+                .vertices
+                .iter()
+                .map(|v| Point3::from(m * v.coords + t))
+                .collect(),
+            triangles: self.triangles.clone(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn winding_number_and_fit_size() {
+        let s = TriangleMesh::uv_sphere(Point3::new(0.1, 0.0, 0.0), 0.05, 16, 32);
+        assert!((s.winding_number(&Point3::new(0.1, 0.0, 0.0)) - 1.0).abs() < 1e-9);
+        assert!(s.winding_number(&Point3::new(0.3, 0.0, 0.0)).abs() < 1e-9);
+        let mut b = TriangleMesh::cuboid(Point3::origin(), Vector3::new(1.0, 2.0, 0.5));
+        assert!(
+            b.contains(&Point3::new(0.9, 1.9, 0.4)) && !b.contains(&Point3::new(1.1, 0.0, 0.0))
+        );
+        let f = b.fit_size(0.2).unwrap();
+        assert!((f - 0.05).abs() < 1e-15);
+        let (lo, hi) = b.bounds();
+        assert!((hi - lo - Vector3::new(0.1, 0.2, 0.05)).norm() < 1e-15);
+        assert!(b.fit_size(f64::NAN).is_err());
+        assert!(TriangleMesh::new(vec![Point3::origin()], vec![[0, 1, 2]]).is_err());
+    }
+}

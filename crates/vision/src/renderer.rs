@@ -1,0 +1,381 @@
+//! Synthetic scenes: a triangle mesh rasterised into grayscale images for given cameras.
+//!
+//! Each view is rendered by projecting the mesh's vertices (with the camera's distortion)
+//! and rasterising the projected triangles with a z-buffer (perspective-correct `1/z`
+//! interpolation), sampling at pixel centres — no per-pixel ray casting. The object is
+//! Lambert-shaded (flat, per face) against a textured gradient background, with a darker
+//! shadow: the mesh projected along the light onto the table plane. Seeded noise
+//! (triangular distribution with the requested standard deviation) and a Gaussian blur
+//! (imageproc) follow, so the silhouette stage has real work. The plain object masks are
+//! returned as well.
+
+use grasp_core::{Point3, Vector3};
+use image::GrayImage;
+use rand::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+use crate::camera_model::CameraModel;
+use crate::error::VisionError;
+use crate::mesh::TriangleMesh;
+
+/// The darker region cast by the object.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Shadow {
+    /// No shadow.
+    None,
+    /// The object's shadow on the horizontal plane `z = height` (`world`, m), lowering the
+    /// background by `darkening` gray levels.
+    OnPlane {
+        /// Plane height (m).
+        height: f64,
+        /// Gray levels subtracted.
+        darkening: f64,
+    },
+}
+
+/// Parameters of [`render_views`]; `Default` gives the documented values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneParams {
+    /// Unit direction **toward** the light, `world` (default `(0.3, −0.2, 1)` normalised).
+    pub light_direction: Vector3,
+    /// Object gray level at grazing light (default 150).
+    pub object_ambient: f64,
+    /// Extra gray level under direct light (default 90).
+    pub object_diffuse: f64,
+    /// Background gray level at the image top (default 45).
+    pub background_top: f64,
+    /// Background gray level at the image bottom (default 80).
+    pub background_bottom: f64,
+    /// Amplitude of the background texture (gray levels, default 12).
+    pub texture_amplitude: f64,
+    /// Period of the background texture (pixels, default 23).
+    pub texture_period: f64,
+    /// The shadow (default: on the plane z = 0, 30 gray levels).
+    pub shadow: Shadow,
+    /// Noise standard deviation (gray levels, default 4; 0 for none).
+    pub noise_sigma: f64,
+    /// Gaussian blur sigma (pixels, default 0.7; 0 for none).
+    pub blur_sigma: f64,
+    /// Noise seed (default 1).
+    pub seed: u64,
+}
+
+impl Default for SceneParams {
+    fn default() -> Self {
+        Self {
+            light_direction: Vector3::new(0.3, -0.2, 1.0).normalize(),
+            object_ambient: 150.0,
+            object_diffuse: 90.0,
+            background_top: 45.0,
+            background_bottom: 80.0,
+            texture_amplitude: 12.0,
+            texture_period: 23.0,
+            shadow: Shadow::OnPlane {
+                height: 0.0,
+                darkening: 30.0,
+            },
+            noise_sigma: 4.0,
+            blur_sigma: 0.7,
+            seed: 1,
+        }
+    }
+}
+
+impl SceneParams {
+    fn validate(&self) -> Result<(), VisionError> {
+        let nonneg = [
+            ("object_ambient", self.object_ambient),
+            ("object_diffuse", self.object_diffuse),
+            ("texture_amplitude", self.texture_amplitude),
+            ("noise_sigma", self.noise_sigma),
+            ("blur_sigma", self.blur_sigma),
+            ("background_top", self.background_top),
+            ("background_bottom", self.background_bottom),
+        ];
+        for (name, value) in nonneg {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(VisionError::InvalidParameter {
+                    name,
+                    value,
+                    expected: "finite and >= 0",
+                });
+            }
+        }
+        if !(self.texture_period.is_finite() && self.texture_period > 0.0) {
+            return Err(VisionError::InvalidParameter {
+                name: "texture_period",
+                value: self.texture_period,
+                expected: "> 0",
+            });
+        }
+        if self.light_direction.iter().any(|v| !v.is_finite())
+            || self.light_direction.norm() < 1e-12
+        {
+            return Err(VisionError::InvalidParameter {
+                name: "light_direction",
+                value: self.light_direction.norm(),
+                expected: "a finite non-zero vector",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One rendered view.
+#[derive(Debug, Clone)]
+pub struct RenderedView {
+    /// The grayscale image (object, background, shadow, noise, blur).
+    pub image: GrayImage,
+    /// The exact object mask (255 object, 0 elsewhere), before noise and blur.
+    pub mask: GrayImage,
+}
+
+/// Rasterises `triangles` (given by camera-frame vertices) into `depth` (1/z buffer) and
+/// calls `shade(triangle index, pixel index)` for each pixel a triangle wins.
+fn rasterize(
+    camera: &CameraModel,
+    cam_vertices: &[Point3],
+    pixels: &[Option<(f64, f64)>],
+    triangles: &[[u32; 3]],
+    inv_depth: &mut [f64],
+    mut shade: impl FnMut(usize, usize),
+) {
+    let (w, h) = (camera.pinhole.width as i64, camera.pinhole.height as i64);
+    for (ti, t) in triangles.iter().enumerate() {
+        let (Some(a), Some(b), Some(c)) = (
+            pixels[t[0] as usize],
+            pixels[t[1] as usize],
+            pixels[t[2] as usize],
+        ) else {
+            continue; // a vertex behind the camera: the triangle is not drawn
+        };
+        let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+        if area.abs() < 1e-12 {
+            continue;
+        }
+        let iz = [
+            1.0 / cam_vertices[t[0] as usize].z,
+            1.0 / cam_vertices[t[1] as usize].z,
+            1.0 / cam_vertices[t[2] as usize].z,
+        ];
+        let x0 = (a.0.min(b.0).min(c.0) - 0.5).floor().max(0.0) as i64;
+        let x1 = (a.0.max(b.0).max(c.0) - 0.5).ceil().min((w - 1) as f64) as i64;
+        let y0 = (a.1.min(b.1).min(c.1) - 0.5).floor().max(0.0) as i64;
+        let y1 = (a.1.max(b.1).max(c.1) - 0.5).ceil().min((h - 1) as f64) as i64;
+        if x0 > x1 || y0 > y1 {
+            continue;
+        }
+        let inv_area = 1.0 / area;
+        for y in y0..=y1 {
+            let py = y as f64 + 0.5;
+            for x in x0..=x1 {
+                let px = x as f64 + 0.5;
+                let w0 = ((b.0 - px) * (c.1 - py) - (b.1 - py) * (c.0 - px)) * inv_area;
+                let w1 = ((c.0 - px) * (a.1 - py) - (c.1 - py) * (a.0 - px)) * inv_area;
+                let w2 = 1.0 - w0 - w1;
+                if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+                    continue;
+                }
+                let z = w0 * iz[0] + w1 * iz[1] + w2 * iz[2];
+                let idx = (y * w + x) as usize;
+                if z > inv_depth[idx] {
+                    inv_depth[idx] = z;
+                    shade(ti, idx);
+                }
+            }
+        }
+    }
+}
+
+fn project_all(
+    camera: &CameraModel,
+    vertices: &[Point3],
+) -> (Vec<Point3>, Vec<Option<(f64, f64)>>) {
+    let inv = camera.pinhole.pose.inverse();
+    let cam: Vec<Point3> = vertices.iter().map(|v| inv * v).collect();
+    let px = cam
+        .iter()
+        .map(|p| {
+            if p.z > 1e-6 {
+                camera.project_camera_frame(p)
+            } else {
+                None
+            }
+        })
+        .collect();
+    (cam, px)
+}
+
+/// A normalised Gaussian kernel truncated at ±⌈2σ⌉ taps (imageproc's separable filter
+/// applies it).
+fn gaussian_kernel(sigma: f64) -> Vec<f32> {
+    let r = (2.0 * sigma).ceil().max(1.0) as i32;
+    let k: Vec<f64> = (-r..=r)
+        .map(|i| (-(f64::from(i * i)) / (2.0 * sigma * sigma)).exp())
+        .collect();
+    let sum: f64 = k.iter().sum();
+    k.iter().map(|v| (v / sum) as f32).collect()
+}
+
+/// The exact object mask of `mesh` seen by `camera` (255 object, 0 elsewhere).
+pub fn render_mask(mesh: &TriangleMesh, camera: &CameraModel) -> GrayImage {
+    let (w, h) = (camera.pinhole.width, camera.pinhole.height);
+    let mut mask = GrayImage::new(w, h);
+    let mut depth = vec![0.0; (w * h) as usize];
+    let (cam, px) = project_all(camera, &mesh.vertices);
+    let buf = mask.as_mut();
+    rasterize(camera, &cam, &px, &mesh.triangles, &mut depth, |_, i| {
+        buf[i] = 255
+    });
+    mask
+}
+
+/// Renders `mesh` (in `world`) for every camera; see the module docs.
+///
+/// Errors on invalid parameters or when the object is entirely behind a camera
+/// ([`VisionError::ObjectNotInView`]).
+pub fn render_views(
+    mesh: &TriangleMesh,
+    cameras: &[CameraModel],
+    params: &SceneParams,
+) -> Result<Vec<RenderedView>, VisionError> {
+    params.validate()?;
+    let light = params.light_direction.normalize();
+    let face_gray: Vec<f64> = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let (a, b, c) = (
+                mesh.vertices[t[0] as usize],
+                mesh.vertices[t[1] as usize],
+                mesh.vertices[t[2] as usize],
+            );
+            let n = (b - a).cross(&(c - a));
+            let lambert = if n.norm() > 0.0 {
+                n.normalize().dot(&light).abs()
+            } else {
+                0.0
+            };
+            params.object_ambient + params.object_diffuse * lambert
+        })
+        .collect();
+    // The shadow: vertices slid along the light onto the plane.
+    let shadow_vertices: Option<(Vec<Point3>, f64)> = match params.shadow {
+        Shadow::OnPlane { height, darkening } if light.z.abs() > 1e-6 => Some((
+            mesh.vertices
+                .iter()
+                .map(|v| {
+                    let t = (v.z - height) / light.z;
+                    Point3::new(v.x - t * light.x, v.y - t * light.y, height)
+                })
+                .collect(),
+            darkening,
+        )),
+        _ => None,
+    };
+
+    // Views are independent: render them in parallel (deterministic: each view has its own
+    // seeded noise stream).
+    cameras
+        .par_iter()
+        .enumerate()
+        .map(|(view, camera)| {
+            render_one(
+                mesh,
+                view,
+                camera,
+                params,
+                &face_gray,
+                shadow_vertices.as_ref(),
+            )
+        })
+        .collect()
+}
+
+fn render_one(
+    mesh: &TriangleMesh,
+    view: usize,
+    camera: &CameraModel,
+    params: &SceneParams,
+    face_gray: &[f64],
+    shadow_vertices: Option<&(Vec<Point3>, f64)>,
+) -> Result<RenderedView, VisionError> {
+    let (w, h) = (camera.pinhole.width, camera.pinhole.height);
+    let n = (w * h) as usize;
+    let (cam, px) = project_all(camera, &mesh.vertices);
+    if cam.iter().all(|p| p.z <= 1e-6) {
+        return Err(VisionError::ObjectNotInView { view });
+    }
+    // Background: vertical gradient + a smooth separable texture, in image space.
+    let k = std::f64::consts::TAU / params.texture_period;
+    let amp = 0.5 * params.texture_amplitude;
+    let sx: Vec<f32> = (0..w)
+        .map(|x| (amp * (k * f64::from(x)).sin()) as f32)
+        .collect();
+    let cx: Vec<f32> = (0..w)
+        .map(|x| (amp * (k * 0.5 * f64::from(x)).cos()) as f32)
+        .collect();
+    let mut gray = vec![0f32; n];
+    for (y, row) in gray.chunks_exact_mut(w as usize).enumerate() {
+        let g = (params.background_top
+            + (params.background_bottom - params.background_top) * (y as f64 / f64::from(h)))
+            as f32;
+        let sy = (k * y as f64 * 0.7).sin() as f32;
+        for ((px, a), b) in row.iter_mut().zip(&sx).zip(&cx) {
+            *px = g + a + sy * b;
+        }
+    }
+    if let Some((sv, darkening)) = shadow_vertices {
+        let (scam, spx) = project_all(camera, sv);
+        let mut sdepth = vec![0.0; n];
+        let mut shadowed = vec![false; n];
+        rasterize(camera, &scam, &spx, &mesh.triangles, &mut sdepth, |_, i| {
+            shadowed[i] = true
+        });
+        for (g, s) in gray.iter_mut().zip(&shadowed) {
+            if *s {
+                *g -= *darkening as f32;
+            }
+        }
+    }
+    let mut depth = vec![0.0; n];
+    let mut mask = GrayImage::new(w, h);
+    {
+        let m = mask.as_mut();
+        rasterize(camera, &cam, &px, &mesh.triangles, &mut depth, |ti, i| {
+            gray[i] = face_gray[ti] as f32;
+            m[i] = 255;
+        });
+    }
+    if params.noise_sigma > 0.0 {
+        // Triangular noise (sum of two uniforms on [−√6σ/2, √6σ/2]) has std σ.
+        let mut rng = ChaCha8Rng::seed_from_u64(
+            params
+                .seed
+                .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                .wrapping_add(view as u64),
+        );
+        let half = (6.0f64.sqrt() * params.noise_sigma / 2.0) as f32;
+        let scale = 2.0 * half / 65535.0;
+        for chunk in gray.chunks_mut(2) {
+            let r = rng.next_u64();
+            for (j, g) in chunk.iter_mut().enumerate() {
+                let a = ((r >> (32 * j)) & 0xFFFF) as f32;
+                let b = ((r >> (32 * j + 16)) & 0xFFFF) as f32;
+                *g += (a + b) * scale - 2.0 * half;
+            }
+        }
+    }
+    let bytes: Vec<u8> = gray
+        .iter()
+        .map(|g| g.round().clamp(0.0, 255.0) as u8)
+        .collect();
+    let mut image = GrayImage::from_raw(w, h, bytes).expect("buffer has w·h pixels");
+    if params.blur_sigma > 0.0 {
+        image =
+            imageproc::filter::separable_filter_equal(&image, &gaussian_kernel(params.blur_sigma));
+    }
+    Ok(RenderedView { image, mask })
+}
