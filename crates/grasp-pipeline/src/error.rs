@@ -4,6 +4,12 @@
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PipelineError {
+    /// The vision stage failed.
+    #[error(transparent)]
+    Vision(#[from] vision::VisionError),
+    /// The preshape failed.
+    #[error(transparent)]
+    Preshape(#[from] preshape::PreshapeError),
     /// A hand could not be loaded or queried.
     #[error(transparent)]
     Hand(#[from] hand_model::HandError),

@@ -5,8 +5,9 @@
 //! crate that spawns long-lived stage threads or knows crossbeam channels, and the only one
 //! whose binary prints to stdout (design.md §2).
 //!
-//! Today it serves `grasp hand`: the JSON report of a hand's fingers, joints, limits,
-//! fingertip poses and Jacobians (design.md §4). The pipeline itself arrives with its
+//! Today it serves `grasp hand` (the JSON report of a hand's fingers, joints, limits,
+//! fingertip poses and Jacobians, design.md §4) and `grasp views` (the visual preshape of
+//! Sec. 3.2 on a rendered mesh: [`visual_preshape`]). The threaded pipeline arrives with its
 //! issue.
 //!
 //! ```
@@ -19,9 +20,16 @@
 
 mod error;
 mod hand_report;
+mod preshape_pictures;
+mod visual_preshape;
 
 pub use error::PipelineError;
 pub use hand_report::{FingerReport, HandReport};
+pub use preshape_pictures::{ellipsoid_overlay, silhouette_picture};
+pub use visual_preshape::{
+    CameraIntrinsics, PreshapeTimings, ViewSummary, VisualPreshape, VisualPreshapeParams,
+    fraction_inside, visual_preshape,
+};
 
 /// The stage crates, re-exported by the facade (the only crate allowed to).
-pub use {grasp_core, hand_model};
+pub use {grasp_core, hand_model, preshape, vision};

@@ -115,3 +115,49 @@ fn bad_input_is_a_clear_error() {
     assert!(!ok, "conflicting flags are rejected");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn views_writes_pictures_and_the_preshape_json() {
+    let dir = std::env::temp_dir().join(format!("grasp_views_{}", std::process::id()));
+    let (ok, stdout, stderr) = grasp(&[
+        "views",
+        "--object",
+        &fixture("third_party/ycb_006_mustard_bottle.obj"),
+        "--out",
+        dir.to_str().unwrap(),
+        "--fingers",
+        "4",
+    ]);
+    assert!(ok, "{stderr}");
+    let summary: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(summary["views"], 13);
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("preshape.json")).unwrap()).unwrap();
+    for key in [
+        "centroid",
+        "ellipsoid",
+        "enlargement",
+        "polyhedron_vertices",
+        "timing_ms",
+        "initial_grasp",
+    ] {
+        assert!(!v[key].is_null(), "missing {key}");
+    }
+    assert_eq!(v["ellipsoid"]["axes"].as_array().unwrap().len(), 3);
+    assert_eq!(v["initial_grasp"].as_array().unwrap().len(), 4);
+    assert_eq!(v["ground_truth"]["mesh_vertices_inside_ellipsoid"], 1.0);
+    // The bottle stands upright: its major axis is (nearly) vertical.
+    let axes = &v["ellipsoid"]["axes"];
+    let major_z = axes[2][0].as_f64().unwrap().abs();
+    assert!(major_z > 0.95, "major axis z component {major_z}");
+    for i in 0..13 {
+        for kind in ["view", "silhouette", "ellipsoid"] {
+            let p = dir.join(format!("{kind}_{i:02}.png"));
+            let img = image::open(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            assert_eq!((img.width(), img.height()), (640, 480));
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    let (ok, _, stderr) = grasp(&["views", "--object", "/no/such.obj", "--out", "/tmp/x"]);
+    assert!(!ok && stderr.contains("/no/such.obj"), "{stderr}");
+}

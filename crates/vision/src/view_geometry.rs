@@ -8,10 +8,25 @@ use crate::camera_model::CameraModel;
 use crate::silhouette::Silhouette;
 
 /// Camera centre and the unit rays through the four bounding-box corners, in order around
-/// the box (`world`).
-pub fn bounding_box_rays(camera: &CameraModel, silhouette: &Silhouette) -> (Point3, [Vector3; 4]) {
+/// the box (`world`), the box grown by `margin_px` pixels on every side. A margin of about
+/// one pixel covers what pixel-centre sampling, blur and thresholding shave off the
+/// silhouette, so the planes of eq. (3.1) bound the object rather than its sampled image.
+pub fn bounding_box_rays(
+    camera: &CameraModel,
+    silhouette: &Silhouette,
+    margin_px: f64,
+) -> (Point3, [Vector3; 4]) {
     let c = silhouette.bbox.corners();
-    let r = |k: usize| camera.ray(c[k].0, c[k].1).1.into_inner();
+    let sign = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    let r = |k: usize| {
+        camera
+            .ray(
+                c[k].0 + sign[k].0 * margin_px,
+                c[k].1 + sign[k].1 * margin_px,
+            )
+            .1
+            .into_inner()
+    };
     (camera.center(), [r(0), r(1), r(2), r(3)])
 }
 

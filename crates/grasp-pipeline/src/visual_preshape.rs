@@ -1,0 +1,243 @@
+//! The visual preshape (thesis Sec. 3.2): detection on a top view, the acquisition stations,
+//! silhouettes, the centre estimate, the bounding-box polyhedron and the enlarged ellipsoid —
+//! everything before the elastic surface starts to move.
+
+use std::time::Instant;
+
+use grasp_core::{Camera, Ellipsoid, Point3, Vector3};
+use preshape::{Preshape, PreshapeParams, ViewCone};
+use serde::Serialize;
+use vision::{
+    BoundingBox, CameraModel, RenderedView, SceneParams, Shadow, Silhouette, SilhouetteParams,
+    StationParams, TriangleMesh, Triangulation,
+};
+
+use crate::error::PipelineError;
+
+/// Intrinsics of the simulated eye-in-hand camera.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraIntrinsics {
+    /// Focal length (pixels, both axes; default 525).
+    pub focal: f64,
+    /// Image width (pixels, default 640).
+    pub width: u32,
+    /// Image height (pixels, default 480).
+    pub height: u32,
+}
+
+impl Default for CameraIntrinsics {
+    fn default() -> Self {
+        Self {
+            focal: 525.0,
+            width: 640,
+            height: 480,
+        }
+    }
+}
+
+/// Parameters of [`visual_preshape`]; `Default` gives the documented values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VisualPreshapeParams {
+    /// Camera intrinsics.
+    pub camera: CameraIntrinsics,
+    /// Height of the detection (top) view above the table (m, default 0.5).
+    pub detection_height: f64,
+    /// Height above the table at which the acquisition circles aim before the centre is
+    /// known (m, default 0.08).
+    pub aim_height: f64,
+    /// Station layout (default: 13 views).
+    pub stations: StationParams,
+    /// Scene rendering (noise, blur, shadow on the table).
+    pub scene: SceneParams,
+    /// Silhouette extraction.
+    pub silhouette: SilhouetteParams,
+    /// Polyhedron and enlargement parameters.
+    pub preshape: PreshapeParams,
+    /// Boundary rays per view for the enlargement check (default 400).
+    pub boundary_rays_per_view: usize,
+    /// Pixels added around each bounding box before its planes are built (default 1.5).
+    pub bbox_margin_px: f64,
+}
+
+impl Default for VisualPreshapeParams {
+    fn default() -> Self {
+        Self {
+            camera: CameraIntrinsics::default(),
+            detection_height: 0.5,
+            aim_height: 0.08,
+            stations: StationParams::default(),
+            scene: SceneParams::default(),
+            silhouette: SilhouetteParams::default(),
+            preshape: PreshapeParams::default(),
+            boundary_rays_per_view: 400,
+            bbox_margin_px: 1.5,
+        }
+    }
+}
+
+/// Per-view figures of a [`VisualPreshape`].
+#[derive(Debug, Clone, Serialize)]
+pub struct ViewSummary {
+    /// Bounding box of the silhouette.
+    pub bbox: BoundingBox,
+    /// Silhouette area (pixels).
+    pub area: usize,
+    /// Otsu threshold.
+    pub threshold: u8,
+    /// Whether the silhouette touches the image border.
+    pub touches_border: bool,
+}
+
+/// Wall-clock timings (ms).
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct PreshapeTimings {
+    /// Rendering the synthetic views (not part of the vision budget).
+    pub render: f64,
+    /// Silhouettes, bounding boxes, triangulation.
+    pub vision: f64,
+    /// Halfspaces, polyhedron, moments, ellipsoid, enlargement.
+    pub preshape: f64,
+    /// vision + preshape.
+    pub total: f64,
+}
+
+/// Everything the visual preshape produced.
+#[derive(Debug, Clone)]
+pub struct VisualPreshape {
+    /// The acquisition cameras (13 by default).
+    pub cameras: Vec<CameraModel>,
+    /// Their rendered views.
+    pub views: Vec<RenderedView>,
+    /// Their silhouettes.
+    pub silhouettes: Vec<Silhouette>,
+    /// The centre estimate (least-squares triangulation of the centroid rays).
+    pub centroid: Triangulation,
+    /// Where detection put the object on the table.
+    pub detected_table_point: Point3,
+    /// The preshape.
+    pub preshape: Preshape,
+    /// Timings.
+    pub timing_ms: PreshapeTimings,
+}
+
+fn camera_at(
+    intr: &CameraIntrinsics,
+    pose: grasp_core::Pose,
+) -> Result<CameraModel, PipelineError> {
+    let w = f64::from(intr.width);
+    let h = f64::from(intr.height);
+    Ok(CameraModel::pinhole(
+        Camera::new(
+            intr.focal,
+            intr.focal,
+            w / 2.0,
+            h / 2.0,
+            intr.width,
+            intr.height,
+            pose,
+        )
+        .map_err(vision::VisionError::from)?,
+    ))
+}
+
+/// Runs the visual preshape on a synthetic scene: `mesh` in `world` on a table at `z =
+/// table_height`, seen by the eye-in-hand camera.
+///
+/// 1. A top view from `detection_height` above the world origin finds the object (blob
+///    analysis); the camera is centred over the blob (Sec. 3.2) and the stations are laid
+///    around the table point raised by `aim_height`.
+/// 2. The stations' views are rendered, segmented and their centroid rays triangulated.
+/// 3. The preshape: planes, polyhedron, moments, ellipsoid, enlargement.
+pub fn visual_preshape(
+    mesh: &TriangleMesh,
+    table_height: f64,
+    params: &VisualPreshapeParams,
+) -> Result<VisualPreshape, PipelineError> {
+    let mut scene = params.scene;
+    if let Shadow::OnPlane { darkening, .. } = scene.shadow {
+        scene.shadow = Shadow::OnPlane {
+            height: table_height,
+            darkening,
+        };
+    }
+    let top = vision::look_at(
+        &Point3::new(0.0, 0.0, table_height + params.detection_height),
+        &Point3::new(0.0, 0.0, table_height),
+    )?;
+    let top_cam = camera_at(&params.camera, top)?;
+    let top_view = vision::render_views(mesh, &[top_cam], &scene)?;
+    let detection = vision::detect_object(
+        &top_view[0].image,
+        &top_cam,
+        table_height,
+        &params.silhouette,
+    )?;
+    let aim = detection.table_point + Vector3::z() * params.aim_height;
+    let stations = vision::acquisition_stations(&aim, &params.stations)?;
+    let cameras = stations
+        .iter()
+        .map(|s| camera_at(&params.camera, s.camera_pose))
+        .collect::<Result<Vec<_>, _>>()?;
+
+    let t0 = Instant::now();
+    let views = vision::render_views(mesh, &cameras, &scene)?;
+    let render = t0.elapsed().as_secs_f64() * 1e3;
+
+    let t1 = Instant::now();
+    let silhouettes = views
+        .iter()
+        .enumerate()
+        .map(|(i, v)| vision::extract_silhouette(&v.image, i, &params.silhouette))
+        .collect::<Result<Vec<_>, _>>()?;
+    let rays: Vec<_> = cameras
+        .iter()
+        .zip(&silhouettes)
+        .map(|(c, s)| vision::centroid_ray(c, s))
+        .collect();
+    let centroid = vision::triangulate_rays(&rays)?;
+    let vision_ms = t1.elapsed().as_secs_f64() * 1e3;
+
+    let t2 = Instant::now();
+    let cones: Vec<ViewCone> = cameras
+        .iter()
+        .zip(&silhouettes)
+        .map(|(c, s)| {
+            let (camera_center, corner_rays) =
+                vision::bounding_box_rays(c, s, params.bbox_margin_px);
+            ViewCone {
+                camera_center,
+                corner_rays,
+            }
+        })
+        .collect();
+    let boundary: Vec<(Point3, Vector3)> = cameras
+        .iter()
+        .zip(&silhouettes)
+        .flat_map(|(c, s)| vision::boundary_rays(c, s, params.boundary_rays_per_view))
+        .collect();
+    let preshape = preshape::preshape(&cones, &boundary, &params.preshape)?;
+    let preshape_ms = t2.elapsed().as_secs_f64() * 1e3;
+
+    Ok(VisualPreshape {
+        cameras,
+        views,
+        silhouettes,
+        centroid,
+        detected_table_point: detection.table_point,
+        preshape,
+        timing_ms: PreshapeTimings {
+            render,
+            vision: vision_ms,
+            preshape: preshape_ms,
+            total: vision_ms + preshape_ms,
+        },
+    })
+}
+
+/// The fraction of `points` inside `ellipsoid` (a ground-truth check when the mesh is known).
+pub fn fraction_inside(ellipsoid: &Ellipsoid, points: &[Point3]) -> f64 {
+    if points.is_empty() {
+        return 1.0;
+    }
+    points.iter().filter(|p| ellipsoid.contains(p)).count() as f64 / points.len() as f64
+}

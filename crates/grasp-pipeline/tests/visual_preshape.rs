@@ -1,0 +1,75 @@
+//! The visual preshape through the real vision path: rendered views of the real meshes and
+//! of analytic shapes, segmented, triangulated and preshaped.
+
+use std::path::PathBuf;
+
+use grasp_pipeline::grasp_core::{Ellipsoid, Matrix3, Point3, Rotation3, Vector3};
+use grasp_pipeline::vision::TriangleMesh;
+use grasp_pipeline::{VisualPreshapeParams, fraction_inside, visual_preshape};
+
+fn fixture(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(rel)
+}
+
+#[test]
+fn the_polyhedron_and_the_ellipsoid_contain_the_real_meshes() {
+    let bottle = TriangleMesh::load(&fixture("third_party/ycb_006_mustard_bottle.obj")).unwrap();
+    let mut koala = TriangleMesh::load(&fixture("third_party/koala_low_resolution.obj")).unwrap();
+    koala.fit_size(0.15).unwrap();
+    for (name, mesh) in [("bottle", bottle), ("koala", koala)] {
+        let (lo, _) = mesh.bounds();
+        let r = visual_preshape(&mesh, lo.z, &VisualPreshapeParams::default()).unwrap();
+        assert_eq!(r.cameras.len(), 13);
+        for v in &mesh.vertices {
+            let viol = r.preshape.halfspaces.max_violation(v);
+            assert!(viol <= 1e-9, "{name}: vertex {v} is outside P by {viol} m");
+        }
+        assert_eq!(
+            fraction_inside(&r.preshape.ellipsoid, &mesh.vertices),
+            1.0,
+            "{name}"
+        );
+        assert!(r.preshape.enlargement.factor >= 1.0);
+        // The centroid estimate lies inside the object's bounds.
+        let (lo, hi) = mesh.bounds();
+        let c = r.centroid.point;
+        assert!(
+            (0..3).all(|k| c[k] > lo[k] && c[k] < hi[k]),
+            "{name}: centroid {c}"
+        );
+    }
+}
+
+#[test]
+fn a_ten_centimetre_sphere_is_centred_within_two_millimetres() {
+    let center = Point3::new(0.03, -0.02, 0.05);
+    let mesh = TriangleMesh::uv_sphere(center, 0.05, 48, 96);
+    let r = visual_preshape(&mesh, 0.0, &VisualPreshapeParams::default()).unwrap();
+    let err = (r.centroid.point - center).norm();
+    assert!(err < 2e-3, "centre error {err} m");
+    assert!((r.detected_table_point.coords.xy() - center.coords.xy()).norm() < 0.02);
+    assert!(fraction_inside(&r.preshape.ellipsoid, &mesh.vertices) == 1.0);
+}
+
+#[test]
+fn an_ellipsoidal_object_gives_aligned_axes() {
+    // A lying ellipsoid (semi-axes 6, 3.5, 2.5 cm), turned by 35° about z, resting on the table.
+    let rot = Rotation3::from_axis_angle(&Vector3::z_axis(), 35f64.to_radians());
+    let semi = Vector3::new(0.06, 0.035, 0.025);
+    let center = Point3::new(0.0, 0.0, 0.025);
+    let mesh = TriangleMesh::uv_sphere(Point3::origin(), 1.0, 48, 96).transformed(
+        &(rot.matrix() * Matrix3::from_diagonal(&semi)),
+        &center.coords,
+    );
+    let truth = Ellipsoid::new(center, *rot.matrix(), semi).unwrap();
+    let r = visual_preshape(&mesh, 0.0, &VisualPreshapeParams::default()).unwrap();
+    let e = r.preshape.ellipsoid;
+    // The horizontal principal axes of the preshape align with the object's.
+    let major = e.axes.column(0).into_owned();
+    let true_major = truth.axes.column(0).into_owned();
+    let angle = major.dot(&true_major).abs().min(1.0).acos().to_degrees();
+    assert!(angle < 5.0, "major axis off by {angle:.2}°");
+    assert!(fraction_inside(&e, &mesh.vertices) == 1.0);
+}
