@@ -53,8 +53,6 @@ pub struct VisualPreshapeParams {
     pub silhouette: SilhouetteParams,
     /// Polyhedron and enlargement parameters.
     pub preshape: PreshapeParams,
-    /// Boundary rays per view for the enlargement check (default 400).
-    pub boundary_rays_per_view: usize,
     /// Pixels added around each bounding box before its planes are built (default 1.5).
     pub bbox_margin_px: f64,
 }
@@ -69,7 +67,6 @@ impl Default for VisualPreshapeParams {
             scene: SceneParams::default(),
             silhouette: SilhouetteParams::default(),
             preshape: PreshapeParams::default(),
-            boundary_rays_per_view: 400,
             bbox_margin_px: 1.5,
         }
     }
@@ -213,7 +210,7 @@ pub fn visual_preshape(
     let boundary: Vec<(Point3, Vector3)> = cameras
         .iter()
         .zip(&silhouettes)
-        .flat_map(|(c, s)| vision::boundary_rays(c, s, params.boundary_rays_per_view))
+        .flat_map(|(c, s)| vision::boundary_rays(c, s))
         .collect();
     let preshape = preshape::preshape(&cones, &boundary, &params.preshape)?;
     let preshape_ms = t2.elapsed().as_secs_f64() * 1e3;

@@ -7,7 +7,7 @@
 //!    brighter), so dark objects on bright tables work too.
 //! 3. **Opening** then **closing** (imageproc morphology, L∞ disks) against noise, shadow
 //!    edges and poor lighting.
-//! 4. The **largest 8-connected component** is the object; small holes in it (specular
+//! 4. The **largest 8-connected component** (flood fill) is the object; small holes in it (specular
 //!    spots, labels: below `max_hole_fraction` of its area) are filled, larger ones — the
 //!    background seen through a handle or between limbs — are kept.
 //! 5. The **bounding box** is the smallest pixel rectangle holding the silhouette.
@@ -148,10 +148,14 @@ pub fn extract_silhouette(
     } else {
         Polarity::Dark
     };
-    let is_fg = |p: u8| match polarity {
-        Polarity::Bright => p > t,
-        Polarity::Dark => p <= t,
-    };
+    let mut fg_lut = [false; 256];
+    for (v, f) in fg_lut.iter_mut().enumerate() {
+        *f = match polarity {
+            Polarity::Bright => v as u8 > t,
+            Polarity::Dark => v as u8 <= t,
+        };
+    }
+    let is_fg = |p: u8| fg_lut[p as usize];
     // Region of interest: rows and columns holding at least 3 foreground pixels (isolated
     // noise specks do not, and the opening would remove anything thinner anyway), grown by a
     // margin that covers the morphology. Everything after runs inside it.
@@ -191,45 +195,100 @@ pub fn extract_silhouette(
     if params.closing_radius > 0 {
         imageproc::morphology::close_mut(&mut roi, Norm::LInf, params.closing_radius);
     }
-    // Largest component.
-    let labels = connected_components(&roi, Connectivity::Eight, Luma([0u8]));
-    let mut counts: Vec<usize> = Vec::new();
-    for &l in labels.as_raw() {
-        let l = l as usize;
-        if l >= counts.len() {
-            counts.resize(l + 1, 0);
+    // Largest 8-connected component, by flood fill (an order of magnitude faster here than
+    // a full labelling, and only the largest component is needed).
+    let fg: Vec<bool> = roi.as_raw().iter().map(|&p| p != 0).collect();
+    let mut comp = vec![u32::MAX; rw * rh];
+    let mut stack: Vec<usize> = Vec::new();
+    let (mut best, mut best_size, mut next) = (u32::MAX, 0usize, 0u32);
+    for start in 0..rw * rh {
+        if !fg[start] || comp[start] != u32::MAX {
+            continue;
         }
-        counts[l] += 1;
+        let mut size = 0usize;
+        comp[start] = next;
+        stack.push(start);
+        while let Some(i) = stack.pop() {
+            size += 1;
+            let (x, y) = (i % rw, i / rw);
+            for dy in [-1i64, 0, 1] {
+                for dx in [-1i64, 0, 1] {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    if nx < 0 || ny < 0 || nx >= rw as i64 || ny >= rh as i64 {
+                        continue;
+                    }
+                    let j = ny as usize * rw + nx as usize;
+                    if fg[j] && comp[j] == u32::MAX {
+                        comp[j] = next;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        if size > best_size {
+            best_size = size;
+            best = next;
+        }
+        next += 1;
     }
-    let best = counts
-        .iter()
-        .enumerate()
-        .skip(1)
-        .max_by_key(|(_, c)| **c)
-        .map(|(l, _)| l as u32);
-    let Some(best) = best else {
+    if best_size == 0 {
         return Err(VisionError::NoObject { view });
-    };
-    // Keep it and fill its small holes: background components that do not touch the ROI
-    // border (the ROI border is outside the object's margin, so it is background).
-    let keep: Vec<bool> = labels.as_raw().iter().map(|&l| l == best).collect();
-    let not_obj = GrayImage::from_raw(
+    }
+    // Keep it and fill its small holes. The background reachable from the ROI border (which
+    // lies outside the object's margin) is flooded first; only if something is left — holes —
+    // are those labelled to measure their areas.
+    let keep: Vec<bool> = comp.iter().map(|&l| l == best).collect();
+    let mut reached = vec![false; rw * rh];
+    let mut stack: Vec<usize> = Vec::new();
+    for i in 0..rw * rh {
+        let (x, y) = (i % rw, i / rw);
+        if (x == 0 || y == 0 || x == rw - 1 || y == rh - 1) && !keep[i] && !reached[i] {
+            reached[i] = true;
+            stack.push(i);
+        }
+    }
+    while let Some(i) = stack.pop() {
+        let (x, y) = (i % rw, i / rw);
+        let mut visit = |j: usize| {
+            if !keep[j] && !reached[j] {
+                reached[j] = true;
+                stack.push(j);
+            }
+        };
+        if x > 0 {
+            visit(i - 1);
+        }
+        if x + 1 < rw {
+            visit(i + 1);
+        }
+        if y > 0 {
+            visit(i - rw);
+        }
+        if y + 1 < rh {
+            visit(i + rw);
+        }
+    }
+    let has_holes = keep.iter().zip(&reached).any(|(k, r)| !k && !r);
+    let holes = GrayImage::from_raw(
         rw as u32,
         rh as u32,
-        keep.iter().map(|&k| if k { 0 } else { 255 }).collect(),
+        keep.iter()
+            .zip(&reached)
+            .map(|(&k, &r)| if !k && !r { 255 } else { 0 })
+            .collect(),
     )
     .expect("sized");
-    let bg_labels = connected_components(&not_obj, Connectivity::Four, Luma([0u8]));
+    let bg_labels = if has_holes {
+        connected_components(&holes, Connectivity::Four, Luma([0u8]))
+    } else {
+        image::ImageBuffer::new(rw as u32, rh as u32)
+    };
     let bl = bg_labels.as_raw();
     let n_labels = bl.iter().copied().max().unwrap_or(0) as usize + 1;
-    let mut touches = vec![false; n_labels];
+    let touches = vec![false; n_labels];
     let mut hole_area = vec![0usize; n_labels];
-    for (i, &l) in bl.iter().enumerate() {
+    for &l in bl {
         hole_area[l as usize] += 1;
-        let (x, y) = (i % rw, i / rw);
-        if x == 0 || y == 0 || x == rw - 1 || y == rh - 1 {
-            touches[l as usize] = true;
-        }
     }
     let object_area = keep.iter().filter(|k| **k).count();
     let fill_limit = params.max_hole_fraction * object_area as f64;
@@ -240,22 +299,30 @@ pub fn extract_silhouette(
     {
         let dst = out.as_mut();
         for ry in 0..rh {
+            let (mut row_n, mut row_su) = (0usize, 0usize);
             for rx in 0..rw {
                 let i = ry * rw + rx;
-                let l = bl[i] as usize;
-                let inside =
-                    keep[i] || (l != 0 && !touches[l] && (hole_area[l] as f64) < fill_limit);
+                let inside = keep[i]
+                    || (has_holes && {
+                        let l = bl[i] as usize;
+                        l != 0 && !touches[l] && (hole_area[l] as f64) < fill_limit
+                    });
                 if inside {
-                    let (x, y) = ((x0 + rx) as u32, (y0 + ry) as u32);
-                    dst[(y0 + ry) * wu + x0 + rx] = 255;
-                    area += 1;
-                    su += f64::from(x) + 0.5;
-                    sv += f64::from(y) + 0.5;
-                    u0 = u0.min(x);
-                    v0 = v0.min(y);
-                    u1 = u1.max(x);
-                    v1 = v1.max(y);
+                    let x = x0 + rx;
+                    dst[(y0 + ry) * wu + x] = 255;
+                    row_n += 1;
+                    row_su += x;
+                    u0 = u0.min(x as u32);
+                    u1 = u1.max(x as u32);
                 }
+            }
+            if row_n > 0 {
+                let y = (y0 + ry) as u32;
+                v0 = v0.min(y);
+                v1 = v1.max(y);
+                area += row_n;
+                su += row_su as f64 + 0.5 * row_n as f64;
+                sv += (f64::from(y) + 0.5) * row_n as f64;
             }
         }
     }

@@ -35,40 +35,55 @@ pub fn centroid_ray(camera: &CameraModel, silhouette: &Silhouette) -> (Point3, U
     camera.ray(silhouette.centroid.0, silhouette.centroid.1)
 }
 
-/// Rays through the outer corners of the silhouette's boundary pixels (pixels of the
-/// silhouette with a 4-neighbour outside it), subsampled to at most `max_rays` per view.
-/// A boundary pixel's four corners are all used, so the rays bound the silhouette from
-/// outside.
-pub fn boundary_rays(
-    camera: &CameraModel,
-    silhouette: &Silhouette,
-    max_rays: usize,
-) -> Vec<(Point3, Vector3)> {
+/// Rays bounding the silhouette from outside: through the vertices of the convex hull of its
+/// pixels' corners (computed from each row's outermost pixels, all four corners of each). A quadric's outline is convex in the undistorted image plane, so for an
+/// undistorted camera it holds the silhouette iff it holds these rays — an exact test with a
+/// few dozen rays per view. The hull is computed on the integer pixel corners (imageproc);
+/// for a distorted camera its edges are also sampled every 2 pixels, since distortion bends
+/// them.
+pub fn boundary_rays(camera: &CameraModel, silhouette: &Silhouette) -> Vec<(Point3, Vector3)> {
+    // The hull of all silhouette pixels is the hull of each row's leftmost and rightmost
+    // pixels: only those are scanned.
     let m = &silhouette.mask;
-    let (w, h) = m.dimensions();
-    let at = |x: i64, y: i64| {
-        x >= 0 && y >= 0 && x < w as i64 && y < h as i64 && m.get_pixel(x as u32, y as u32)[0] != 0
-    };
-    let mut pixels = Vec::new();
+    let w = m.width() as usize;
+    let raw = m.as_raw();
     let b = silhouette.bbox;
-    for y in b.v_min..=b.v_max {
-        for x in b.u_min..=b.u_max {
-            let (xi, yi) = (i64::from(x), i64::from(y));
-            if at(xi, yi) && !(at(xi - 1, yi) && at(xi + 1, yi) && at(xi, yi - 1) && at(xi, yi + 1))
-            {
-                pixels.push((x, y));
+    let (u0, u1) = (b.u_min as usize, b.u_max as usize);
+    let mut corners: Vec<imageproc::point::Point<i64>> = Vec::new();
+    for y in b.v_min as usize..=b.v_max as usize {
+        let row = &raw[y * w + u0..=y * w + u1];
+        let (Some(l), Some(r)) = (
+            row.iter().position(|&p| p != 0),
+            row.iter().rposition(|&p| p != 0),
+        ) else {
+            continue;
+        };
+        let yi = y as i64;
+        for x in [u0 + l, u0 + r] {
+            let xi = x as i64;
+            for (cu, cv) in [(xi, yi), (xi + 1, yi), (xi + 1, yi + 1), (xi, yi + 1)] {
+                corners.push(imageproc::point::Point::new(cu, cv));
             }
         }
     }
-    let step = pixels.len().div_ceil(max_rays.max(1)).max(1);
+    let hull = imageproc::geometry::convex_hull(corners);
+    let mut pixels: Vec<(f64, f64)> = Vec::with_capacity(hull.len());
+    for (k, p) in hull.iter().enumerate() {
+        let (u, v) = (p.x as f64, p.y as f64);
+        pixels.push((u, v));
+        if !matches!(camera.distortion, crate::Distortion::None) {
+            let q = hull[(k + 1) % hull.len()];
+            let (du, dv) = (q.x as f64 - u, q.y as f64 - v);
+            let steps = ((du * du + dv * dv).sqrt() / 2.0).floor() as usize;
+            for s in 1..steps {
+                let t = s as f64 / steps as f64;
+                pixels.push((u + t * du, v + t * dv));
+            }
+        }
+    }
     let o = camera.center();
     pixels
-        .iter()
-        .step_by(step)
-        .flat_map(|&(x, y)| {
-            let (x, y) = (f64::from(x), f64::from(y));
-            [(x, y), (x + 1.0, y), (x + 1.0, y + 1.0), (x, y + 1.0)]
-        })
+        .into_iter()
         .map(|(u, v)| (o, camera.ray(u, v).1.into_inner()))
         .collect()
 }
