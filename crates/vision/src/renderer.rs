@@ -4,15 +4,15 @@
 //! and rasterising the projected triangles with a z-buffer (perspective-correct `1/z`
 //! interpolation), sampling at pixel centres — no per-pixel ray casting. The object is
 //! Lambert-shaded (flat, per face) against a textured gradient background, with a darker
-//! shadow: the mesh projected along the light onto the table plane. Seeded noise
-//! (triangular distribution with the requested standard deviation) and a Gaussian blur
+//! shadow: the convex hull of the mesh projected along the light onto the table plane. Seeded noise
+//! (xoshiro256++, triangular distribution with the requested standard deviation) and a Gaussian blur
 //! (imageproc) follow, so the silhouette stage has real work. The plain object masks are
 //! returned as well.
 
 use grasp_core::{Point3, Vector3};
 use image::GrayImage;
 use rand::{RngCore, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 
 use crate::camera_model::CameraModel;
@@ -208,17 +208,6 @@ fn project_all(
     (cam, px)
 }
 
-/// A normalised Gaussian kernel truncated at ±⌈2σ⌉ taps (imageproc's separable filter
-/// applies it).
-fn gaussian_kernel(sigma: f64) -> Vec<f32> {
-    let r = (2.0 * sigma).ceil().max(1.0) as i32;
-    let k: Vec<f64> = (-r..=r)
-        .map(|i| (-(f64::from(i * i)) / (2.0 * sigma * sigma)).exp())
-        .collect();
-    let sum: f64 = k.iter().sum();
-    k.iter().map(|v| (v / sum) as f32).collect()
-}
-
 /// The exact object mask of `mesh` seen by `camera` (255 object, 0 elsewhere).
 pub fn render_mask(mesh: &TriangleMesh, camera: &CameraModel) -> GrayImage {
     let (w, h) = (camera.pinhole.width, camera.pinhole.height);
@@ -261,18 +250,30 @@ pub fn render_views(
             params.object_ambient + params.object_diffuse * lambert
         })
         .collect();
-    // The shadow: vertices slid along the light onto the plane.
-    let shadow_vertices: Option<(Vec<Point3>, f64)> = match params.shadow {
-        Shadow::OnPlane { height, darkening } if light.z.abs() > 1e-6 => Some((
-            mesh.vertices
+    // The shadow: the convex hull of the vertices slid along the light onto the plane
+    // (exact for convex objects, the shadow's outline otherwise), as a triangle fan.
+    let shadow: Option<(TriangleMesh, f64)> = match params.shadow {
+        Shadow::OnPlane { height, darkening } if light.z.abs() > 1e-6 => {
+            let slid: Vec<(f64, f64)> = mesh
+                .vertices
                 .iter()
                 .map(|v| {
                     let t = (v.z - height) / light.z;
-                    Point3::new(v.x - t * light.x, v.y - t * light.y, height)
+                    (v.x - t * light.x, v.y - t * light.y)
                 })
-                .collect(),
-            darkening,
-        )),
+                .collect();
+            // imageproc's hull works on i32 products: a 0.1 mm grid keeps them in range.
+            let pts: Vec<imageproc::point::Point<i64>> =
+                slid.iter().map(|(x, y)| imageproc::point::Point::new((x * 1e4).round() as i64, (y * 1e4).round() as i64)).collect();
+            // Exact duplicates break imageproc's hull ordering: remove them first.
+            let mut pts = pts;
+            pts.sort_unstable_by_key(|p| (p.x, p.y));
+            pts.dedup();
+            let hull = imageproc::geometry::convex_hull(pts);
+            let vertices: Vec<Point3> = hull.iter().map(|p| Point3::new(p.x as f64 * 1e-4, p.y as f64 * 1e-4, height)).collect();
+            let triangles: Vec<[u32; 3]> = (1..vertices.len().saturating_sub(1)).map(|k| [0, k as u32, k as u32 + 1]).collect();
+            (!triangles.is_empty()).then(|| (TriangleMesh { vertices, triangles }, darkening))
+        }
         _ => None,
     };
 
@@ -288,7 +289,7 @@ pub fn render_views(
                 camera,
                 params,
                 &face_gray,
-                shadow_vertices.as_ref(),
+                shadow.as_ref(),
             )
         })
         .collect()
@@ -300,7 +301,7 @@ fn render_one(
     camera: &CameraModel,
     params: &SceneParams,
     face_gray: &[f64],
-    shadow_vertices: Option<&(Vec<Point3>, f64)>,
+    shadow: Option<&(TriangleMesh, f64)>,
 ) -> Result<RenderedView, VisionError> {
     let (w, h) = (camera.pinhole.width, camera.pinhole.height);
     let n = (w * h) as usize;
@@ -327,11 +328,11 @@ fn render_one(
             *px = g + a + sy * b;
         }
     }
-    if let Some((sv, darkening)) = shadow_vertices {
-        let (scam, spx) = project_all(camera, sv);
+    if let Some((shadow_mesh, darkening)) = shadow {
+        let (scam, spx) = project_all(camera, &shadow_mesh.vertices);
         let mut sdepth = vec![0.0; n];
         let mut shadowed = vec![false; n];
-        rasterize(camera, &scam, &spx, &mesh.triangles, &mut sdepth, |_, i| {
+        rasterize(camera, &scam, &spx, &shadow_mesh.triangles, &mut sdepth, |_, i| {
             shadowed[i] = true
         });
         for (g, s) in gray.iter_mut().zip(&shadowed) {
@@ -351,7 +352,7 @@ fn render_one(
     }
     if params.noise_sigma > 0.0 {
         // Triangular noise (sum of two uniforms on [−√6σ/2, √6σ/2]) has std σ.
-        let mut rng = ChaCha8Rng::seed_from_u64(
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(
             params
                 .seed
                 .wrapping_mul(0x9E37_79B9_7F4A_7C15)
@@ -375,7 +376,7 @@ fn render_one(
     let mut image = GrayImage::from_raw(w, h, bytes).expect("buffer has w·h pixels");
     if params.blur_sigma > 0.0 {
         image =
-            imageproc::filter::separable_filter_equal(&image, &gaussian_kernel(params.blur_sigma));
+            imageproc::filter::gaussian_blur_f32(&image, params.blur_sigma as f32);
     }
     Ok(RenderedView { image, mask })
 }

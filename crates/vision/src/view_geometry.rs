@@ -66,6 +66,9 @@ pub fn boundary_rays(camera: &CameraModel, silhouette: &Silhouette) -> Vec<(Poin
             }
         }
     }
+    // Neighbouring pixels share corners; exact duplicates break imageproc's hull ordering.
+    corners.sort_unstable_by_key(|p| (p.x, p.y));
+    corners.dedup();
     let hull = imageproc::geometry::convex_hull(corners);
     let mut pixels: Vec<(f64, f64)> = Vec::with_capacity(hull.len());
     for (k, p) in hull.iter().enumerate() {
