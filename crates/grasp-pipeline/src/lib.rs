@@ -28,7 +28,7 @@ pub use hand_report::{FingerReport, HandReport};
 pub use preshape_pictures::{ellipsoid_overlay, silhouette_picture};
 pub use visual_preshape::{
     CameraIntrinsics, PreshapeTimings, ViewSummary, VisualPreshape, VisualPreshapeParams,
-    fraction_inside, visual_preshape,
+    fraction_inside, preshape_from_silhouettes, visual_preshape,
 };
 
 /// The stage crates, re-exported by the facade (the only crate allowed to).

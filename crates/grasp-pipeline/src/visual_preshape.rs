@@ -195,24 +195,7 @@ pub fn visual_preshape(
     let vision_ms = t1.elapsed().as_secs_f64() * 1e3;
 
     let t2 = Instant::now();
-    let cones: Vec<ViewCone> = cameras
-        .iter()
-        .zip(&silhouettes)
-        .map(|(c, s)| {
-            let (camera_center, corner_rays) =
-                vision::bounding_box_rays(c, s, params.bbox_margin_px);
-            ViewCone {
-                camera_center,
-                corner_rays,
-            }
-        })
-        .collect();
-    let boundary: Vec<(Point3, Vector3)> = cameras
-        .iter()
-        .zip(&silhouettes)
-        .flat_map(|(c, s)| vision::boundary_rays(c, s))
-        .collect();
-    let preshape = preshape::preshape(&cones, &boundary, &params.preshape)?;
+    let preshape = preshape_from_silhouettes(&cameras, &silhouettes, params)?;
     let preshape_ms = t2.elapsed().as_secs_f64() * 1e3;
 
     Ok(VisualPreshape {
@@ -229,6 +212,34 @@ pub fn visual_preshape(
             total: vision_ms + preshape_ms,
         },
     })
+}
+
+/// The preshape of calibrated silhouettes: the view cones of their bounding boxes (grown by
+/// `params.bbox_margin_px`) and the rays of their convex outlines, through
+/// [`preshape::preshape`].
+pub fn preshape_from_silhouettes(
+    cameras: &[CameraModel],
+    silhouettes: &[Silhouette],
+    params: &VisualPreshapeParams,
+) -> Result<Preshape, PipelineError> {
+    let cones: Vec<ViewCone> = cameras
+        .iter()
+        .zip(silhouettes)
+        .map(|(c, s)| {
+            let (camera_center, corner_rays) =
+                vision::bounding_box_rays(c, s, params.bbox_margin_px);
+            ViewCone {
+                camera_center,
+                corner_rays,
+            }
+        })
+        .collect();
+    let boundary: Vec<(Point3, Vector3)> = cameras
+        .iter()
+        .zip(silhouettes)
+        .flat_map(|(c, s)| vision::boundary_rays(c, s))
+        .collect();
+    Ok(preshape::preshape(&cones, &boundary, &params.preshape)?)
 }
 
 /// The fraction of `points` inside `ellipsoid` (a ground-truth check when the mesh is known).

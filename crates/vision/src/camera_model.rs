@@ -118,15 +118,7 @@ impl CameraModel {
 
     /// Projects a `world` point to pixels; `None` behind the camera (z ≤ 0).
     pub fn project(&self, p_world: &Point3) -> Option<(f64, f64)> {
-        let p = self.pinhole.pose.inverse_transform_point(p_world);
-        if p.z <= 0.0 {
-            return None;
-        }
-        let (xd, yd) = self.distortion.apply(p.x / p.z, p.y / p.z);
-        Some((
-            self.pinhole.fx * xd + self.pinhole.cx,
-            self.pinhole.fy * yd + self.pinhole.cy,
-        ))
+        self.project_camera_frame(&self.pinhole.pose.inverse_transform_point(p_world))
     }
 
     /// Projects a point already in the `camera` frame (no pose transform).

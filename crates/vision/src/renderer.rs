@@ -263,16 +263,31 @@ pub fn render_views(
                 })
                 .collect();
             // imageproc's hull works on i32 products: a 0.1 mm grid keeps them in range.
-            let pts: Vec<imageproc::point::Point<i64>> =
-                slid.iter().map(|(x, y)| imageproc::point::Point::new((x * 1e4).round() as i64, (y * 1e4).round() as i64)).collect();
+            let pts: Vec<imageproc::point::Point<i64>> = slid
+                .iter()
+                .map(|(x, y)| {
+                    imageproc::point::Point::new((x * 1e4).round() as i64, (y * 1e4).round() as i64)
+                })
+                .collect();
             // Exact duplicates break imageproc's hull ordering: remove them first.
             let mut pts = pts;
             pts.sort_unstable_by_key(|p| (p.x, p.y));
             pts.dedup();
             let hull = imageproc::geometry::convex_hull(pts);
-            let vertices: Vec<Point3> = hull.iter().map(|p| Point3::new(p.x as f64 * 1e-4, p.y as f64 * 1e-4, height)).collect();
-            let triangles: Vec<[u32; 3]> = (1..vertices.len().saturating_sub(1)).map(|k| [0, k as u32, k as u32 + 1]).collect();
-            (!triangles.is_empty()).then(|| (TriangleMesh { vertices, triangles }, darkening))
+            let vertices: Vec<Point3> = hull
+                .iter()
+                .map(|p| Point3::new(p.x as f64 * 1e-4, p.y as f64 * 1e-4, height))
+                .collect();
+            let triangles: Vec<[u32; 3]> = (1..vertices.len().saturating_sub(1))
+                .map(|k| [0, k as u32, k as u32 + 1])
+                .collect();
+            (!triangles.is_empty()).then_some((
+                TriangleMesh {
+                    vertices,
+                    triangles,
+                },
+                darkening,
+            ))
         }
         _ => None,
     };
@@ -282,16 +297,7 @@ pub fn render_views(
     cameras
         .par_iter()
         .enumerate()
-        .map(|(view, camera)| {
-            render_one(
-                mesh,
-                view,
-                camera,
-                params,
-                &face_gray,
-                shadow.as_ref(),
-            )
-        })
+        .map(|(view, camera)| render_one(mesh, view, camera, params, &face_gray, shadow.as_ref()))
         .collect()
 }
 
@@ -332,9 +338,14 @@ fn render_one(
         let (scam, spx) = project_all(camera, &shadow_mesh.vertices);
         let mut sdepth = vec![0.0; n];
         let mut shadowed = vec![false; n];
-        rasterize(camera, &scam, &spx, &shadow_mesh.triangles, &mut sdepth, |_, i| {
-            shadowed[i] = true
-        });
+        rasterize(
+            camera,
+            &scam,
+            &spx,
+            &shadow_mesh.triangles,
+            &mut sdepth,
+            |_, i| shadowed[i] = true,
+        );
         for (g, s) in gray.iter_mut().zip(&shadowed) {
             if *s {
                 *g -= *darkening as f32;
@@ -375,8 +386,7 @@ fn render_one(
         .collect();
     let mut image = GrayImage::from_raw(w, h, bytes).expect("buffer has w·h pixels");
     if params.blur_sigma > 0.0 {
-        image =
-            imageproc::filter::gaussian_blur_f32(&image, params.blur_sigma as f32);
+        image = imageproc::filter::gaussian_blur_f32(&image, params.blur_sigma as f32);
     }
     Ok(RenderedView { image, mask })
 }

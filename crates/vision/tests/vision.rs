@@ -585,22 +585,50 @@ fn the_signed_distance_of_a_sphere_hull_is_metric() {
         .enumerate()
         .map(|(i, cam)| {
             let m = render_mask(&sphere, cam);
-            extract_silhouette(&m, i, &SilhouetteParams { opening_radius: 0, closing_radius: 0, ..Default::default() }).unwrap()
+            extract_silhouette(
+                &m,
+                i,
+                &SilhouetteParams {
+                    opening_radius: 0,
+                    closing_radius: 0,
+                    ..Default::default()
+                },
+            )
+            .unwrap()
         })
         .collect();
     let hull = SilhouetteHull::with_signed_distance(&cameras, &sils).unwrap();
     let footprint = 0.5 / 525.0; // metres per pixel at the farthest camera
-    for dir in [Vector3::x(), Vector3::new(0.3, -0.5, 0.2).normalize(), -Vector3::y()] {
+    for dir in [
+        Vector3::x(),
+        Vector3::new(0.3, -0.5, 0.2).normalize(),
+        -Vector3::y(),
+    ] {
         for d in [-0.02, -0.005, 0.005, 0.02] {
             let p = c + dir * (r + d);
             let sd = hull.signed_distance(&p).unwrap();
             // The visual hull is a superset of the sphere: outside points may read closer.
-            assert!(sd.signum() == d.signum() || d > 0.0 && sd.abs() < 2.0 * footprint, "d {d}: sd {sd}");
-            assert!(sd <= d + 2.0 * footprint, "d {d}: sd {sd} exceeds the true distance");
+            assert!(
+                sd.signum() == d.signum() || d > 0.0 && sd.abs() < 2.0 * footprint,
+                "d {d}: sd {sd}"
+            );
+            assert!(
+                sd <= d + 2.0 * footprint,
+                "d {d}: sd {sd} exceeds the true distance"
+            );
             if d < 0.0 {
-                assert!((sd - d).abs() < 0.35 * d.abs() + 2.0 * footprint, "inside: d {d}, sd {sd}");
+                assert!(
+                    (sd - d).abs() < 0.35 * d.abs() + 2.0 * footprint,
+                    "inside: d {d}, sd {sd}"
+                );
             }
         }
     }
-    assert!(SilhouetteHull::new(&cameras, &sils).unwrap().signed_distance(&c).is_none(), "no field without with_signed_distance");
+    assert!(
+        SilhouetteHull::new(&cameras, &sils)
+            .unwrap()
+            .signed_distance(&c)
+            .is_none(),
+        "no field without with_signed_distance"
+    );
 }
