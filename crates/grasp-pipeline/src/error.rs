@@ -22,6 +22,12 @@ pub enum PipelineError {
         #[source]
         source: std::io::Error,
     },
+    /// A surface-accuracy computation could not run.
+    #[error("surface accuracy: {message}")]
+    Accuracy {
+        /// What is wrong.
+        message: String,
+    },
     /// A JSON input could not be parsed.
     #[error("{path}: invalid JSON: {message}")]
     Json {

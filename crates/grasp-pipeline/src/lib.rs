@@ -21,11 +21,13 @@
 mod error;
 mod hand_report;
 mod preshape_pictures;
+mod surface_accuracy;
 mod visual_preshape;
 
 pub use error::PipelineError;
 pub use hand_report::{FingerReport, HandReport};
 pub use preshape_pictures::{ellipsoid_overlay, silhouette_picture};
+pub use surface_accuracy::{SurfaceAccuracy, sample_surface, surface_accuracy};
 pub use visual_preshape::{
     CameraIntrinsics, PreshapeTimings, ViewSummary, VisualPreshape, VisualPreshapeParams,
     fraction_inside, preshape_from_silhouettes, visual_preshape,

@@ -1,0 +1,147 @@
+//! Accuracy of a reconstructed surface against a reference mesh (design.md §4:
+//! `chamfer_mm`, `hausdorff_mm`).
+//!
+//! Sampling (documented contract): the *reconstruction → reference* direction uses every
+//! vertex of the reconstructed surface; the *reference → reconstruction* direction uses
+//! `samples` points drawn uniformly by area on the reference mesh (seeded, deterministic).
+//! Each point's distance is the exact point-to-triangle-mesh distance (parry `TriMesh`,
+//! BVH-accelerated). Chamfer = the mean of the two directions' mean distances; Hausdorff =
+//! the larger of the two directions' maximum distances.
+
+use grasp_core::parry_bridge::{parry, to_parry_point};
+use grasp_core::Point3;
+use parry::query::PointQuery;
+use parry::shape::TriMesh;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::error::PipelineError;
+
+/// Symmetric distances between two surfaces (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SurfaceAccuracy {
+    /// Chamfer distance: mean of the two directed mean distances (m).
+    pub chamfer: f64,
+    /// Hausdorff distance: max of the two directed maximum distances (m).
+    pub hausdorff: f64,
+    /// Mean distance from the reconstruction's vertices to the reference (m).
+    pub mean_to_reference: f64,
+    /// Mean distance from the reference samples to the reconstruction (m).
+    pub mean_from_reference: f64,
+}
+
+fn trimesh(vertices: &[Point3], triangles: &[[u32; 3]]) -> Result<TriMesh, PipelineError> {
+    TriMesh::new(vertices.iter().map(to_parry_point).collect(), triangles.to_vec())
+        .map_err(|e| PipelineError::Accuracy { message: format!("invalid triangle mesh: {e:?}") })
+}
+
+/// `n` points uniformly distributed by area on a triangle mesh (seeded).
+pub fn sample_surface(vertices: &[Point3], triangles: &[[u32; 3]], n: usize, seed: u64) -> Vec<Point3> {
+    let areas: Vec<f64> = triangles
+        .iter()
+        .map(|t| {
+            let (a, b, c) = (vertices[t[0] as usize], vertices[t[1] as usize], vertices[t[2] as usize]);
+            0.5 * (b - a).cross(&(c - a)).norm()
+        })
+        .collect();
+    let mut cumulative = Vec::with_capacity(areas.len());
+    let mut total = 0.0;
+    for a in &areas {
+        total += a;
+        cumulative.push(total);
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| {
+            let x = rng.random_range(0.0..total.max(f64::MIN_POSITIVE));
+            let k = cumulative.partition_point(|&c| c < x).min(triangles.len() - 1);
+            let t = triangles[k];
+            let (a, b, c) = (vertices[t[0] as usize], vertices[t[1] as usize], vertices[t[2] as usize]);
+            let (mut u, mut v): (f64, f64) = (rng.random(), rng.random());
+            if u + v > 1.0 {
+                u = 1.0 - u;
+                v = 1.0 - v;
+            }
+            a + (b - a) * u + (c - a) * v
+        })
+        .collect()
+}
+
+/// Distances between a reconstructed surface and a reference mesh (see the module docs).
+pub fn surface_accuracy(
+    recon_vertices: &[Point3],
+    recon_triangles: &[[u32; 3]],
+    reference_vertices: &[Point3],
+    reference_triangles: &[[u32; 3]],
+    samples: usize,
+) -> Result<SurfaceAccuracy, PipelineError> {
+    if recon_vertices.is_empty() || reference_triangles.is_empty() || recon_triangles.is_empty() {
+        return Err(PipelineError::Accuracy { message: "both surfaces need triangles".into() });
+    }
+    let reference = trimesh(reference_vertices, reference_triangles)?;
+    let recon = trimesh(recon_vertices, recon_triangles)?;
+    let directed = |mesh: &TriMesh, pts: &[Point3]| {
+        let d: Vec<f64> = pts.iter().map(|p| mesh.distance_to_local_point(to_parry_point(p), false)).collect();
+        let mean = d.iter().sum::<f64>() / d.len().max(1) as f64;
+        (mean, d.iter().copied().fold(0.0, f64::max))
+    };
+    let (to_mean, to_max) = directed(&reference, recon_vertices);
+    let samples = sample_surface(reference_vertices, reference_triangles, samples, 7);
+    let (from_mean, from_max) = directed(&recon, &samples);
+    Ok(SurfaceAccuracy {
+        chamfer: 0.5 * (to_mean + from_mean),
+        hausdorff: to_max.max(from_max),
+        mean_to_reference: to_mean,
+        mean_from_reference: from_mean,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sphere(r: f64, n: usize) -> (Vec<Point3>, Vec<[u32; 3]>) {
+        // An icosphere-free UV sphere: stacks × slices.
+        let mut v = vec![Point3::new(0.0, 0.0, r)];
+        for i in 1..n {
+            let th = std::f64::consts::PI * i as f64 / n as f64;
+            for j in 0..2 * n {
+                let ph = std::f64::consts::PI * j as f64 / n as f64;
+                v.push(Point3::new(r * th.sin() * ph.cos(), r * th.sin() * ph.sin(), r * th.cos()));
+            }
+        }
+        v.push(Point3::new(0.0, 0.0, -r));
+        let m = 2 * n;
+        let ring = |i: usize, j: usize| (1 + (i - 1) * m + j % m) as u32;
+        let s = (v.len() - 1) as u32;
+        let mut t = Vec::new();
+        for j in 0..m {
+            t.push([0, ring(1, j), ring(1, j + 1)]);
+            t.push([s, ring(n - 1, j + 1), ring(n - 1, j)]);
+        }
+        for i in 1..n - 1 {
+            for j in 0..m {
+                t.push([ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)]);
+                t.push([ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)]);
+            }
+        }
+        (v, t)
+    }
+
+    #[test]
+    fn concentric_spheres_are_their_radius_difference_apart() {
+        let (a, ta) = sphere(0.05, 48);
+        let (b, tb) = sphere(0.052, 48);
+        let acc = surface_accuracy(&b, &tb, &a, &ta, 4000).unwrap();
+        assert!((acc.chamfer - 0.002).abs() < 1e-4, "{acc:?}");
+        assert!((acc.hausdorff - 0.002).abs() < 2e-4, "{acc:?}");
+        let same = surface_accuracy(&a, &ta, &a, &ta, 2000).unwrap();
+        assert!(same.chamfer < 1e-6 && same.hausdorff < 1e-4, "{same:?}");
+        // Samples lie on the surface and are deterministic.
+        let s1 = sample_surface(&a, &ta, 100, 3);
+        assert_eq!(s1, sample_surface(&a, &ta, 100, 3));
+        assert!(s1.iter().all(|p| (p.coords.norm() - 0.05).abs() < 3e-4));
+        assert!(surface_accuracy(&[], &[], &a, &ta, 10).is_err());
+    }
+}
