@@ -7,6 +7,9 @@ pub enum PipelineError {
     /// The vision stage failed.
     #[error(transparent)]
     Vision(#[from] vision::VisionError),
+    /// The reconstruction failed.
+    #[error(transparent)]
+    Recon(#[from] recon::ReconError),
     /// The preshape failed.
     #[error(transparent)]
     Preshape(#[from] preshape::PreshapeError),
@@ -25,6 +28,12 @@ pub enum PipelineError {
     /// A surface-accuracy computation could not run.
     #[error("surface accuracy: {message}")]
     Accuracy {
+        /// What is wrong.
+        message: String,
+    },
+    /// The command line asks for something impossible.
+    #[error("{message}")]
+    Usage {
         /// What is wrong.
         message: String,
     },

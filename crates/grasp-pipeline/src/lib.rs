@@ -20,18 +20,28 @@
 
 mod error;
 mod hand_report;
+mod hull_carving;
 mod preshape_pictures;
+mod reconstruction_pictures;
 mod surface_accuracy;
 mod visual_preshape;
+mod visual_reconstruction;
 
 pub use error::PipelineError;
 pub use hand_report::{FingerReport, HandReport};
+pub use hull_carving::{CarvedHull, carve_hull, nearest_point_distances};
 pub use preshape_pictures::{ellipsoid_overlay, silhouette_picture};
-pub use surface_accuracy::{SurfaceAccuracy, sample_surface, surface_accuracy};
+pub use reconstruction_pictures::reticulum_picture;
+pub use surface_accuracy::{
+    SurfaceAccuracy, point_to_mesh_distances, sample_surface, surface_accuracy,
+};
 pub use visual_preshape::{
     CameraIntrinsics, PreshapeTimings, ViewSummary, VisualPreshape, VisualPreshapeParams,
     fraction_inside, preshape_from_silhouettes, visual_preshape,
 };
+pub use visual_reconstruction::{
+    ReconstructionTimings, VisualReconstruction, VisualReconstructionParams, visual_reconstruction,
+};
 
 /// The stage crates, re-exported by the facade (the only crate allowed to).
-pub use {grasp_core, hand_model, preshape, vision};
+pub use {grasp_core, hand_model, preshape, recon, vision};

@@ -10,8 +10,10 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_pipeline::{
-    HandReport, PipelineError, ViewSummary, VisualPreshapeParams, ellipsoid_overlay,
-    fraction_inside, silhouette_picture, visual_preshape,
+    HandReport, PipelineError, ViewSummary, VisualPreshapeParams, VisualReconstructionParams,
+    carve_hull, ellipsoid_overlay, fraction_inside, nearest_point_distances,
+    point_to_mesh_distances, reticulum_picture, sample_surface, silhouette_picture,
+    surface_accuracy, visual_preshape, visual_reconstruction,
 };
 
 /// floatgrasp: visual grasp planning and manipulation with a multi-fingered hand.
@@ -29,6 +31,32 @@ enum Command {
     /// Render the acquisition views of a mesh, segment them and preshape the ellipsoid
     /// (thesis Sec. 3.2); writes pictures and `preshape.json` into `--out`.
     Views(ViewsArgs),
+    /// Render the views of a mesh, preshape, and shrink the elastic reticulum onto the
+    /// visual hull (thesis Sec. 3.3); writes `surface.ply`, `surface.obj`, `report.json` and
+    /// pictures into `--out`.
+    Reconstruct(ReconstructArgs),
+}
+
+#[derive(Debug, Args)]
+struct ReconstructArgs {
+    /// Object mesh (OBJ or STL), placed in its own frame (z up; the table at its lowest z).
+    #[arg(long)]
+    object: PathBuf,
+    /// Scale the mesh about its origin so its largest bounding-box side is this many metres.
+    #[arg(long)]
+    fit_size: Option<f64>,
+    /// Reticulum points n_s (rounded to n² + 2; the real count is reported).
+    #[arg(long, default_value_t = 1500)]
+    points: usize,
+    /// Number of views n_img (the top view plus two circles; at least 3).
+    #[arg(long, default_value_t = 13)]
+    views: usize,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Voxel size (m) of the carved visual hull the result is also compared with.
+    #[arg(long, default_value_t = 0.001)]
+    hull_voxel: f64,
 }
 
 #[derive(Debug, Args)]
@@ -225,6 +253,141 @@ fn views_command(args: &ViewsArgs) -> Result<String, PipelineError> {
     .expect("serialisable"))
 }
 
+fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> {
+    use grasp_pipeline::grasp_core::VisualHull;
+    use grasp_pipeline::{recon, vision};
+    if args.views < 3 {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "--views {} : at least 3 views are needed (a top view and one on each circle)",
+                args.views
+            ),
+        });
+    }
+    let mut mesh = vision::TriangleMesh::load(&args.object)?;
+    if let Some(s) = args.fit_size {
+        mesh.fit_size(s)?;
+    }
+    let (lo, hi) = mesh.bounds();
+    let mut params = VisualReconstructionParams::default();
+    let rest = args.views - 1;
+    params.preshape.stations.n1 = rest.div_ceil(2);
+    params.preshape.stations.n2 = rest / 2;
+    params.recon.n_points = args.points;
+    let r = visual_reconstruction(&mesh, lo.z, &params)?;
+    std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
+    let normals = &r.surface.normals;
+    let ply = args.out.join("surface.ply");
+    recon::mesh_export::write_ply(
+        std::fs::File::create(&ply).map_err(io_err(&ply))?,
+        &r.surface.points,
+        normals,
+        &r.triangles,
+    )?;
+    let obj = args.out.join("surface.obj");
+    recon::mesh_export::write_obj(
+        std::fs::File::create(&obj).map_err(io_err(&obj))?,
+        &r.surface.points,
+        normals,
+        &r.triangles,
+    )?;
+
+    // Accuracy against the object, and the carved visual hull as the silhouettes' best.
+    let tri_u32: Vec<[u32; 3]> = r
+        .triangles
+        .iter()
+        .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
+        .collect();
+    let acc = surface_accuracy(
+        &r.surface.points,
+        &tri_u32,
+        &mesh.vertices,
+        &mesh.triangles,
+        20_000,
+    )?;
+    let margin = (hi - lo).norm() * 0.25;
+    let pad = grasp_pipeline::grasp_core::Vector3::repeat(margin);
+    let carved = carve_hull(
+        &r.hull as &dyn VisualHull,
+        &(lo - pad),
+        &(hi + pad),
+        args.hull_voxel,
+    )?;
+    let object_samples = sample_surface(&mesh.vertices, &mesh.triangles, 20_000, 11);
+    let (hull_to_obj, hull_to_obj_max) =
+        point_to_mesh_distances(&carved.boundary, &mesh.vertices, &mesh.triangles)?;
+    let (obj_to_hull, obj_to_hull_max) = nearest_point_distances(&object_samples, &carved.boundary);
+    let (recon_to_hull, recon_to_hull_max) =
+        nearest_point_distances(&r.surface.points, &carved.boundary);
+    let (hull_to_recon, hull_to_recon_max) =
+        point_to_mesh_distances(&carved.boundary, &r.surface.points, &tri_u32)?;
+
+    // Pictures: the reticulum over a side view at several times (like Fig. 3.10).
+    let mid = nalgebra::center(&lo, &hi);
+    let reach = 1.6 * (hi - lo).norm();
+    let side = vision::look_at(
+        &(mid + grasp_pipeline::grasp_core::Vector3::new(0.7, -0.6, 0.4).normalize() * reach),
+        &mid,
+    )?;
+    let cam = vision::CameraModel::pinhole(
+        grasp_pipeline::grasp_core::Camera::new(525.0, 525.0, 320.0, 240.0, 640, 480, side)
+            .map_err(vision::VisionError::from)?,
+    );
+    let view = vision::render_views(&mesh, &[cam], &params.preshape.scene)?;
+    let picks = 6.min(r.snapshots.len());
+    let mut pictures = Vec::new();
+    for k in 0..picks {
+        let idx = if picks == 1 {
+            0
+        } else {
+            k * (r.snapshots.len() - 1) / (picks - 1)
+        };
+        let (step, pts) = &r.snapshots[idx];
+        let path = args.out.join(format!("reticulum_step_{step:05}.png"));
+        save(
+            &reticulum_picture(&view[0].image, &cam, pts, &r.triangles),
+            &path,
+        )?;
+        pictures.push(
+            path.file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+        );
+    }
+
+    let mm = |m: f64| m * 1e3;
+    let report = serde_json::json!({
+        "object": args.object.display().to_string(),
+        "points": r.info.points,
+        "requested_points": r.info.requested_points,
+        "views": r.preshape.cameras.len(),
+        "iterations": r.info.iterations,
+        "converged": r.info.converged,
+        "reason": r.info.reason,
+        "recon_info": r.info,
+        "wrap_factor": r.wrap_factor,
+        "timing_ms": r.timing_ms,
+        "chamfer_mm": mm(acc.chamfer),
+        "hausdorff_mm": mm(acc.hausdorff),
+        "accuracy_sampling": "recon→object: every reticulum vertex, exact point-to-mesh distance; object→recon: 20000 area-uniform samples of the mesh (seed 7), point-to-mesh distance to the triangulated reticulum; chamfer = mean of the two means, hausdorff = max of the two maxima",
+        "visual_hull": {
+            "voxel_mm": mm(args.hull_voxel),
+            "boundary_voxels": carved.boundary.len(),
+            "hull_vs_object_chamfer_mm": mm(0.5 * (hull_to_obj + obj_to_hull)),
+            "hull_vs_object_hausdorff_mm": mm(hull_to_obj_max.max(obj_to_hull_max)),
+            "recon_vs_hull_chamfer_mm": mm(0.5 * (recon_to_hull + hull_to_recon)),
+            "recon_vs_hull_hausdorff_mm": mm(recon_to_hull_max.max(hull_to_recon_max)),
+            "sampling": "hull boundary = centres of inside voxels with an outside 6-neighbour; hull→object exact point-to-mesh; object→hull and recon↔hull nearest boundary voxel centre (accurate to half a voxel)",
+        },
+        "centroid": [r.preshape.centroid.point.x, r.preshape.centroid.point.y, r.preshape.centroid.point.z],
+        "pictures": pictures,
+    });
+    let text = serde_json::to_string_pretty(&report).expect("serialisable");
+    let path = args.out.join("report.json");
+    std::fs::write(&path, &text).map_err(io_err(&path))?;
+    Ok(text)
+}
+
 fn main() -> ExitCode {
     tracing_subscriber::fmt()
         .with_writer(std::io::stderr)
@@ -236,6 +399,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Hand(args) => hand_command(args),
         Command::Views(args) => views_command(args).map_err(|e| e.to_string()),
+        Command::Reconstruct(args) => reconstruct_command(args).map_err(|e| e.to_string()),
     };
     match result {
         Ok(json) => {

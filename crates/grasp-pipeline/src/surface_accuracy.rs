@@ -8,8 +8,8 @@
 //! BVH-accelerated). Chamfer = the mean of the two directions' mean distances; Hausdorff =
 //! the larger of the two directions' maximum distances.
 
-use grasp_core::parry_bridge::{parry, to_parry_point};
 use grasp_core::Point3;
+use grasp_core::parry_bridge::{parry, to_parry_point};
 use parry::query::PointQuery;
 use parry::shape::TriMesh;
 use rand::{Rng, SeedableRng};
@@ -32,16 +32,30 @@ pub struct SurfaceAccuracy {
 }
 
 fn trimesh(vertices: &[Point3], triangles: &[[u32; 3]]) -> Result<TriMesh, PipelineError> {
-    TriMesh::new(vertices.iter().map(to_parry_point).collect(), triangles.to_vec())
-        .map_err(|e| PipelineError::Accuracy { message: format!("invalid triangle mesh: {e:?}") })
+    TriMesh::new(
+        vertices.iter().map(to_parry_point).collect(),
+        triangles.to_vec(),
+    )
+    .map_err(|e| PipelineError::Accuracy {
+        message: format!("invalid triangle mesh: {e:?}"),
+    })
 }
 
 /// `n` points uniformly distributed by area on a triangle mesh (seeded).
-pub fn sample_surface(vertices: &[Point3], triangles: &[[u32; 3]], n: usize, seed: u64) -> Vec<Point3> {
+pub fn sample_surface(
+    vertices: &[Point3],
+    triangles: &[[u32; 3]],
+    n: usize,
+    seed: u64,
+) -> Vec<Point3> {
     let areas: Vec<f64> = triangles
         .iter()
         .map(|t| {
-            let (a, b, c) = (vertices[t[0] as usize], vertices[t[1] as usize], vertices[t[2] as usize]);
+            let (a, b, c) = (
+                vertices[t[0] as usize],
+                vertices[t[1] as usize],
+                vertices[t[2] as usize],
+            );
             0.5 * (b - a).cross(&(c - a)).norm()
         })
         .collect();
@@ -55,9 +69,15 @@ pub fn sample_surface(vertices: &[Point3], triangles: &[[u32; 3]], n: usize, see
     (0..n)
         .map(|_| {
             let x = rng.random_range(0.0..total.max(f64::MIN_POSITIVE));
-            let k = cumulative.partition_point(|&c| c < x).min(triangles.len() - 1);
+            let k = cumulative
+                .partition_point(|&c| c < x)
+                .min(triangles.len() - 1);
             let t = triangles[k];
-            let (a, b, c) = (vertices[t[0] as usize], vertices[t[1] as usize], vertices[t[2] as usize]);
+            let (a, b, c) = (
+                vertices[t[0] as usize],
+                vertices[t[1] as usize],
+                vertices[t[2] as usize],
+            );
             let (mut u, mut v): (f64, f64) = (rng.random(), rng.random());
             if u + v > 1.0 {
                 u = 1.0 - u;
@@ -66,6 +86,29 @@ pub fn sample_surface(vertices: &[Point3], triangles: &[[u32; 3]], n: usize, see
             a + (b - a) * u + (c - a) * v
         })
         .collect()
+}
+
+/// Mean and maximum exact distance from each of `points` to the triangle mesh
+/// (`vertices`, `triangles`).
+pub fn point_to_mesh_distances(
+    points: &[Point3],
+    vertices: &[Point3],
+    triangles: &[[u32; 3]],
+) -> Result<(f64, f64), PipelineError> {
+    if points.is_empty() || triangles.is_empty() {
+        return Err(PipelineError::Accuracy {
+            message: "no points or no triangles".into(),
+        });
+    }
+    let mesh = trimesh(vertices, triangles)?;
+    let d: Vec<f64> = points
+        .iter()
+        .map(|p| mesh.distance_to_local_point(to_parry_point(p), false))
+        .collect();
+    Ok((
+        d.iter().sum::<f64>() / d.len() as f64,
+        d.iter().copied().fold(0.0, f64::max),
+    ))
 }
 
 /// Distances between a reconstructed surface and a reference mesh (see the module docs).
@@ -77,18 +120,14 @@ pub fn surface_accuracy(
     samples: usize,
 ) -> Result<SurfaceAccuracy, PipelineError> {
     if recon_vertices.is_empty() || reference_triangles.is_empty() || recon_triangles.is_empty() {
-        return Err(PipelineError::Accuracy { message: "both surfaces need triangles".into() });
+        return Err(PipelineError::Accuracy {
+            message: "both surfaces need triangles".into(),
+        });
     }
-    let reference = trimesh(reference_vertices, reference_triangles)?;
-    let recon = trimesh(recon_vertices, recon_triangles)?;
-    let directed = |mesh: &TriMesh, pts: &[Point3]| {
-        let d: Vec<f64> = pts.iter().map(|p| mesh.distance_to_local_point(to_parry_point(p), false)).collect();
-        let mean = d.iter().sum::<f64>() / d.len().max(1) as f64;
-        (mean, d.iter().copied().fold(0.0, f64::max))
-    };
-    let (to_mean, to_max) = directed(&reference, recon_vertices);
-    let samples = sample_surface(reference_vertices, reference_triangles, samples, 7);
-    let (from_mean, from_max) = directed(&recon, &samples);
+    let (to_mean, to_max) =
+        point_to_mesh_distances(recon_vertices, reference_vertices, reference_triangles)?;
+    let samples = sample_surface(reference_vertices, reference_triangles, samples.max(1), 7);
+    let (from_mean, from_max) = point_to_mesh_distances(&samples, recon_vertices, recon_triangles)?;
     Ok(SurfaceAccuracy {
         chamfer: 0.5 * (to_mean + from_mean),
         hausdorff: to_max.max(from_max),
@@ -108,7 +147,11 @@ mod tests {
             let th = std::f64::consts::PI * i as f64 / n as f64;
             for j in 0..2 * n {
                 let ph = std::f64::consts::PI * j as f64 / n as f64;
-                v.push(Point3::new(r * th.sin() * ph.cos(), r * th.sin() * ph.sin(), r * th.cos()));
+                v.push(Point3::new(
+                    r * th.sin() * ph.cos(),
+                    r * th.sin() * ph.sin(),
+                    r * th.cos(),
+                ));
             }
         }
         v.push(Point3::new(0.0, 0.0, -r));

@@ -2,4 +2,5 @@
 //! visual preshape through the real vision path.
 
 mod cli;
+mod reconstruction;
 mod visual_preshape;

@@ -1,0 +1,113 @@
+//! The visual reconstruction (thesis Sec. 3.2–3.3) on a rendered mesh: the visual preshape,
+//! then the elastic reticulum shrinking from the preshaped ellipsoid onto the silhouettes'
+//! visual hull, with its intermediate shapes kept for pictures.
+
+use std::time::Instant;
+
+use grasp_core::{Point3, SurfaceGrid};
+use recon::{Observers, ReconInfo, ReconParams, Reconstruction};
+use serde::Serialize;
+use vision::{SilhouetteHull, TriangleMesh};
+
+use crate::error::PipelineError;
+use crate::visual_preshape::{VisualPreshape, VisualPreshapeParams, visual_preshape};
+
+/// Parameters of [`visual_reconstruction`].
+#[derive(Debug, Clone, Default)]
+pub struct VisualReconstructionParams {
+    /// Everything up to the ellipsoid.
+    pub preshape: VisualPreshapeParams,
+    /// The reticulum and its dynamics (n_s, m, k, b, F_a, ε, caps, snapshot period).
+    pub recon: ReconParams,
+}
+
+/// Wall-clock timings (ms) of the whole job, rendering excluded.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct ReconstructionTimings {
+    /// Silhouettes, bounding boxes, triangulation.
+    pub vision: f64,
+    /// Halfspaces, polyhedron, moments, ellipsoid, enlargement.
+    pub preshape: f64,
+    /// Building the hull oracle and running the reticulum to equilibrium.
+    pub recon: f64,
+    /// vision + preshape + recon.
+    pub total: f64,
+}
+
+/// Everything the visual reconstruction produced.
+pub struct VisualReconstruction {
+    /// The preshape stage's results (cameras, views, silhouettes, centroid, ellipsoid).
+    pub preshape: VisualPreshape,
+    /// The silhouettes' visual hull.
+    pub hull: SilhouetteHull,
+    /// The reconstruction's info (iterations, convergence, reason).
+    pub info: ReconInfo,
+    /// Extra scaling of the preshaped ellipsoid so that the reticulum starts outside the hull
+    /// (1 when the preshape already wrapped it).
+    pub wrap_factor: f64,
+    /// The final surface (points, outward normals, neighbours).
+    pub surface: SurfaceGrid,
+    /// Its triangulation (indices into `surface.points`, outward).
+    pub triangles: Vec<[usize; 3]>,
+    /// Intermediate shapes: (step, points), every `recon.snapshot_every` steps.
+    pub snapshots: Vec<(usize, Vec<Point3>)>,
+    /// Timings.
+    pub timing_ms: ReconstructionTimings,
+}
+
+/// Runs the visual preshape on `mesh` (table at `z = table_height`) and the reconstruction.
+pub fn visual_reconstruction(
+    mesh: &TriangleMesh,
+    table_height: f64,
+    params: &VisualReconstructionParams,
+) -> Result<VisualReconstruction, PipelineError> {
+    let pre = visual_preshape(mesh, table_height, &params.preshape)?;
+    let t0 = Instant::now();
+    let hull = SilhouetteHull::new(&pre.cameras, &pre.silhouettes)?;
+    // The silhouette criterion of the preshape keeps every silhouette inside the ellipsoid's
+    // outlines, which does not guarantee that the ellipsoid contains the visual hull (a cone
+    // intersection): grow it by 5 % steps until no reticulum point starts inside the hull.
+    let mut ellipsoid = pre.preshape.ellipsoid;
+    let mut wrap_factor = 1.0;
+    let mut recon = loop {
+        match Reconstruction::new(&ellipsoid, pre.centroid.point, &hull, params.recon.clone()) {
+            Err(recon::ReconError::EllipsoidNotWrapping { .. }) if wrap_factor < 2.0 => {
+                wrap_factor *= 1.05;
+                ellipsoid = pre
+                    .preshape
+                    .ellipsoid
+                    .scaled(wrap_factor)
+                    .map_err(vision::VisionError::from)?;
+            }
+            other => break other?,
+        }
+    };
+    let mut snapshots: Vec<(usize, Vec<Point3>)> = vec![(0, recon.positions().to_vec())];
+    let mut keep = |grid: &SurfaceGrid, step: usize| snapshots.push((step, grid.points.clone()));
+    let info = recon.run(
+        &hull,
+        Observers {
+            slot: None,
+            callback: Some(&mut keep),
+        },
+    );
+    let surface = recon.surface_grid();
+    let triangles = recon.reticulum().triangles();
+    let recon_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let timing_ms = ReconstructionTimings {
+        vision: pre.timing_ms.vision,
+        preshape: pre.timing_ms.preshape,
+        recon: recon_ms,
+        total: pre.timing_ms.total + recon_ms,
+    };
+    Ok(VisualReconstruction {
+        preshape: pre,
+        hull,
+        info,
+        wrap_factor,
+        surface,
+        triangles,
+        snapshots,
+        timing_ms,
+    })
+}
