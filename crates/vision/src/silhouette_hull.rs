@@ -21,7 +21,10 @@ use crate::silhouette::Silhouette;
 struct HullView {
     camera: CameraModel,
     world_to_camera: grasp_core::Pose,
-    inside: Vec<bool>,
+    /// `K [R | t]` rows for an undistorted camera: `u = r0·x̃ / r2·x̃`, `v = r1·x̃ / r2·x̃`.
+    projection: Option<[[f64; 4]; 3]>,
+    /// Silhouette pixels as a packed bitset (row-major): 13 views at 640×480 fit in L2.
+    inside: Vec<u64>,
     signed_px: Option<Vec<f32>>,
 }
 
@@ -70,11 +73,31 @@ impl SilhouetteHull {
                     found_height: h,
                 });
             }
-            let inside: Vec<bool> = s.mask.as_raw().iter().map(|&p| p != 0).collect();
+            let raw = s.mask.as_raw();
+            let mut inside = vec![0u64; raw.len().div_ceil(64)];
+            for (i, &p) in raw.iter().enumerate() {
+                if p != 0 {
+                    inside[i / 64] |= 1 << (i % 64);
+                }
+            }
             let signed_px = sdf.then(|| signed_distance_px(&s.mask));
+            let world_to_camera = camera.pinhole.pose.inverse();
+            // For an undistorted camera, fold K, R and t into one 3×4 matrix.
+            let projection = matches!(camera.distortion, crate::Distortion::None).then(|| {
+                let r = world_to_camera.rotation.to_rotation_matrix();
+                let t = world_to_camera.translation.vector;
+                let k = &camera.pinhole;
+                let row = |i: usize| [r[(i, 0)], r[(i, 1)], r[(i, 2)], t[i]];
+                let (r0, r1, r2) = (row(0), row(1), row(2));
+                let comb = |a: &[f64; 4], fa: f64, fb: f64| {
+                    std::array::from_fn(|j| a[j] * fa + r2[j] * fb)
+                };
+                [comb(&r0, k.fx, k.cx), comb(&r1, k.fy, k.cy), r2]
+            });
             views.push(HullView {
                 camera: *camera,
-                world_to_camera: camera.pinhole.pose.inverse(),
+                world_to_camera,
+                projection,
                 inside,
                 signed_px,
             });
@@ -94,8 +117,25 @@ impl SilhouetteHull {
 
     #[inline]
     fn pixel(view: &HullView, p: &Point3) -> Option<(usize, f64)> {
-        let pc = view.world_to_camera * p;
-        let (u, v) = view.camera.project_camera_frame(&pc)?;
+        let (u, v, z) = match &view.projection {
+            Some([a, b, c]) => {
+                let z = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
+                if z <= 0.0 {
+                    return None;
+                }
+                let iz = 1.0 / z;
+                (
+                    (a[0] * p.x + a[1] * p.y + a[2] * p.z + a[3]) * iz,
+                    (b[0] * p.x + b[1] * p.y + b[2] * p.z + b[3]) * iz,
+                    z,
+                )
+            }
+            None => {
+                let pc = view.world_to_camera * p;
+                let (u, v) = view.camera.project_camera_frame(&pc)?;
+                (u, v, pc.z)
+            }
+        };
         let (w, h) = (
             view.camera.pinhole.width as f64,
             view.camera.pinhole.height as f64,
@@ -105,7 +145,7 @@ impl SilhouetteHull {
         }
         Some((
             v as usize * view.camera.pinhole.width as usize + u as usize,
-            pc.z,
+            z,
         ))
     }
 }
@@ -135,9 +175,9 @@ fn signed_distance_px(mask: &GrayImage) -> Vec<f32> {
 
 impl VisualHull for SilhouetteHull {
     fn contains(&self, point: &Point3) -> bool {
-        self.views
-            .iter()
-            .all(|v| Self::pixel(v, point).is_some_and(|(i, _)| v.inside[i]))
+        self.views.iter().all(|v| {
+            Self::pixel(v, point).is_some_and(|(i, _)| v.inside[i / 64] >> (i % 64) & 1 == 1)
+        })
     }
 
     fn contains_batch(&self, points: &[Point3], inside: &mut [bool]) {
@@ -147,7 +187,8 @@ impl VisualHull for SilhouetteHull {
         for v in &self.views {
             for (p, out) in points.iter().zip(inside.iter_mut()) {
                 if *out {
-                    *out = Self::pixel(v, p).is_some_and(|(i, _)| v.inside[i]);
+                    *out = Self::pixel(v, p)
+                        .is_some_and(|(i, _)| v.inside[i / 64] >> (i % 64) & 1 == 1);
                 }
             }
         }
