@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use criterion::{Criterion, criterion_group, criterion_main};
 use grasp_pipeline::recon::{self, Observers, ReconParams, Reconstruction, Reticulum};
 use grasp_pipeline::vision::{SilhouetteHull, TriangleMesh};
-use grasp_pipeline::{VisualPreshapeParams, visual_preshape};
+use grasp_pipeline::{VisualPreshapeParams, visual_preshape, wrapped_reconstruction};
 
 fn bench(c: &mut Criterion) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -20,10 +20,10 @@ fn bench(c: &mut Criterion) {
     let hull = SilhouetteHull::new(&pre.cameras, &pre.silhouettes).unwrap();
     // The same wrapping the pipeline applies.
     let params = ReconParams::default();
-    let mut ellipsoid = pre.preshape.ellipsoid;
-    while Reconstruction::new(&ellipsoid, pre.centroid.point, &hull, params.clone()).is_err() {
-        ellipsoid = ellipsoid.scaled(1.05).unwrap();
-    }
+    let (_, factor) =
+        wrapped_reconstruction(&pre.preshape.ellipsoid, pre.centroid.point, &hull, &params)
+            .unwrap();
+    let ellipsoid = pre.preshape.ellipsoid.scaled(factor).unwrap();
     let centroid = pre.centroid.point;
     let mut g = c.benchmark_group("recon_ycb_bottle_13_views_ns1500");
     g.bench_function("reticulum_to_equilibrium", |b| {

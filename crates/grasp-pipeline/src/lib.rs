@@ -41,6 +41,7 @@ pub use visual_preshape::{
 };
 pub use visual_reconstruction::{
     ReconstructionTimings, VisualReconstruction, VisualReconstructionParams, visual_reconstruction,
+    wrapped_reconstruction,
 };
 
 /// The stage crates, re-exported by the facade (the only crate allowed to).

@@ -13,7 +13,7 @@ use grasp_pipeline::{
     HandReport, PipelineError, ViewSummary, VisualPreshapeParams, VisualReconstructionParams,
     carve_hull, ellipsoid_overlay, fraction_inside, nearest_point_distances,
     point_to_mesh_distances, reticulum_picture, sample_surface, silhouette_picture,
-    surface_accuracy, visual_preshape, visual_reconstruction,
+    visual_preshape, visual_reconstruction,
 };
 
 /// floatgrasp: visual grasp planning and manipulation with a multi-fingered hand.
@@ -293,18 +293,8 @@ fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> 
     )?;
 
     // Accuracy against the object, and the carved visual hull as the silhouettes' best.
-    let tri_u32: Vec<[u32; 3]> = r
-        .triangles
-        .iter()
-        .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
-        .collect();
-    let acc = surface_accuracy(
-        &r.surface.points,
-        &tri_u32,
-        &mesh.vertices,
-        &mesh.triangles,
-        20_000,
-    )?;
+    let tri_u32 = r.triangles_u32();
+    let acc = r.accuracy_against(&mesh, 20_000)?;
     let margin = (hi - lo).norm() * 0.25;
     let pad = grasp_pipeline::grasp_core::Vector3::repeat(margin);
     let carved = carve_hull(

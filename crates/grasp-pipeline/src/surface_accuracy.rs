@@ -141,35 +141,8 @@ mod tests {
     use super::*;
 
     fn sphere(r: f64, n: usize) -> (Vec<Point3>, Vec<[u32; 3]>) {
-        // An icosphere-free UV sphere: stacks × slices.
-        let mut v = vec![Point3::new(0.0, 0.0, r)];
-        for i in 1..n {
-            let th = std::f64::consts::PI * i as f64 / n as f64;
-            for j in 0..2 * n {
-                let ph = std::f64::consts::PI * j as f64 / n as f64;
-                v.push(Point3::new(
-                    r * th.sin() * ph.cos(),
-                    r * th.sin() * ph.sin(),
-                    r * th.cos(),
-                ));
-            }
-        }
-        v.push(Point3::new(0.0, 0.0, -r));
-        let m = 2 * n;
-        let ring = |i: usize, j: usize| (1 + (i - 1) * m + j % m) as u32;
-        let s = (v.len() - 1) as u32;
-        let mut t = Vec::new();
-        for j in 0..m {
-            t.push([0, ring(1, j), ring(1, j + 1)]);
-            t.push([s, ring(n - 1, j + 1), ring(n - 1, j)]);
-        }
-        for i in 1..n - 1 {
-            for j in 0..m {
-                t.push([ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)]);
-                t.push([ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)]);
-            }
-        }
-        (v, t)
+        let m = vision::TriangleMesh::uv_sphere(Point3::origin(), r, n, 2 * n);
+        (m.vertices, m.triangles)
     }
 
     #[test]

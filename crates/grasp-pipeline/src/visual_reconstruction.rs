@@ -4,12 +4,13 @@
 
 use std::time::Instant;
 
-use grasp_core::{Point3, SurfaceGrid};
+use grasp_core::{Ellipsoid, Point3, SurfaceGrid, VisualHull};
 use recon::{Observers, ReconInfo, ReconParams, Reconstruction};
 use serde::Serialize;
 use vision::{SilhouetteHull, TriangleMesh};
 
 use crate::error::PipelineError;
+use crate::surface_accuracy::{SurfaceAccuracy, surface_accuracy};
 use crate::visual_preshape::{VisualPreshape, VisualPreshapeParams, visual_preshape};
 
 /// Parameters of [`visual_reconstruction`].
@@ -55,6 +56,54 @@ pub struct VisualReconstruction {
     pub timing_ms: ReconstructionTimings,
 }
 
+/// The reconstruction started on `ellipsoid` grown by 5 % steps (up to ×2) until no reticulum
+/// point starts inside `hull`: the preshape's silhouette criterion keeps every silhouette
+/// inside the ellipsoid's outlines, which does not guarantee that the ellipsoid contains the
+/// visual hull (an intersection of cones). Returns the reconstruction and the factor used.
+pub fn wrapped_reconstruction(
+    ellipsoid: &Ellipsoid,
+    centroid: Point3,
+    hull: &dyn VisualHull,
+    params: &ReconParams,
+) -> Result<(Reconstruction, f64), PipelineError> {
+    let mut factor = 1.0;
+    loop {
+        let e = ellipsoid
+            .scaled(factor)
+            .map_err(vision::VisionError::from)?;
+        match Reconstruction::new(&e, centroid, hull, params.clone()) {
+            Err(recon::ReconError::EllipsoidNotWrapping { .. }) if factor < 2.0 => factor *= 1.05,
+            other => return Ok((other?, factor)),
+        }
+    }
+}
+
+impl VisualReconstruction {
+    /// Chamfer and Hausdorff distances of the final surface against a reference mesh (see
+    /// [`surface_accuracy`] for the sampling).
+    pub fn accuracy_against(
+        &self,
+        mesh: &TriangleMesh,
+        samples: usize,
+    ) -> Result<SurfaceAccuracy, PipelineError> {
+        surface_accuracy(
+            &self.surface.points,
+            &self.triangles_u32(),
+            &mesh.vertices,
+            &mesh.triangles,
+            samples,
+        )
+    }
+
+    /// The triangulation with `u32` indices (as meshes store them).
+    pub fn triangles_u32(&self) -> Vec<[u32; 3]> {
+        self.triangles
+            .iter()
+            .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
+            .collect()
+    }
+}
+
 /// Runs the visual preshape on `mesh` (table at `z = table_height`) and the reconstruction.
 pub fn visual_reconstruction(
     mesh: &TriangleMesh,
@@ -64,24 +113,12 @@ pub fn visual_reconstruction(
     let pre = visual_preshape(mesh, table_height, &params.preshape)?;
     let t0 = Instant::now();
     let hull = SilhouetteHull::new(&pre.cameras, &pre.silhouettes)?;
-    // The silhouette criterion of the preshape keeps every silhouette inside the ellipsoid's
-    // outlines, which does not guarantee that the ellipsoid contains the visual hull (a cone
-    // intersection): grow it by 5 % steps until no reticulum point starts inside the hull.
-    let mut ellipsoid = pre.preshape.ellipsoid;
-    let mut wrap_factor = 1.0;
-    let mut recon = loop {
-        match Reconstruction::new(&ellipsoid, pre.centroid.point, &hull, params.recon.clone()) {
-            Err(recon::ReconError::EllipsoidNotWrapping { .. }) if wrap_factor < 2.0 => {
-                wrap_factor *= 1.05;
-                ellipsoid = pre
-                    .preshape
-                    .ellipsoid
-                    .scaled(wrap_factor)
-                    .map_err(vision::VisionError::from)?;
-            }
-            other => break other?,
-        }
-    };
+    let (mut recon, wrap_factor) = wrapped_reconstruction(
+        &pre.preshape.ellipsoid,
+        pre.centroid.point,
+        &hull,
+        &params.recon,
+    )?;
     let mut snapshots: Vec<(usize, Vec<Point3>)> = vec![(0, recon.positions().to_vec())];
     let mut keep = |grid: &SurfaceGrid, step: usize| snapshots.push((step, grid.points.clone()));
     let info = recon.run(

@@ -7,7 +7,7 @@ use std::process::Command;
 
 use grasp_pipeline::grasp_core::Point3;
 use grasp_pipeline::vision::TriangleMesh;
-use grasp_pipeline::{VisualReconstructionParams, surface_accuracy, visual_reconstruction};
+use grasp_pipeline::{VisualReconstructionParams, visual_reconstruction};
 use serde_json::Value;
 
 fn fixture(rel: &str) -> PathBuf {
@@ -19,19 +19,7 @@ fn fixture(rel: &str) -> PathBuf {
 fn chamfer_mm(mesh: &TriangleMesh) -> (f64, bool) {
     let (lo, _) = mesh.bounds();
     let r = visual_reconstruction(mesh, lo.z, &VisualReconstructionParams::default()).unwrap();
-    let tris: Vec<[u32; 3]> = r
-        .triangles
-        .iter()
-        .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
-        .collect();
-    let acc = surface_accuracy(
-        &r.surface.points,
-        &tris,
-        &mesh.vertices,
-        &mesh.triangles,
-        10_000,
-    )
-    .unwrap();
+    let acc = r.accuracy_against(mesh, 10_000).unwrap();
     (acc.chamfer * 1e3, r.info.converged)
 }
 
