@@ -185,10 +185,43 @@ impl VisualHull for SilhouetteHull {
             *out = true;
         }
         for v in &self.views {
-            for (p, out) in points.iter().zip(inside.iter_mut()) {
-                if *out {
-                    *out = Self::pixel(v, p)
-                        .is_some_and(|(i, _)| v.inside[i / 64] >> (i % 64) & 1 == 1);
+            let bit = |i: usize| v.inside[i / 64] >> (i % 64) & 1 == 1;
+            match &v.projection {
+                // The hot path of the reconstruction: one 3×4 product per point and view.
+                Some([a, b, c]) => {
+                    let (w, h) = (
+                        f64::from(v.camera.pinhole.width),
+                        f64::from(v.camera.pinhole.height),
+                    );
+                    let stride = v.camera.pinhole.width as usize;
+                    let rows = v.camera.pinhole.height as usize;
+                    for (p, out) in points.iter().zip(inside.iter_mut()) {
+                        if !*out {
+                            continue;
+                        }
+                        let z = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
+                        let x = a[0] * p.x + a[1] * p.y + a[2] * p.z + a[3];
+                        let y = b[0] * p.x + b[1] * p.y + b[2] * p.z + b[3];
+                        // In front, and inside the image, tested without dividing.
+                        if !(z > 0.0 && x >= 0.0 && y >= 0.0 && x < w * z && y < h * z) {
+                            *out = false;
+                            continue;
+                        }
+                        let iz = 1.0 / z;
+                        // (rounding could land exactly on the far edge: clamp)
+                        let (u, vv) = (
+                            ((x * iz) as usize).min(stride - 1),
+                            ((y * iz) as usize).min(rows - 1),
+                        );
+                        *out = bit(vv * stride + u);
+                    }
+                }
+                None => {
+                    for (p, out) in points.iter().zip(inside.iter_mut()) {
+                        if *out {
+                            *out = Self::pixel(v, p).is_some_and(|(i, _)| bit(i));
+                        }
+                    }
                 }
             }
         }

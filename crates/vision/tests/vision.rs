@@ -632,3 +632,47 @@ fn the_signed_distance_of_a_sphere_hull_is_metric() {
         "no field without with_signed_distance"
     );
 }
+
+#[test]
+fn the_hulls_fast_projection_agrees_with_the_general_camera_model() {
+    // Zero radial-tangential coefficients take the general (distortion-aware) path; the
+    // undistorted cameras take the folded 3×4 projection. Both must classify alike.
+    let c = Point3::new(0.0, 0.0, 0.05);
+    let cameras = cameras_around(&c, &StationParams::default());
+    let general: Vec<CameraModel> = cameras
+        .iter()
+        .map(|cam| CameraModel {
+            distortion: Distortion::RadialTangential {
+                k1: 0.0,
+                k2: 0.0,
+                p1: 0.0,
+                p2: 0.0,
+                k3: 0.0,
+            },
+            ..*cam
+        })
+        .collect();
+    let mesh = TriangleMesh::cuboid(c, Vector3::new(0.04, 0.025, 0.05));
+    let sils = segment_all(&render_views(&mesh, &cameras, &SceneParams::default()).unwrap());
+    let fast = SilhouetteHull::new(&cameras, &sils).unwrap();
+    let slow = SilhouetteHull::new(&general, &sils).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let pts: Vec<Point3> = (0..20_000)
+        .map(|_| {
+            c + Vector3::new(
+                rng.random_range(-0.08..0.08),
+                rng.random_range(-0.08..0.08),
+                rng.random_range(-0.08..0.08),
+            )
+        })
+        .collect();
+    let (mut a, mut b) = (vec![false; pts.len()], vec![false; pts.len()]);
+    fast.contains_batch(&pts, &mut a);
+    slow.contains_batch(&pts, &mut b);
+    let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+    assert!(
+        differ <= 2,
+        "{differ} of 20000 points classified differently (rounding on pixel edges only)"
+    );
+    assert!(a.iter().filter(|x| **x).count() > 2000);
+}
