@@ -85,10 +85,15 @@ pub fn carve_hull(
 }
 
 /// Mean and maximum distance from each of `from` to its nearest point of `to` (brute force,
-/// data-parallel; deterministic).
-pub fn nearest_point_distances(from: &[Point3], to: &[Point3]) -> (f64, f64) {
+/// data-parallel; deterministic). Errors when either set is empty.
+pub fn nearest_point_distances(
+    from: &[Point3],
+    to: &[Point3],
+) -> Result<(f64, f64), PipelineError> {
     if from.is_empty() || to.is_empty() {
-        return (f64::NAN, f64::NAN);
+        return Err(PipelineError::Accuracy {
+            message: "nearest-point distances need two non-empty point sets".into(),
+        });
     }
     let d: Vec<f64> = from
         .par_iter()
@@ -99,10 +104,10 @@ pub fn nearest_point_distances(from: &[Point3], to: &[Point3]) -> (f64, f64) {
                 .sqrt()
         })
         .collect();
-    (
+    Ok((
         d.iter().sum::<f64>() / d.len() as f64,
         d.iter().copied().fold(0.0, f64::max),
-    )
+    ))
 }
 
 #[cfg(test)]
@@ -132,7 +137,9 @@ mod tests {
         }
         let vol = c.inside_voxels as f64 * 0.002f64.powi(3);
         assert!((vol / (4.0 / 3.0 * std::f64::consts::PI * 0.05f64.powi(3)) - 1.0).abs() < 0.05);
-        let (mean, max) = nearest_point_distances(&[Point3::new(0.0, 0.0, 0.07)], &c.boundary);
+        let (mean, max) =
+            nearest_point_distances(&[Point3::new(0.0, 0.0, 0.07)], &c.boundary).unwrap();
+        assert!(nearest_point_distances(&[], &c.boundary).is_err());
         assert!((mean - 0.02).abs() < 0.003 && mean == max);
         assert!(
             carve_hull(

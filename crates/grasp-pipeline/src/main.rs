@@ -306,9 +306,10 @@ fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> 
     let object_samples = sample_surface(&mesh.vertices, &mesh.triangles, 20_000, 11);
     let (hull_to_obj, hull_to_obj_max) =
         point_to_mesh_distances(&carved.boundary, &mesh.vertices, &mesh.triangles)?;
-    let (obj_to_hull, obj_to_hull_max) = nearest_point_distances(&object_samples, &carved.boundary);
+    let (obj_to_hull, obj_to_hull_max) =
+        nearest_point_distances(&object_samples, &carved.boundary)?;
     let (recon_to_hull, recon_to_hull_max) =
-        nearest_point_distances(&r.surface.points, &carved.boundary);
+        nearest_point_distances(&r.surface.points, &carved.boundary)?;
     let (hull_to_recon, hull_to_recon_max) =
         point_to_mesh_distances(&carved.boundary, &r.surface.points, &tri_u32)?;
 

@@ -65,10 +65,13 @@ pub fn sample_surface(
         total += a;
         cumulative.push(total);
     }
+    if triangles.is_empty() || total.is_nan() || total <= 0.0 {
+        return Vec::new();
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..n)
         .map(|_| {
-            let x = rng.random_range(0.0..total.max(f64::MIN_POSITIVE));
+            let x = rng.random_range(0.0..total);
             let k = cumulative
                 .partition_point(|&c| c < x)
                 .min(triangles.len() - 1);
@@ -159,5 +162,6 @@ mod tests {
         assert_eq!(s1, sample_surface(&a, &ta, 100, 3));
         assert!(s1.iter().all(|p| (p.coords.norm() - 0.05).abs() < 3e-4));
         assert!(surface_accuracy(&[], &[], &a, &ta, 10).is_err());
+        assert!(sample_surface(&a, &[], 10, 1).is_empty());
     }
 }
