@@ -1,7 +1,9 @@
 //! `cargo test` enforces the architecture invariants, and the checks themselves catch
 //! violations.
 
-use xtask::tidy::{DependencyGraph, check_all, check_dependencies, check_source, workspace_root};
+use xtask::tidy::{
+    ALLOWED, DependencyGraph, check_all, check_dependencies, check_source, workspace_root,
+};
 
 #[test]
 fn the_workspace_keeps_its_architecture_invariants() {
@@ -20,18 +22,8 @@ fn the_workspace_keeps_its_architecture_invariants() {
 #[test]
 fn every_crate_of_the_design_exists() {
     let root = workspace_root();
-    for name in [
-        "grasp-core",
-        "hand-model",
-        "vision",
-        "preshape",
-        "recon",
-        "grasp-quality",
-        "grasp-planner",
-        "contact-kinematics",
-        "clik",
-        "grasp-pipeline",
-    ] {
+    // Every crate of the architecture's map (design.md §2) but xtask lives under crates/.
+    for name in ALLOWED.iter().map(|(k, _)| *k).filter(|k| *k != "xtask") {
         assert!(
             root.join("crates").join(name).join("Cargo.toml").is_file(),
             "{name}"

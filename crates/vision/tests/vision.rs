@@ -466,17 +466,15 @@ fn detection_centres_the_top_camera_over_the_object() {
     let mesh = TriangleMesh::uv_sphere(obj, 0.05, 32, 64);
     let top = vision::look_at(&Point3::new(0.0, 0.0, 0.5), &Point3::new(0.0, 0.0, 0.0)).unwrap();
     let cam = CameraModel::pinhole(Camera::new(525.0, 525.0, 320.0, 240.0, 640, 480, top).unwrap());
-    let views = render_views(
-        &mesh,
-        &[cam],
-        &SceneParams {
+    let detect = |cam: &CameraModel| {
+        let scene = SceneParams {
             shadow: Shadow::None,
             ..SceneParams::default()
-        },
-    )
-    .unwrap();
-    let d =
-        vision::detect_object(&views[0].image, &cam, 0.0, &SilhouetteParams::default()).unwrap();
+        };
+        let views = render_views(&mesh, std::slice::from_ref(cam), &scene).unwrap();
+        vision::detect_object(&views[0].image, cam, 0.0, &SilhouetteParams::default()).unwrap()
+    };
+    let d = detect(&cam);
     // Off-axis, the ray through the blob centroid meets the table beyond the object (the
     // parallax of its 5 cm height, plus the perspective shift of the silhouette centroid).
     let first_error = (d.table_point.coords.xy() - obj.coords.xy()).norm();
@@ -486,17 +484,7 @@ fn detection_centres_the_top_camera_over_the_object() {
     assert!((centred.translation.vector.xy() - d.table_point.coords.xy()).norm() < 1e-15);
     assert_eq!(centred.translation.z, 0.5);
     let cam2 = cam.with_pose(centred);
-    let views = render_views(
-        &mesh,
-        &[cam2],
-        &SceneParams {
-            shadow: Shadow::None,
-            ..SceneParams::default()
-        },
-    )
-    .unwrap();
-    let d2 =
-        vision::detect_object(&views[0].image, &cam2, 0.0, &SilhouetteParams::default()).unwrap();
+    let d2 = detect(&cam2);
     let second_error = (d2.table_point.coords.xy() - obj.coords.xy()).norm();
     assert!(
         second_error < 1e-3 && second_error < first_error / 5.0,
