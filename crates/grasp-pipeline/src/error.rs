@@ -45,4 +45,43 @@ pub enum PipelineError {
         /// What the parser said.
         message: String,
     },
+    /// A stage of a threaded run failed (the first failure of the run; see
+    /// [`StageRunner`](crate::StageRunner)).
+    #[error("{stage} stage: {source}")]
+    Stage {
+        /// The stage that failed.
+        stage: crate::Stage,
+        /// Its error.
+        #[source]
+        source: Box<PipelineError>,
+    },
+    /// A stage of a threaded run panicked.
+    #[error("{stage} stage panicked: {message}")]
+    StagePanicked {
+        /// The stage that panicked.
+        stage: crate::Stage,
+        /// The panic message.
+        message: String,
+    },
+    /// A stage's thread could not be started.
+    #[error("{stage} stage: cannot spawn its thread: {source}")]
+    StageSpawn {
+        /// The stage.
+        stage: crate::Stage,
+        /// The OS error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The run was cancelled (by the user, or because another stage failed).
+    #[error("the run was cancelled")]
+    Cancelled,
+    /// A neighbouring stage closed its end of a channel while this one still sent to it.
+    #[error("a downstream stage hung up")]
+    Disconnected,
+    /// A set of stages that cannot run (none, or one stage twice).
+    #[error("invalid pipeline: {message}")]
+    InvalidPipeline {
+        /// What is wrong.
+        message: String,
+    },
 }

@@ -7,8 +7,11 @@
 //!
 //! Today it serves `grasp hand` (the JSON report of a hand's fingers, joints, limits,
 //! fingertip poses and Jacobians, design.md §4) and `grasp views` (the visual preshape of
-//! Sec. 3.2 on a rendered mesh: [`visual_preshape`]). The threaded pipeline arrives with its
-//! issue.
+//! Sec. 3.2 on a rendered mesh: [`visual_preshape`]). The threaded machinery of the parallel
+//! approach (Sec. 3.1) is in place: a [`StageRunner`] puts each [`Stage`] on its own thread
+//! over bounded channels, with a shared [`Cancellation`], first-failure reporting by stage
+//! name and [`StageTimings`]; [`snapshot_link`] connects recon and planner free-running or
+//! lock-step.
 //!
 //! ```
 //! use grasp_pipeline::{HandReport, hand_model::{Hand, HandOptions}};
@@ -18,26 +21,39 @@
 //! assert_eq!(report.fingers[1].jacobian.len(), 6); // six rows: linear then angular
 //! ```
 
+mod cancellation;
 mod error;
 mod hand_report;
 mod hull_carving;
 mod preshape_pictures;
 mod reconstruction_pictures;
+mod snapshot_feed;
+mod stage;
+mod stage_runner;
+mod stage_timings;
 mod surface_accuracy;
 mod visual_preshape;
 mod visual_reconstruction;
 
+pub use cancellation::Cancellation;
 pub use error::PipelineError;
 pub use hand_report::{FingerReport, HandReport};
 pub use hull_carving::{CarvedHull, carve_hull, nearest_point_distances};
 pub use preshape_pictures::{ellipsoid_overlay, silhouette_picture};
 pub use reconstruction_pictures::reticulum_picture;
+pub use snapshot_feed::{
+    FeedMode, FeedPoll, FeedStats, SnapshotFeed, SnapshotPublisher, snapshot_link,
+};
+pub use stage::Stage;
+pub use stage_runner::{Receiver, RunInfo, Sender, StageContext, StageRunner, stage_channel};
+pub use stage_timings::{StageSpan, StageTimings};
 pub use surface_accuracy::{
     SurfaceAccuracy, point_to_mesh_distances, sample_surface, surface_accuracy,
 };
 pub use visual_preshape::{
-    CameraIntrinsics, PreshapeTimings, ViewSummary, VisualPreshape, VisualPreshapeParams,
-    fraction_inside, preshape_from_silhouettes, visual_preshape,
+    Acquisition, CameraIntrinsics, PreshapeTimings, ViewSummary, VisualPreshape,
+    VisualPreshapeParams, acquire_views, fraction_inside, preshape_from_silhouettes, segment_views,
+    visual_preshape,
 };
 pub use visual_reconstruction::{
     ReconstructionTimings, VisualReconstruction, VisualReconstructionParams, visual_reconstruction,

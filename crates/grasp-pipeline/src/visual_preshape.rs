@@ -137,19 +137,30 @@ fn camera_at(
     ))
 }
 
-/// Runs the visual preshape on a synthetic scene: `mesh` in `world` on a table at `z =
-/// table_height`, seen by the eye-in-hand camera.
-///
-/// 1. A top view from `detection_height` above the world origin finds the object (blob
-///    analysis); the camera is centred over the blob (Sec. 3.2) and the stations are laid
-///    around the table point raised by `aim_height`.
-/// 2. The stations' views are rendered, segmented and their centroid rays triangulated.
-/// 3. The preshape: planes, polyhedron, moments, ellipsoid, enlargement.
-pub fn visual_preshape(
+/// The acquisition of a synthetic scene: where detection put the object, the station
+/// cameras, and their rendered views.
+#[derive(Debug, Clone)]
+pub struct Acquisition {
+    /// The acquisition cameras.
+    pub cameras: Vec<CameraModel>,
+    /// Their rendered views.
+    pub views: Vec<RenderedView>,
+    /// Where detection put the object on the table.
+    pub detected_table_point: Point3,
+    /// Rendering time (ms; not part of the vision budget).
+    pub render_ms: f64,
+}
+
+/// Detection and acquisition on a synthetic scene: `mesh` in `world` on a table at `z =
+/// table_height`, seen by the eye-in-hand camera. A top view from `detection_height` above
+/// the world origin finds the object (blob analysis); the camera is centred over the blob
+/// (Sec. 3.2), the stations are laid around the table point raised by `aim_height`, and
+/// their views are rendered.
+pub fn acquire_views(
     mesh: &TriangleMesh,
     table_height: f64,
     params: &VisualPreshapeParams,
-) -> Result<VisualPreshape, PipelineError> {
+) -> Result<Acquisition, PipelineError> {
     let mut scene = params.scene;
     if let Shadow::OnPlane { darkening, .. } = scene.shadow {
         scene.shadow = Shadow::OnPlane {
@@ -175,12 +186,23 @@ pub fn visual_preshape(
         .iter()
         .map(|s| camera_at(&params.camera, s.camera_pose))
         .collect::<Result<Vec<_>, _>>()?;
-
     let t0 = Instant::now();
     let views = vision::render_views(mesh, &cameras, &scene)?;
-    let render = t0.elapsed().as_secs_f64() * 1e3;
+    Ok(Acquisition {
+        cameras,
+        views,
+        detected_table_point: detection.table_point,
+        render_ms: t0.elapsed().as_secs_f64() * 1e3,
+    })
+}
 
-    let t1 = Instant::now();
+/// The vision stage (Sec. 3.2.2): silhouettes of the views and the least-squares centre of
+/// their centroid rays.
+pub fn segment_views(
+    cameras: &[CameraModel],
+    views: &[RenderedView],
+    params: &VisualPreshapeParams,
+) -> Result<(Vec<Silhouette>, Triangulation), PipelineError> {
     let silhouettes = views
         .iter()
         .enumerate()
@@ -192,21 +214,33 @@ pub fn visual_preshape(
         .map(|(c, s)| vision::centroid_ray(c, s))
         .collect();
     let centroid = vision::triangulate_rays(&rays)?;
+    Ok((silhouettes, centroid))
+}
+
+/// Runs the visual preshape on a synthetic scene: [`acquire_views`], then
+/// [`segment_views`] and [`preshape_from_silhouettes`] (the planes, polyhedron, moments,
+/// ellipsoid, enlargement).
+pub fn visual_preshape(
+    mesh: &TriangleMesh,
+    table_height: f64,
+    params: &VisualPreshapeParams,
+) -> Result<VisualPreshape, PipelineError> {
+    let acq = acquire_views(mesh, table_height, params)?;
+    let t1 = Instant::now();
+    let (silhouettes, centroid) = segment_views(&acq.cameras, &acq.views, params)?;
     let vision_ms = t1.elapsed().as_secs_f64() * 1e3;
-
     let t2 = Instant::now();
-    let preshape = preshape_from_silhouettes(&cameras, &silhouettes, params)?;
+    let preshape = preshape_from_silhouettes(&acq.cameras, &silhouettes, params)?;
     let preshape_ms = t2.elapsed().as_secs_f64() * 1e3;
-
     Ok(VisualPreshape {
-        cameras,
-        views,
+        cameras: acq.cameras,
+        views: acq.views,
         silhouettes,
         centroid,
-        detected_table_point: detection.table_point,
+        detected_table_point: acq.detected_table_point,
         preshape,
         timing_ms: PreshapeTimings {
-            render,
+            render: acq.render_ms,
             vision: vision_ms,
             preshape: preshape_ms,
             total: vision_ms + preshape_ms,

@@ -1,6 +1,7 @@
 //! The grasp-pipeline integration tests (one binary): the `grasp` CLI end to end, and the
-//! visual preshape through the real vision path.
+//! visual preshape through the real vision path, and the threaded stage machinery.
 
 mod cli;
 mod reconstruction;
+mod stages;
 mod visual_preshape;
