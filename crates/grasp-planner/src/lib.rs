@@ -1,13 +1,50 @@
 //! # grasp-planner
 //!
-//! Thesis Sec. 3.4–3.5: the local planner whose fingertips float at δ_f above the shrinking
-//! surface, pushed by the force field of eq. (3.2) until its tangential part falls below
-//! σ_f; the global serial search it is compared with; and the trajectories (via points,
-//! spatial low-pass filter, final approach along the normal).
+//! Thesis Sec. 3.4–3.6: the **local planner** whose fingertips float at δ_f above the
+//! shrinking surface, pushed by the force field of eq. (3.2) (or driven by any
+//! [`GraspQualityIndex`](grasp_core::GraspQualityIndex)) until a local optimum, snapshot after
+//! snapshot; the **kinematic barriers** and reachability from the hand model; the **global
+//! serial planner** it is compared with (Table 3.1); and the **trajectories** (via points,
+//! spatial low-pass filter, δ_f offset, final approach along the normal).
 //!
-//! **Status:** this crate is scaffolding. Its stage is built by a later issue; until then
-//! it holds its documentation and its error type only, and exports no algorithm.
+//! The palm pose is not planned by the thesis (an arm carries the hand): floatgrasp places it
+//! by a rigid least-squares fit of the fingertips to their targets alternated with
+//! fingertip IK ([`place_palm`]).
+//!
+//! ```
+//! use grasp_planner::rigid_fit;
+//! use grasp_core::{Isometry3, Point3, Vector3};
+//! let truth = Isometry3::new(Vector3::new(0.1, 0.0, 0.2), Vector3::new(0.0, 0.0, 0.5));
+//! let src = [Point3::origin(), Point3::new(1.0, 0.0, 0.0), Point3::new(0.0, 1.0, 0.0)];
+//! let dst: Vec<Point3> = src.iter().map(|p| truth * p).collect();
+//! let fit = rigid_fit(&src, &dst, &[1.0; 3]).unwrap();
+//! assert!((fit.translation.vector - truth.translation.vector).norm() < 1e-12);
+//! ```
 
+mod contour;
 mod error;
+mod global_planner;
+mod hand_reach;
+mod local_planner;
+mod palm_placement;
+mod table_quality;
+pub mod trajectory;
 
+pub use contour::contour_of;
 pub use error::PlannerError;
+pub use global_planner::{
+    GlobalGrasp, GlobalPlannerParams, GlobalSearchInfo, PlaneFamily, global_search,
+    hemisphere_directions, planar_candidates,
+};
+pub use hand_reach::{HandReach, HandReachParams, ReachCandidate, hyperbolic};
+pub use local_planner::{
+    LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, SnapshotInfo, SnapshotStop,
+    TargetVisit, plane_basis,
+};
+pub use palm_placement::{
+    PalmPlacement, PalmPlacementParams, place_palm, plane_normal_toward, polygon_order, rigid_fit,
+};
+pub use table_quality::{TABLE_FRICTION, TableIndex, TableQuality, table_quality};
+pub use trajectory::{
+    FingerTargets, HandTrajectory, SurfaceTarget, TrajectoryInfo, TrajectoryParams, plan_trajectory,
+};

@@ -1,13 +1,105 @@
 //! # grasp-quality
 //!
-//! The grasp matrix and the classic indices the thesis compares against (Sec. 3.6): Q1 the
-//! minimum singular value and Q2 the wrench-ellipsoid volume (Li & Sastry), Q3 the
-//! Ferrari–Canny epsilon; force closure; the force-field index of Sec. 3.4.2 and the
-//! discretised Mirtich–Canny index of App. A (CEI, EEGI, circumscribing prism).
+//! The grasp matrix and the classic grasp-quality indices the thesis compares its planner
+//! against (Sec. 3.6, Table 3.1), plus force closure and grasp-force optimisation:
 //!
-//! **Status:** this crate is scaffolding. Its stage is built by a later issue; until then
-//! it holds its documentation and its error type only, and exports no algorithm.
+//! * [`grasp_matrix`] / [`basis_columns`]: G in 3-D (6 × k) or planar (3 × k), frictionless,
+//!   hard-finger and soft-finger contacts, torques scaled by 1/ρ (design.md §4).
+//! * Q1 = σ_min(G) and Q2 = √det(G Gᵀ) (Li & Sastry 1988): [`li_sastry_measures`].
+//! * Q3 = Ferrari–Canny epsilon (1992), exact from the facets of the grasp wrench space,
+//!   with the L∞ variant and the GWS volume: [`ferrari_canny`], built on the crate's own
+//!   Quickhull in ℝ³/ℝ⁶ ([`ConvexHull`]).
+//! * Force closure by a clarabel LP, independent of the hull: [`force_closure`].
+//! * Grasp-force optimisation, minimum-norm forces in the exact friction cones (SOCP):
+//!   [`optimal_grasp_forces`].
+//! * The swappable [`grasp_core::GraspQualityIndex`] implementations [`MinSingularValue`],
+//!   [`EllipsoidVolume`], [`FerrariCannyEpsilon`].
+//! * The JSON contract of `grasp quality` ([`QualityRequest`] → [`QualityReport`]) and the
+//!   JSON Lines batch evaluator [`evaluate_batch`].
+//!
+//! Conventions: contacts, normals and the centre are in one frame (usually `object`);
+//! normals point **out of** the object and fingers push along −normal; wrench rows are
+//! `[f; s·τ]` in newtons per unit contact force, `s` the torque scale (1/m).
+//!
+//! ```
+//! use grasp_core::{Contact, ContactModel, Point3, Vector3};
+//! use grasp_quality::{
+//!     GraspGeometry, PlanarFrame, QualityWorkspace, WrenchSpaceNorm, ferrari_canny,
+//!     force_closure, li_sastry_measures,
+//! };
+//!
+//! // Three hard fingers (μ = 0.5) 120° apart on the unit circle, normals radial, planar.
+//! let model = ContactModel::HardFinger { friction: 0.5 };
+//! let contacts: Vec<Contact> = (0..3)
+//!     .map(|i| {
+//!         let a = std::f64::consts::TAU * i as f64 / 3.0;
+//!         let p = Vector3::new(a.cos(), a.sin(), 0.0);
+//!         Contact::new(Point3::from(p), p, model).unwrap()
+//!     })
+//!     .collect();
+//! let plane = PlanarFrame::new(Vector3::z()).unwrap();
+//! let g = GraspGeometry::new(&contacts, Point3::origin(), None, None, Some(plane)).unwrap();
+//! let mut ws = QualityWorkspace::new();
+//!
+//! let q3 = ferrari_canny(&contacts, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
+//! assert!((q3.epsilon - 0.5).abs() < 1e-10);
+//! assert!(force_closure(&contacts, &g, None, 8, &mut ws).unwrap().force_closure);
+//! let q12 = li_sastry_measures(&contacts, &g, None, &mut ws).unwrap();
+//! assert!((q12.q1_min_singular_value - 3f64.sqrt()).abs() < 1e-9);
+//! ```
+//!
+//! The thesis' force-field index (Sec. 3.4.2) and the discretised Mirtich–Canny index
+//! (App. A.2) are merged into this crate separately (`force_field`, `kinematic_barrier`,
+//! `mirtich_canny` modules); [`mirtich_canny_hook`] is where the latter fills the report's
+//! `cei_deg` / `eegi_deg`.
 
+mod batch;
+mod conic;
+mod convex_hull;
 mod error;
+mod ferrari_canny;
+mod force_closure;
+mod force_field;
+mod grasp_force;
+mod grasp_matrix;
+mod grasp_plane;
+mod indices;
+mod kinematic_barrier;
+mod li_sastry;
+mod mirtich_canny;
+mod request;
+mod workspace;
 
+pub use batch::{BATCH_CHUNK_LINES, BatchError, BatchSummary, evaluate_batch};
+pub use convex_hull::{ConvexHull, HullFacet, HullStatus, MAX_DIM};
 pub use error::QualityError;
+pub use ferrari_canny::{
+    EpsilonQuality, MAX_MINKOWSKI_POINTS, WrenchSpaceNorm, epsilon_l1, ferrari_canny, gws_volume,
+};
+pub use force_closure::{
+    FORCE_CLOSURE_MARGIN, ForceClosure, force_closure, force_closure_of_wrenches, ray_exit_distance,
+};
+pub use force_field::{
+    ContourPoint, ForceComponents, ForceFieldIndex, ForceFieldInfo, ForceFieldInput,
+    ForceFieldOutput, ForceFieldParams, evaluate_force_field,
+};
+pub use grasp_force::{GraspForceInfo, GraspForces, optimal_grasp_forces};
+pub use grasp_matrix::{
+    DEFAULT_CONE_EDGES, GraspGeometry, PlanarFrame, basis_columns, grasp_matrix, primitive_wrenches,
+};
+pub use grasp_plane::{GEOMETRY_TOLERANCE, GraspPlane};
+pub use indices::{EllipsoidVolume, FerrariCannyEpsilon, MinSingularValue, QualityConfig};
+pub use kinematic_barrier::{
+    BarrierMagnitudes, HyperbolicBarrier, KinematicBarrier, NoBarrier, hyperbolic_barrier,
+};
+pub use li_sastry::{
+    RANK_THRESHOLD, SingularValueMeasures, li_sastry_measures, measures_from_columns,
+};
+pub use mirtich_canny::{
+    MirtichCannyEvaluation, MirtichCannyIndex, MirtichCannyParams, evaluate_mirtich_canny,
+};
+pub use request::{
+    ContactSpec, DUPLICATE_DISTANCE, QualityReport, QualityRequest, ValidatedRequest,
+    mirtich_canny_hook,
+};
+pub use workspace::QualityWorkspace;

@@ -1,0 +1,7 @@
+//! Worked scenarios of Ch. 4 as library code: the thesis' planar bimanual case study
+//! (Sec. 4.5). Outputs are data (histories, serde summaries); nothing here prints or opens
+//! files.
+
+pub mod planar_bimanual;
+pub mod planar_contact;
+pub mod planar_gripper;

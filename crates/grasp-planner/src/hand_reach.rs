@@ -1,0 +1,384 @@
+//! Whether, and how comfortably, the hand reaches a candidate target: the kinematic barriers
+//! of the force field (thesis Sec. 3.4.2, f_b = f_j + f_s + f_c) computed with hand-model.
+//!
+//! For a candidate surface point `p` with outward normal `n` the fingertip must float at
+//! `p + δ_f n` (Sec. 3.4). With the palm fixed at `T_world_palm`, the finger's IK is solved
+//! for that point from the finger's current joints; the point is **reachable** when the IK
+//! residual is within tolerance. At the IK solution:
+//! - joint limits: `d_j` = the finger's smallest normalised distance to a joint limit
+//!   (hand-model, 1 at mid-range, 0 at a limit);
+//! - singularities: `d_s` = the smallest singular value of the fingertip's 3 × n position
+//!   Jacobian (m/rad);
+//! - collisions: `d_c` = the smallest clearance (m) of the fingertip sphere to the other
+//!   used fingertips at their current joints, to the palm's collision shapes (parry; only
+//!   computed when the tip is within [`HandReachParams::collision_check_radius`] of the palm
+//!   plane) and, when a ground plane is set, to the ground. The barrier watches the
+//!   fingertips, the parts that planning moves: the proximal links of neighbouring fingers
+//!   of the DEXMART-like hand sit side by side (0.1 mm apart at mid-range) and the thumb's
+//!   base overlaps the palm box, so link-level distances would keep the barrier always on.
+//!
+//! Each distance feeds a hyperbolic barrier `g (1/d − 1/d₀)` for `d < d₀` (zero beyond
+//! `d₀`, growing as `d → 0`), saturated at [`HandReachParams::unreachable_magnitude`];
+//! unreachable points get that magnitude for every term so the field pushes away from them,
+//! and the planner never moves a finger there. A collision (`d_c ≤ 0`) is reported as an
+//! infinite collision magnitude (the planners exclude such points; the force field sees the
+//! saturated value).
+
+use grasp_core::parry_bridge::{parry, to_parry_pose};
+use grasp_core::{Isometry3, Matrix3, Point3, Unit, Vector3};
+use hand_model::{FingertipKinematics, Hand, IkParams, IkWorkspace};
+
+use crate::error::PlannerError;
+
+/// Parameters of [`HandReach`]; `Default` gives the documented values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HandReachParams {
+    /// Stand-off δ_f of the floating fingertip above the surface (m, thesis: 0.02).
+    pub delta_f: f64,
+    /// IK residual (m) under which a target counts as reached (default 1e-4).
+    pub reach_tolerance: f64,
+    /// Joint-limit barrier activation d₀ (normalised distance, default 0.05).
+    pub joint_limit_activation: f64,
+    /// Joint-limit barrier gain (N, default 1e-4).
+    pub joint_limit_gain: f64,
+    /// Singularity barrier activation d₀ (smallest position singular value, m/rad; default 0.01).
+    pub singularity_activation: f64,
+    /// Singularity barrier gain (N·m/rad, default 1e-5).
+    pub singularity_gain: f64,
+    /// Collision barrier activation d₀ (m, default 0.01).
+    pub collision_activation: f64,
+    /// Collision barrier gain (N·m, default 1e-5).
+    pub collision_gain: f64,
+    /// Link distances are computed only when a tip is within this distance of another tip or
+    /// of the palm plane (m, default 0.05).
+    pub collision_check_radius: f64,
+    /// Height of a ground plane z = h in `world` (m), e.g. the table; `None` = no ground.
+    pub ground_height: Option<f64>,
+    /// Barrier magnitude given to unreachable points, and the cap of every barrier term
+    /// (N, default 0.005: the hyperbola saturates there instead of blowing up the field; the
+    /// force field sums the barrier over a contour of about 12 points, so a wall of
+    /// unreachable points pushes with up to ~0.1 N, the equilateral term of a few degrees of
+    /// error — the planner never moves onto unreachable points anyway).
+    pub unreachable_magnitude: f64,
+    /// Fingertip IK parameters (default: 60 iterations, tolerance 1e-7 m).
+    pub ik: IkParams,
+}
+
+impl Default for HandReachParams {
+    fn default() -> Self {
+        Self {
+            delta_f: 0.02,
+            reach_tolerance: 1e-4,
+            joint_limit_activation: 0.05,
+            joint_limit_gain: 1e-4,
+            singularity_activation: 0.01,
+            singularity_gain: 1e-5,
+            collision_activation: 0.01,
+            collision_gain: 1e-5,
+            collision_check_radius: 0.05,
+            ground_height: None,
+            unreachable_magnitude: 0.005,
+            ik: IkParams {
+                max_iterations: 60,
+                ..IkParams::default()
+            },
+        }
+    }
+}
+
+impl HandReachParams {
+    /// Checks every field (finite, positive where it must be).
+    pub fn validate(&self) -> Result<(), PlannerError> {
+        for (name, value) in [
+            ("delta_f", self.delta_f),
+            ("reach_tolerance", self.reach_tolerance),
+            ("joint_limit_activation", self.joint_limit_activation),
+            ("singularity_activation", self.singularity_activation),
+            ("collision_activation", self.collision_activation),
+            ("collision_check_radius", self.collision_check_radius),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(PlannerError::InvalidParameter {
+                    name,
+                    value,
+                    expected: "finite and > 0",
+                });
+            }
+        }
+        for (name, value) in [
+            ("joint_limit_gain", self.joint_limit_gain),
+            ("singularity_gain", self.singularity_gain),
+            ("collision_gain", self.collision_gain),
+            ("unreachable_magnitude", self.unreachable_magnitude),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(PlannerError::InvalidParameter {
+                    name,
+                    value,
+                    expected: "finite and >= 0",
+                });
+            }
+        }
+        if let Some(h) = self.ground_height
+            && !h.is_finite()
+        {
+            return Err(PlannerError::InvalidParameter {
+                name: "ground_height",
+                value: h,
+                expected: "finite",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The hyperbolic barrier `gain (1/d − 1/d₀)` for `0 < d < d₀`, 0 for `d ≥ d₀`, +∞ for
+/// `d ≤ 0` (thesis Sec. 3.4.2: zero far from the limit, growing hyperbolically near it).
+pub fn hyperbolic(distance: f64, activation: f64, gain: f64) -> f64 {
+    if distance >= activation {
+        0.0
+    } else if distance <= 0.0 {
+        f64::INFINITY
+    } else {
+        gain * (1.0 / distance - 1.0 / activation)
+    }
+}
+
+/// One candidate target evaluated by [`HandReach::evaluate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReachCandidate {
+    /// Whether the floating point `p + δ_f n` is reached within tolerance.
+    pub reachable: bool,
+    /// IK residual (m).
+    pub residual: f64,
+    /// Joint-limit barrier magnitude f_j (N).
+    pub joint_limit: f64,
+    /// Singularity barrier magnitude f_s (N).
+    pub singularity: f64,
+    /// Collision barrier magnitude f_c (N).
+    pub collision: f64,
+    /// The finger's joint values at the solution (chain order).
+    pub finger_q: Vec<f64>,
+}
+
+impl ReachCandidate {
+    /// f_j + f_s + f_c (N).
+    pub fn total(&self) -> f64 {
+        self.joint_limit + self.singularity + self.collision
+    }
+}
+
+/// The hand with its palm fixed, the fingers in use and their current joints: evaluates
+/// candidate targets (module doc). Holds its own IK and kinematics workspaces.
+#[derive(Debug, Clone)]
+pub struct HandReach<'h> {
+    hand: &'h Hand,
+    fingers: Vec<usize>,
+    palm_pose: Isometry3,
+    palm_inv: Isometry3,
+    q: Vec<f64>,
+    scratch: Vec<f64>,
+    params: HandReachParams,
+    ik_ws: IkWorkspace,
+    kin: FingertipKinematics,
+    palm_shapes: Vec<(parry::math::Pose, parry::shape::SharedShape)>,
+}
+
+impl<'h> HandReach<'h> {
+    /// The hand with palm pose `T_world_palm`, fingers `fingers` (hand finger indices, in the
+    /// planner's polygon order) and full configuration `q`.
+    pub fn new(
+        hand: &'h Hand,
+        fingers: &[usize],
+        palm_pose: Isometry3,
+        q: Vec<f64>,
+        params: HandReachParams,
+    ) -> Result<Self, PlannerError> {
+        params.validate()?;
+        hand.check_configuration(&q)?;
+        for &f in fingers {
+            hand.finger(f)?;
+        }
+        let poses = hand.link_poses(&q)?;
+        let palm_shapes = (0..hand.links().len())
+            .filter(|l| !hand.fingers().iter().any(|f| f.links.contains(l)))
+            .flat_map(|l| {
+                let pose = poses[l];
+                hand.links()[l]
+                    .collision
+                    .iter()
+                    .map(move |s| (to_parry_pose(&(pose * s.origin)), s.shape.clone()))
+            })
+            .collect();
+        Ok(Self {
+            palm_shapes,
+            hand,
+            fingers: fingers.to_vec(),
+            palm_pose,
+            palm_inv: palm_pose.inverse(),
+            scratch: q.clone(),
+            q,
+            params,
+            ik_ws: IkWorkspace::new(hand),
+            kin: FingertipKinematics::new(hand),
+        })
+    }
+
+    /// `T_world_palm`.
+    pub fn palm_pose(&self) -> &Isometry3 {
+        &self.palm_pose
+    }
+
+    /// The current full configuration.
+    pub fn configuration(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &HandReachParams {
+        &self.params
+    }
+
+    /// The hand.
+    pub fn hand(&self) -> &'h Hand {
+        self.hand
+    }
+
+    /// Evaluates surface point `point` (world) with outward `normal` as the target of the
+    /// planner's finger `k` (an index into the fingers given to [`new`](Self::new)).
+    pub fn evaluate(
+        &mut self,
+        k: usize,
+        point: &Point3,
+        normal: &Unit<Vector3>,
+    ) -> Result<ReachCandidate, PlannerError> {
+        let f = *self.fingers.get(k).ok_or(PlannerError::FingerCount {
+            requested: k + 1,
+            available: self.fingers.len(),
+        })?;
+        let floating = point + normal.into_inner() * self.params.delta_f;
+        let local = self.palm_inv * floating;
+        self.scratch.copy_from_slice(&self.q);
+        let info = self.hand.solve_fingertip_position(
+            f,
+            &local,
+            &mut self.scratch,
+            &self.params.ik,
+            &mut self.ik_ws,
+        )?;
+        let finger = self.hand.finger(f)?;
+        let finger_q: Vec<f64> = finger
+            .joints
+            .iter()
+            .map(|&j| self.scratch[self.hand.joints()[j].dof.unwrap_or(0)])
+            .collect();
+        let p = self.params;
+        if info.residual > p.reach_tolerance {
+            let m = p.unreachable_magnitude;
+            return Ok(ReachCandidate {
+                reachable: false,
+                residual: info.residual,
+                joint_limit: m,
+                singularity: m,
+                collision: m,
+                finger_q,
+            });
+        }
+        let d_j = self.hand.finger_limit_distance(f, &self.scratch)?;
+        self.hand
+            .fingertip_kinematics(&self.scratch, &mut self.kin)?;
+        let jac = self.kin.jacobian(f);
+        let jp = jac.fixed_rows::<3>(0);
+        let jjt: Matrix3 = jp * jp.transpose();
+        let d_s = jjt.symmetric_eigenvalues().min().max(0.0).sqrt();
+        let d_c = self.collision_distance(k, f)?;
+        // In contact or interpenetrating: infinite (the global planner rejects it), else the
+        // hyperbola.
+        let collision = hyperbolic(d_c, p.collision_activation, p.collision_gain);
+        if !collision.is_finite() {
+            return Ok(ReachCandidate {
+                reachable: true,
+                residual: info.residual,
+                joint_limit: hyperbolic(d_j, p.joint_limit_activation, p.joint_limit_gain)
+                    .min(p.unreachable_magnitude),
+                singularity: hyperbolic(d_s, p.singularity_activation, p.singularity_gain)
+                    .min(p.unreachable_magnitude),
+                collision,
+                finger_q,
+            });
+        }
+        Ok(ReachCandidate {
+            reachable: true,
+            residual: info.residual,
+            joint_limit: hyperbolic(d_j, p.joint_limit_activation, p.joint_limit_gain)
+                .min(p.unreachable_magnitude),
+            singularity: hyperbolic(d_s, p.singularity_activation, p.singularity_gain)
+                .min(p.unreachable_magnitude),
+            collision: collision.min(p.unreachable_magnitude),
+            finger_q,
+        })
+    }
+
+    /// Smallest collision clearance of finger `f` (planner index `k`) at `self.scratch`,
+    /// with `self.kin` holding its kinematics.
+    fn collision_distance(&mut self, k: usize, f: usize) -> Result<f64, PlannerError> {
+        let p = self.params;
+        let tip = self.kin.tip_position(f);
+        let r = self.tip_radius(f);
+        let mut d = f64::INFINITY;
+        if let Some(h) = p.ground_height {
+            d = d.min((self.palm_pose * tip).z - h - r);
+        }
+        for (kk, &g) in self.fingers.iter().enumerate() {
+            if kk != k {
+                let other = self.kin.tip_position(g);
+                d = d.min((other - tip).norm() - r - self.tip_radius(g));
+            }
+        }
+        if tip.z.abs() < p.collision_check_radius {
+            let ball = parry::shape::Ball::new(r.max(1e-6));
+            let ball_pose = to_parry_pose(&Isometry3::translation(tip.x, tip.y, tip.z));
+            for (pose, shape) in &self.palm_shapes {
+                if let Ok(x) = parry::query::distance(&ball_pose, &ball, pose, shape.as_ref()) {
+                    d = d.min(x.distance);
+                }
+            }
+        }
+        Ok(d)
+    }
+
+    fn tip_radius(&self, f: usize) -> f64 {
+        let Ok(finger) = self.hand.finger(f) else {
+            return 0.0;
+        };
+        self.hand.links()[finger.tip_link]
+            .collision
+            .iter()
+            .filter_map(|s| s.shape.as_ball().map(|b| b.radius))
+            .fold(0.0, f64::max)
+    }
+
+    /// Replaces the current full configuration (e.g. to restore an earlier state).
+    pub fn set_configuration(&mut self, q: &[f64]) -> Result<(), PlannerError> {
+        self.hand.check_configuration(q)?;
+        self.q.copy_from_slice(q);
+        Ok(())
+    }
+
+    /// Makes `candidate` (from [`evaluate`](Self::evaluate) for finger `k`) the finger's
+    /// current joints.
+    pub fn commit(&mut self, k: usize, candidate: &ReachCandidate) -> Result<(), PlannerError> {
+        let f = *self.fingers.get(k).ok_or(PlannerError::FingerCount {
+            requested: k + 1,
+            available: self.fingers.len(),
+        })?;
+        let finger = self.hand.finger(f)?;
+        for (&j, v) in finger.joints.iter().zip(&candidate.finger_q) {
+            if let Some(dof) = self.hand.joints()[j].dof {
+                self.q[dof] = *v;
+            }
+        }
+        self.hand.apply_mimic(&mut self.q);
+        Ok(())
+    }
+}

@@ -1,0 +1,806 @@
+//! The local planner (thesis Sec. 3.4): fingertips floating at δ_f above the surface while
+//! it is being reconstructed, moved from reticulum point to reticulum point by the force
+//! field of eq. (3.2) — or by any [`GraspQualityIndex`] — until a local optimum, snapshot
+//! after snapshot.
+//!
+//! **Per snapshot.** The palm is placed for the current targets
+//! ([`place_palm`](crate::place_palm)) and kept fixed while the targets move on this
+//! snapshot. Each finger's *contour* (Fig. 3.9, [`contour_of`](crate::contour_of)) is
+//! evaluated by the hand ([`HandReach`]): reachability and the kinematic-barrier magnitudes.
+//! Then, with the force field ([`LocalRule::ForceField`]):
+//! 1. the field f_i and its tangential part f'_i = f_i − (f_iᵀ v_i) v_i are evaluated
+//!    (eq. (3.2); the barriers from the contour);
+//! 2. every finger with ‖f'_i‖ > σ_f moves to the reachable contour point whose direction
+//!    from the current target is best aligned with f'_i (positive alignment only) — in turn
+//!    (Gauss–Seidel), and only if the move lowers the finger's predicted ‖f'_i‖ (the field
+//!    at the trial layout plus the finger's current barrier force); otherwise the next best
+//!    aligned neighbour is tried. A step longer than the wanted displacement would overshoot
+//!    and is refused;
+//! 3. repeat until every ‖f'_i‖ ≤ σ_f (**at rest**: the local optimum for this snapshot), no
+//!    finger can move (**stuck**), or the move cap. On a discretised surface the force can
+//!    stay above σ_f while the wanted displacement is shorter than a grid step, and the
+//!    finger hops back and forth: when a configuration repeats, the moves that closed the
+//!    cycle become *tabu* for this placement, the other fingers go on, and the best
+//!    configuration seen (smallest max ‖f'_i‖) is kept (**cycle**).
+//!
+//! With a scalar index ([`LocalRule::Index`], e.g. App. A's Mirtich–Canny index), each
+//! finger in turn moves to the reachable contour point that most increases the index
+//! (steepest ascent, Gauss–Seidel), until a sweep improves nothing.
+//!
+//! **Across snapshots.** Targets are carried over by reticulum index (the reticulum's
+//! topology never changes); the newest snapshot is optimised from the previous optimum. The
+//! planner ends when the caller stops feeding snapshots (the reconstruction's equilibrium).
+//! Every move is recorded ([`TargetVisit`]) so the trajectory generator can build the
+//! fingertip paths of Sec. 3.5.
+//!
+//! The centre of mass c_m is the mean of the snapshot's points (the reticulum samples the
+//! surface nearly uniformly in area, so this is its area centroid).
+
+use std::collections::HashSet;
+
+use grasp_core::{
+    Contact, ContactModel, GraspQualityIndex, GraspQuery, Isometry3, Point3, SurfaceGrid, Unit,
+    Vector3,
+};
+use grasp_quality::{
+    BarrierMagnitudes, ForceFieldInput, ForceFieldOutput, ForceFieldParams, KinematicBarrier,
+    evaluate_force_field,
+};
+use hand_model::Hand;
+
+use crate::contour::contour_of;
+use crate::error::PlannerError;
+use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate};
+use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward};
+
+/// Parameters of the [`LocalPlanner`]; `Default` gives the thesis' values (k_Π = k_cm =
+/// k_e = k_a = 1, σ_f = 0.002 N, δ_f = 0.02 m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalPlannerParams {
+    /// The force field's gains and threshold σ_f (eq. (3.2)).
+    pub force_field: ForceFieldParams,
+    /// Reachability and kinematic barriers (δ_f lives here).
+    pub reach: HandReachParams,
+    /// Palm placement.
+    pub palm: PalmPlacementParams,
+    /// The side the palm comes from (`world`, unit; default +z, from above).
+    pub approach: Unit<Vector3>,
+    /// Move cap per palm placement (default 400).
+    pub max_moves_per_snapshot: usize,
+    /// Palm placements per snapshot (default 3): when the fingers stop short of rest (stuck
+    /// or cycling) after moving, the ideal arm re-places the palm for the new targets and
+    /// the fingers continue.
+    pub max_palm_placements: usize,
+    /// Contact model of the contacts handed to a scalar [`LocalRule::Index`]
+    /// (default hard finger, μ = 0.5).
+    pub contact_model: ContactModel,
+    /// The length unit (m) positions are expressed in when the force field is evaluated
+    /// (default 1e-3: millimetres). Eq. (3.2) mixes lengths (f_Π, f_cm) with an angle (f_e)
+    /// and a unit vector (f_a) under unit gains; in metres the plane and centre-of-mass terms
+    /// would be a thousand times weaker than the others and k_Π = k_cm = 1 would have no
+    /// visible effect, whereas the thesis reports that k_cm = 1 puts the grasp plane through
+    /// the centre of mass. Millimetres reproduce that behaviour; σ_f stays 0.002 N.
+    pub length_unit: f64,
+}
+
+impl Default for LocalPlannerParams {
+    fn default() -> Self {
+        Self {
+            force_field: ForceFieldParams::default(),
+            reach: HandReachParams::default(),
+            palm: PalmPlacementParams::default(),
+            approach: Vector3::z_axis(),
+            max_moves_per_snapshot: 400,
+            max_palm_placements: 3,
+            contact_model: ContactModel::HardFinger { friction: 0.5 },
+            length_unit: 1e-3,
+        }
+    }
+}
+
+/// What moves the targets.
+#[derive(Clone, Copy)]
+pub enum LocalRule<'a> {
+    /// The thesis' force field, eq. (3.2), with σ_f as the rest threshold.
+    ForceField,
+    /// Steepest ascent of any grasp-quality index over the contours (larger is better).
+    Index(&'a dyn GraspQualityIndex),
+}
+
+impl std::fmt::Debug for LocalRule<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LocalRule::ForceField => write!(f, "ForceField"),
+            LocalRule::Index(i) => write!(f, "Index({})", i.name()),
+        }
+    }
+}
+
+/// Why the optimisation of one snapshot stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SnapshotStop {
+    /// Every tangential force is below σ_f (force field) or no move improves the index.
+    AtRest,
+    /// Some force is above σ_f but no reachable neighbour in its direction lowers it (the
+    /// wanted displacement is shorter than a grid step, or the way is blocked): the discrete
+    /// local optimum of this snapshot.
+    Stuck,
+    /// The discrete moves oscillated: the moves that closed cycles were forbidden and the
+    /// rest settled; the best configuration seen is kept.
+    Cycle,
+    /// The move cap was hit.
+    MoveCap,
+}
+
+/// What one [`LocalPlanner::optimise`] call did.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SnapshotInfo {
+    /// Field (or index) evaluations.
+    pub iterations: usize,
+    /// Finger moves.
+    pub moves: usize,
+    /// Final residual: max ‖f'_i‖ (N) for the force field; the negated index otherwise.
+    pub residual: f64,
+    /// Why it stopped.
+    pub stop: SnapshotStop,
+    /// Whether every finger reaches its floating point with the palm of this snapshot.
+    pub reachable: bool,
+}
+
+/// One recorded target of one finger.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TargetVisit {
+    /// Snapshot counter (0 = the first optimised snapshot).
+    pub snapshot: usize,
+    /// Reticulum index.
+    pub index: usize,
+    /// The point (world, m) on that snapshot.
+    pub position: Point3,
+    /// Its outward unit normal.
+    pub normal: Unit<Vector3>,
+}
+
+/// The planner's current (or final) grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LocalGrasp {
+    /// Hand finger indices, in polygon order ([`polygon_order`](crate::polygon_order)).
+    pub fingers: Vec<usize>,
+    /// Reticulum index of each finger's target.
+    pub targets: Vec<usize>,
+    /// The contact points and outward normals on the last snapshot (world).
+    pub contacts: Vec<(Point3, Unit<Vector3>)>,
+    /// `T_world_palm` of the last snapshot.
+    pub palm_pose: Isometry3,
+    /// Full hand configuration reaching the floating points.
+    pub q: Vec<f64>,
+    /// Every target each finger visited, in order (the last is the final contact).
+    pub history: Vec<Vec<TargetVisit>>,
+    /// Snapshots optimised.
+    pub snapshots: usize,
+    /// Total moves.
+    pub moves: usize,
+    /// Total field (or index) evaluations.
+    pub iterations: usize,
+}
+
+/// The local planner's state (module doc).
+#[derive(Debug)]
+pub struct LocalPlanner<'h> {
+    hand: &'h Hand,
+    fingers: Vec<usize>,
+    targets: Vec<usize>,
+    params: LocalPlannerParams,
+    q: Vec<f64>,
+    palm_pose: Isometry3,
+    history: Vec<Vec<TargetVisit>>,
+    snapshots: usize,
+    moves: usize,
+    iterations: usize,
+    grid_len: usize,
+    last_contacts: Vec<(Point3, Unit<Vector3>)>,
+    // Scratch, reused across iterations.
+    contours: Vec<Vec<usize>>,
+    contour_points: Vec<Vec<(Point3, Unit<Vector3>)>>,
+    candidates: Vec<Vec<ReachCandidate>>,
+    output: ForceFieldOutput,
+    trial_output: ForceFieldOutput,
+}
+
+/// Barrier magnitudes looked up from the contour evaluation (the force field asks for them
+/// by point).
+struct ContourBarrier<'a> {
+    points: &'a [Vec<(Point3, Unit<Vector3>)>],
+    candidates: &'a [Vec<ReachCandidate>],
+}
+
+impl KinematicBarrier for ContourBarrier<'_> {
+    fn barrier(&self, finger: usize, point: &Point3, _: &Unit<Vector3>) -> BarrierMagnitudes {
+        let (Some(pts), Some(cands)) = (self.points.get(finger), self.candidates.get(finger))
+        else {
+            return BarrierMagnitudes::ZERO;
+        };
+        pts.iter()
+            .position(|(p, _)| p == point)
+            .map_or(BarrierMagnitudes::ZERO, |k| BarrierMagnitudes {
+                joint_limit: cands[k].joint_limit,
+                singularity: cands[k].singularity,
+                collision: cands[k].collision,
+            })
+    }
+}
+
+fn finite_or_cap(v: f64, cap: f64) -> f64 {
+    if v.is_finite() { v } else { cap }
+}
+
+impl<'h> LocalPlanner<'h> {
+    /// Starts on snapshot `grid` with the fingers `fingers` (hand finger indices, any order:
+    /// they are sorted into [`polygon_order`](crate::polygon_order)) at the reticulum points nearest `initial` (e.g. the preshape's initial grasp,
+    /// Sec. 3.4.1, in any order: the cyclic assignment to the fingers that the hand reaches
+    /// best is taken).
+    ///
+    /// Errors: fewer than 2 or more fingers than the hand has, a surface with fewer points
+    /// than fingers, and [`PlannerError::Unreachable`] when no assignment is reachable.
+    pub fn new(
+        hand: &'h Hand,
+        fingers: &[usize],
+        grid: &SurfaceGrid,
+        initial: &[Point3],
+        params: LocalPlannerParams,
+    ) -> Result<Self, PlannerError> {
+        params.reach.validate()?;
+        if !(params.length_unit.is_finite() && params.length_unit > 0.0) {
+            return Err(PlannerError::InvalidParameter {
+                name: "length_unit",
+                value: params.length_unit,
+                expected: "finite and > 0",
+            });
+        }
+        let sigma = params.force_field.sigma_f;
+        if !(sigma.is_finite() && sigma >= 0.0) {
+            return Err(PlannerError::InvalidParameter {
+                name: "sigma_f",
+                value: sigma,
+                expected: "finite and >= 0",
+            });
+        }
+        if fingers.len() < 2 || fingers.len() > hand.fingers().len() {
+            return Err(PlannerError::FingerCount {
+                requested: fingers.len(),
+                available: hand.fingers().len(),
+            });
+        }
+        if initial.len() != fingers.len() {
+            return Err(PlannerError::LengthMismatch {
+                what: "initial points per finger",
+                expected: fingers.len(),
+                found: initial.len(),
+            });
+        }
+        if grid.points.len() < 2 * fingers.len() {
+            return Err(PlannerError::Surface {
+                reason: format!("{} points for {} fingers", grid.points.len(), fingers.len()),
+            });
+        }
+        let fingers = &crate::palm_placement::polygon_order(hand, fingers)?[..];
+        // Nearest distinct reticulum points, ordered counter-clockwise about the plane normal.
+        let mut idx: Vec<usize> = Vec::with_capacity(initial.len());
+        for p in initial {
+            let best = (0..grid.points.len())
+                .filter(|i| !idx.contains(i))
+                .min_by(|&a, &b| {
+                    (grid.points[a] - p)
+                        .norm_squared()
+                        .total_cmp(&(grid.points[b] - p).norm_squared())
+                })
+                .unwrap_or(0);
+            idx.push(best);
+        }
+        let pts: Vec<Point3> = idx.iter().map(|&i| grid.points[i]).collect();
+        let normal = plane_normal_toward(&pts, &params.approach);
+        let centre = pts.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / pts.len() as f64;
+        let (u, v) = plane_basis(&normal);
+        let angle = |p: &Point3| {
+            let d = p.coords - centre;
+            d.dot(&v).atan2(d.dot(&u))
+        };
+        idx.sort_by(|&a, &b| angle(&grid.points[a]).total_cmp(&angle(&grid.points[b])));
+        let n = fingers.len();
+        let mut best: Option<(f64, Vec<usize>, Isometry3, Vec<f64>)> = None;
+        let q0 = hand.mid_configuration();
+        for shift in 0..n {
+            let assigned: Vec<usize> = (0..n).map(|k| idx[(k + shift) % n]).collect();
+            let floating: Vec<Point3> = assigned
+                .iter()
+                .map(|&i| grid.points[i] + grid.normals[i].into_inner() * params.reach.delta_f)
+                .collect();
+            let fit = place_palm(
+                hand,
+                fingers,
+                &floating,
+                &params.approach,
+                &q0,
+                &params.palm,
+            )?;
+            let worst = fit.residuals.iter().copied().fold(0.0, f64::max);
+            if best.as_ref().is_none_or(|b| worst < b.0) {
+                best = Some((worst, assigned, fit.palm_pose, fit.q));
+            }
+        }
+        let (worst, targets, palm_pose, q) = best.expect("n >= 2 shifts");
+        // Far beyond the barrier's reach: the object does not fit the hand.
+        let limit = 0.25 * params.reach.delta_f.max(0.01);
+        if worst > limit {
+            return Err(PlannerError::Unreachable {
+                reason: format!(
+                    "the initial grasp of {n} fingers cannot be reached from any palm placement \
+                     (object too big or too small for the hand?)"
+                ),
+                best_residual_m: worst,
+            });
+        }
+        let history = targets
+            .iter()
+            .map(|&i| {
+                vec![TargetVisit {
+                    snapshot: 0,
+                    index: i,
+                    position: grid.points[i],
+                    normal: grid.normals[i],
+                }]
+            })
+            .collect();
+        Ok(Self {
+            hand,
+            fingers: fingers.to_vec(),
+            targets,
+            params,
+            q,
+            palm_pose,
+            history,
+            snapshots: 0,
+            moves: 0,
+            iterations: 0,
+            grid_len: grid.points.len(),
+            last_contacts: Vec::new(),
+            contours: vec![Vec::new(); n],
+            contour_points: vec![Vec::new(); n],
+            candidates: vec![Vec::new(); n],
+            output: ForceFieldOutput::with_fingers(n),
+            trial_output: ForceFieldOutput::with_fingers(n),
+        })
+    }
+
+    /// Starts like [`new`](Self::new) with the `n_fingers` fingers of the hand that reach the
+    /// initial grasp best: every subset of that size (containing the finger named `thumb`,
+    /// when the hand has one) is placed, and the one with the fewest unreachable contour
+    /// points (then the smallest barrier sum, then the lowest finger indices) wins.
+    /// Errors as [`new`](Self::new); [`PlannerError::Unreachable`] when no subset reaches.
+    pub fn with_best_fingers(
+        hand: &'h Hand,
+        n_fingers: usize,
+        grid: &SurfaceGrid,
+        initial: &[Point3],
+        params: LocalPlannerParams,
+    ) -> Result<Self, PlannerError> {
+        let total = hand.fingers().len();
+        if n_fingers < 2 || n_fingers > total {
+            return Err(PlannerError::FingerCount {
+                requested: n_fingers,
+                available: total,
+            });
+        }
+        let thumb = hand.finger_index("thumb");
+        let mut best: Option<((usize, f64), Self)> = None;
+        let mut last_err = None;
+        for mask in 0u32..(1 << total) {
+            if mask.count_ones() as usize != n_fingers
+                || thumb.is_some_and(|t| mask & (1 << t) == 0)
+            {
+                continue;
+            }
+            let set: Vec<usize> = (0..total).filter(|f| mask & (1 << f) != 0).collect();
+            match Self::new(hand, &set, grid, initial, params) {
+                Ok(planner) => {
+                    let score = planner.reach_score(grid)?;
+                    if best
+                        .as_ref()
+                        .is_none_or(|(b, _)| score.0 < b.0 || (score.0 == b.0 && score.1 < b.1))
+                    {
+                        best = Some((score, planner));
+                    }
+                }
+                Err(e @ PlannerError::Unreachable { .. }) => last_err = Some(e),
+                Err(e) => return Err(e),
+            }
+        }
+        match best {
+            Some((_, planner)) => Ok(planner),
+            None => Err(last_err.unwrap_or(PlannerError::FingerCount {
+                requested: n_fingers,
+                available: total,
+            })),
+        }
+    }
+
+    /// (unreachable contour points, barrier sum) of the current targets.
+    fn reach_score(&self, grid: &SurfaceGrid) -> Result<(usize, f64), PlannerError> {
+        let mut reach = HandReach::new(
+            self.hand,
+            &self.fingers,
+            self.palm_pose,
+            self.q.clone(),
+            self.params.reach,
+        )?;
+        let mut contour = Vec::new();
+        let (mut bad, mut sum) = (0, 0.0);
+        for (k, &t) in self.targets.iter().enumerate() {
+            contour_of(grid, t, &mut contour);
+            for &j in &contour {
+                let c = reach.evaluate(k, &grid.points[j], &grid.normals[j])?;
+                if c.reachable {
+                    sum += c.total().min(self.params.reach.unreachable_magnitude * 3.0);
+                } else {
+                    bad += 1;
+                }
+            }
+        }
+        Ok((bad, sum))
+    }
+
+    /// The current targets (reticulum indices, one per finger).
+    pub fn targets(&self) -> &[usize] {
+        &self.targets
+    }
+
+    /// Optimises the targets on snapshot `grid` to a local optimum (module doc).
+    pub fn optimise(
+        &mut self,
+        grid: &SurfaceGrid,
+        rule: LocalRule<'_>,
+    ) -> Result<SnapshotInfo, PlannerError> {
+        if grid.points.len() != self.grid_len {
+            return Err(PlannerError::Surface {
+                reason: format!(
+                    "snapshot has {} points, the planner started on {}",
+                    grid.points.len(),
+                    self.grid_len
+                ),
+            });
+        }
+        let n = self.fingers.len();
+        let delta = self.params.reach.delta_f;
+        let com = grid.centroid().ok_or(PlannerError::Surface {
+            reason: "empty snapshot".into(),
+        })?;
+        let mut info = SnapshotInfo {
+            iterations: 0,
+            moves: 0,
+            residual: f64::INFINITY,
+            stop: SnapshotStop::MoveCap,
+            reachable: false,
+        };
+        let snapshot = self.snapshots;
+        for _ in 0..self.params.max_palm_placements.max(1) {
+            let placed = self.targets.clone();
+            let floating: Vec<Point3> = self
+                .targets
+                .iter()
+                .map(|&i| grid.points[i] + grid.normals[i].into_inner() * delta)
+                .collect();
+            let fit = place_palm(
+                self.hand,
+                &self.fingers,
+                &floating,
+                &self.params.approach,
+                &self.q,
+                &self.params.palm,
+            )?;
+            self.palm_pose = fit.palm_pose;
+            self.q = fit.q;
+            let mut reach = HandReach::new(
+                self.hand,
+                &self.fingers,
+                self.palm_pose,
+                self.q.clone(),
+                self.params.reach,
+            )?;
+            info.reachable = fit.reachable;
+            let mut seen: HashSet<Vec<usize>> = HashSet::new();
+            seen.insert(self.targets.clone());
+            // Moves (finger, from, to) that closed a cycle: forbidden for the rest of this
+            // placement, so the other fingers keep going while the oscillation stops.
+            let mut tabu: HashSet<(usize, usize, usize)> = HashSet::new();
+            // The best configuration seen on this snapshot (residual, targets, joints): a cycle
+            // or the move cap falls back to it (the fingers step back, which the history records).
+            let mut best: Option<(f64, Vec<usize>, Vec<f64>)> = None;
+            loop {
+                info.iterations += 1;
+                self.evaluate_contours(grid, &mut reach)?;
+                let moved: Vec<(usize, usize)> = match rule {
+                    LocalRule::ForceField => {
+                        let unit = 1.0 / self.params.length_unit;
+                        let positions: Vec<Point3> = self
+                            .targets
+                            .iter()
+                            .map(|&i| grid.points[i] * unit)
+                            .collect();
+                        let normals: Vec<Unit<Vector3>> =
+                            self.targets.iter().map(|&i| grid.normals[i]).collect();
+                        for c in &mut self.contour_points {
+                            for (p, _) in c.iter_mut() {
+                                *p *= unit;
+                            }
+                        }
+                        let contour_refs: Vec<&[(Point3, Unit<Vector3>)]> =
+                            self.contour_points.iter().map(|c| c.as_slice()).collect();
+                        let input = ForceFieldInput {
+                            positions: &positions,
+                            normals: &normals,
+                            center_of_mass: com * unit,
+                            contours: &contour_refs,
+                        };
+                        let barrier = ContourBarrier {
+                            points: &self.contour_points,
+                            candidates: &self.candidates,
+                        };
+                        let ff = evaluate_force_field(
+                            &self.params.force_field,
+                            &input,
+                            &barrier,
+                            &mut self.output,
+                        )?;
+                        info.residual = ff.residual;
+                        if ff.residual <= self.params.force_field.sigma_f {
+                            info.stop = SnapshotStop::AtRest;
+                            break;
+                        }
+                        // Gauss–Seidel over the fingers: candidates in order of alignment
+                        // with f'_k; the first whose predicted tangential force (the field
+                        // without barriers at the trial layout plus the finger's current
+                        // barrier force) is smaller than now is taken. A step longer than the
+                        // wanted displacement would overshoot and is refused, so fingers do
+                        // not hop back and forth across the optimum.
+                        let mut moves = Vec::new();
+                        let mut trial: Vec<Point3> = positions.clone();
+                        let empty: Vec<&[(Point3, Unit<Vector3>)]> = vec![&[]; n];
+                        for k in 0..n {
+                            let ft = self.output.tangential[k];
+                            let norm = ft.norm();
+                            if norm <= self.params.force_field.sigma_f {
+                                continue;
+                            }
+                            let dir = ft / norm;
+                            let here = grid.points[self.targets[k]];
+                            let barrier_k = self.output.components[k].barrier;
+                            let mut order: Vec<(f64, usize)> = Vec::new();
+                            for (c, &j) in self.contours[k].iter().enumerate() {
+                                if !self.candidates[k][c].reachable
+                                    || self.targets.contains(&j)
+                                    || moves.iter().any(|&(_, _, jj)| jj == j)
+                                    || tabu.contains(&(k, self.targets[k], j))
+                                {
+                                    continue;
+                                }
+                                let d = grid.points[j] - here;
+                                let len = d.norm();
+                                if len > 0.0 && d.dot(&dir) > 0.0 {
+                                    order.push((d.dot(&dir) / len, c));
+                                }
+                            }
+                            order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+                            for (_, c) in order {
+                                let j = self.contours[k][c];
+                                let keep = trial[k];
+                                trial[k] = grid.points[j] * unit;
+                                let mut trial_normals = normals.clone();
+                                trial_normals[k] = grid.normals[j];
+                                let input = ForceFieldInput {
+                                    positions: &trial,
+                                    normals: &trial_normals,
+                                    center_of_mass: com * unit,
+                                    contours: &empty,
+                                };
+                                let ok = evaluate_force_field(
+                                    &self.params.force_field,
+                                    &input,
+                                    &grasp_quality::NoBarrier,
+                                    &mut self.trial_output,
+                                )
+                                .is_ok();
+                                if ok {
+                                    let f = self.trial_output.forces[k] + barrier_k;
+                                    let v = grid.normals[j].into_inner();
+                                    let ft_new = f - v * f.dot(&v);
+                                    if ft_new.norm() < norm {
+                                        moves.push((k, c, j));
+                                        break;
+                                    }
+                                }
+                                trial[k] = keep;
+                            }
+                        }
+                        moves.into_iter().map(|(k, c, _)| (k, c)).collect()
+                    }
+                    LocalRule::Index(index) => {
+                        let current = self.index_value(grid, com, index, &self.targets)?;
+                        info.residual = -current;
+                        let mut moves = Vec::new();
+                        let mut trial = self.targets.clone();
+                        let mut value = current;
+                        for k in 0..n {
+                            let mut best: Option<(f64, usize)> = None;
+                            for (c, &j) in self.contours[k].iter().enumerate() {
+                                if !self.candidates[k][c].reachable || trial.contains(&j) {
+                                    continue;
+                                }
+                                let keep = trial[k];
+                                trial[k] = j;
+                                let v = self.index_value(grid, com, index, &trial);
+                                trial[k] = keep;
+                                if let Ok(v) = v
+                                    && v > value + 1e-12 * value.abs().max(1e-12)
+                                    && best.is_none_or(|b| v > b.0)
+                                {
+                                    best = Some((v, c));
+                                }
+                            }
+                            if let Some((v, c)) = best {
+                                trial[k] = self.contours[k][c];
+                                value = v;
+                                moves.push((k, c));
+                            }
+                        }
+                        if moves.is_empty() {
+                            info.stop = SnapshotStop::AtRest;
+                            break;
+                        }
+                        info.residual = -value;
+                        moves
+                    }
+                };
+                if best.as_ref().is_none_or(|b| info.residual < b.0) {
+                    best = Some((
+                        info.residual,
+                        self.targets.clone(),
+                        reach.configuration().to_vec(),
+                    ));
+                }
+                if moved.is_empty() {
+                    info.stop = if tabu.is_empty() {
+                        SnapshotStop::Stuck
+                    } else {
+                        SnapshotStop::Cycle
+                    };
+                    break;
+                }
+                let mut steps = Vec::with_capacity(moved.len());
+                for (k, c) in moved {
+                    let j = self.contours[k][c];
+                    steps.push((k, self.targets[k], j));
+                    reach.commit(k, &self.candidates[k][c])?;
+                    self.targets[k] = j;
+                    self.history[k].push(TargetVisit {
+                        snapshot,
+                        index: j,
+                        position: grid.points[j],
+                        normal: grid.normals[j],
+                    });
+                    info.moves += 1;
+                }
+                if !seen.insert(self.targets.clone()) {
+                    tabu.extend(steps);
+                }
+                if info.moves >= self.params.max_moves_per_snapshot {
+                    info.stop = SnapshotStop::MoveCap;
+                    break;
+                }
+            }
+            if matches!(info.stop, SnapshotStop::Cycle | SnapshotStop::MoveCap)
+                && let Some((residual, targets, q)) = best
+                && residual < f64::INFINITY
+            {
+                // Fall back to the best configuration of the cycle; its history ends there.
+                info.residual = residual;
+                self.targets = targets;
+                reach.set_configuration(&q)?;
+                for (k, h) in self.history.iter_mut().enumerate() {
+                    let j = self.targets[k];
+                    if h.last().is_none_or(|v| v.index != j) {
+                        h.push(TargetVisit {
+                            snapshot,
+                            index: j,
+                            position: grid.points[j],
+                            normal: grid.normals[j],
+                        });
+                    }
+                }
+            }
+            self.q = reach.configuration().to_vec();
+            if info.stop == SnapshotStop::AtRest || self.targets == placed {
+                break;
+            }
+        }
+        self.snapshots += 1;
+        self.moves += info.moves;
+        self.iterations += info.iterations;
+        self.last_contacts = self
+            .targets
+            .iter()
+            .map(|&i| (grid.points[i], grid.normals[i]))
+            .collect();
+        Ok(info)
+    }
+
+    fn index_value(
+        &self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        index: &dyn GraspQualityIndex,
+        targets: &[usize],
+    ) -> Result<f64, PlannerError> {
+        let contacts: Vec<Contact> = targets
+            .iter()
+            .map(|&i| Contact {
+                position: grid.points[i],
+                normal: grid.normals[i],
+                model: self.params.contact_model,
+            })
+            .collect();
+        Ok(index.evaluate(&GraspQuery {
+            contacts: &contacts,
+            center_of_mass: com,
+        })?)
+    }
+
+    fn evaluate_contours(
+        &mut self,
+        grid: &SurfaceGrid,
+        reach: &mut HandReach<'_>,
+    ) -> Result<(), PlannerError> {
+        let cap = self.params.reach.unreachable_magnitude;
+        for k in 0..self.fingers.len() {
+            contour_of(grid, self.targets[k], &mut self.contours[k]);
+            self.contour_points[k].clear();
+            self.candidates[k].clear();
+            for &j in &self.contours[k] {
+                let (p, nrm) = (grid.points[j], grid.normals[j]);
+                let mut c = reach.evaluate(k, &p, &nrm)?;
+                c.joint_limit = finite_or_cap(c.joint_limit, cap);
+                c.singularity = finite_or_cap(c.singularity, cap);
+                c.collision = finite_or_cap(c.collision, cap);
+                self.contour_points[k].push((p, nrm));
+                self.candidates[k].push(c);
+            }
+        }
+        Ok(())
+    }
+
+    /// The current grasp (after the last [`optimise`](Self::optimise)).
+    pub fn grasp(&self) -> LocalGrasp {
+        LocalGrasp {
+            fingers: self.fingers.clone(),
+            targets: self.targets.clone(),
+            contacts: self.last_contacts.clone(),
+            palm_pose: self.palm_pose,
+            q: self.q.clone(),
+            history: self.history.clone(),
+            snapshots: self.snapshots,
+            moves: self.moves,
+            iterations: self.iterations,
+        }
+    }
+}
+
+/// An orthonormal basis (u, v) of the plane with unit normal `n`, with u × v = n.
+pub fn plane_basis(n: &Unit<Vector3>) -> (Vector3, Vector3) {
+    let a = if n.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let u = (a - n.into_inner() * n.dot(&a)).normalize();
+    let v = n.cross(&u);
+    (u, v)
+}

@@ -1,0 +1,437 @@
+//! Where the (ideal) arm puts the palm for a set of floating fingertip targets.
+//!
+//! The thesis plans contacts for a hand carried by an arm and leaves the palm pose to the
+//! arm. floatgrasp's documented choice, an *ideal arm*: the palm pose `T_world_palm` and
+//! the joints of the used fingers are solved **together** so that every fingertip reaches its
+//! target. The start is the rigid least-squares fit (Kabsch) of the fingertips at the
+//! reference configuration onto the targets, plus a virtual pair that ties the palm origin to
+//! a point at the reference stand-off `h` above the targets' centre along the grasp plane's
+//! normal turned toward `approach` — so the palm faces the grasp plane from the approach side
+//! ("the palm parallel to the grasp plane at a stand-off", made precise). Then damped
+//! Gauss–Newton on the 6 palm DOFs (left perturbation in `world`) and the fingers' actuated
+//! joints: `Δx = Jᵀ(JJᵀ + λ²I)⁻¹ r + (I − J⁺J) z`, `z` pulling every joint toward mid-range
+//! (the redundancy — 6 + Σ n_i unknowns for 3 n_f equations — is spent on comfortable
+//! joints), steps capped, joints clamped to their limits. Palm–object clearance is not
+//! checked: the arm is ideal, as in the thesis' simulations.
+
+use grasp_core::{
+    Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
+};
+use hand_model::{FingertipKinematics, Hand};
+use nalgebra::{DMatrix, DVector};
+
+use crate::error::PlannerError;
+
+/// Parameters of [`place_palm`]; `Default` gives the documented values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PalmPlacementParams {
+    /// Gauss–Newton iterations of the joint palm + fingers solve (default 60).
+    pub max_rounds: usize,
+    /// A target counts as reached when the tip is within this distance (m, default 1e-4).
+    pub reach_tolerance: f64,
+    /// Weight of the virtual palm-origin pair in the initial fit, relative to one fingertip
+    /// (default 0.5).
+    pub stand_off_weight: f64,
+}
+
+impl Default for PalmPlacementParams {
+    fn default() -> Self {
+        Self {
+            max_rounds: 60,
+            reach_tolerance: 1e-4,
+            stand_off_weight: 0.5,
+        }
+    }
+}
+
+/// The result of [`place_palm`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PalmPlacement {
+    /// `T_world_palm`: the hand's base (palm) frame in `world`.
+    pub palm_pose: Isometry3,
+    /// The full hand configuration (one value per DOF, `Hand::dof` order) that reaches the
+    /// targets as well as the fingers can; fingers not used keep their start values.
+    pub q: Vec<f64>,
+    /// Per used finger, the distance (m) between its tip and its target.
+    pub residuals: Vec<f64>,
+    /// Rounds performed.
+    pub rounds: usize,
+    /// Whether every residual is within [`PalmPlacementParams::reach_tolerance`].
+    pub reachable: bool,
+}
+
+/// Weighted rigid least-squares fit (Kabsch/Umeyama without scale): the pose `T` minimising
+/// `Σ w_k ‖T s_k − d_k‖²`, with a proper rotation (det = +1). Returns `None` when the
+/// weights sum to zero or the points are non-finite.
+pub fn rigid_fit(source: &[Point3], target: &[Point3], weights: &[f64]) -> Option<Isometry3> {
+    let wsum: f64 = weights.iter().sum();
+    if source.len() != target.len() || source.len() != weights.len() || wsum <= 0.0 {
+        return None;
+    }
+    let mut cs = Vector3::zeros();
+    let mut ct = Vector3::zeros();
+    for ((s, t), w) in source.iter().zip(target).zip(weights) {
+        cs += s.coords * *w;
+        ct += t.coords * *w;
+    }
+    cs /= wsum;
+    ct /= wsum;
+    let mut h = Matrix3::zeros();
+    for ((s, t), w) in source.iter().zip(target).zip(weights) {
+        h += (s.coords - cs) * (t.coords - ct).transpose() * *w;
+    }
+    if h.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let svd = h.svd(true, true);
+    let (u, vt) = (svd.u?, svd.v_t?);
+    let v = vt.transpose();
+    let d = (v * u.transpose()).determinant().signum();
+    let r = v
+        * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, if d == 0.0 { 1.0 } else { d }))
+        * u.transpose();
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+    let t = ct - rot * cs;
+    Some(Isometry3::from_parts(Translation3::from(t), rot))
+}
+
+/// The unit normal of the least-squares plane of `points`, turned toward `approach`; for
+/// fewer than three points (or collinear ones) `approach` itself.
+pub fn plane_normal_toward(points: &[Point3], approach: &Unit<Vector3>) -> Unit<Vector3> {
+    if points.len() < 3 {
+        return *approach;
+    }
+    let c = points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / points.len() as f64;
+    let mut s = Matrix3::zeros();
+    for p in points {
+        let d = p.coords - c;
+        s += d * d.transpose();
+    }
+    let eig = s.symmetric_eigen();
+    let (mut imin, mut imid) = (0, 0);
+    for i in 0..3 {
+        if eig.eigenvalues[i] < eig.eigenvalues[imin] {
+            imin = i;
+        }
+    }
+    for i in 0..3 {
+        if i != imin && (imid == imin || eig.eigenvalues[i] < eig.eigenvalues[imid]) {
+            imid = i;
+        }
+    }
+    // Collinear: the two smallest eigenvalues coincide; the plane is undefined.
+    if eig.eigenvalues[imid] <= 1e-12 * eig.eigenvalues.max().max(1e-300) {
+        return *approach;
+    }
+    let n: Vector3 = eig.eigenvectors.column(imin).into_owned();
+    let n = if n.dot(approach) < 0.0 { -n } else { n };
+    Unit::new_normalize(n)
+}
+
+/// `fingers` (hand finger indices) sorted into the **polygon order** the planners use:
+/// counter-clockwise about the grasp-plane normal that points from the object toward the
+/// palm, i.e. about the palm's −z axis, judged by the fingertips at the hand's
+/// mid-range configuration (angles about their centroid in the palm's xy plane). Ties keep
+/// the given order.
+pub fn polygon_order(hand: &Hand, fingers: &[usize]) -> Result<Vec<usize>, PlannerError> {
+    let q = hand.mid_configuration();
+    let mut tips = Vec::with_capacity(fingers.len());
+    for &f in fingers {
+        tips.push(hand.fingertip_pose(f, &q)?.translation.vector);
+    }
+    let c = tips.iter().fold(Vector3::zeros(), |a, t| a + t) / tips.len().max(1) as f64;
+    // Counter-clockwise about −z = clockwise in the palm's (x, y): angle atan2(−y, x).
+    let mut keyed: Vec<(f64, usize)> = fingers
+        .iter()
+        .zip(&tips)
+        .map(|(&f, t)| ((-(t.y - c.y)).atan2(t.x - c.x), f))
+        .collect();
+    keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(keyed.into_iter().map(|(_, f)| f).collect())
+}
+
+/// Places the palm for `targets` (world, m; one per entry of `fingers`, which are hand finger
+/// indices) and solves the fingers' IK, starting from `q_start` (full configuration).
+/// See the module doc for the method. `approach` is the side the palm comes from (world).
+///
+/// Errors: mismatched lengths, a finger index out of range, a repeated finger, non-finite
+/// targets, and hand errors. An unreachable target is not an error: it shows in
+/// [`PalmPlacement::reachable`] and the residuals.
+pub fn place_palm(
+    hand: &Hand,
+    fingers: &[usize],
+    targets: &[Point3],
+    approach: &Unit<Vector3>,
+    q_start: &[f64],
+    params: &PalmPlacementParams,
+) -> Result<PalmPlacement, PlannerError> {
+    if fingers.len() != targets.len() || fingers.is_empty() {
+        return Err(PlannerError::LengthMismatch {
+            what: "targets per finger",
+            expected: fingers.len(),
+            found: targets.len(),
+        });
+    }
+    for (k, &f) in fingers.iter().enumerate() {
+        hand.finger(f)?;
+        if fingers[..k].contains(&f) {
+            return Err(PlannerError::RepeatedFinger { finger: f });
+        }
+    }
+    if targets.iter().any(|t| t.iter().any(|v| !v.is_finite())) {
+        return Err(PlannerError::NonFinite {
+            what: "palm placement target",
+        });
+    }
+    hand.check_configuration(q_start)?;
+    let mut q = q_start.to_vec();
+    let n = fingers.len();
+    let tips = |q: &[f64]| -> Result<Vec<Point3>, PlannerError> {
+        fingers
+            .iter()
+            .map(|&f| Ok(Point3::from(hand.fingertip_pose(f, q)?.translation.vector)))
+            .collect()
+    };
+    let src = tips(&q)?;
+    // Reference stand-off: the mean height of the reference tips in front of the palm.
+    let h = src.iter().map(|p| p.z).sum::<f64>() / n as f64;
+    let normal = plane_normal_toward(targets, approach);
+    let centre = targets.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / n as f64;
+    let palm_target = Point3::from(centre + normal.into_inner() * h);
+    let mut dst: Vec<Point3> = targets.to_vec();
+    dst.push(palm_target);
+    let mut weights = vec![1.0; n];
+    weights.push(params.stand_off_weight);
+    let mut pose = rigid_fit(
+        &{
+            let mut s2 = src.clone();
+            s2.push(Point3::origin());
+            s2
+        },
+        &dst,
+        &weights,
+    )
+    .ok_or(PlannerError::NonFinite { what: "palm fit" })?;
+    // Actuated DOFs of the used fingers (mimic-coupled joints follow their leaders).
+    let mut dofs: Vec<usize> = Vec::new();
+    for &f in fingers {
+        for &a in &hand.finger(f)?.actuated {
+            let d = hand.actuated_joints()[a];
+            if !dofs.contains(&d) {
+                dofs.push(d);
+            }
+        }
+    }
+    let m = 6 + dofs.len();
+    let rows = 3 * n;
+    let mut kin = FingertipKinematics::new(hand);
+    let mut jac_a = nalgebra::Matrix6xX::<f64>::zeros(0);
+    let mut jm = DMatrix::<f64>::zeros(rows, m);
+    let mut r = DVector::<f64>::zeros(rows);
+    let mut residuals = vec![f64::INFINITY; n];
+    let mut rounds = 0;
+    let (mid, range): (Vec<f64>, Vec<f64>) = dofs
+        .iter()
+        .map(|&d| {
+            let l = hand.dof_joint(d).limits;
+            if l.is_bounded() {
+                (0.5 * (l.lower + l.upper), (l.upper - l.lower).max(1e-9))
+            } else {
+                (q[d], 1.0)
+            }
+        })
+        .unzip();
+    for _ in 0..params.max_rounds.max(1) {
+        rounds += 1;
+        hand.fingertip_kinematics(&q, &mut kin)?;
+        jm.fill(0.0);
+        let rot = pose.rotation.to_rotation_matrix().into_inner();
+        for (k, &f) in fingers.iter().enumerate() {
+            let tip = pose * kin.tip_position(f);
+            let e = targets[k] - tip;
+            residuals[k] = e.norm();
+            for i in 0..3 {
+                r[3 * k + i] = e[i];
+                jm[(3 * k + i, i)] = 1.0;
+            }
+            // ω × p = −[p]× ω (left perturbation of the palm pose in `world`).
+            let sk = grasp_core::skew(&tip.coords);
+            for i in 0..3 {
+                for j in 0..3 {
+                    jm[(3 * k + i, 3 + j)] = -sk[(i, j)];
+                }
+            }
+            let finger = hand.finger(f)?;
+            kin.actuated_jacobian(finger, f, &mut jac_a);
+            let jw = rot * jac_a.fixed_rows::<3>(0);
+            for (c, &a) in finger.actuated.iter().enumerate() {
+                let d = hand.actuated_joints()[a];
+                let col = 6 + dofs.iter().position(|&x| x == d).unwrap_or(0);
+                for i in 0..3 {
+                    jm[(3 * k + i, col)] += jw[(i, c)];
+                }
+            }
+        }
+        let reached = residuals.iter().all(|x| *x <= params.reach_tolerance);
+        // Damped least squares with a joint-centring secondary task in the null space:
+        // Δx = Jᵀ(JJᵀ + λ²I)⁻¹ r + (I − J⁺J) z, z = −k ∂/∂q Σ((q − q_mid)/range)².
+        // Joints at a limit whose step points outward are locked (their columns removed)
+        // and the step is solved again: a small active set.
+        let mut locked = vec![false; dofs.len()];
+        let mut dx = DVector::<f64>::zeros(m);
+        for _ in 0..=dofs.len() {
+            let mut ja = jm.clone();
+            for (c, l) in locked.iter().enumerate() {
+                if *l {
+                    ja.column_mut(6 + c).fill(0.0);
+                }
+            }
+            let jjt = &ja * ja.transpose() + DMatrix::<f64>::identity(rows, rows) * 1e-6;
+            let Some(chol) = jjt.cholesky() else {
+                return Err(PlannerError::NonFinite {
+                    what: "palm placement Jacobian",
+                });
+            };
+            dx = ja.transpose() * chol.solve(&r);
+            let mut z = DVector::<f64>::zeros(m);
+            for (c, &d) in dofs.iter().enumerate() {
+                if !locked[c] {
+                    z[6 + c] = -(q[d] - mid[c]) / (range[c] * range[c]) * 0.5;
+                }
+            }
+            let jz = chol.solve(&(&ja * &z));
+            dx += &z - ja.transpose() * jz;
+            let mut changed = false;
+            for (c, &d) in dofs.iter().enumerate() {
+                let l = hand.dof_joint(d).limits;
+                let out = (q[d] <= l.lower + 1e-9 && dx[6 + c] < 0.0)
+                    || (q[d] >= l.upper - 1e-9 && dx[6 + c] > 0.0);
+                if out && !locked[c] {
+                    locked[c] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        for (c, l) in locked.iter().enumerate() {
+            if *l {
+                dx[6 + c] = 0.0;
+            }
+        }
+        // Reached, and the joints have settled toward mid-range in the null space.
+        if reached && dx.rows(6, m - 6).amax() < 2e-3 {
+            break;
+        }
+        // Step caps: 2 cm and 0.2 rad for the palm, 0.2 rad per joint.
+        let tn = dx.fixed_rows::<3>(0).norm();
+        let wn = dx.fixed_rows::<3>(3).norm();
+        let qn = dx.rows(6, m - 6).amax();
+        let scale = 1.0f64
+            .min(0.02 / tn.max(1e-300))
+            .min(0.2 / wn.max(1e-300))
+            .min(0.2 / qn.max(1e-300));
+        let dx = dx * scale;
+        let v = Vector3::new(dx[0], dx[1], dx[2]);
+        let w = Vector3::new(dx[3], dx[4], dx[5]);
+        let dr = UnitQuaternion::from_scaled_axis(w);
+        // Left perturbation in `world`: T ← (R_δ, v) · T.
+        pose = Isometry3::from_parts(
+            Translation3::from(dr * pose.translation.vector + v),
+            dr * pose.rotation,
+        );
+        for (c, &d) in dofs.iter().enumerate() {
+            let l = hand.dof_joint(d).limits;
+            q[d] = (q[d] + dx[6 + c]).clamp(l.lower, l.upper);
+        }
+        hand.apply_mimic(&mut q);
+    }
+    let reachable = residuals.iter().all(|r| *r <= params.reach_tolerance);
+    Ok(PalmPlacement {
+        palm_pose: pose,
+        q,
+        residuals,
+        rounds,
+        reachable,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hand_model::HandOptions;
+
+    #[test]
+    fn rigid_fit_recovers_a_known_pose() {
+        let truth = Isometry3::new(Vector3::new(0.1, -0.2, 0.3), Vector3::new(0.3, -0.5, 0.9));
+        let src = [
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(0.0, 2.0, 0.0),
+            Point3::new(0.3, 0.1, 1.0),
+        ];
+        let dst: Vec<Point3> = src.iter().map(|p| truth * p).collect();
+        let fit = rigid_fit(&src, &dst, &[1.0; 4]).unwrap();
+        assert!((fit.translation.vector - truth.translation.vector).norm() < 1e-12);
+        assert!(fit.rotation.angle_to(&truth.rotation) < 1e-12);
+        assert!(rigid_fit(&src, &dst, &[0.0; 4]).is_none());
+    }
+
+    #[test]
+    fn placement_reaches_targets_made_by_the_hand_itself() {
+        let hand =
+            Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default()).unwrap();
+        let fingers: Vec<usize> = ["thumb", "index", "middle"]
+            .iter()
+            .map(|n| hand.finger_index(n).unwrap())
+            .collect();
+        // Targets: the tips of a flexed configuration, moved by a known palm pose.
+        let mut q = hand.mid_configuration();
+        for (k, name) in hand.joint_names().iter().enumerate() {
+            if name.ends_with("_pip") {
+                q[k] += 0.2;
+            }
+        }
+        let palm = Isometry3::new(Vector3::new(0.4, 0.1, 0.3), Vector3::new(3.0, 0.2, 0.1));
+        let targets: Vec<Point3> = fingers
+            .iter()
+            .map(|&f| palm * Point3::from(hand.fingertip_pose(f, &q).unwrap().translation.vector))
+            .collect();
+        let approach = Unit::new_normalize(palm.rotation * -Vector3::z());
+        let fit = place_palm(
+            &hand,
+            &fingers,
+            &targets,
+            &approach,
+            &hand.mid_configuration(),
+            &PalmPlacementParams::default(),
+        )
+        .unwrap();
+        assert!(fit.reachable, "residuals {:?}", fit.residuals);
+        for (k, &f) in fingers.iter().enumerate() {
+            let tip = fit.palm_pose
+                * Point3::from(hand.fingertip_pose(f, &fit.q).unwrap().translation.vector);
+            assert!((tip - targets[k]).norm() < 1e-4);
+        }
+        // The palm faces the targets from the approach side.
+        let z_palm = fit.palm_pose.rotation * Vector3::z();
+        assert!(z_palm.dot(&approach) < 0.0);
+        // Far-away targets are reported unreachable, not an error.
+        let far: Vec<Point3> = targets
+            .iter()
+            .enumerate()
+            .map(|(k, t)| t + Vector3::x() * (k as f64))
+            .collect();
+        let bad = place_palm(
+            &hand,
+            &fingers,
+            &far,
+            &approach,
+            &hand.mid_configuration(),
+            &PalmPlacementParams::default(),
+        )
+        .unwrap();
+        assert!(!bad.reachable);
+    }
+}

@@ -1,0 +1,344 @@
+//! Joint trajectories from fingertip paths: all fingers synchronised, fingertip IK warm
+//! started along the path, joint-limit and collision checks (thesis Sec. 3.5).
+//!
+//! **Frames.** Targets and fingertip paths are in `world` (or any frame the caller uses for
+//! the object); `T_world_palm` places the hand's `base` (palm) frame in it — the grasp
+//! planner chooses it (an ideal arm holds the palm still during the grasp). IK targets are
+//! `T_world_palm⁻¹ · p(t)`.
+//!
+//! **Synchronisation.** Every finger uses the same phase times: the transfer lasts the
+//! longest of the fingers' minimum durations ([`FingertipPath::min_transfer_duration`] at
+//! [`TrajectoryParams::max_tip_speed`], at least
+//! [`TrajectoryParams::min_transfer_duration`]); the approach lasts
+//! [`TrajectoryParams::approach_duration`] or longer if the speed limit needs it. Both are
+//! rounded up to whole sample periods, so samples fall exactly on the phase boundaries and
+//! on the end.
+//!
+//! **IK.** At each sample every moving finger's fingertip is solved with
+//! [`Hand::solve_fingertip_position`], warm-started from the previous sample's joints (the
+//! first sample from the start configuration). A residual above
+//! [`TrajectoryParams::max_ik_residual`] is an unreachable target:
+//! [`PlannerError::IkFailed`] with the finger's name and the time. The IK clamps to the
+//! joint limits, so they hold by construction; the smallest normalised limit distance
+//! (hand-model's `finger_limit_distance`: 1 mid-range, 0 on a limit) is reported.
+//!
+//! **Velocities** are central differences of the sampled joint positions (consistent with
+//! them, as a ROS controller that interpolates expects), exactly zero at the first and last
+//! samples, where the time law is at rest.
+//!
+//! **Collisions.** At every sample (if enabled) each moving finger's distance to the palm
+//! and to every other finger must exceed [`TrajectoryParams::min_clearance`]
+//! ([`PlannerError::Collision`] otherwise). Contact with the object at the end is the goal
+//! and is not checked; neither is the object along the path, which the δ_f stand-off keeps
+//! away.
+
+use grasp_core::{Pose, Vector3};
+use hand_model::{Hand, IkWorkspace};
+
+use super::fingertip_path::{FingertipPath, PhaseTiming, SurfaceTarget};
+use super::params::TrajectoryParams;
+use super::time_law::QuinticTimeLaw;
+use crate::error::PlannerError;
+use grasp_core::Point3;
+
+/// The intermediate targets of one finger, in visiting order (the last = final contact).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FingerTargets {
+    /// The finger's index in [`Hand::fingers`].
+    pub finger: usize,
+    /// Surface points with outward normals (`world` frame).
+    pub targets: Vec<SurfaceTarget>,
+}
+
+/// One finger's Cartesian samples, for plotting and for a Cartesian controller (`world`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FingertipTrajectory {
+    /// The finger's index in [`Hand::fingers`].
+    pub finger: usize,
+    /// The finger's name.
+    pub name: String,
+    /// The geometric path (filtered targets, via points, contact, normal).
+    pub path: FingertipPath,
+    /// Planned fingertip position at each sample (m).
+    pub positions: Vec<Point3>,
+    /// Planned fingertip velocity at each sample (m/s).
+    pub velocities: Vec<Vector3>,
+}
+
+/// What [`plan_trajectory`] measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrajectoryInfo {
+    /// Transfer phase duration (s).
+    pub transfer_duration: f64,
+    /// Approach phase duration (s).
+    pub approach_duration: f64,
+    /// Number of samples (including both ends).
+    pub samples: usize,
+    /// Total IK iterations over all samples and fingers.
+    pub ik_iterations: usize,
+    /// Largest IK residual at a sample (m).
+    pub max_ik_residual: f64,
+    /// Largest distance between a planned fingertip position and the FK of the final joint
+    /// configuration of its sample (m) — the tracking error of the joint trajectory.
+    pub max_tracking_error: f64,
+    /// Largest planned fingertip speed (m/s).
+    pub max_tip_speed: f64,
+    /// Smallest normalised joint-limit distance of a moving finger over the trajectory
+    /// (1 = mid-range, 0 = on a limit).
+    pub min_limit_distance: f64,
+    /// Smallest finger–finger distance met by a moving finger (m; `None` if not checked or
+    /// no shapes).
+    pub min_finger_finger_distance: Option<f64>,
+    /// Smallest finger–palm distance of a moving finger (m; `None` if not checked or no
+    /// shapes).
+    pub min_finger_palm_distance: Option<f64>,
+}
+
+/// A sampled joint trajectory of the whole hand with its fingertip paths.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HandTrajectory {
+    /// Names of the full configuration's joints (hand-model's order).
+    pub joint_names: Vec<String>,
+    /// Sample times from the start (s), `0, dt, …, T`.
+    pub times: Vec<f64>,
+    /// Full joint configuration at each sample (rad or m).
+    pub positions: Vec<Vec<f64>>,
+    /// Joint velocities at each sample (rad/s or m/s).
+    pub velocities: Vec<Vec<f64>>,
+    /// The moving fingers' Cartesian samples, in the order of the request.
+    pub fingertips: Vec<FingertipTrajectory>,
+    /// The palm pose used, `T_world_palm`.
+    pub world_palm: Pose,
+    /// The palm link's name (the `base` frame).
+    pub base_frame: String,
+    /// Measurements.
+    pub info: TrajectoryInfo,
+}
+
+fn min_opt(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(x.min(y)),
+        (x, None) => x,
+        (None, y) => y,
+    }
+}
+
+/// Plans the synchronised trajectories of the fingers in `requests` (thesis Sec. 3.5):
+/// filter, via points, δ_f-lifted transfer, perpendicular approach, quintic timing, IK,
+/// checks. Fingers not in `requests` stay at `q_start`.
+///
+/// Errors: bad parameters, a finger index out of range or repeated, empty or non-finite
+/// targets, a `q_start` of the wrong length or outside the joint limits, an unreachable
+/// path point ([`PlannerError::IkFailed`]), a collision ([`PlannerError::Collision`]).
+///
+/// ```
+/// use grasp_core::{Point3, Pose, Vector3};
+/// use grasp_planner::trajectory::{plan_trajectory, FingerTargets, SurfaceTarget, TrajectoryParams};
+/// use hand_model::{Hand, HandOptions};
+///
+/// let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default()).unwrap();
+/// let q0 = hand.mid_configuration();
+/// let index = hand.finger_index("index").unwrap();
+/// let world_palm = Pose::identity();
+/// // One target: a contact 2 cm ahead of the index tip (palm +y) on a surface facing it.
+/// let tip = Point3::from(hand.fingertip_pose(index, &q0).unwrap().translation.vector);
+/// let contact = SurfaceTarget::new(tip + Vector3::new(0.0, 0.02, 0.0), -Vector3::y());
+/// let req = [FingerTargets { finger: index, targets: vec![contact] }];
+/// let traj = plan_trajectory(&hand, &world_palm, &q0, &req, &TrajectoryParams::default())?;
+/// let last = traj.positions.last().unwrap();
+/// let reached = hand.fingertip_pose(index, last).unwrap().translation.vector;
+/// assert!((reached - contact.position.coords).norm() < 1e-5);
+/// assert_eq!(traj.info.approach_duration, 0.5);
+/// # Ok::<(), grasp_planner::PlannerError>(())
+/// ```
+pub fn plan_trajectory(
+    hand: &Hand,
+    world_palm: &Pose,
+    q_start: &[f64],
+    requests: &[FingerTargets],
+    params: &TrajectoryParams,
+) -> Result<HandTrajectory, PlannerError> {
+    params.validate()?;
+    hand.check_limits(q_start)?;
+    let palm_world = world_palm.inverse();
+    let mut paths = Vec::with_capacity(requests.len());
+    for (r, req) in requests.iter().enumerate() {
+        let finger = hand.finger(req.finger)?;
+        let name = finger.name.clone();
+        if requests[..r].iter().any(|o| o.finger == req.finger) {
+            return Err(PlannerError::DuplicateFinger { finger: name });
+        }
+        if req.targets.is_empty() {
+            return Err(PlannerError::EmptyTargets { finger: name });
+        }
+        for (index, t) in req.targets.iter().enumerate() {
+            let reason = if t.position.iter().any(|v| !v.is_finite()) {
+                Some("position is not finite")
+            } else if t.normal.iter().any(|v| !v.is_finite()) {
+                Some("normal is not finite")
+            } else if t.normal.norm() < 1e-12 {
+                Some("normal has zero length")
+            } else {
+                None
+            };
+            if let Some(reason) = reason {
+                return Err(PlannerError::InvalidTarget {
+                    finger: name,
+                    index,
+                    reason,
+                });
+            }
+        }
+        let start =
+            world_palm * Point3::from(hand.fingertip_pose(req.finger, q_start)?.translation.vector);
+        paths.push((name, FingertipPath::new(start, &req.targets, params)?));
+    }
+
+    // Common phase timing, rounded up to whole sample periods.
+    let dt = params.sample_period;
+    let round_up = |t: f64| {
+        let n = (t / dt - 1e-9).ceil().max(0.0);
+        (n as usize, n * dt)
+    };
+    let transfer_min = paths
+        .iter()
+        .map(|(_, p)| p.min_transfer_duration(params.max_tip_speed))
+        .fold(params.min_transfer_duration, f64::max);
+    let approach_min = paths
+        .iter()
+        .map(|(_, p)| p.min_approach_duration(params.max_tip_speed))
+        .fold(params.approach_duration, f64::max);
+    let (n_transfer, t_transfer) = round_up(transfer_min);
+    let (n_approach, t_approach) = round_up(approach_min);
+    let timing = PhaseTiming {
+        transfer: QuinticTimeLaw::new(t_transfer)?,
+        approach: QuinticTimeLaw::new(t_approach)?,
+    };
+    let samples = n_transfer + n_approach + 1;
+    let times: Vec<f64> = (0..samples).map(|k| k as f64 * dt).collect();
+
+    let mut fingertips: Vec<FingertipTrajectory> = paths
+        .into_iter()
+        .zip(requests)
+        .map(|((name, path), req)| FingertipTrajectory {
+            finger: req.finger,
+            name,
+            path,
+            positions: Vec::with_capacity(samples),
+            velocities: Vec::with_capacity(samples),
+        })
+        .collect();
+
+    let mut info = TrajectoryInfo {
+        transfer_duration: t_transfer,
+        approach_duration: t_approach,
+        samples,
+        ik_iterations: 0,
+        max_ik_residual: 0.0,
+        max_tracking_error: 0.0,
+        max_tip_speed: 0.0,
+        min_limit_distance: f64::INFINITY,
+        min_finger_finger_distance: None,
+        min_finger_palm_distance: None,
+    };
+    let mut ws = IkWorkspace::new(hand);
+    let mut q = q_start.to_vec();
+    let mut positions = Vec::with_capacity(samples);
+    let moving: Vec<usize> = requests.iter().map(|r| r.finger).collect();
+    for &t in &times {
+        for ft in fingertips.iter_mut() {
+            let (p, v) = ft.path.sample(t, &timing);
+            info.max_tip_speed = info.max_tip_speed.max(v.norm());
+            let target = palm_world * p;
+            let ik =
+                hand.solve_fingertip_position(ft.finger, &target, &mut q, &params.ik, &mut ws)?;
+            info.ik_iterations += ik.iterations;
+            info.max_ik_residual = info.max_ik_residual.max(ik.residual);
+            if ik.residual > params.max_ik_residual {
+                return Err(PlannerError::IkFailed {
+                    finger: ft.name.clone(),
+                    time: t,
+                    residual: ik.residual,
+                    tolerance: params.max_ik_residual,
+                });
+            }
+            ft.positions.push(p);
+            ft.velocities.push(v);
+        }
+        hand.check_limits(&q)?;
+        for ft in &fingertips {
+            let tip =
+                world_palm * Point3::from(hand.fingertip_pose(ft.finger, &q)?.translation.vector);
+            let planned = ft.positions.last().expect("pushed above");
+            info.max_tracking_error = info.max_tracking_error.max((tip - planned).norm());
+            info.min_limit_distance = info
+                .min_limit_distance
+                .min(hand.finger_limit_distance(ft.finger, &q)?);
+        }
+        if params.check_collisions {
+            let poses = hand.link_poses(&q)?;
+            for ft in &fingertips {
+                let d = hand.finger_palm_distance(&poses, ft.finger)?;
+                if d.is_some_and(|d| d <= params.min_clearance) {
+                    let d = d.unwrap_or_default();
+                    return Err(PlannerError::Collision {
+                        finger: ft.name.clone(),
+                        other: "palm".into(),
+                        time: t,
+                        distance: d,
+                        clearance: params.min_clearance,
+                    });
+                }
+                info.min_finger_palm_distance = min_opt(info.min_finger_palm_distance, d);
+                for g in 0..hand.fingers().len() {
+                    // Each pair once: skip g < f when g also moves.
+                    if g == ft.finger || (moving.contains(&g) && g < ft.finger) {
+                        continue;
+                    }
+                    let d = hand.finger_finger_distance(&poses, ft.finger, g)?;
+                    if d.is_some_and(|d| d <= params.min_clearance) {
+                        let d = d.unwrap_or_default();
+                        return Err(PlannerError::Collision {
+                            finger: ft.name.clone(),
+                            other: format!("finger `{}`", hand.fingers()[g].name),
+                            time: t,
+                            distance: d,
+                            clearance: params.min_clearance,
+                        });
+                    }
+                    info.min_finger_finger_distance = min_opt(info.min_finger_finger_distance, d);
+                }
+            }
+        }
+        positions.push(q.clone());
+    }
+    if fingertips.is_empty() {
+        info.min_limit_distance = 1.0_f64.min(
+            (0..hand.fingers().len())
+                .map(|f| hand.finger_limit_distance(f, q_start))
+                .collect::<Result<Vec<_>, _>>()?
+                .into_iter()
+                .fold(f64::INFINITY, f64::min),
+        );
+    }
+
+    // Central-difference velocities, zero at both ends (the law is at rest there).
+    let dof = hand.dof();
+    let mut velocities = vec![vec![0.0; dof]; samples];
+    for k in 1..samples.saturating_sub(1) {
+        for j in 0..dof {
+            velocities[k][j] = (positions[k + 1][j] - positions[k - 1][j]) / (2.0 * dt);
+        }
+    }
+
+    Ok(HandTrajectory {
+        joint_names: hand.joint_names().into_iter().map(String::from).collect(),
+        times,
+        positions,
+        velocities,
+        fingertips,
+        world_palm: *world_palm,
+        base_frame: hand.links()[hand.palm_link()].name.clone(),
+        info,
+    })
+}

@@ -1,0 +1,120 @@
+//! The global serial planner and the Table 3.1 conventions on analytic surfaces.
+
+use grasp_core::{GraspQualityIndex, Point3, Unit, Vector3};
+use grasp_planner::{
+    GlobalPlannerParams, LocalPlanner, LocalPlannerParams, LocalRule, PlaneFamily, TableIndex,
+    global_search, planar_candidates, table_quality,
+};
+
+use crate::surfaces::{consecutive_angles, dexmart, fingers, on_equator, sphere_grid};
+
+#[test]
+fn table_quality_of_an_equilateral_grasp_on_a_circle() {
+    // Three contacts at 120° on the unit circle, radial normals: planar frictionless contacts
+    // resist no torque (Q1 = Q2 = 0); with μ = 0.5 the planar epsilon is 0.5 (issue 5's
+    // closed form), in any plane orientation.
+    for axis in [Vector3::z(), Vector3::new(1.0, 2.0, -0.5).normalize()] {
+        let rot =
+            grasp_core::UnitQuaternion::rotation_between(&Vector3::z(), &axis).unwrap_or_default();
+        let contacts: Vec<(Point3, Unit<Vector3>)> = (0..3)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 3.0;
+                let d = rot * Vector3::new(a.cos(), a.sin(), 0.0);
+                (Point3::from(d), Unit::new_normalize(d))
+            })
+            .collect();
+        let q = table_quality(&contacts, Point3::origin()).unwrap();
+        assert!(q.q1_min_singular_value.abs() < 1e-9, "{q:?}");
+        assert!(q.q2_ellipsoid_volume.abs() < 1e-9, "{q:?}");
+        assert!((q.q3_epsilon - 0.5).abs() < 1e-9, "{q:?}");
+    }
+}
+
+#[test]
+fn candidates_are_deduplicated_polygons_in_angular_order() {
+    let c = Point3::new(0.0, 0.0, 0.1);
+    let grid = sphere_grid(c, 0.025, 24);
+    let params = GlobalPlannerParams {
+        plane_directions: 6,
+        contour_samples: 8,
+        ..GlobalPlannerParams::default()
+    };
+    let cands = planar_candidates(&grid, 3, &params).unwrap();
+    assert!(!cands.is_empty());
+    let mut keys: Vec<Vec<usize>> = cands
+        .iter()
+        .map(|t| {
+            let mut k = t.clone();
+            k.sort_unstable();
+            k
+        })
+        .collect();
+    let n = keys.len();
+    keys.sort();
+    keys.dedup();
+    assert_eq!(keys.len(), n, "duplicates");
+    // Every candidate lies in a plane through the centre (within the slab).
+    for t in &cands {
+        let pts: Vec<Point3> = t.iter().map(|&i| grid.points[i]).collect();
+        let nrm = (pts[1] - pts[0]).cross(&(pts[2] - pts[0])).normalize();
+        assert!(((c - pts[0]).dot(&nrm)).abs() < 0.01);
+    }
+}
+
+#[test]
+fn global_search_on_a_sphere_matches_the_local_planner() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.0, 0.0, 0.1);
+    let grid = sphere_grid(c, 0.025, 36);
+    let indices: Vec<&dyn GraspQualityIndex> = TableIndex::ALL
+        .iter()
+        .map(|i| i as &dyn GraspQualityIndex)
+        .collect();
+    let params = GlobalPlannerParams {
+        plane_directions: 8,
+        contour_samples: 12,
+        planes: PlaneFamily::ThroughCenterOfMass {
+            grip_tolerance: 0.005,
+        },
+        ..GlobalPlannerParams::default()
+    };
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let info = global_search(&hand, &f, &grid, &indices, &params, &|_, _| {
+        calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    })
+    .unwrap();
+    assert!(calls.into_inner() >= 1);
+    assert_eq!(info.best.len(), 3);
+    // On a sphere the best Q3 grasp is equilateral (Q3 = 0.5 for μ = 0.5).
+    let q3 = &info.best[2];
+    let pts: Vec<Point3> = q3.contacts.iter().map(|(p, _)| *p).collect();
+    let nrm = (pts[1] - pts[0]).cross(&(pts[2] - pts[0])).normalize();
+    assert!((q3.value - 0.5).abs() < 0.05, "{}", q3.value);
+    assert!(((c - pts[0]).dot(&nrm)).abs() < 0.006);
+    // The local planner reaches the same quality from a lopsided start.
+    let start = on_equator(c, 0.025, &[0.0, 80.0, 210.0]);
+    let mut local =
+        LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
+    local.optimise(&grid, LocalRule::ForceField).unwrap();
+    let lq = table_quality(&local.grasp().contacts, grid.centroid().unwrap()).unwrap();
+    assert!(
+        lq.q3_epsilon >= 0.9 * q3.value,
+        "local {} global {}",
+        lq.q3_epsilon,
+        q3.value
+    );
+    let angles = consecutive_angles(
+        c,
+        &local
+            .grasp()
+            .contacts
+            .iter()
+            .map(|(p, _)| *p)
+            .collect::<Vec<_>>(),
+    );
+    assert!(
+        angles.iter().all(|a| (a - 120.0).abs() <= 10.0 + 1e-9), // one grid step (360°/36)
+        "{angles:?}"
+    );
+}

@@ -1,0 +1,246 @@
+//! The local planner on analytic surfaces: rest points, symmetry, reachability errors and a
+//! user-defined index through the trait.
+
+use grasp_core::{CoreError, GraspQualityIndex, GraspQuery, Point3, Vector3};
+use grasp_planner::{LocalPlanner, LocalPlannerParams, LocalRule, PlannerError, SnapshotStop};
+
+use crate::surfaces::{
+    consecutive_angles, dexmart, ellipsoid_grid, fingers, on_equator, sphere_grid,
+};
+
+const R: f64 = 0.025;
+
+#[test]
+fn three_fingers_on_a_sphere_end_equilateral_through_the_centre() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.1, -0.05, 0.2);
+    // 63 parallels: one on the equator; 63 meridians: 120° is 21 steps of 5.7°.
+    let grid = sphere_grid(c, R, 63);
+    // A lopsided start, 15 mm above the equator for one finger.
+    let mut start = on_equator(c, R, &[0.0, 90.0, 200.0]);
+    start[1].z += 0.015;
+    let mut planner =
+        LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
+    let info = planner.optimise(&grid, LocalRule::ForceField).unwrap();
+    assert!(info.moves > 3, "{info:?}");
+    // On a discretised surface the force field settles on a rest point or on the discrete
+    // optimum (no neighbour lowers a finger's tangential force).
+    assert!(
+        matches!(
+            info.stop,
+            SnapshotStop::AtRest | SnapshotStop::Stuck | SnapshotStop::Cycle
+        ),
+        "{info:?}"
+    );
+    let grasp = planner.grasp();
+    let pts: Vec<Point3> = grasp.contacts.iter().map(|(p, _)| *p).collect();
+    // Equilateral to within one grid step (360°/63 = 5.7°).
+    for a in consecutive_angles(c, &pts) {
+        assert!(
+            (a - 120.0).abs() <= 5.8,
+            "angles {:?}",
+            consecutive_angles(c, &pts)
+        );
+    }
+    // k_cm = 1: the grasp plane passes within 5 mm of the centre of mass (three contacts
+    // define the plane; any plane through the centre is a great circle).
+    let n = (pts[1] - pts[0]).cross(&(pts[2] - pts[0])).normalize();
+    assert!((c - pts[0]).dot(&n).abs() < 0.005, "{pts:?}");
+    // The recorded history starts at the start and ends at the final contact.
+    for (k, h) in grasp.history.iter().enumerate() {
+        assert_eq!(h.last().unwrap().index, grasp.targets[k]);
+    }
+    // The hand reaches the floating points.
+    assert!(info.reachable);
+}
+
+#[test]
+fn four_fingers_on_a_sphere_end_ninety_degrees_apart() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "ring", "little"]);
+    let c = Point3::new(0.0, 0.0, 0.1);
+    let grid = sphere_grid(c, R, 36);
+    let start = on_equator(c, R, &[0.0, 70.0, 180.0, 250.0]);
+    let mut planner =
+        LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
+    let info = planner.optimise(&grid, LocalRule::ForceField).unwrap();
+    let pts: Vec<Point3> = planner.grasp().contacts.iter().map(|(p, _)| *p).collect();
+    let angles = consecutive_angles(c, &pts);
+    for a in &angles {
+        assert!((a - 90.0).abs() <= 5.0, "angles {angles:?} {info:?}");
+    }
+}
+
+#[test]
+fn an_equilateral_start_is_already_at_rest() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.0, 0.0, 0.1);
+    let grid = sphere_grid(c, R, 33);
+    let start = on_equator(c, R, &[0.0, 120.0, 240.0]);
+    // Without the (asymmetric) hand barriers the symmetric layout is an exact rest point of
+    // eq. (3.2); unreachable points stay excluded.
+    let mut params = LocalPlannerParams::default();
+    params.reach.joint_limit_gain = 0.0;
+    params.reach.singularity_gain = 0.0;
+    params.reach.collision_gain = 0.0;
+    params.reach.unreachable_magnitude = 0.0;
+    let mut planner = LocalPlanner::new(&hand, &f, &grid, &start, params).unwrap();
+    let info = planner.optimise(&grid, LocalRule::ForceField).unwrap();
+    assert_eq!(info.moves, 0, "{info:?}");
+    assert_eq!(info.stop, SnapshotStop::AtRest);
+    assert!(info.residual <= LocalPlannerParams::default().force_field.sigma_f);
+}
+
+#[test]
+fn an_ellipsoid_snapshot_sequence_keeps_the_targets_and_converges() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.0, 0.0, 0.1);
+    // Shrinking ellipsoids, as the reconstruction would publish them.
+    let grids: Vec<_> = [1.15, 1.07, 1.0]
+        .iter()
+        .map(|s| ellipsoid_grid(c, Vector3::new(0.03, 0.022, 0.045) * *s, 36))
+        .collect();
+    let start = on_equator(c, 0.035, &[10.0, 100.0, 230.0]);
+    let mut planner =
+        LocalPlanner::new(&hand, &f, &grids[0], &start, LocalPlannerParams::default()).unwrap();
+    let mut last = None;
+    for g in &grids {
+        last = Some(planner.optimise(g, LocalRule::ForceField).unwrap());
+    }
+    let grasp = planner.grasp();
+    assert_eq!(grasp.snapshots, 3);
+    let last = last.unwrap();
+    assert!(
+        matches!(
+            last.stop,
+            SnapshotStop::AtRest | SnapshotStop::Stuck | SnapshotStop::Cycle
+        ),
+        "{last:?}"
+    );
+    // k_cm = 1: the grasp plane passes within 5 mm of the centre of mass.
+    let p: Vec<Point3> = grasp.contacts.iter().map(|(p, _)| *p).collect();
+    let n = (p[1] - p[0]).cross(&(p[2] - p[0])).normalize();
+    assert!((c - p[0]).dot(&n).abs() < 0.005, "{p:?}");
+    // The targets are reticulum indices carried over: the final contacts are points of the
+    // final grid.
+    for (k, &t) in grasp.targets.iter().enumerate() {
+        assert_eq!(grids[2].points[t], p[k]);
+    }
+    // A snapshot of another size is rejected.
+    let other = sphere_grid(c, R, 20);
+    assert!(matches!(
+        planner.optimise(&other, LocalRule::ForceField),
+        Err(PlannerError::Surface { .. })
+    ));
+}
+
+#[test]
+fn an_object_too_big_for_the_hand_is_a_clear_error() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.0, 0.0, 0.3);
+    let grid = sphere_grid(c, 0.3, 20);
+    let start = on_equator(c, 0.3, &[0.0, 120.0, 240.0]);
+    let err =
+        LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap_err();
+    assert!(matches!(err, PlannerError::Unreachable { .. }), "{err}");
+    assert!(err.to_string().contains("no reachable configuration"));
+}
+
+#[test]
+fn more_fingers_than_the_hand_has_is_an_error() {
+    let hand = dexmart();
+    let grid = sphere_grid(Point3::origin(), R, 12);
+    let six = vec![0, 1, 2, 3, 4, 0];
+    let start = vec![Point3::origin(); 6];
+    let err =
+        LocalPlanner::new(&hand, &six, &grid, &start, LocalPlannerParams::default()).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            PlannerError::FingerCount {
+                requested: 6,
+                available: 5
+            }
+        ),
+        "{err}"
+    );
+}
+
+/// A user-defined index, written outside the crate: the perimeter of the contact polygon.
+struct Perimeter;
+impl GraspQualityIndex for Perimeter {
+    fn name(&self) -> &str {
+        "perimeter"
+    }
+    fn evaluate(&self, q: &GraspQuery<'_>) -> Result<f64, CoreError> {
+        let n = q.contacts.len();
+        if n < 2 {
+            return Err(CoreError::QualityUndefined {
+                index: "perimeter".into(),
+                reason: "fewer than two contacts".into(),
+            });
+        }
+        Ok((0..n)
+            .map(|k| (q.contacts[(k + 1) % n].position - q.contacts[k].position).norm())
+            .sum())
+    }
+}
+
+#[test]
+fn a_user_defined_index_drives_the_planner_through_the_trait() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.0, 0.0, 0.1);
+    let grid = sphere_grid(c, R, 24);
+    let start = on_equator(c, R, &[0.0, 60.0, 150.0]);
+    let mut planner =
+        LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
+    let before: Vec<Point3> = planner.targets().iter().map(|&i| grid.points[i]).collect();
+    let p0: f64 = (0..3)
+        .map(|k| (before[(k + 1) % 3] - before[k]).norm())
+        .sum();
+    let info = planner
+        .optimise(&grid, LocalRule::Index(&Perimeter))
+        .unwrap();
+    assert_eq!(info.stop, SnapshotStop::AtRest);
+    let after: Vec<Point3> = planner.grasp().contacts.iter().map(|(p, _)| *p).collect();
+    let p1: f64 = (0..3).map(|k| (after[(k + 1) % 3] - after[k]).norm()).sum();
+    assert!(p1 > p0 + 0.01, "perimeter {p0} -> {p1}");
+    // The largest perimeter of a triangle on a sphere: equilateral on a great circle, 3√3 R.
+    assert!(p1 > 0.95 * 3.0 * 3f64.sqrt() * R, "{p1}");
+    assert!((info.residual + p1).abs() < 1e-12);
+}
+
+#[test]
+fn the_best_finger_subset_is_chosen_by_reach() {
+    let hand = dexmart();
+    let c = Point3::new(0.0, 0.0, 0.1);
+    let grid = sphere_grid(c, R, 33);
+    let start = on_equator(c, R, &[0.0, 120.0, 240.0]);
+    let planner =
+        LocalPlanner::with_best_fingers(&hand, 3, &grid, &start, LocalPlannerParams::default())
+            .unwrap();
+    let names: Vec<&str> = planner
+        .grasp()
+        .fingers
+        .iter()
+        .map(|&f| hand.fingers()[f].name.as_str())
+        .collect();
+    assert!(names.contains(&"thumb"), "{names:?}");
+    // Index and middle sit side by side: the spread pair wins.
+    assert!(
+        !(names.contains(&"index") && names.contains(&"middle")),
+        "{names:?}"
+    );
+    assert!(matches!(
+        LocalPlanner::with_best_fingers(&hand, 6, &grid, &start, LocalPlannerParams::default()),
+        Err(PlannerError::FingerCount {
+            requested: 6,
+            available: 5
+        })
+    ));
+}

@@ -1,0 +1,633 @@
+//! Convex hull of a point set in ℝ^d, 2 ≤ d ≤ 6, by Quickhull (Barber, Dobkin & Huhdanpaa
+//! 1996) with simplicial facets — the exact method behind Q3 (Ferrari–Canny) and the GWS
+//! volume.
+//!
+//! Method: an initial d-simplex of affinely independent points (greedy farthest-point
+//! choice), then repeatedly the point farthest outside some facet is added: the facets it
+//! sees are removed and the horizon ridges are coned to it. Facet hyperplanes are computed by
+//! Gram–Schmidt on the facet's edge vectors and oriented away from the simplex's centroid,
+//! which stays strictly inside. A point is "outside" a facet when its signed distance exceeds
+//! `tolerance` (default `1e-11 ·` the largest coordinate magnitude); points within the
+//! tolerance of the hull are treated as inside, so degenerate (coplanar) input — e.g. the
+//! eight cone edges of one contact, which lie in one 2-flat of wrench space — triangulates
+//! into coplanar simplices with identical hyperplanes instead of failing. The facet
+//! distances are therefore exact up to `tolerance` plus rounding.
+//!
+//! All storage lives in the [`ConvexHull`] value and is reused across calls: after the first
+//! few hulls of a given size no allocation happens.
+
+// Dimension-generic loops index several fixed-size arrays with one k < dim.
+#![allow(clippy::needless_range_loop)]
+
+use crate::error::QualityError;
+
+/// Largest supported dimension.
+pub const MAX_DIM: usize = 6;
+
+const NONE: u32 = u32::MAX;
+
+/// One simplicial facet: `dim` vertices, the neighbour across each vertex, the outward unit
+/// normal and the offset `normal · x = offset` of its hyperplane.
+#[derive(Debug, Clone, Default)]
+struct Facet {
+    verts: [u32; MAX_DIM],
+    neigh: [u32; MAX_DIM],
+    normal: [f64; MAX_DIM],
+    offset: f64,
+    alive: bool,
+    visible_mark: u32,
+    outside: Vec<u32>,
+}
+
+/// A facet of a finished hull, as read by [`ConvexHull::facets`].
+#[derive(Debug, Clone, Copy)]
+pub struct HullFacet<'a> {
+    /// Indices of the facet's `dim` vertices into the input points.
+    pub vertices: &'a [u32],
+    /// Outward unit normal (first `dim` entries are meaningful).
+    pub normal: &'a [f64],
+    /// Signed distance of the hyperplane from the origin along `normal`
+    /// (`normal · x = offset` on the facet; positive when the origin is on the inner side).
+    pub offset: f64,
+}
+
+/// Reusable Quickhull workspace and result (the hull of the last [`ConvexHull::compute`]).
+#[derive(Debug, Clone, Default)]
+pub struct ConvexHull {
+    dim: usize,
+    points: Vec<[f64; MAX_DIM]>,
+    facets: Vec<Facet>,
+    free: Vec<u32>,
+    pending: Vec<u32>,
+    visible: Vec<u32>,
+    stack: Vec<u32>,
+    new_facets: Vec<u32>,
+    ridge_keys: Vec<([u32; MAX_DIM], u32, u8)>,
+    orphans: Vec<u32>,
+    interior: [f64; MAX_DIM],
+    tolerance: f64,
+    mark: u32,
+    full_dimensional: bool,
+}
+
+/// What [`ConvexHull::compute`] found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HullStatus {
+    /// The points span ℝ^d; the hull has facets.
+    FullDimensional,
+    /// The points lie in a lower-dimensional affine subspace (within the tolerance); the hull
+    /// has an empty interior and no facets.
+    Degenerate,
+}
+
+impl ConvexHull {
+    /// An empty workspace.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The dimension of the last hull.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Whether the last hull was full-dimensional.
+    pub fn is_full_dimensional(&self) -> bool {
+        self.full_dimensional
+    }
+
+    /// The tolerance used by the last hull (same units as the points).
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// A point strictly inside the last full-dimensional hull (the initial simplex's
+    /// centroid).
+    pub fn interior_point(&self) -> &[f64] {
+        &self.interior[..self.dim]
+    }
+
+    /// The input point `i` of the last hull.
+    pub fn point(&self, i: u32) -> &[f64] {
+        &self.points[i as usize][..self.dim]
+    }
+
+    /// Number of input points of the last hull.
+    pub fn point_count(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Iterates over the facets of the last hull (empty when degenerate).
+    pub fn facets(&self) -> impl Iterator<Item = HullFacet<'_>> {
+        let d = self.dim;
+        self.facets
+            .iter()
+            .filter(|f| f.alive)
+            .map(move |f| HullFacet {
+                vertices: &f.verts[..d],
+                normal: &f.normal[..d],
+                offset: f.offset,
+            })
+    }
+
+    /// Number of facets of the last hull.
+    pub fn facet_count(&self) -> usize {
+        self.facets.iter().filter(|f| f.alive).count()
+    }
+
+    /// Computes the hull of `points` (each a `[f64; 6]` of which the first `dim` entries are
+    /// used). Errors on `dim ∉ 2..=6`, on non-finite coordinates and on fewer than one
+    /// point; returns [`HullStatus::Degenerate`] when the points do not span ℝ^dim.
+    pub fn compute(
+        &mut self,
+        dim: usize,
+        points: &[[f64; MAX_DIM]],
+    ) -> Result<HullStatus, QualityError> {
+        if !(2..=MAX_DIM).contains(&dim) {
+            return Err(QualityError::InvalidParameter {
+                name: "hull dimension",
+                value: dim as f64,
+                expected: "2 ..= 6",
+            });
+        }
+        if points.is_empty() {
+            return Err(QualityError::InvalidInput {
+                field: "points".into(),
+                reason: "no points".into(),
+            });
+        }
+        self.dim = dim;
+        self.points.clear();
+        let mut scale = 0.0f64;
+        for p in points {
+            for &x in &p[..dim] {
+                if !x.is_finite() {
+                    return Err(QualityError::InvalidParameter {
+                        name: "hull point coordinate",
+                        value: x,
+                        expected: "finite",
+                    });
+                }
+                scale = scale.max(x.abs());
+            }
+            let mut q = [0.0; MAX_DIM];
+            q[..dim].copy_from_slice(&p[..dim]);
+            self.points.push(q);
+        }
+        self.tolerance = 1e-11 * scale.max(f64::MIN_POSITIVE);
+        for f in &mut self.facets {
+            f.alive = false;
+            f.outside.clear();
+        }
+        self.free.clear();
+        self.free.extend((0..self.facets.len() as u32).rev());
+        self.pending.clear();
+        self.full_dimensional = false;
+
+        let Some(simplex) = self.initial_simplex() else {
+            for f in &mut self.facets {
+                f.alive = false;
+            }
+            return Ok(HullStatus::Degenerate);
+        };
+        self.full_dimensional = true;
+        let mut c = [0.0; MAX_DIM];
+        for &v in &simplex[..=dim] {
+            for k in 0..dim {
+                c[k] += self.points[v as usize][k];
+            }
+        }
+        for ck in c.iter_mut().take(dim) {
+            *ck /= (dim + 1) as f64;
+        }
+        self.interior = c;
+
+        // Initial facets: facet i omits simplex vertex i.
+        let mut ids = [0u32; MAX_DIM + 1];
+        for id in ids.iter_mut().take(dim + 1) {
+            *id = self.alloc_facet();
+        }
+        for i in 0..=dim {
+            let mut verts = [NONE; MAX_DIM];
+            let mut neigh = [NONE; MAX_DIM];
+            let mut k = 0;
+            for j in 0..=dim {
+                if j != i {
+                    verts[k] = simplex[j];
+                    neigh[k] = ids[j];
+                    k += 1;
+                }
+            }
+            let f = ids[i];
+            self.set_facet(f, verts, neigh);
+        }
+        // Assign every other point to the facet it is farthest outside of.
+        let mut in_simplex = [NONE; MAX_DIM + 1];
+        in_simplex[..=dim].copy_from_slice(&simplex[..=dim]);
+        for p in 0..self.points.len() as u32 {
+            if in_simplex[..=dim].contains(&p) {
+                continue;
+            }
+            let mut best = (self.tolerance, NONE);
+            for &f in &ids[..=dim] {
+                let d = self.distance(f, p);
+                if d > best.0 {
+                    best = (d, f);
+                }
+            }
+            if best.1 != NONE {
+                self.facets[best.1 as usize].outside.push(p);
+            }
+        }
+        for &f in &ids[..=dim] {
+            if !self.facets[f as usize].outside.is_empty() {
+                self.pending.push(f);
+            }
+        }
+
+        while let Some(f) = self.pending.pop() {
+            let fac = &self.facets[f as usize];
+            if !fac.alive || fac.outside.is_empty() {
+                continue;
+            }
+            // Farthest outside point of this facet.
+            let mut best = (f64::NEG_INFINITY, NONE);
+            for &p in &fac.outside {
+                let d = self.distance(f, p);
+                if d > best.0 {
+                    best = (d, p);
+                }
+            }
+            self.add_point(f, best.1);
+        }
+        Ok(HullStatus::FullDimensional)
+    }
+
+    fn distance(&self, f: u32, p: u32) -> f64 {
+        let fac = &self.facets[f as usize];
+        let x = &self.points[p as usize];
+        let mut s = -fac.offset;
+        for k in 0..self.dim {
+            s += fac.normal[k] * x[k];
+        }
+        s
+    }
+
+    fn alloc_facet(&mut self) -> u32 {
+        if let Some(f) = self.free.pop() {
+            let fac = &mut self.facets[f as usize];
+            fac.outside.clear();
+            fac.alive = true;
+            fac.visible_mark = 0;
+            f
+        } else {
+            self.facets.push(Facet {
+                alive: true,
+                ..Facet::default()
+            });
+            (self.facets.len() - 1) as u32
+        }
+    }
+
+    /// Stores vertices and neighbours of `f` and computes its outward hyperplane.
+    fn set_facet(&mut self, f: u32, verts: [u32; MAX_DIM], neigh: [u32; MAX_DIM]) {
+        let d = self.dim;
+        let v0 = self.points[verts[0] as usize];
+        // Orthonormal basis of the facet's edge directions (Gram–Schmidt, twice for accuracy).
+        let mut basis = [[0.0; MAX_DIM]; MAX_DIM];
+        for j in 1..d {
+            let vj = self.points[verts[j] as usize];
+            let mut e = [0.0; MAX_DIM];
+            for k in 0..d {
+                e[k] = vj[k] - v0[k];
+            }
+            for _ in 0..2 {
+                for b in basis.iter().take(j - 1) {
+                    let dot: f64 = (0..d).map(|k| e[k] * b[k]).sum();
+                    for k in 0..d {
+                        e[k] -= dot * b[k];
+                    }
+                }
+            }
+            let n = (0..d).map(|k| e[k] * e[k]).sum::<f64>().sqrt();
+            let inv = if n > 0.0 { 1.0 / n } else { 0.0 };
+            for k in 0..d {
+                basis[j - 1][k] = e[k] * inv;
+            }
+        }
+        // Normal: the component of (v0 − interior) orthogonal to the facet.
+        let mut nrm = [0.0; MAX_DIM];
+        for k in 0..d {
+            nrm[k] = v0[k] - self.interior[k];
+        }
+        for _ in 0..2 {
+            for b in basis.iter().take(d - 1) {
+                let dot: f64 = (0..d).map(|k| nrm[k] * b[k]).sum();
+                for k in 0..d {
+                    nrm[k] -= dot * b[k];
+                }
+            }
+        }
+        let n = (0..d).map(|k| nrm[k] * nrm[k]).sum::<f64>().sqrt();
+        let inv = if n > 0.0 { 1.0 / n } else { 0.0 };
+        for x in nrm.iter_mut().take(d) {
+            *x *= inv;
+        }
+        let offset: f64 = (0..d).map(|k| nrm[k] * v0[k]).sum();
+        let fac = &mut self.facets[f as usize];
+        fac.verts = verts;
+        fac.neigh = neigh;
+        fac.normal = nrm;
+        fac.offset = offset;
+    }
+
+    /// Greedy affinely independent `dim + 1` points, or `None` when degenerate.
+    fn initial_simplex(&self) -> Option<[u32; MAX_DIM + 1]> {
+        let d = self.dim;
+        let n = self.points.len();
+        if n < d + 1 {
+            return None;
+        }
+        let mut simplex = [NONE; MAX_DIM + 1];
+        // First: smallest first coordinate; second: farthest from it.
+        let mut i0 = 0;
+        for i in 1..n {
+            if self.points[i][0] < self.points[i0][0] {
+                i0 = i;
+            }
+        }
+        simplex[0] = i0 as u32;
+        let p0 = self.points[i0];
+        let mut basis = [[0.0; MAX_DIM]; MAX_DIM];
+        for j in 1..=d {
+            // Point farthest from the affine hull of the chosen ones.
+            let mut best = (0.0, NONE, [0.0; MAX_DIM]);
+            for (i, p) in self.points.iter().enumerate() {
+                let mut e = [0.0; MAX_DIM];
+                for k in 0..d {
+                    e[k] = p[k] - p0[k];
+                }
+                for _ in 0..2 {
+                    for b in basis.iter().take(j - 1) {
+                        let dot: f64 = (0..d).map(|k| e[k] * b[k]).sum();
+                        for k in 0..d {
+                            e[k] -= dot * b[k];
+                        }
+                    }
+                }
+                let dist = (0..d).map(|k| e[k] * e[k]).sum::<f64>().sqrt();
+                if dist > best.0 {
+                    best = (dist, i as u32, e);
+                }
+            }
+            if best.1 == NONE || best.0 <= 1e3 * self.tolerance {
+                return None;
+            }
+            simplex[j] = best.1;
+            for k in 0..d {
+                basis[j - 1][k] = best.2[k] / best.0;
+            }
+        }
+        Some(simplex)
+    }
+
+    /// Adds point `p`, which is outside facet `start`.
+    fn add_point(&mut self, start: u32, p: u32) {
+        let d = self.dim;
+        self.mark = self.mark.wrapping_add(1);
+        if self.mark == 0 {
+            for f in &mut self.facets {
+                f.visible_mark = 0;
+            }
+            self.mark = 1;
+        }
+        let mark = self.mark;
+        // Visible set by depth-first search over neighbours.
+        self.visible.clear();
+        self.stack.clear();
+        self.stack.push(start);
+        self.facets[start as usize].visible_mark = mark;
+        while let Some(f) = self.stack.pop() {
+            self.visible.push(f);
+            for k in 0..d {
+                let g = self.facets[f as usize].neigh[k];
+                if self.facets[g as usize].visible_mark != mark
+                    && self.distance(g, p) > self.tolerance
+                {
+                    self.facets[g as usize].visible_mark = mark;
+                    self.stack.push(g);
+                }
+            }
+        }
+        // Horizon ridges → new facets coned to p.
+        self.new_facets.clear();
+        self.ridge_keys.clear();
+        for vi in 0..self.visible.len() {
+            let f = self.visible[vi];
+            for k in 0..d {
+                let g = self.facets[f as usize].neigh[k];
+                if self.facets[g as usize].visible_mark == mark {
+                    continue;
+                }
+                let fv = self.facets[f as usize].verts;
+                let mut verts = [NONE; MAX_DIM];
+                let mut m = 0;
+                for (j, &v) in fv.iter().enumerate().take(d) {
+                    if j != k {
+                        verts[m] = v;
+                        m += 1;
+                    }
+                }
+                verts[d - 1] = p;
+                let mut neigh = [NONE; MAX_DIM];
+                neigh[d - 1] = g;
+                let nf = self.alloc_facet();
+                self.set_facet(nf, verts, neigh);
+                // Re-link g's neighbour slot that pointed at f.
+                let gfac = &mut self.facets[g as usize];
+                for s in 0..d {
+                    if gfac.neigh[s] == f {
+                        gfac.neigh[s] = nf;
+                        break;
+                    }
+                }
+                self.new_facets.push(nf);
+                // Ridges of nf containing p: omit verts[j], j < d − 1.
+                for j in 0..d - 1 {
+                    let mut key = [NONE; MAX_DIM];
+                    let mut m = 0;
+                    for (i, &v) in verts.iter().enumerate().take(d - 1) {
+                        if i != j {
+                            key[m] = v;
+                            m += 1;
+                        }
+                    }
+                    key[..d - 2].sort_unstable();
+                    self.ridge_keys.push((key, nf, j as u8));
+                }
+            }
+        }
+        // Pair the new facets across their shared ridges.
+        self.ridge_keys.sort_unstable_by_key(|a| a.0);
+        let mut i = 0;
+        while i + 1 < self.ridge_keys.len() {
+            let (ka, fa, sa) = self.ridge_keys[i];
+            let (kb, fb, sb) = self.ridge_keys[i + 1];
+            if ka == kb {
+                self.facets[fa as usize].neigh[sa as usize] = fb;
+                self.facets[fb as usize].neigh[sb as usize] = fa;
+                i += 2;
+            } else {
+                i += 1;
+            }
+        }
+        // Redistribute the visible facets' outside points and retire them.
+        self.orphans.clear();
+        for vi in 0..self.visible.len() {
+            let f = self.visible[vi] as usize;
+            let mut out = std::mem::take(&mut self.facets[f].outside);
+            self.orphans.extend(out.iter().copied().filter(|&q| q != p));
+            out.clear();
+            self.facets[f].outside = out;
+            self.facets[f].alive = false;
+            self.free.push(f as u32);
+        }
+        for oi in 0..self.orphans.len() {
+            let q = self.orphans[oi];
+            let mut best = (self.tolerance, NONE);
+            for &nf in &self.new_facets {
+                let dq = self.distance(nf, q);
+                if dq > best.0 {
+                    best = (dq, nf);
+                }
+            }
+            if best.1 != NONE {
+                self.facets[best.1 as usize].outside.push(q);
+            }
+        }
+        for ni in 0..self.new_facets.len() {
+            let nf = self.new_facets[ni];
+            if !self.facets[nf as usize].outside.is_empty() {
+                self.pending.push(nf);
+            }
+        }
+    }
+
+    /// The hull's volume (d-dimensional Lebesgue measure), summed over the simplices formed
+    /// by each facet and the interior point; 0 when degenerate.
+    pub fn volume(&self) -> f64 {
+        if !self.full_dimensional {
+            return 0.0;
+        }
+        let d = self.dim;
+        let fact: f64 = (1..=d).map(|k| k as f64).product();
+        let mut total = 0.0;
+        for f in self.facets() {
+            let mut m = [[0.0; MAX_DIM]; MAX_DIM];
+            for (r, &v) in f.vertices.iter().enumerate() {
+                let p = &self.points[v as usize];
+                for k in 0..d {
+                    m[r][k] = p[k] - self.interior[k];
+                }
+            }
+            total += determinant(&mut m, d).abs();
+        }
+        total / fact
+    }
+}
+
+/// Determinant of the leading `d × d` block by Gaussian elimination with partial pivoting
+/// (destroys `m`).
+fn determinant(m: &mut [[f64; MAX_DIM]; MAX_DIM], d: usize) -> f64 {
+    let mut det = 1.0;
+    for c in 0..d {
+        let mut piv = c;
+        for r in c + 1..d {
+            if m[r][c].abs() > m[piv][c].abs() {
+                piv = r;
+            }
+        }
+        if m[piv][c] == 0.0 {
+            return 0.0;
+        }
+        if piv != c {
+            m.swap(piv, c);
+            det = -det;
+        }
+        det *= m[c][c];
+        for r in c + 1..d {
+            let factor = m[r][c] / m[c][c];
+            for k in c..d {
+                m[r][k] -= factor * m[c][k];
+            }
+        }
+    }
+    det
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pt(x: &[f64]) -> [f64; MAX_DIM] {
+        let mut p = [0.0; MAX_DIM];
+        p[..x.len()].copy_from_slice(x);
+        p
+    }
+
+    #[test]
+    fn cube_hull_has_twelve_triangles_and_unit_volume() {
+        let mut pts = Vec::new();
+        for i in 0..8 {
+            pts.push(pt(&[
+                (i & 1) as f64,
+                ((i >> 1) & 1) as f64,
+                ((i >> 2) & 1) as f64,
+            ]));
+        }
+        pts.push(pt(&[0.5, 0.5, 0.5]));
+        pts.push(pt(&[0.5, 0.5, 1.0])); // on a face
+        let mut h = ConvexHull::new();
+        assert_eq!(h.compute(3, &pts).unwrap(), HullStatus::FullDimensional);
+        assert!((h.volume() - 1.0).abs() < 1e-12);
+        for f in h.facets() {
+            // Every facet is one of the six faces: offset 0 or 1 along an axis.
+            let max = f.normal.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+            assert!((max - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn cross_polytope_6d() {
+        let mut pts = Vec::new();
+        for k in 0..6 {
+            let mut p = [0.0; MAX_DIM];
+            p[k] = 1.0;
+            pts.push(p);
+            p[k] = -1.0;
+            pts.push(p);
+        }
+        let mut h = ConvexHull::new();
+        h.compute(6, &pts).unwrap();
+        assert_eq!(h.facet_count(), 64);
+        for f in h.facets() {
+            assert!((f.offset - 1.0 / 6f64.sqrt()).abs() < 1e-12);
+        }
+        // Volume of the 6-D cross-polytope: 2^6 / 6!.
+        assert!((h.volume() - 64.0 / 720.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn flat_input_is_degenerate() {
+        let pts = [
+            pt(&[0.0, 0.0, 0.0]),
+            pt(&[1.0, 0.0, 0.0]),
+            pt(&[0.0, 1.0, 0.0]),
+            pt(&[1.0, 1.0, 0.0]),
+        ];
+        let mut h = ConvexHull::new();
+        assert_eq!(h.compute(3, &pts).unwrap(), HullStatus::Degenerate);
+        assert_eq!(h.facet_count(), 0);
+        assert_eq!(h.volume(), 0.0);
+    }
+}

@@ -1,0 +1,264 @@
+//! The JSON contract of `grasp quality` (design.md §4): [`QualityRequest`] in,
+//! [`QualityReport`] out.
+//!
+//! ```json
+//! {"contacts": [{"position": [1, 0, 0], "normal": [1, 0, 0]}, ...],
+//!  "contact_model": "hard_finger", "friction": 0.5, "cone_edges": 8,
+//!  "center": [0, 0, 0], "planar": true, "plane_normal": [0, 0, 1]}
+//! ```
+
+use grasp_core::{Contact, ContactModel, Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::QualityError;
+use crate::ferrari_canny::{WrenchSpaceNorm, ferrari_canny};
+use crate::force_closure::force_closure;
+use crate::grasp_matrix::{DEFAULT_CONE_EDGES, GraspGeometry, PlanarFrame};
+use crate::li_sastry::li_sastry_measures;
+use crate::workspace::QualityWorkspace;
+
+/// Distance (m) at or below which two contacts count as duplicates (same position).
+pub const DUPLICATE_DISTANCE: f64 = 1e-9;
+
+/// One contact of a request, in the object frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// Contact point (m).
+    pub position: [f64; 3],
+    /// Outward surface normal (any non-zero length; normalised).
+    pub normal: [f64; 3],
+}
+
+/// A quality request (design.md §4). Unknown fields are rejected.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QualityRequest {
+    /// The contacts (object frame, normals outward).
+    pub contacts: Vec<ContactSpec>,
+    /// `frictionless` | `hard_finger` | `soft_finger` (default `hard_finger`).
+    #[serde(default = "default_model")]
+    pub contact_model: String,
+    /// Coulomb friction coefficient μ ≥ 0 (default 0.5; ignored for `frictionless`).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Soft-finger torsional coefficient γ ≥ 0 (m): the largest moment about the normal per
+    /// unit normal force, `|τₙ| ≤ γ fₙ` (default 0; used only by `soft_finger`).
+    #[serde(default)]
+    pub torsional_friction: f64,
+    /// Edges m ≥ 3 of the linearised friction cone for Q3 and force closure (default 8).
+    #[serde(default = "default_edges")]
+    pub cone_edges: usize,
+    /// Object centre of mass, the torque reference (m, default origin).
+    #[serde(default)]
+    pub center: [f64; 3],
+    /// Object radius ρ (m) for the default torque scale 1/ρ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub object_radius: Option<f64>,
+    /// Torque scale (1/m); default 1/ρ, ρ = `object_radius` or the largest distance from
+    /// `center` to a contact (GraspIt!'s convention).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_scale: Option<f64>,
+    /// Planar grasp: wrenches `(f_x, f_y, τ_z)` in the plane with normal `plane_normal`.
+    #[serde(default)]
+    pub planar: bool,
+    /// Normal of the grasp plane (default `[0, 0, 1]`; used only when `planar`).
+    #[serde(default = "default_plane")]
+    pub plane_normal: [f64; 3],
+    /// Also compute the L∞ Ferrari–Canny epsilon (Minkowski-sum GWS; slower). Default false.
+    #[serde(default)]
+    pub linf: bool,
+}
+
+fn default_model() -> String {
+    "hard_finger".into()
+}
+fn default_friction() -> f64 {
+    0.5
+}
+fn default_edges() -> usize {
+    DEFAULT_CONE_EDGES
+}
+fn default_plane() -> [f64; 3] {
+    [0.0, 0.0, 1.0]
+}
+
+/// The answer to a [`QualityRequest`] (design.md §4 field names).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QualityReport {
+    /// Q1, [`crate::SingularValueMeasures::q1_min_singular_value`].
+    pub q1_min_singular_value: f64,
+    /// Q2, [`crate::SingularValueMeasures::q2_ellipsoid_volume`].
+    pub q2_ellipsoid_volume: f64,
+    /// Q3, the L1 Ferrari–Canny epsilon ([`crate::ferrari_canny`]).
+    pub q3_epsilon: f64,
+    /// The L∞ epsilon, when the request asked for it (`linf`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub q3_linf_epsilon: Option<f64>,
+    /// Volume of the L1 grasp wrench space (GraspIt!'s "volume" quality).
+    pub gws_volume: f64,
+    /// Force closure by the LP of [`crate::force_closure`] (independent of the hull).
+    pub force_closure: bool,
+    /// Mirtich–Canny CEI (deg), three contacts only; filled by [`mirtich_canny_hook`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cei_deg: Option<f64>,
+    /// Mirtich–Canny EEGI (deg), three contacts only; filled by [`mirtich_canny_hook`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub eegi_deg: Option<f64>,
+}
+
+/// A validated request: contacts and geometry ready for the measures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidatedRequest {
+    /// The contacts with the request's model.
+    pub contacts: Vec<Contact>,
+    /// The contact model.
+    pub model: ContactModel,
+    /// Wrench geometry (centre, torque scale, plane).
+    pub geometry: GraspGeometry,
+    /// Cone edges m.
+    pub cone_edges: usize,
+    /// Whether to compute the L∞ epsilon.
+    pub linf: bool,
+}
+
+fn invalid(field: impl Into<String>, reason: impl Into<String>) -> QualityError {
+    QualityError::InvalidInput {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+impl QualityRequest {
+    /// Parses one request from JSON (unknown fields rejected).
+    pub fn from_json(text: &str) -> Result<Self, QualityError> {
+        Ok(serde_json::from_str(text)?)
+    }
+
+    /// Checks every field; errors name the field: no contacts, zero or non-finite
+    /// normals/positions, μ < 0, unknown model, duplicate contacts, cone edges < 3, bad
+    /// centre, radius, torque scale or plane normal.
+    pub fn validate(&self) -> Result<ValidatedRequest, QualityError> {
+        if self.contacts.is_empty() {
+            return Err(invalid("contacts", "no contacts"));
+        }
+        let check_mu = |field: &str, v: f64| {
+            if !v.is_finite() || v < 0.0 {
+                Err(invalid(field, format!("must be finite and >= 0, got {v}")))
+            } else {
+                Ok(v)
+            }
+        };
+        let model = match self.contact_model.as_str() {
+            "frictionless" => ContactModel::Frictionless,
+            "hard_finger" => ContactModel::HardFinger {
+                friction: check_mu("friction", self.friction)?,
+            },
+            "soft_finger" => ContactModel::SoftFinger {
+                friction: check_mu("friction", self.friction)?,
+                torsional: check_mu("torsional_friction", self.torsional_friction)?,
+            },
+            other => {
+                return Err(invalid(
+                    "contact_model",
+                    format!(
+                        "unknown model `{other}`; expected frictionless, hard_finger or soft_finger"
+                    ),
+                ));
+            }
+        };
+        if self.cone_edges < 3 {
+            return Err(invalid(
+                "cone_edges",
+                format!("must be >= 3, got {}", self.cone_edges),
+            ));
+        }
+        let mut contacts = Vec::with_capacity(self.contacts.len());
+        for (i, c) in self.contacts.iter().enumerate() {
+            if !c.position.iter().all(|x| x.is_finite()) {
+                return Err(invalid(format!("contacts[{i}].position"), "must be finite"));
+            }
+            if !c.normal.iter().all(|x| x.is_finite()) {
+                return Err(invalid(format!("contacts[{i}].normal"), "must be finite"));
+            }
+            let n = Vector3::from(c.normal);
+            if n.norm() < 1e-12 {
+                return Err(invalid(format!("contacts[{i}].normal"), "has zero length"));
+            }
+            let contact = Contact::new(Point3::from(c.position), n, model)?;
+            for (j, prev) in contacts.iter().enumerate() {
+                let prev: &Contact = prev;
+                if (prev.position - contact.position).norm() <= DUPLICATE_DISTANCE {
+                    return Err(invalid(
+                        format!("contacts[{i}]"),
+                        format!("duplicates contacts[{j}]"),
+                    ));
+                }
+            }
+            contacts.push(contact);
+        }
+        let plane = if self.planar {
+            Some(PlanarFrame::new(Vector3::from(self.plane_normal))?)
+        } else {
+            None
+        };
+        let geometry = GraspGeometry::new(
+            &contacts,
+            Point3::from(self.center),
+            self.object_radius,
+            self.torque_scale,
+            plane,
+        )?;
+        for (i, c) in contacts.iter().enumerate() {
+            geometry.effective_normal(c, i)?;
+        }
+        Ok(ValidatedRequest {
+            contacts,
+            model,
+            geometry,
+            cone_edges: self.cone_edges,
+            linf: self.linf,
+        })
+    }
+
+    /// Validates and evaluates every measure.
+    pub fn evaluate(&self, ws: &mut QualityWorkspace) -> Result<QualityReport, QualityError> {
+        self.validate()?.evaluate(ws)
+    }
+}
+
+impl ValidatedRequest {
+    /// Q1, Q2, Q3 (+ L∞), the GWS volume and force closure.
+    pub fn evaluate(&self, ws: &mut QualityWorkspace) -> Result<QualityReport, QualityError> {
+        let g = &self.geometry;
+        let c = &self.contacts;
+        let sv = li_sastry_measures(c, g, None, ws)?;
+        let fc = ferrari_canny(c, g, None, self.cone_edges, WrenchSpaceNorm::L1, ws)?;
+        let q3_linf_epsilon = if self.linf {
+            Some(ferrari_canny(c, g, None, self.cone_edges, WrenchSpaceNorm::LInf, ws)?.epsilon)
+        } else {
+            None
+        };
+        let closure = force_closure(c, g, None, self.cone_edges, ws)?;
+        let (cei_deg, eegi_deg) = mirtich_canny_hook(self);
+        Ok(QualityReport {
+            q1_min_singular_value: sv.q1_min_singular_value,
+            q2_ellipsoid_volume: sv.q2_ellipsoid_volume,
+            q3_epsilon: fc.epsilon,
+            q3_linf_epsilon,
+            gws_volume: fc.gws_volume,
+            force_closure: closure.force_closure,
+            cei_deg,
+            eegi_deg,
+        })
+    }
+}
+
+/// MERGE HOOK for the discretised Mirtich–Canny index (thesis App. A.2, file
+/// `src/mirtich_canny.rs`, written separately): returns `(cei_deg, eegi_deg)` for three
+/// contacts. Until that module is merged it returns `(None, None)`, and the report omits
+/// both fields.
+pub fn mirtich_canny_hook(_request: &ValidatedRequest) -> (Option<f64>, Option<f64>) {
+    (None, None)
+}

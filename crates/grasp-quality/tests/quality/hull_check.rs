@@ -1,0 +1,84 @@
+//! Q3 from the hull's facets against independent methods: the LP ray distance along the
+//! nearest facet normal equals ε, and along random directions is ≥ ε; the support
+//! function in the nearest facet's normal equals ε.
+
+use grasp_core::{ContactModel, Point3};
+use grasp_quality::{
+    ConvexHull, GraspGeometry, HullStatus, MAX_DIM, QualityWorkspace, WrenchSpaceNorm,
+    ferrari_canny, primitive_wrenches, ray_exit_distance,
+};
+
+use crate::{random_sphere_grasp, random_unit, rng};
+
+#[test]
+fn epsilon_equals_lp_ray_distance_along_nearest_facet_normal() {
+    let mut r = rng(11);
+    let mut ws = QualityWorkspace::new();
+    let mut checked = 0;
+    for _ in 0..200 {
+        let c = random_sphere_grasp(&mut r, 4, ContactModel::HardFinger { friction: 0.7 });
+        let g = GraspGeometry::new(&c, Point3::origin(), None, None, None).unwrap();
+        let q = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
+        if q.epsilon == 0.0 {
+            continue;
+        }
+        checked += 1;
+        let pts = ws.wrenches().to_vec();
+        let u = &q.nearest_facet_normal[..6];
+        // Support function h(u) = max_j u·w_j equals ε (the facet's hyperplane supports).
+        let h = pts
+            .iter()
+            .map(|w| (0..6).map(|k| w[k] * u[k]).sum::<f64>())
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(
+            (h - q.epsilon).abs() < 1e-12,
+            "support {h} vs ε {}",
+            q.epsilon
+        );
+        let t = ray_exit_distance(6, &pts, u).unwrap().unwrap();
+        assert!((t - q.epsilon).abs() < 1e-9, "ray {t} vs ε {}", q.epsilon);
+        for _ in 0..3 {
+            let v: Vec<f64> = {
+                let a = random_unit(&mut r);
+                let b = random_unit(&mut r);
+                let raw = [a.x, a.y, a.z, b.x, b.y, b.z];
+                let n = raw.iter().map(|x| x * x).sum::<f64>().sqrt();
+                raw.iter().map(|x| x / n).collect()
+            };
+            let t = ray_exit_distance(6, &pts, &v).unwrap().unwrap();
+            assert!(t >= q.epsilon - 1e-9, "ray {t} < ε {}", q.epsilon);
+            // Support in v is also ≥ ε (ball of radius ε inside the hull).
+            let h = pts
+                .iter()
+                .map(|w| (0..6).map(|k| w[k] * v[k]).sum::<f64>())
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert!(h >= q.epsilon - 1e-12);
+        }
+    }
+    assert!(checked > 20, "only {checked} force-closure grasps");
+}
+
+/// Every input point is inside or on every facet, and every facet has ≥ its vertices on it.
+#[test]
+fn hull_contains_every_primitive_wrench() {
+    let mut r = rng(5);
+    let mut hull = ConvexHull::new();
+    let mut pts: Vec<[f64; MAX_DIM]> = Vec::new();
+    for _ in 0..50 {
+        let c = random_sphere_grasp(&mut r, 5, ContactModel::HardFinger { friction: 0.5 });
+        let g = GraspGeometry::new(&c, Point3::origin(), None, None, None).unwrap();
+        primitive_wrenches(&c, &g, None, 8, &mut pts).unwrap();
+        assert_eq!(hull.compute(6, &pts).unwrap(), HullStatus::FullDimensional);
+        for f in hull.facets() {
+            for p in &pts {
+                let d: f64 = (0..6).map(|k| f.normal[k] * p[k]).sum::<f64>() - f.offset;
+                assert!(d < 1e-9, "point outside facet by {d}");
+            }
+            for &v in f.vertices {
+                let p = hull.point(v);
+                let d: f64 = (0..6).map(|k| f.normal[k] * p[k]).sum::<f64>() - f.offset;
+                assert!(d.abs() < 1e-9);
+            }
+        }
+    }
+}
