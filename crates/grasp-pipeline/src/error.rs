@@ -16,6 +16,15 @@ pub enum PipelineError {
     /// A hand could not be loaded or queried.
     #[error(transparent)]
     Hand(#[from] hand_model::HandError),
+    /// Planning (local, global, trajectories) failed.
+    #[error(transparent)]
+    Planner(#[from] grasp_planner::PlannerError),
+    /// A quality measure failed.
+    #[error(transparent)]
+    Quality(#[from] grasp_quality::QualityError),
+    /// A CLIK scenario failed.
+    #[error(transparent)]
+    Clik(#[from] clik::ClikError),
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {

@@ -23,6 +23,7 @@
 
 mod cancellation;
 mod error;
+mod grasp_picture;
 mod hand_report;
 mod hull_carving;
 mod preshape_pictures;
@@ -32,11 +33,13 @@ mod stage;
 mod stage_runner;
 mod stage_timings;
 mod surface_accuracy;
+mod visual_grasp;
 mod visual_preshape;
 mod visual_reconstruction;
 
 pub use cancellation::Cancellation;
 pub use error::PipelineError;
+pub use grasp_picture::grasp_picture;
 pub use hand_report::{FingerReport, HandReport};
 pub use hull_carving::{CarvedHull, carve_hull, nearest_point_distances};
 pub use preshape_pictures::{ellipsoid_overlay, silhouette_picture};
@@ -50,6 +53,10 @@ pub use stage_timings::{StageSpan, StageTimings};
 pub use surface_accuracy::{
     SurfaceAccuracy, point_to_mesh_distances, sample_surface, surface_accuracy,
 };
+pub use visual_grasp::{
+    GraspApproach, GraspIterations, PlannerRule, VisualGrasp, VisualGraspParams, grasp_trajectory,
+    visual_grasp,
+};
 pub use visual_preshape::{
     Acquisition, CameraIntrinsics, PreshapeTimings, ViewSummary, VisualPreshape,
     VisualPreshapeParams, acquire_views, fraction_inside, preshape_from_silhouettes, segment_views,
@@ -61,4 +68,7 @@ pub use visual_reconstruction::{
 };
 
 /// The stage crates, re-exported by the facade (the only crate allowed to).
-pub use {grasp_core, hand_model, preshape, recon, vision};
+pub use {
+    clik, contact_kinematics, grasp_core, grasp_planner, grasp_quality, hand_model, preshape,
+    recon, vision,
+};

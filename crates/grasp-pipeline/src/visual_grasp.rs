@@ -1,0 +1,647 @@
+//! The visual grasp (thesis Sec. 3.1, Fig. 3.1): vision → preshape → recon ⇄ planner, each
+//! stage on its own thread — the **parallel approach**, where the local planner moves the
+//! fingertips on the surface *while* it is being reconstructed — and the **serial approach**
+//! it is compared with (the full reconstruction, then the global search of Sec. 3.6).
+//!
+//! Stages and channels (bounded, crossbeam; [`StageRunner`]):
+//! - **vision**: silhouettes of the acquisition views and the least-squares centre;
+//! - **preshape**: the bounding-box polyhedron, the enlarged ellipsoid and the initial grasp
+//!   (Sec. 3.4.1), sent to recon and to the planner;
+//! - **recon**: the elastic reticulum, publishing a snapshot every
+//!   `ReconParams::snapshot_every` steps and the final surface through a [`snapshot_link`]:
+//!   [`FeedMode::FreeRunning`] (the planner takes the newest, the thesis' buffer) or
+//!   [`FeedMode::LockStep`] (every snapshot in order: deterministic, byte-identical results);
+//! - **plan**: the local planner; it starts on the first snapshot on which the hand reaches
+//!   the initial grasp (the early, enlarged surfaces may be out of reach), optimises every
+//!   snapshot it receives and ends with the reconstruction's last one.
+//!
+//! Rendering the synthetic views happens before the clock starts (it stands in for the
+//! camera). Errors carry the failing stage's name; a failure or panic anywhere ends the run.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use grasp_core::{Isometry3, Point3, SurfaceGrid, Unit, Vector3};
+use grasp_planner::{
+    FingerTargets, GlobalPlannerParams, HandTrajectory, LocalGrasp, LocalPlanner,
+    LocalPlannerParams, LocalRule, PlannerError, SurfaceTarget, TableIndex, TableQuality,
+    TargetVisit, TrajectoryParams, global_search, plan_trajectory, table_quality,
+};
+use hand_model::Hand;
+use hand_model::{IkParams, IkWorkspace};
+use preshape::Preshape;
+use recon::{Observers, ReconInfo};
+use serde::Serialize;
+use vision::{SilhouetteHull, TriangleMesh};
+
+use crate::error::PipelineError;
+use crate::visual_preshape::{acquire_views, preshape_from_silhouettes, segment_views};
+use crate::visual_reconstruction::{VisualReconstructionParams, wrapped_reconstruction};
+use crate::{FeedMode, Stage, StageRunner, StageTimings, snapshot_link, stage_channel};
+
+/// How the grasp is planned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "approach")]
+pub enum GraspApproach {
+    /// The thesis' parallel approach: recon ⇄ local planner on their own threads.
+    Parallel {
+        /// How snapshots reach the planner.
+        feed: FeedMode,
+    },
+    /// The serial approach: the full reconstruction, then the global search (Sec. 3.6) for
+    /// the Table 3.1 index given.
+    Serial {
+        /// The index the global search maximises.
+        index: TableIndex,
+    },
+}
+
+/// What moves the local planner's fingertips.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlannerRule {
+    /// The thesis' force field, eq. (3.2) (the default).
+    ForceField,
+    /// The discretised Mirtich–Canny index of App. A (three fingers), by steepest ascent.
+    MirtichCanny(grasp_quality::MirtichCannyParams),
+}
+
+/// Parameters of [`visual_grasp`].
+#[derive(Debug, Clone)]
+pub struct VisualGraspParams {
+    /// Views, preshape and reticulum.
+    pub reconstruction: VisualReconstructionParams,
+    /// Fingers to grasp with (2 ..= the hand's); the subset that reaches the initial grasp
+    /// best is chosen (thumb included when the hand has one).
+    pub fingers: usize,
+    /// The local planner (force field gains incl. k_cm, σ_f, δ_f, barriers).
+    pub planner: LocalPlannerParams,
+    /// The planner's rule (parallel approach).
+    pub rule: PlannerRule,
+    /// The global search (serial approach).
+    pub global: GlobalPlannerParams,
+    /// Parallel or serial.
+    pub approach: GraspApproach,
+    /// Fingertip trajectories (Sec. 3.5). Their collision check is off by default: the
+    /// DEXMART-like model's thumb base overlaps the palm box and neighbouring knuckles touch
+    /// at mid-range, so link-level checks fail from the first sample; the planner's
+    /// fingertip-clearance barrier keeps the tips apart.
+    pub trajectory: TrajectoryParams,
+}
+
+impl Default for VisualGraspParams {
+    fn default() -> Self {
+        Self {
+            reconstruction: VisualReconstructionParams::default(),
+            fingers: 3,
+            planner: LocalPlannerParams::default(),
+            rule: PlannerRule::ForceField,
+            global: GlobalPlannerParams::default(),
+            approach: GraspApproach::Parallel {
+                feed: FeedMode::FreeRunning,
+            },
+            trajectory: TrajectoryParams {
+                check_collisions: false,
+                ..TrajectoryParams::default()
+            },
+        }
+    }
+}
+
+/// Iteration counts of a visual grasp.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct GraspIterations {
+    /// Reticulum integration steps.
+    pub recon: usize,
+    /// Snapshots the planner optimised.
+    pub snapshots: usize,
+    /// Finger moves.
+    pub moves: usize,
+    /// Force-field (or index) evaluations; for the serial approach, candidates evaluated.
+    pub evaluations: usize,
+}
+
+/// The planned grasp and everything that produced it.
+#[derive(Debug, Clone)]
+pub struct VisualGrasp {
+    /// The preshape (ellipsoid, polyhedron).
+    pub preshape: Preshape,
+    /// The final reconstructed surface.
+    pub surface: SurfaceGrid,
+    /// Its triangulation.
+    pub triangles: Vec<[usize; 3]>,
+    /// The reconstruction's info.
+    pub recon_info: ReconInfo,
+    /// Hand finger indices of the contacts, in polygon order.
+    pub fingers: Vec<usize>,
+    /// Contact points and outward normals on the final surface (`world`).
+    pub contacts: Vec<(Point3, Unit<Vector3>)>,
+    /// `T_world_palm` of the final grasp.
+    pub palm_pose: Isometry3,
+    /// Hand configuration reaching the floating points (δ_f off the contacts).
+    pub q: Vec<f64>,
+    /// Every target each finger visited (parallel approach; one entry per finger for the
+    /// serial approach).
+    pub history: Vec<Vec<TargetVisit>>,
+    /// Q1–Q3 under the Table 3.1 conventions.
+    pub quality: TableQuality,
+    /// The fingertip and joint trajectories to the grasp.
+    pub trajectory: HandTrajectory,
+    /// Wall-clock ms per stage and in total.
+    pub timing_ms: StageTimings,
+    /// Iteration counts.
+    pub iterations: GraspIterations,
+}
+
+/// The trajectories of Sec. 3.5 for a planned grasp: each finger's visited targets (the
+/// last is its contact), with the palm at `palm_pose`; the hand starts from the IK solution
+/// for the first floating points (from `q`).
+pub fn grasp_trajectory(
+    hand: &Hand,
+    fingers: &[usize],
+    history: &[Vec<TargetVisit>],
+    palm_pose: &Isometry3,
+    q: &[f64],
+    params: &TrajectoryParams,
+) -> Result<HandTrajectory, PipelineError> {
+    let mut q_start = q.to_vec();
+    let mut ws = IkWorkspace::new(hand);
+    let inv = palm_pose.inverse();
+    for (k, &f) in fingers.iter().enumerate() {
+        if let Some(first) = history.get(k).and_then(|h| h.first()) {
+            let floating = first.position + first.normal.into_inner() * params.delta_f;
+            hand.solve_fingertip_position(
+                f,
+                &(inv * floating),
+                &mut q_start,
+                &IkParams::default(),
+                &mut ws,
+            )?;
+        }
+    }
+    let requests: Vec<FingerTargets> = fingers
+        .iter()
+        .zip(history)
+        .map(|(&f, h)| FingerTargets {
+            finger: f,
+            targets: h
+                .iter()
+                .map(|v| SurfaceTarget {
+                    position: v.position,
+                    normal: v.normal.into_inner(),
+                })
+                .collect(),
+        })
+        .collect();
+    Ok(plan_trajectory(
+        hand, palm_pose, &q_start, &requests, params,
+    )?)
+}
+
+/// What the preshape stage hands on.
+struct PreshapeOut {
+    preshape: Preshape,
+    centroid: Point3,
+    hull: SilhouetteHull,
+    initial: Vec<Point3>,
+}
+
+/// The final reconstruction.
+struct ReconOut {
+    surface: SurfaceGrid,
+    triangles: Vec<[usize; 3]>,
+    info: ReconInfo,
+}
+
+/// Starts the planner on the first snapshot where the hand reaches the initial grasp,
+/// identified by reticulum index on the first snapshot.
+struct PlannerStart {
+    indices: Option<Vec<usize>>,
+    last_unreachable: Option<PlannerError>,
+}
+
+impl PlannerStart {
+    fn try_start<'h>(
+        &mut self,
+        hand: &'h Hand,
+        grid: &SurfaceGrid,
+        initial: &[Point3],
+        params: &VisualGraspParams,
+    ) -> Result<Option<LocalPlanner<'h>>, PipelineError> {
+        let indices = self.indices.get_or_insert_with(|| {
+            initial
+                .iter()
+                .map(|p| {
+                    (0..grid.points.len())
+                        .min_by(|&a, &b| {
+                            (grid.points[a] - p)
+                                .norm_squared()
+                                .total_cmp(&(grid.points[b] - p).norm_squared())
+                        })
+                        .unwrap_or(0)
+                })
+                .collect()
+        });
+        let points: Vec<Point3> = indices.iter().map(|&i| grid.points[i]).collect();
+        match LocalPlanner::with_best_fingers(hand, params.fingers, grid, &points, params.planner) {
+            Ok(p) => Ok(Some(p)),
+            Err(e @ PlannerError::Unreachable { .. }) => {
+                self.last_unreachable = Some(e);
+                Ok(None)
+            }
+            Err(e) => Err(e.into()),
+        }
+    }
+}
+
+/// Runs the visual grasp of `mesh` (table at `z = table_height`) with `hand`, parallel or
+/// serial (module doc).
+pub fn visual_grasp(
+    mesh: &TriangleMesh,
+    table_height: f64,
+    hand: &Hand,
+    params: &VisualGraspParams,
+) -> Result<VisualGrasp, PipelineError> {
+    if params.fingers < 2 || params.fingers > hand.fingers().len() {
+        return Err(PlannerError::FingerCount {
+            requested: params.fingers,
+            available: hand.fingers().len(),
+        }
+        .into());
+    }
+    let pre_params = &params.reconstruction.preshape;
+    let acq = acquire_views(mesh, table_height, pre_params)?;
+    match params.approach {
+        GraspApproach::Parallel { feed } => parallel(&acq, hand, params, feed),
+        GraspApproach::Serial { index } => serial(&acq, hand, params, index),
+    }
+}
+
+fn preshape_stage(
+    acq: &crate::Acquisition,
+    silhouettes: &[vision::Silhouette],
+    centroid: Point3,
+    params: &VisualGraspParams,
+) -> Result<PreshapeOut, PipelineError> {
+    let preshape =
+        preshape_from_silhouettes(&acq.cameras, silhouettes, &params.reconstruction.preshape)?;
+    let hull = SilhouetteHull::new(&acq.cameras, silhouettes)?;
+    let initial = preshape::initial_grasp(&preshape.ellipsoid, params.fingers)?
+        .into_iter()
+        .map(|(p, _)| p)
+        .collect();
+    Ok(PreshapeOut {
+        preshape,
+        centroid,
+        hull,
+        initial,
+    })
+}
+
+fn parallel(
+    acq: &crate::Acquisition,
+    hand: &Hand,
+    params: &VisualGraspParams,
+    feed_mode: FeedMode,
+) -> Result<VisualGrasp, PipelineError> {
+    let runner = StageRunner::new();
+    let (vis_tx, vis_rx) = stage_channel(1);
+    let (pre_tx, pre_rx) = stage_channel::<Arc<PreshapeOut>>(1);
+    let (plan_pre_tx, plan_pre_rx) = stage_channel::<Arc<PreshapeOut>>(1);
+    let (publisher, feed) = snapshot_link::<Arc<SurfaceGrid>>(feed_mode, runner.cancellation());
+    let mut recon_out: Option<ReconOut> = None;
+    let mut plan_out: Option<(LocalGrasp, Vec<Vec<TargetVisit>>, HandTrajectory)> = None;
+    let (traj_tx, traj_rx) = stage_channel::<(LocalGrasp, Arc<SurfaceGrid>)>(1);
+    let mut preshape_out: Option<Arc<PreshapeOut>> = None;
+    let recon_slot = &mut recon_out;
+    let plan_slot = &mut plan_out;
+    let pre_slot = &mut preshape_out;
+    let recon_params = params.reconstruction.recon.clone();
+    let info = runner
+        .stage_with(Stage::Vision, vis_tx, |ctx, tx| {
+            ctx.start_work();
+            let out = segment_views(&acq.cameras, &acq.views, &params.reconstruction.preshape)?;
+            ctx.send(tx, out)
+        })
+        .stage_with(
+            Stage::Preshape,
+            (vis_rx, pre_tx, plan_pre_tx),
+            move |ctx, (rx, tx, plan_tx)| {
+                let Some((silhouettes, centroid)) = ctx.recv(rx)? else {
+                    return Ok(());
+                };
+                ctx.start_work();
+                let out = Arc::new(preshape_stage(acq, &silhouettes, centroid.point, params)?);
+                *pre_slot = Some(Arc::clone(&out));
+                ctx.send(plan_tx, Arc::clone(&out))?;
+                ctx.send(tx, out)
+            },
+        )
+        .stage_with(
+            Stage::Recon,
+            (pre_rx, publisher),
+            move |ctx, (rx, publisher)| {
+                let Some(pre) = ctx.recv(rx)? else {
+                    return Ok(());
+                };
+                ctx.start_work();
+                let (mut recon, _factor) = wrapped_reconstruction(
+                    &pre.preshape.ellipsoid,
+                    pre.centroid,
+                    &pre.hull,
+                    &recon_params,
+                )?;
+                let mut failure: Option<PipelineError> = None;
+                let mut publish = |grid: &SurfaceGrid, _step: usize| {
+                    if failure.is_none()
+                        && let Err(e) = publisher.publish(Arc::new(grid.clone()))
+                    {
+                        failure = Some(e);
+                    }
+                };
+                let info = recon.run(
+                    &pre.hull,
+                    Observers {
+                        slot: None,
+                        callback: Some(&mut publish),
+                    },
+                );
+                if let Some(e) = failure {
+                    return Err(e);
+                }
+                *recon_slot = Some(ReconOut {
+                    surface: recon.surface_grid(),
+                    triangles: recon.reticulum().triangles(),
+                    info,
+                });
+                Ok(())
+            },
+        )
+        .stage_with(
+            Stage::Plan,
+            (plan_pre_rx, feed, traj_tx),
+            move |ctx, (rx, feed, tx)| {
+                let Some(pre) = ctx.recv(rx)? else {
+                    return Ok(());
+                };
+                let mut start = PlannerStart {
+                    indices: None,
+                    last_unreachable: None,
+                };
+                let mut planner: Option<LocalPlanner<'_>> = None;
+                let mc = match params.rule {
+                    PlannerRule::MirtichCanny(p) => {
+                        Some(grasp_quality::MirtichCannyIndex { params: p })
+                    }
+                    PlannerRule::ForceField => None,
+                };
+                let rule = match &mc {
+                    Some(index) => LocalRule::Index(index),
+                    None => LocalRule::ForceField,
+                };
+                let mut last: Option<Arc<SurfaceGrid>> = None;
+                while let Some(grid) = feed.recv()? {
+                    ctx.check()?;
+                    ctx.start_work();
+                    if planner.is_none() {
+                        planner = start.try_start(hand, &grid, &pre.initial, params)?;
+                    }
+                    if let Some(p) = planner.as_mut() {
+                        p.optimise(&grid, rule)?;
+                    }
+                    last = Some(grid);
+                }
+                let Some(last) = last else {
+                    return Err(PipelineError::Usage {
+                        message: "the reconstruction published no surface".into(),
+                    });
+                };
+                let Some(p) = planner else {
+                    return Err(start
+                        .last_unreachable
+                        .map(PipelineError::from)
+                        .unwrap_or_else(|| PipelineError::Usage {
+                            message: "no snapshot to plan on".into(),
+                        }));
+                };
+                ctx.send(tx, (p.grasp(), last))
+            },
+        )
+        .stage_with(Stage::Trajectories, traj_rx, move |ctx, rx| {
+            let Some((grasp, last)) = ctx.recv(rx)? else {
+                return Ok(());
+            };
+            let history = with_final_contacts(&grasp.history, &grasp.targets, &last);
+            let trajectory = grasp_trajectory(
+                hand,
+                &grasp.fingers,
+                &history,
+                &grasp.palm_pose,
+                &grasp.q,
+                &params.trajectory,
+            )?;
+            *plan_slot = Some((grasp, history, trajectory));
+            Ok(())
+        })
+        .run()?;
+    let recon = recon_out.ok_or_else(|| PipelineError::Usage {
+        message: "recon produced nothing".into(),
+    })?;
+    let (grasp, history, trajectory) = plan_out.ok_or_else(|| PipelineError::Usage {
+        message: "plan produced nothing".into(),
+    })?;
+    let pre = preshape_out.ok_or_else(|| PipelineError::Usage {
+        message: "preshape produced nothing".into(),
+    })?;
+    // The planner's last snapshot is the reconstruction's final surface.
+    let com = recon.surface.centroid().unwrap_or(pre.centroid);
+    let contacts: Vec<(Point3, Unit<Vector3>)> = grasp
+        .targets
+        .iter()
+        .map(|&i| (recon.surface.points[i], recon.surface.normals[i]))
+        .collect();
+    let quality = table_quality(&contacts, com).map_err(PlannerError::from)?;
+    let recon_iterations = recon.info.iterations;
+    let pre = Arc::try_unwrap(pre).map_err(|_| PipelineError::Usage {
+        message: "preshape still shared".into(),
+    })?;
+    Ok(VisualGrasp {
+        preshape: pre.preshape,
+        triangles: recon.triangles,
+        recon_info: recon.info,
+        fingers: grasp.fingers.clone(),
+        contacts,
+        palm_pose: grasp.palm_pose,
+        q: grasp.q.clone(),
+        history,
+        quality,
+        trajectory,
+        timing_ms: info.timings,
+        iterations: GraspIterations {
+            recon: recon_iterations,
+            snapshots: grasp.snapshots,
+            moves: grasp.moves,
+            evaluations: grasp.iterations,
+        },
+        surface: recon.surface,
+    })
+}
+
+fn serial(
+    acq: &crate::Acquisition,
+    hand: &Hand,
+    params: &VisualGraspParams,
+    index: TableIndex,
+) -> Result<VisualGrasp, PipelineError> {
+    let t_all = Instant::now();
+    let stage = |stage: Stage, e: PipelineError| PipelineError::Stage {
+        stage,
+        source: Box::new(e),
+    };
+    let t0 = Instant::now();
+    let (silhouettes, centroid) =
+        segment_views(&acq.cameras, &acq.views, &params.reconstruction.preshape)
+            .map_err(|e| stage(Stage::Vision, e))?;
+    let vision_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let t1 = Instant::now();
+    let pre = preshape_stage(acq, &silhouettes, centroid.point, params)
+        .map_err(|e| stage(Stage::Preshape, e))?;
+    let preshape_ms = t1.elapsed().as_secs_f64() * 1e3;
+    let t2 = Instant::now();
+    let (mut recon, _) = wrapped_reconstruction(
+        &pre.preshape.ellipsoid,
+        pre.centroid,
+        &pre.hull,
+        &params.reconstruction.recon,
+    )
+    .map_err(|e| stage(Stage::Recon, e))?;
+    let recon_info = recon.run(
+        &pre.hull,
+        Observers {
+            slot: None,
+            callback: None,
+        },
+    );
+    let surface = recon.surface_grid();
+    let triangles = recon.reticulum().triangles();
+    let recon_ms = t2.elapsed().as_secs_f64() * 1e3;
+    let t3 = Instant::now();
+    let fingers: Vec<usize> = (0..hand.fingers().len()).collect();
+    let chosen =
+        choose_fingers(hand, &surface, &pre.initial, params).map_err(|e| stage(Stage::Plan, e))?;
+    let _ = fingers;
+    let search = global_search(
+        hand,
+        &chosen,
+        &surface,
+        &[&index],
+        &params.global,
+        &|_, _| {},
+    )
+    .map_err(|e| stage(Stage::Plan, e.into()))?;
+    let best = &search.best[0];
+    let com = surface.centroid().unwrap_or(pre.centroid);
+    let quality = table_quality(&best.contacts, com)
+        .map_err(|e| stage(Stage::Plan, PlannerError::from(e).into()))?;
+    let plan_ms = t3.elapsed().as_secs_f64() * 1e3;
+    let history: Vec<Vec<TargetVisit>> = best
+        .targets
+        .iter()
+        .map(|&i| {
+            vec![TargetVisit {
+                snapshot: 0,
+                index: i,
+                position: surface.points[i],
+                normal: surface.normals[i],
+            }]
+        })
+        .collect();
+    let polygon = grasp_planner::polygon_order(hand, &chosen).map_err(PipelineError::from)?;
+    let t4 = Instant::now();
+    let trajectory = grasp_trajectory(
+        hand,
+        &polygon,
+        &history,
+        &best.palm_pose,
+        &best.q,
+        &params.trajectory,
+    )
+    .map_err(|e| stage(Stage::Trajectories, e))?;
+    let trajectories_ms = t4.elapsed().as_secs_f64() * 1e3;
+    let timing_ms = StageTimings {
+        vision: Some(vision_ms),
+        preshape: Some(preshape_ms),
+        recon: Some(recon_ms),
+        plan: Some(plan_ms),
+        trajectories: Some(trajectories_ms),
+        clik: None,
+        total: t_all.elapsed().as_secs_f64() * 1e3,
+    };
+    Ok(VisualGrasp {
+        preshape: pre.preshape,
+        fingers: polygon,
+        trajectory,
+        contacts: best.contacts.clone(),
+        palm_pose: best.palm_pose,
+        q: best.q.clone(),
+        history,
+        quality,
+        timing_ms,
+        iterations: GraspIterations {
+            recon: recon_info.iterations,
+            snapshots: 1,
+            moves: 0,
+            evaluations: search.candidates,
+        },
+        recon_info,
+        surface,
+        triangles,
+    })
+}
+
+/// The finger subset the local planner would pick on `surface` for the initial grasp.
+fn choose_fingers(
+    hand: &Hand,
+    surface: &SurfaceGrid,
+    initial: &[Point3],
+    params: &VisualGraspParams,
+) -> Result<Vec<usize>, PipelineError> {
+    let points: Vec<Point3> = initial
+        .iter()
+        .map(|p| {
+            *surface
+                .points
+                .iter()
+                .min_by(|a, b| (*a - p).norm_squared().total_cmp(&(*b - p).norm_squared()))
+                .unwrap_or(p)
+        })
+        .collect();
+    let planner =
+        LocalPlanner::with_best_fingers(hand, params.fingers, surface, &points, params.planner)?;
+    Ok(planner.grasp().fingers)
+}
+
+/// Each finger's visits with its final contact on the last surface appended (a finger that
+/// stopped moving early was last recorded on an earlier, larger snapshot).
+fn with_final_contacts(
+    history: &[Vec<TargetVisit>],
+    targets: &[usize],
+    last: &SurfaceGrid,
+) -> Vec<Vec<TargetVisit>> {
+    history
+        .iter()
+        .zip(targets)
+        .map(|(h, &t)| {
+            let mut h = h.clone();
+            let fin = TargetVisit {
+                snapshot: h.last().map_or(0, |v| v.snapshot),
+                index: t,
+                position: last.points[t],
+                normal: last.normals[t],
+            };
+            if h.last().is_none_or(|v| v.position != fin.position) {
+                h.push(fin);
+            }
+            h
+        })
+        .collect()
+}
