@@ -1,6 +1,9 @@
-//! `cargo xtask <command>`: `tidy` checks the architecture invariants.
+//! `cargo xtask <command>`: `tidy` checks the architecture invariants; `bench [--quick]`
+//! regenerates `docs/bench.md` (see `bench.rs`).
 
 use std::process::ExitCode;
+
+mod bench;
 
 fn main() -> ExitCode {
     let command = std::env::args().nth(1);
@@ -25,8 +28,20 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("bench") => {
+            let args: Vec<String> = std::env::args().skip(2).collect();
+            let result = bench::BenchArgs::parse(&args)
+                .and_then(|a| bench::run(&xtask::tidy::workspace_root(), &a));
+            match result {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("bench: {e:#}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         _ => {
-            eprintln!("usage: cargo xtask tidy");
+            eprintln!("usage: cargo xtask tidy | cargo xtask bench [--quick]");
             ExitCode::FAILURE
         }
     }

@@ -21,11 +21,15 @@
 //! assert_eq!(report.fingers[1].jacobian.len(), 6); // six rows: linear then angular
 //! ```
 
+mod bench_report;
 mod cancellation;
+mod default_scene;
 mod error;
 mod grasp_picture;
 mod hand_report;
 mod hull_carving;
+mod manipulation_report;
+mod plots;
 mod preshape_pictures;
 mod reconstruction_pictures;
 mod snapshot_feed;
@@ -37,11 +41,18 @@ mod visual_grasp;
 mod visual_preshape;
 mod visual_reconstruction;
 
+pub use bench_report::{BenchOptions, bench_report, egg_mesh, rounded_prism_mesh};
 pub use cancellation::Cancellation;
+pub use default_scene::bottle_like_mesh;
 pub use error::PipelineError;
 pub use grasp_picture::grasp_picture;
 pub use hand_report::{FingerReport, HandReport};
 pub use hull_carving::{CarvedHull, carve_hull, nearest_point_distances};
+pub use manipulation_report::{
+    ManipulationReport, ManipulationScenario, run_manipulation, write_planar_bimanual,
+    write_planar_bimanual_plots,
+};
+pub use plots::{LinePlot, PlotSeries};
 pub use preshape_pictures::{ellipsoid_overlay, silhouette_picture};
 pub use reconstruction_pictures::reticulum_picture;
 pub use snapshot_feed::{

@@ -10,6 +10,10 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_pipeline::{
+    FeedMode, GraspApproach, VisualGraspParams, bottle_like_mesh, grasp_picture,
+    grasp_planner::TableIndex, grasp_quality, vision, visual_grasp,
+};
+use grasp_pipeline::{
     HandReport, PipelineError, ViewSummary, VisualPreshapeParams, VisualReconstructionParams,
     carve_hull, ellipsoid_overlay, fraction_inside, nearest_point_distances,
     point_to_mesh_distances, reticulum_picture, sample_surface, silhouette_picture,
@@ -20,8 +24,9 @@ use grasp_pipeline::{
 #[derive(Debug, Parser)]
 #[command(name = "grasp", version, about)]
 struct Cli {
+    /// Without a subcommand, `grasp` runs the main job (`grasp run`).
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -35,6 +40,81 @@ enum Command {
     /// visual hull (thesis Sec. 3.3); writes `surface.ply`, `surface.obj`, `report.json` and
     /// pictures into `--out`.
     Reconstruct(ReconstructArgs),
+    /// The visual grasp of a mesh (thesis Sec. 3.1-3.6): views, preshape, reconstruction and
+    /// the local planner in parallel (or the serial global search), trajectories; writes
+    /// `grasp.json`, `trajectory.json`, `trajectory.csv`, `fingertips.csv`, `surface.ply`
+    /// and `grasp.png` into `--out`.
+    Plan(PlanArgs),
+    /// The main job on the embedded default scene (a bottle-like object, the DEXMART-like
+    /// hand, 13 views): the parallel visual grasp with 3 and 4 fingers; writes a report
+    /// folder (`report.json` and one sub-folder per grasp).
+    Run(RunArgs),
+    /// Classic and thesis quality indices of given contacts (JSON of design.md §4); with
+    /// `--batch`, JSON Lines in, JSON Lines out.
+    Quality(QualityArgs),
+    /// Regenerate the benchmark report (used by `cargo xtask bench`).
+    #[command(hide = true)]
+    Bench(BenchArgs),
+}
+
+#[derive(Debug, Args)]
+struct PlanArgs {
+    /// Object mesh (OBJ or STL), placed in its own frame (z up; the table at its lowest z).
+    #[arg(long)]
+    object: PathBuf,
+    /// Scale the mesh about its origin so its largest bounding-box side is this many metres.
+    #[arg(long)]
+    fit_size: Option<f64>,
+    /// Hand URDF (default: the bundled DEXMART-like hand).
+    #[arg(long)]
+    hand: Option<PathBuf>,
+    /// Number of fingers (2 ..= the hand's).
+    #[arg(long, default_value_t = 3)]
+    fingers: usize,
+    /// Gain k_cm of the centre-of-mass term of eq. (3.2) (1: the grasp plane through the
+    /// centre of mass; 0: free).
+    #[arg(long, default_value_t = 1.0)]
+    kcm: f64,
+    /// `parallel` (the thesis' approach) or `serial` (full reconstruction, then the global
+    /// search maximising Q3).
+    #[arg(long, default_value = "parallel")]
+    approach: String,
+    /// Snapshot feed of the parallel approach: `free-running` or `lock-step` (deterministic).
+    #[arg(long, default_value = "free-running")]
+    feed: String,
+    /// Reticulum points n_s.
+    #[arg(long, default_value_t = 1500)]
+    points: usize,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+struct RunArgs {
+    /// Output folder.
+    #[arg(long, default_value = "grasp-report")]
+    out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+struct QualityArgs {
+    /// The request (JSON; with `--batch`, JSON Lines).
+    #[arg(long)]
+    input: PathBuf,
+    /// Read JSON Lines and write one JSON line per request (errors as lines too).
+    #[arg(long)]
+    batch: bool,
+}
+
+#[derive(Debug, Args)]
+struct BenchArgs {
+    /// Folder receiving `bench.md` and `bench/` figures.
+    #[arg(long, default_value = "docs")]
+    out: PathBuf,
+    /// A reduced run (for tests).
+    #[arg(long)]
+    quick: bool,
 }
 
 #[derive(Debug, Args)]
@@ -379,6 +459,226 @@ fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> 
     Ok(text)
 }
 
+fn bench_command(args: &BenchArgs) -> Result<String, PipelineError> {
+    let _ = args;
+    Err(PipelineError::Usage {
+        message: "the benchmark report is not wired yet".into(),
+    })
+}
+
+fn load_hand(path: Option<&Path>) -> Result<Hand, PipelineError> {
+    Ok(match path {
+        Some(p) => Hand::from_urdf_file(p, &HandOptions::default())?,
+        None => Hand::from_urdf_str(
+            grasp_pipeline::hand_model::DEXMART_LIKE_URDF,
+            &HandOptions::default(),
+        )?,
+    })
+}
+
+fn parse_approach(approach: &str, feed: &str) -> Result<GraspApproach, PipelineError> {
+    let feed = match feed {
+        "free-running" => FeedMode::FreeRunning,
+        "lock-step" => FeedMode::LockStep { capacity: 4 },
+        other => {
+            return Err(PipelineError::Usage {
+                message: format!("--feed {other}: expected free-running or lock-step"),
+            });
+        }
+    };
+    match approach {
+        "parallel" => Ok(GraspApproach::Parallel { feed }),
+        "serial" => Ok(GraspApproach::Serial {
+            index: TableIndex::Epsilon,
+        }),
+        other => Err(PipelineError::Usage {
+            message: format!("--approach {other}: expected parallel or serial"),
+        }),
+    }
+}
+
+/// Plans and writes one grasp into `out`; returns its JSON.
+fn write_grasp(
+    mesh: &vision::TriangleMesh,
+    hand: &Hand,
+    params: &VisualGraspParams,
+    out: &Path,
+    label: &str,
+) -> Result<serde_json::Value, PipelineError> {
+    let (lo, hi) = mesh.bounds();
+    let g = visual_grasp(mesh, lo.z, hand, params)?;
+    std::fs::create_dir_all(out).map_err(io_err(out))?;
+    let com = g.surface.centroid().unwrap_or(g.preshape.ellipsoid.center);
+    let contacts: Vec<serde_json::Value> = g
+        .fingers
+        .iter()
+        .zip(&g.contacts)
+        .map(|(&f, (p, n))| {
+            serde_json::json!({
+                "finger": hand.fingers()[f].name,
+                "position": [p.x, p.y, p.z],
+                "normal": [n.x, n.y, n.z],
+            })
+        })
+        .collect();
+    let (cei, eegi) = if g.contacts.len() == 3 {
+        let pos: Vec<_> = g.contacts.iter().map(|c| c.0).collect();
+        let nrm: Vec<_> = g.contacts.iter().map(|c| c.1).collect();
+        match grasp_quality::evaluate_mirtich_canny(
+            &grasp_quality::MirtichCannyParams::default(),
+            &pos,
+            &nrm,
+        ) {
+            Ok(e) => (Some(e.cei_deg), Some(e.eegi_deg)),
+            Err(_) => (None, None),
+        }
+    } else {
+        (None, None)
+    };
+    let t = g.palm_pose.translation.vector;
+    let r = g.palm_pose.rotation;
+    let report = serde_json::json!({
+        "label": label,
+        "approach": params.approach,
+        "fingers": g.fingers.iter().map(|&f| hand.fingers()[f].name.clone()).collect::<Vec<_>>(),
+        "contacts": contacts,
+        "center_of_mass": [com.x, com.y, com.z],
+        "quality": {
+            "q1_min_singular_value": g.quality.q1_min_singular_value,
+            "q2_ellipsoid_volume": g.quality.q2_ellipsoid_volume,
+            "q3_epsilon": g.quality.q3_epsilon,
+            "cei_deg": cei,
+            "eegi_deg": eegi,
+            "conventions": "Q1, Q2: planar frictionless grasp matrix in the contacts' least-squares plane; Q3: planar Ferrari-Canny epsilon, hard fingers, mu = 0.5; torques scaled by 1/rho (rho = largest centre-of-mass-to-contact distance)",
+        },
+        "palm_pose": {"translation": [t.x, t.y, t.z], "quaternion_wxyz": [r.w, r.i, r.j, r.k]},
+        "timing_ms": g.timing_ms,
+        "iterations": g.iterations,
+        "recon": {"points": g.recon_info.points, "iterations": g.recon_info.iterations, "converged": g.recon_info.converged},
+        "trajectory": match &g.trajectory {
+            Ok(t) => serde_json::json!({
+                "duration_s": t.times.last().copied().unwrap_or(0.0),
+                "samples": t.times.len(),
+                "max_ik_residual_m": t.info.max_ik_residual,
+                "max_tracking_error_m": t.info.max_tracking_error,
+                "files": ["trajectory.json", "trajectory.csv", "fingertips.csv"],
+            }),
+            Err(e) => serde_json::json!({ "error": e }),
+        },
+    });
+    let text = serde_json::to_string_pretty(&report).expect("serialisable");
+    let path = out.join("grasp.json");
+    std::fs::write(&path, &text).map_err(io_err(&path))?;
+    let file = |name: &str| -> Result<std::fs::File, PipelineError> {
+        let p = out.join(name);
+        std::fs::File::create(&p).map_err(io_err(&p))
+    };
+    if let Ok(t) = &g.trajectory {
+        t.write_json(std::io::BufWriter::new(file("trajectory.json")?))?;
+        t.write_joint_csv(std::io::BufWriter::new(file("trajectory.csv")?))?;
+        t.write_fingertip_csv(std::io::BufWriter::new(file("fingertips.csv")?))?;
+    }
+    grasp_pipeline::recon::mesh_export::write_ply(
+        file("surface.ply")?,
+        &g.surface.points,
+        &g.surface.normals,
+        &g.triangles,
+    )?;
+    // The Fig. 3.11 picture from an oblique camera.
+    let mid = nalgebra::center(&lo, &hi);
+    let reach = 1.6 * (hi - lo).norm();
+    let side = vision::look_at(
+        &(mid + grasp_pipeline::grasp_core::Vector3::new(0.7, -0.6, 0.8).normalize() * reach),
+        &mid,
+    )?;
+    let cam = vision::CameraModel::pinhole(
+        grasp_pipeline::grasp_core::Camera::new(525.0, 525.0, 320.0, 240.0, 640, 480, side)
+            .map_err(vision::VisionError::from)?,
+    );
+    let view = vision::render_views(mesh, &[cam], &params.reconstruction.preshape.scene)?;
+    save(
+        &grasp_picture(
+            &view[0].image,
+            &cam,
+            (&g.surface.points, &g.triangles),
+            &g.history,
+            &g.contacts,
+            params.planner.reach.delta_f,
+        ),
+        &out.join("grasp.png"),
+    )?;
+    Ok(report)
+}
+
+fn plan_command(args: &PlanArgs) -> Result<String, PipelineError> {
+    let mut mesh = vision::TriangleMesh::load(&args.object)?;
+    if let Some(s) = args.fit_size {
+        mesh.fit_size(s)?;
+    }
+    let hand = load_hand(args.hand.as_deref())?;
+    if !(args.kcm.is_finite() && args.kcm >= 0.0) {
+        return Err(PipelineError::Usage {
+            message: format!("--kcm {}: expected a finite value >= 0", args.kcm),
+        });
+    }
+    let mut params = VisualGraspParams {
+        fingers: args.fingers,
+        approach: parse_approach(&args.approach, &args.feed)?,
+        ..VisualGraspParams::default()
+    };
+    params.planner.force_field.k_cm = args.kcm;
+    params.reconstruction.recon.n_points = args.points;
+    let report = write_grasp(
+        &mesh,
+        &hand,
+        &params,
+        &args.out,
+        &args.object.display().to_string(),
+    )?;
+    Ok(serde_json::to_string_pretty(&report).expect("serialisable"))
+}
+
+fn run_command(args: &RunArgs) -> Result<String, PipelineError> {
+    let mesh = bottle_like_mesh(64, 64)?;
+    let hand = load_hand(None)?;
+    let mut grasps = Vec::new();
+    for fingers in [3, 4] {
+        let params = VisualGraspParams {
+            fingers,
+            ..VisualGraspParams::default()
+        };
+        let out = args.out.join(format!("grasp_{fingers}_fingers"));
+        grasps.push(write_grasp(
+            &mesh,
+            &hand,
+            &params,
+            &out,
+            &format!("bottle-like, {fingers} fingers"),
+        )?);
+    }
+    let report = serde_json::json!({
+        "scene": "embedded bottle-like object (12 cm, body radius 3 cm) on a table at z = 0; DEXMART-like hand; 13 views",
+        "grasps": grasps,
+    });
+    let text = serde_json::to_string_pretty(&report).expect("serialisable");
+    std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
+    let path = args.out.join("report.json");
+    std::fs::write(&path, &text).map_err(io_err(&path))?;
+    Ok(text)
+}
+
+fn quality_command(args: &QualityArgs) -> Result<String, PipelineError> {
+    let text = std::fs::read_to_string(&args.input).map_err(io_err(&args.input))?;
+    if args.batch {
+        let mut out = Vec::new();
+        grasp_quality::evaluate_batch(std::io::Cursor::new(text), &mut out)?;
+        return Ok(String::from_utf8_lossy(&out).trim_end().to_string());
+    }
+    let request = grasp_quality::QualityRequest::from_json(&text)?;
+    let report = request.evaluate(&mut grasp_quality::QualityWorkspace::new())?;
+    Ok(serde_json::to_string_pretty(&report).expect("serialisable"))
+}
+
 fn main() -> ExitCode {
     tracing_subscriber::fmt()
         .with_writer(std::io::stderr)
@@ -387,10 +687,17 @@ fn main() -> ExitCode {
         )
         .init();
     let cli = Cli::parse();
-    let result = match &cli.command {
+    let default = Command::Run(RunArgs {
+        out: PathBuf::from("grasp-report"),
+    });
+    let result = match cli.command.as_ref().unwrap_or(&default) {
         Command::Hand(args) => hand_command(args),
         Command::Views(args) => views_command(args).map_err(|e| e.to_string()),
         Command::Reconstruct(args) => reconstruct_command(args).map_err(|e| e.to_string()),
+        Command::Plan(args) => plan_command(args).map_err(|e| e.to_string()),
+        Command::Run(args) => run_command(args).map_err(|e| e.to_string()),
+        Command::Quality(args) => quality_command(args).map_err(|e| e.to_string()),
+        Command::Bench(args) => bench_command(args).map_err(|e| e.to_string()),
     };
     match result {
         Ok(json) => {

@@ -84,7 +84,11 @@ pub struct VisualGraspParams {
     /// Fingertip trajectories (Sec. 3.5). Their collision check is off by default: the
     /// DEXMART-like model's thumb base overlaps the palm box and neighbouring knuckles touch
     /// at mid-range, so link-level checks fail from the first sample; the planner's
-    /// fingertip-clearance barrier keeps the tips apart.
+    /// fingertip-clearance barrier keeps the tips apart. The IK tolerance along the way is
+    /// 1 mm (the via points are approximate by design, Sec. 3.5; the final contact is a
+    /// point the planner's IK reached, and the achieved error is reported in
+    /// `HandTrajectory::info`). The approach ends with the fingertip's skin on the contact
+    /// (tip radius 8.5 mm, the DEXMART-like index; the planner checked that end point).
     pub trajectory: TrajectoryParams,
 }
 
@@ -101,6 +105,10 @@ impl Default for VisualGraspParams {
             },
             trajectory: TrajectoryParams {
                 check_collisions: false,
+                max_ik_residual: 1e-3,
+                tip_radius: 0.0085,
+                // The tip centre floats δ_f + r = 2 cm off the surface, as in the planner.
+                delta_f: 0.02 - 0.0085,
                 ..TrajectoryParams::default()
             },
         }
@@ -144,8 +152,10 @@ pub struct VisualGrasp {
     pub history: Vec<Vec<TargetVisit>>,
     /// Q1–Q3 under the Table 3.1 conventions.
     pub quality: TableQuality,
-    /// The fingertip and joint trajectories to the grasp.
-    pub trajectory: HandTrajectory,
+    /// The fingertip and joint trajectories to the grasp, or why none could be planned (the
+    /// grasp itself stands: e.g. the fingertip IK cannot follow the smoothed path within
+    /// tolerance when the grasp sits at the edge of the hand's workspace).
+    pub trajectory: Result<HandTrajectory, String>,
     /// Wall-clock ms per stage and in total.
     pub timing_ms: StageTimings,
     /// Iteration counts.
@@ -153,8 +163,13 @@ pub struct VisualGrasp {
 }
 
 /// The trajectories of Sec. 3.5 for a planned grasp: each finger's visited targets (the
-/// last is its contact), with the palm at `palm_pose`; the hand starts from the IK solution
-/// for the first floating points (from `q`).
+/// last is its contact), with the palm at `palm_pose` (the final grasp's). Visits recorded
+/// on early, larger snapshots may lie out of reach of the final palm pose (the palm was
+/// re-placed as the surface shrank); those via points are dropped — only the last target
+/// must be reached exactly (Sec. 3.5). The hand starts from the IK solution for the first
+/// kept floating points (from `q`). When the smoothed path between via points still leaves
+/// the final palm's reach, the trajectory falls back to the final approach alone (from the
+/// planner's floating configuration `q`), with a warning.
 pub fn grasp_trajectory(
     hand: &Hand,
     fingers: &[usize],
@@ -163,19 +178,32 @@ pub fn grasp_trajectory(
     q: &[f64],
     params: &TrajectoryParams,
 ) -> Result<HandTrajectory, PipelineError> {
-    let mut q_start = q.to_vec();
     let mut ws = IkWorkspace::new(hand);
     let inv = palm_pose.inverse();
+    let ik = IkParams::default();
+    let mut kept: Vec<Vec<TargetVisit>> = Vec::with_capacity(fingers.len());
+    for (k, &f) in fingers.iter().enumerate() {
+        let h = history.get(k).map(Vec::as_slice).unwrap_or(&[]);
+        let mut keep = Vec::with_capacity(h.len());
+        for (i, v) in h.iter().enumerate() {
+            let floating =
+                v.position + v.normal.into_inner() * (params.delta_f + params.tip_radius);
+            let mut qq = q.to_vec();
+            let info =
+                hand.solve_fingertip_position(f, &(inv * floating), &mut qq, &ik, &mut ws)?;
+            if i + 1 == h.len() || info.residual <= 1e-5 {
+                keep.push(*v);
+            }
+        }
+        kept.push(keep);
+    }
+    let history = &kept;
+    let mut q_start = q.to_vec();
     for (k, &f) in fingers.iter().enumerate() {
         if let Some(first) = history.get(k).and_then(|h| h.first()) {
-            let floating = first.position + first.normal.into_inner() * params.delta_f;
-            hand.solve_fingertip_position(
-                f,
-                &(inv * floating),
-                &mut q_start,
-                &IkParams::default(),
-                &mut ws,
-            )?;
+            let floating =
+                first.position + first.normal.into_inner() * (params.delta_f + params.tip_radius);
+            hand.solve_fingertip_position(f, &(inv * floating), &mut q_start, &ik, &mut ws)?;
         }
     }
     let requests: Vec<FingerTargets> = fingers
@@ -309,7 +337,11 @@ fn parallel(
     let (plan_pre_tx, plan_pre_rx) = stage_channel::<Arc<PreshapeOut>>(1);
     let (publisher, feed) = snapshot_link::<Arc<SurfaceGrid>>(feed_mode, runner.cancellation());
     let mut recon_out: Option<ReconOut> = None;
-    let mut plan_out: Option<(LocalGrasp, Vec<Vec<TargetVisit>>, HandTrajectory)> = None;
+    let mut plan_out: Option<(
+        LocalGrasp,
+        Vec<Vec<TargetVisit>>,
+        Result<HandTrajectory, String>,
+    )> = None;
     let (traj_tx, traj_rx) = stage_channel::<(LocalGrasp, Arc<SurfaceGrid>)>(1);
     let mut preshape_out: Option<Arc<PreshapeOut>> = None;
     let recon_slot = &mut recon_out;
@@ -438,7 +470,8 @@ fn parallel(
                 &grasp.palm_pose,
                 &grasp.q,
                 &params.trajectory,
-            )?;
+            )
+            .map_err(|e| e.to_string());
             *plan_slot = Some((grasp, history, trajectory));
             Ok(())
         })
@@ -565,7 +598,7 @@ fn serial(
         &best.q,
         &params.trajectory,
     )
-    .map_err(|e| stage(Stage::Trajectories, e))?;
+    .map_err(|e| e.to_string());
     let trajectories_ms = t4.elapsed().as_secs_f64() * 1e3;
     let timing_ms = StageTimings {
         vision: Some(vision_ms),

@@ -367,7 +367,10 @@ fn hand_check(
         let assigned: Vec<usize> = (0..n).map(|k| tuple[(k + shift) % n]).collect();
         let floating: Vec<Point3> = assigned
             .iter()
-            .map(|&i| grid.points[i] + grid.normals[i].into_inner() * params.reach.delta_f)
+            .zip(fingers)
+            .map(|(&i, &f)| {
+                crate::hand_reach::touching_point(hand, f, &grid.points[i], &grid.normals[i])
+            })
             .collect();
         let fit = place_palm(hand, fingers, &floating, &params.approach, q0, &params.palm)?;
         if !fit.reachable {

@@ -3,8 +3,9 @@
 //!
 //! For a candidate surface point `p` with outward normal `n` the fingertip must float at
 //! `p + δ_f n` (Sec. 3.4). With the palm fixed at `T_world_palm`, the finger's IK is solved
-//! for that point from the finger's current joints; the point is **reachable** when the IK
-//! residual is within tolerance. At the IK solution:
+//! for that point from the finger's current joints, and again for the end of the final
+//! approach (the tip centre one tip radius off the surface, `p + r n`); the point is
+//! **reachable** when both residuals are within tolerance. At the IK solution:
 //! - joint limits: `d_j` = the finger's smallest normalised distance to a joint limit
 //!   (hand-model, 1 at mid-range, 0 at a limit);
 //! - singularities: `d_s` = the smallest singular value of the fingertip's 3 × n position
@@ -178,6 +179,7 @@ pub struct HandReach<'h> {
     palm_inv: Isometry3,
     q: Vec<f64>,
     scratch: Vec<f64>,
+    contact_scratch: Vec<f64>,
     params: HandReachParams,
     ik_ws: IkWorkspace,
     kin: FingertipKinematics,
@@ -217,6 +219,7 @@ impl<'h> HandReach<'h> {
             palm_pose,
             palm_inv: palm_pose.inverse(),
             scratch: q.clone(),
+            contact_scratch: q.clone(),
             q,
             params,
             ik_ws: IkWorkspace::new(hand),
@@ -266,6 +269,27 @@ impl<'h> HandReach<'h> {
             &self.params.ik,
             &mut self.ik_ws,
         )?;
+        // The final approach (Sec. 3.5) brings the tip down to the contact, its centre one
+        // tip radius off the surface: that point must be reachable too.
+        let mut contact_residual = 0.0;
+        if info.residual <= self.params.reach_tolerance {
+            let contact = self.palm_inv * (point + normal.into_inner() * self.tip_radius(f));
+            self.contact_scratch.copy_from_slice(&self.scratch);
+            contact_residual = self
+                .hand
+                .solve_fingertip_position(
+                    f,
+                    &contact,
+                    &mut self.contact_scratch,
+                    &self.params.ik,
+                    &mut self.ik_ws,
+                )?
+                .residual;
+        }
+        let info = hand_model::IkInfo {
+            residual: info.residual.max(contact_residual),
+            ..info
+        };
         let finger = self.hand.finger(f)?;
         let finger_q: Vec<f64> = finger
             .joints
@@ -348,14 +372,7 @@ impl<'h> HandReach<'h> {
     }
 
     fn tip_radius(&self, f: usize) -> f64 {
-        let Ok(finger) = self.hand.finger(f) else {
-            return 0.0;
-        };
-        self.hand.links()[finger.tip_link]
-            .collision
-            .iter()
-            .filter_map(|s| s.shape.as_ball().map(|b| b.radius))
-            .fold(0.0, f64::max)
+        tip_radius(self.hand, f)
     }
 
     /// Replaces the current full configuration (e.g. to restore an earlier state).
@@ -381,4 +398,24 @@ impl<'h> HandReach<'h> {
         self.hand.apply_mimic(&mut self.q);
         Ok(())
     }
+}
+
+/// The radius (m) of finger `f`'s fingertip sphere (its tip link's ball collision shape; 0
+/// when it has none or `f` is out of range).
+pub fn tip_radius(hand: &Hand, f: usize) -> f64 {
+    let Ok(finger) = hand.finger(f) else {
+        return 0.0;
+    };
+    hand.links()[finger.tip_link]
+        .collision
+        .iter()
+        .filter_map(|s| s.shape.as_ball().map(|b| b.radius))
+        .fold(0.0, f64::max)
+}
+
+/// The point where finger `f`'s tip centre sits when it touches `point` (outward `normal`):
+/// one tip radius off the surface — the end of the final approach (Sec. 3.5), where the palm
+/// is placed.
+pub fn touching_point(hand: &Hand, f: usize, point: &Point3, normal: &Unit<Vector3>) -> Point3 {
+    point + normal.into_inner() * tip_radius(hand, f)
 }

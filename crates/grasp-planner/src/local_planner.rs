@@ -3,8 +3,9 @@
 //! field of eq. (3.2) — or by any [`GraspQualityIndex`] — until a local optimum, snapshot
 //! after snapshot.
 //!
-//! **Per snapshot.** The palm is placed for the current targets
-//! ([`place_palm`](crate::place_palm)) and kept fixed while the targets move on this
+//! **Per snapshot.** The palm is placed for the current targets — the fingertips touching
+//! them, the end of the final approach ([`place_palm`](crate::place_palm),
+//! [`touching_point`](crate::touching_point)) — and kept fixed while the targets move on this
 //! snapshot. Each finger's *contour* (Fig. 3.9, [`contour_of`](crate::contour_of)) is
 //! evaluated by the hand ([`HandReach`]): reachability and the kinematic-barrier magnitudes.
 //! Then, with the force field ([`LocalRule::ForceField`]):
@@ -50,7 +51,7 @@ use hand_model::Hand;
 
 use crate::contour::contour_of;
 use crate::error::PlannerError;
-use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate};
+use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate, touching_point};
 use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward};
 
 /// Parameters of the [`LocalPlanner`]; `Default` gives the thesis' values (k_Π = k_cm =
@@ -313,7 +314,8 @@ impl<'h> LocalPlanner<'h> {
             let assigned: Vec<usize> = (0..n).map(|k| idx[(k + shift) % n]).collect();
             let floating: Vec<Point3> = assigned
                 .iter()
-                .map(|&i| grid.points[i] + grid.normals[i].into_inner() * params.reach.delta_f)
+                .zip(fingers)
+                .map(|(&i, &f)| touching_point(hand, f, &grid.points[i], &grid.normals[i]))
                 .collect();
             let fit = place_palm(
                 hand,
@@ -470,7 +472,6 @@ impl<'h> LocalPlanner<'h> {
             });
         }
         let n = self.fingers.len();
-        let delta = self.params.reach.delta_f;
         let com = grid.centroid().ok_or(PlannerError::Surface {
             reason: "empty snapshot".into(),
         })?;
@@ -487,7 +488,8 @@ impl<'h> LocalPlanner<'h> {
             let floating: Vec<Point3> = self
                 .targets
                 .iter()
-                .map(|&i| grid.points[i] + grid.normals[i].into_inner() * delta)
+                .zip(&self.fingers)
+                .map(|(&i, &f)| touching_point(self.hand, f, &grid.points[i], &grid.normals[i]))
                 .collect();
             let fit = place_palm(
                 self.hand,

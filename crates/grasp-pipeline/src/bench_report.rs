@@ -1,0 +1,694 @@
+//! The benchmark report behind `cargo xtask bench` (design.md §5): one run computes the
+//! thesis' comparisons and returns `docs/bench.md` as Markdown, writing its figures into
+//! `out_dir/bench/`.
+//!
+//! Sections:
+//! - **Table 3.1** (Sec. 3.6): local (the parallel approach, force field eq. (3.2),
+//!   lock-step feed, so the numbers are deterministic) versus global (the serial search
+//!   [`global_search`] over the same final surface and the same fingers) for Q1, Q2, Q3, with
+//!   `k_cm = 1` (global planes through the centre of mass, grip tolerance 1 cm) and `k_cm = 0`
+//!   (global planes at 5 offsets over ±50 % of the half extent), on the YCB mustard bottle
+//!   (4 fingers, as is: 19 cm tall) and the koala (the teddy-bear analogue, 3 fingers, fit to
+//!   20 cm, or the largest of 15 / 12 cm the hand reaches). The conventions are grasp-planner's
+//!   `table_quality`: Q1 (smallest singular value) and Q2 (√det G Gᵀ) of the planar
+//!   frictionless grasp matrix in the contacts' least-squares grasp plane, Q3 the planar
+//!   Ferrari–Canny epsilon with μ = 0.5, torques scaled by 1/ρ. The thesis' absolute values
+//!   were computed in other units and conventions, so the **local/global ratios** are what
+//!   compares.
+//! - **App. A.3**: the discretised Mirtich–Canny rule (Φ_CEI = 15°, Φ_EEGI = 10°) on an
+//!   egg-like object and a triangular prism with rounded lateral edges, 3 fingers; the final
+//!   CEI and EEGI ([`evaluate_mirtich_canny`]) beside the thesis' 13° / 2.2° and 9.9° / 1.04°.
+//! - **Timing**: the bottle, 4 fingers, parallel (free-running feed) versus serial (global
+//!   search for Q3) in the same run, the median of 3 repetitions per stage, beside the
+//!   thesis' 1.5 s (whole grasp) and 80 ms (reconstruction) and the design.md §5 targets.
+//! - **Chapter 4**: the planar bimanual case study (Sec. 4.5) with and without the secondary
+//!   tasks: the summary numbers and the plots of Figs. 4.5–4.7.
+//!
+//! A failing object or search becomes a line of the report (with its error), not a failed
+//! report; only I/O errors and the Chapter 4 scenario abort it.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use grasp_core::{GraspQualityIndex, Point3, Unit, Vector3};
+use grasp_planner::{GlobalPlannerParams, PlaneFamily, TableIndex, TableQuality, global_search};
+use grasp_quality::{MirtichCannyParams, evaluate_mirtich_canny};
+use hand_model::{Hand, HandOptions};
+use vision::TriangleMesh;
+
+use clik::scenario::planar_bimanual::{PlanarBimanualParams, RunSummary, run_planar_bimanual};
+
+use crate::error::PipelineError;
+use crate::manipulation_report::write_planar_bimanual_plots;
+use crate::visual_grasp::{
+    GraspApproach, PlannerRule, VisualGrasp, VisualGraspParams, visual_grasp,
+};
+use crate::{FeedMode, StageTimings};
+
+/// Options of [`bench_report`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct BenchOptions {
+    /// Shrink the work for a test: only `k_cm = 1`, 6 global plane directions instead of 24,
+    /// one timing repetition instead of 3. The report says it is a quick run.
+    pub quick: bool,
+}
+
+/// The thesis' Table 3.1: `[bottle, teddy bear] × [Q1 local, Q1 global, Q2 local, Q2 global,
+/// Q3 local, Q3 global]`, for `k_cm = 1` then `k_cm = 0`.
+const THESIS_TABLE_3_1: [[[f64; 6]; 2]; 2] = [
+    [
+        [0.016, 0.016, 0.091, 0.101, 0.438, 0.438],
+        [0.292, 0.320, 0.536, 0.690, 0.426, 0.482],
+    ],
+    [
+        [0.019, 0.020, 0.099, 0.112, 0.574, 0.590],
+        [0.267, 0.297, 0.369, 0.413, 0.707, 0.780],
+    ],
+];
+
+/// The thesis' App. A.3 results `(CEI, EEGI)` in degrees: the egg-like object, the prism.
+const THESIS_A3: [(f64, f64); 2] = [(13.0, 2.2), (9.9, 1.04)];
+
+/// The thesis' timings (s, Pentium 1.7 GHz, 2010): the whole visual grasp and the
+/// reconstruction (n_s = 1500).
+const THESIS_GRASP_S: f64 = 1.5;
+/// See [`THESIS_GRASP_S`].
+const THESIS_RECON_S: f64 = 0.080;
+
+/// Sizes (m, largest bounding-box side) tried for the koala, in order.
+const KOALA_SIZES: [f64; 3] = [0.2, 0.15, 0.12];
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/third_party")
+        .join(name)
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PipelineError + '_ {
+    move |source| PipelineError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// The egg-like test object of App. A.3: a unit UV sphere mapped to a 6 cm long egg lying
+/// along `x` (semi-axes 3 cm along `x`, 2.3 cm across), its `+x` end blunter (the cross
+/// section grows linearly with `x` by ±18 %), resting on `z = 0`. Outward-oriented.
+pub fn egg_mesh() -> TriangleMesh {
+    let mut m = TriangleMesh::uv_sphere(Point3::origin(), 1.0, 24, 36);
+    for v in &mut m.vertices {
+        let (sx, sy, sz) = (v.x, v.y, v.z);
+        let widen = 1.0 + 0.18 * sx;
+        *v = Point3::new(0.03 * sx, 0.023 * sy * widen, 0.023 * sz * widen);
+    }
+    let lo = m.bounds().0.z;
+    for v in &mut m.vertices {
+        v.z -= lo;
+    }
+    m
+}
+
+/// The prism with smooth lateral corners of App. A.3: an equilateral triangular prism,
+/// 6 cm sides and 6 cm tall, standing on `z = 0` with its axis along `z`, its three lateral
+/// edges rounded with radius 8 mm (the cross-section is the convex hull of three 8 mm circles;
+/// 16 segments per corner). Outward-oriented, closed.
+///
+/// # Errors
+/// Never in practice; [`PipelineError::Vision`] if the mesh were malformed.
+pub fn rounded_prism_mesh() -> Result<TriangleMesh, PipelineError> {
+    let (side, height, radius, per_corner) = (0.06_f64, 0.06_f64, 0.008_f64, 16usize);
+    // Corner-circle centres: the triangle of side `side`, shrunk so the outline keeps `side`
+    // as the distance between the tangent lines' corners; centres at inradius − radius.
+    let inradius = side / (2.0 * 3f64.sqrt());
+    let centre_dist = 2.0 * (inradius - radius); // circumradius of the centres' triangle
+    let mut outline = Vec::with_capacity(3 * (per_corner + 1));
+    for k in 0..3 {
+        let a = std::f64::consts::FRAC_PI_2 + k as f64 * std::f64::consts::TAU / 3.0;
+        let c = (centre_dist * a.cos(), centre_dist * a.sin());
+        // The arc spans the exterior angle (120°) centred on the corner direction.
+        for j in 0..=per_corner {
+            let t = a - std::f64::consts::PI / 3.0
+                + (2.0 * std::f64::consts::PI / 3.0) * j as f64 / per_corner as f64;
+            outline.push((c.0 + radius * t.cos(), c.1 + radius * t.sin()));
+        }
+    }
+    let n = outline.len() as u32;
+    let mut vertices: Vec<Point3> = Vec::with_capacity(2 * outline.len() + 2);
+    vertices.extend(outline.iter().map(|&(x, y)| Point3::new(x, y, 0.0)));
+    vertices.extend(outline.iter().map(|&(x, y)| Point3::new(x, y, height)));
+    vertices.push(Point3::new(0.0, 0.0, 0.0));
+    vertices.push(Point3::new(0.0, 0.0, height));
+    let (cb, ct) = (2 * n, 2 * n + 1);
+    let mut triangles = Vec::with_capacity(4 * n as usize);
+    for j in 0..n {
+        let k = (j + 1) % n;
+        let (bj, bk, tj, tk) = (j, k, n + j, n + k);
+        triangles.push([bj, bk, tk]);
+        triangles.push([bj, tk, tj]);
+        triangles.push([ct, tj, tk]);
+        triangles.push([cb, bk, bj]);
+    }
+    Ok(TriangleMesh::new(vertices, triangles)?)
+}
+
+fn lock_step() -> GraspApproach {
+    GraspApproach::Parallel {
+        feed: FeedMode::LockStep { capacity: 4 },
+    }
+}
+
+fn local_grasp(
+    mesh: &TriangleMesh,
+    hand: &Hand,
+    fingers: usize,
+    k_cm: f64,
+) -> Result<VisualGrasp, PipelineError> {
+    let mut params = VisualGraspParams {
+        fingers,
+        approach: lock_step(),
+        ..VisualGraspParams::default()
+    };
+    params.planner.force_field.k_cm = k_cm;
+    visual_grasp(mesh, mesh.bounds().0.z, hand, &params)
+}
+
+/// One Table 3.1 row: ours (local, global per index) or the reason it is missing.
+struct TableRow {
+    object: String,
+    result: Result<([f64; 3], [Option<f64>; 3]), String>,
+}
+
+fn table_row(
+    name: &str,
+    mesh: &TriangleMesh,
+    hand: &Hand,
+    fingers: usize,
+    k_cm: f64,
+    quick: bool,
+) -> Result<([f64; 3], [Option<f64>; 3]), PipelineError> {
+    let local = local_grasp(mesh, hand, fingers, k_cm)?;
+    let planes = if k_cm > 0.0 {
+        PlaneFamily::ThroughCenterOfMass {
+            grip_tolerance: 0.01,
+        }
+    } else {
+        PlaneFamily::Offsets {
+            count: 5,
+            span: 0.5,
+        }
+    };
+    let params = GlobalPlannerParams {
+        planes,
+        plane_directions: if quick { 6 } else { 24 },
+        ..GlobalPlannerParams::default()
+    };
+    let indices: [&dyn GraspQualityIndex; 3] = [
+        &TableIndex::MinSingularValue,
+        &TableIndex::EllipsoidVolume,
+        &TableIndex::Epsilon,
+    ];
+    let search = global_search(
+        hand,
+        &local.fingers,
+        &local.surface,
+        &indices,
+        &params,
+        &|_, _| {},
+    )?;
+    tracing::info!(
+        object = name,
+        k_cm,
+        candidates = search.candidates,
+        "global search done"
+    );
+    let q: TableQuality = local.quality;
+    let mut global = [None; 3];
+    for (g, best) in global.iter_mut().zip(&search.best) {
+        *g = Some(best.value);
+    }
+    Ok((
+        [q.q1_min_singular_value, q.q2_ellipsoid_volume, q.q3_epsilon],
+        global,
+    ))
+}
+
+fn fmt_opt(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".to_string(), |v| format!("{v:.3}"))
+}
+
+fn ratio(local: f64, global: Option<f64>) -> String {
+    match global {
+        Some(g) if g > 0.0 => format!("{:.2}", local / g),
+        _ => "—".to_string(),
+    }
+}
+
+fn write_table_3_1(md: &mut String, k_index: usize, k_cm: f64, rows: &[TableRow]) {
+    let _ = writeln!(
+        md,
+        "\n**k_cm = {k_cm}** — ours (thesis in brackets); local/global ratio ours (thesis)\n"
+    );
+    md.push_str(
+        "| object | Q1 local | Q1 global | Q2 local | Q2 global | Q3 local | Q3 global | \
+         Q1 l/g | Q2 l/g | Q3 l/g |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (r, row) in rows.iter().enumerate() {
+        let thesis = THESIS_TABLE_3_1[k_index][r.min(1)];
+        match &row.result {
+            Ok((local, global)) => {
+                let _ = write!(md, "| {} ", row.object);
+                for i in 0..3 {
+                    let _ = write!(
+                        md,
+                        "| {:.3} ({:.3}) | {} ({:.3}) ",
+                        local[i],
+                        thesis[2 * i],
+                        fmt_opt(global[i]),
+                        thesis[2 * i + 1]
+                    );
+                }
+                for i in 0..3 {
+                    let _ = write!(
+                        md,
+                        "| {} ({:.2}) ",
+                        ratio(local[i], global[i]),
+                        thesis[2 * i] / thesis[2 * i + 1]
+                    );
+                }
+                md.push_str("|\n");
+            }
+            Err(e) => {
+                let _ = writeln!(
+                    md,
+                    "| {} | failed: {} | | | | | | | | |",
+                    row.object,
+                    e.replace('|', "/")
+                );
+            }
+        }
+    }
+}
+
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+/// Median per stage of several runs' timings: `[vision, preshape, recon, plan,
+/// trajectories, total]` (ms).
+fn median_timings(runs: &[StageTimings]) -> [Option<f64>; 6] {
+    let pick: [fn(&StageTimings) -> Option<f64>; 6] = [
+        |t| t.vision,
+        |t| t.preshape,
+        |t| t.recon,
+        |t| t.plan,
+        |t| t.trajectories,
+        |t| Some(t.total),
+    ];
+    pick.map(|f| median(runs.iter().filter_map(f).collect()))
+}
+
+fn contacts_split(contacts: &[(Point3, Unit<Vector3>)]) -> (Vec<Point3>, Vec<Unit<Vector3>>) {
+    contacts.iter().copied().unzip()
+}
+
+fn summary_row(md: &mut String, name: &str, s: &RunSummary) {
+    let _ = writeln!(
+        md,
+        "| {name} | {:.3e} | {:.4} | {:.4} | {} | {:.4} | {:.3e} |",
+        s.max_pose_error,
+        s.max_q3,
+        s.min_tip_1_3_distance,
+        if s.tips_crossed { "yes" } else { "no" },
+        s.mean_contact_offset,
+        s.max_closure_residual
+    );
+}
+
+/// Computes the report of the module doc in one run, writes its figures into
+/// `out_dir/bench/` and returns the Markdown (meant for `out_dir/bench.md`; figure links
+/// are relative to it).
+///
+/// # Errors
+/// [`PipelineError::Io`] when `out_dir/bench/` or a figure cannot be written;
+/// [`PipelineError::Hand`] if the bundled hand does not load; [`PipelineError::Clik`] when
+/// the Chapter 4 scenario fails. Grasp failures are reported in the Markdown instead.
+pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, PipelineError> {
+    let t_report = Instant::now();
+    let fig_dir = out_dir.join("bench");
+    fs::create_dir_all(&fig_dir).map_err(io_err(&fig_dir))?;
+    let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default())?;
+    let mut md = String::new();
+    md.push_str("# floatgrasp benchmarks\n\n");
+    md.push_str(
+        "Generated by `cargo xtask bench` (`grasp bench`); every number below comes from one run \
+         on this machine. Hand: the bundled DEXMART-like model.\n",
+    );
+    if opts.quick {
+        md.push_str(
+            "\n> **Quick run** (`--quick`): only k_cm = 1, 6 global plane directions, one timing \
+             repetition — not the reference numbers.\n",
+        );
+    }
+
+    // ---- Table 3.1 -------------------------------------------------------------------
+    md.push_str("\n## Table 3.1 — local (parallel) vs global (serial) grasp quality\n\n");
+    md.push_str(
+        "Local: the parallel approach (force field, eq. (3.2); lock-step feed, deterministic). \
+         Global: the serial search (Sec. 3.6) over the same final surface with the same \
+         fingers, the best candidate per index (k_cm = 1: planes through the centre of mass, \
+         centre of grip within 1 cm; k_cm = 0: 5 plane offsets over ±50 % of the half extent). \
+         Conventions: Q1 = smallest singular value and Q2 = √det(G Gᵀ) of the planar \
+         frictionless grasp matrix in the contacts' least-squares grasp plane; Q3 = planar \
+         Ferrari–Canny epsilon, hard fingers with μ = 0.5; torques scaled by 1/ρ (ρ the largest \
+         centre-of-mass-to-contact distance). The thesis computed its values in other units \
+         and conventions, so its absolute numbers are not comparable with ours: the \
+         **local/global ratios** are what compares.\n",
+    );
+    let bottle = TriangleMesh::load(&fixture("ycb_006_mustard_bottle.obj"))?;
+    let koala_src = TriangleMesh::load(&fixture("koala_low_resolution.obj"))?;
+    let ks: &[f64] = if opts.quick { &[1.0] } else { &[1.0, 0.0] };
+    let mut koala_notes: Vec<String> = Vec::new();
+    let mut koala_size: Option<f64> = None;
+    for (ki, &k_cm) in ks.iter().enumerate() {
+        let k_index = if k_cm > 0.0 { 0 } else { 1 };
+        let _ = ki;
+        let bottle_row = TableRow {
+            object: "bottle (YCB 006, 19 cm, 4 fingers)".into(),
+            result: table_row("bottle", &bottle, &hand, 4, k_cm, opts.quick)
+                .map_err(|e| e.to_string()),
+        };
+        // The koala: the first size of KOALA_SIZES the hand manages (found with k_cm = 1
+        // and kept for k_cm = 0).
+        let sizes: Vec<f64> = match koala_size {
+            Some(s) => vec![s],
+            None => KOALA_SIZES.to_vec(),
+        };
+        let mut koala_row = None;
+        for size in sizes {
+            let mut mesh = koala_src.clone();
+            mesh.fit_size(size)?;
+            match table_row("koala", &mesh, &hand, 3, k_cm, opts.quick) {
+                Ok(r) => {
+                    koala_size = Some(size);
+                    koala_row = Some(TableRow {
+                        object: format!(
+                            "teddy analogue (koala, {:.0} cm, 3 fingers)",
+                            size * 100.0
+                        ),
+                        result: Ok(r),
+                    });
+                    break;
+                }
+                Err(e) => {
+                    koala_notes.push(format!(
+                        "koala at {:.0} cm, k_cm = {k_cm}: {e}",
+                        size * 100.0
+                    ));
+                    koala_row = Some(TableRow {
+                        object: format!(
+                            "teddy analogue (koala, {:.0} cm, 3 fingers)",
+                            size * 100.0
+                        ),
+                        result: Err(e.to_string()),
+                    });
+                }
+            }
+        }
+        let rows: Vec<TableRow> = std::iter::once(bottle_row).chain(koala_row).collect();
+        write_table_3_1(&mut md, k_index, k_cm, &rows);
+    }
+    if !koala_notes.is_empty() {
+        md.push_str("\nKoala sizes that failed (the next smaller size was tried):\n\n");
+        for n in &koala_notes {
+            let _ = writeln!(md, "- {}", n.replace('\n', " "));
+        }
+    }
+
+    // ---- App. A.3 --------------------------------------------------------------------
+    md.push_str("\n## App. A.3 — discretised Mirtich–Canny index (3 fingers)\n\n");
+    md.push_str(
+        "The local planner driven by the discretised Mirtich–Canny index (App. A.2, \
+         Φ_CEI = 15°, Φ_EEGI = 10°, steepest ascent on each snapshot); the final contacts' CEI \
+         and EEGI (`evaluate_mirtich_canny`). Objects built here: an egg 6 cm long lying on \
+         the table, its +x end blunter; an equilateral triangular prism (6 cm sides, 6 cm tall, \
+         standing) with lateral edges rounded at 8 mm.\n\n\
+         | object | CEI (°) | EEGI (°) | admissible | prism area (cm²) | thesis CEI (°) | \
+         thesis EEGI (°) |\n|---|---|---|---|---|---|---|\n",
+    );
+    let mc = MirtichCannyParams {
+        phi_cei_deg: 15.0,
+        phi_eegi_deg: 10.0,
+    };
+    let objects = [
+        ("egg-like object", egg_mesh()),
+        ("prism with smooth lateral corners", rounded_prism_mesh()?),
+    ];
+    for ((name, mesh), (t_cei, t_eegi)) in objects.iter().zip(THESIS_A3) {
+        let params = VisualGraspParams {
+            fingers: 3,
+            rule: PlannerRule::MirtichCanny(mc),
+            approach: lock_step(),
+            ..VisualGraspParams::default()
+        };
+        let result = visual_grasp(mesh, mesh.bounds().0.z, &hand, &params).and_then(|g| {
+            let (p, n) = contacts_split(&g.contacts);
+            Ok(evaluate_mirtich_canny(&mc, &p, &n)?)
+        });
+        match result {
+            Ok(e) => {
+                let _ = writeln!(
+                    md,
+                    "| {name} | {:.2} | {:.2} | {} | {} | {t_cei} | {t_eegi} |",
+                    e.cei_deg,
+                    e.eegi_deg,
+                    if e.admissible { "yes" } else { "no" },
+                    e.prism_area
+                        .map_or_else(|| "—".to_string(), |a| format!("{:.2}", a * 1e4)),
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(
+                    md,
+                    "| {name} | failed: {} | | | | {t_cei} | {t_eegi} |",
+                    e.to_string().replace('|', "/")
+                );
+            }
+        }
+    }
+
+    // ---- Timing ----------------------------------------------------------------------
+    let reps = if opts.quick { 1 } else { 3 };
+    let _ = writeln!(
+        md,
+        "\n## Timing — parallel vs serial (bottle, 4 fingers, median of {reps})\n"
+    );
+    md.push_str(
+        "Wall-clock ms per stage (`timing_ms`); rendering the synthetic views is outside the \
+         clock (it stands in for the camera). Parallel: stages on their own threads, \
+         free-running feed (stage times overlap, so they do not add up to the total). Serial: \
+         the full reconstruction, then the global search for Q3.\n\n\
+         | approach | vision | preshape | recon | plan | trajectories | total |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    let approaches = [
+        (
+            "parallel",
+            GraspApproach::Parallel {
+                feed: FeedMode::FreeRunning,
+            },
+        ),
+        (
+            "serial",
+            GraspApproach::Serial {
+                index: TableIndex::Epsilon,
+            },
+        ),
+    ];
+    let mut totals = [None; 2];
+    let mut recon_parallel = None;
+    for (a, (name, approach)) in approaches.into_iter().enumerate() {
+        let params = VisualGraspParams {
+            fingers: 4,
+            approach,
+            ..VisualGraspParams::default()
+        };
+        let mut runs = Vec::with_capacity(reps);
+        let mut failure = None;
+        for _ in 0..reps {
+            match visual_grasp(&bottle, bottle.bounds().0.z, &hand, &params) {
+                Ok(g) => runs.push(g.timing_ms),
+                Err(e) => {
+                    failure = Some(e.to_string());
+                    break;
+                }
+            }
+        }
+        if let Some(e) = failure {
+            let _ = writeln!(md, "| {name} | failed: {} | | | | | |", e.replace('|', "/"));
+            continue;
+        }
+        let m = median_timings(&runs);
+        totals[a] = m[5];
+        if a == 0 {
+            recon_parallel = m[2];
+        }
+        let cells: Vec<String> = m
+            .iter()
+            .map(|v| v.map_or_else(|| "—".to_string(), |v| format!("{v:.1}")))
+            .collect();
+        let _ = writeln!(md, "| {name} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(
+        md,
+        "| thesis (Pentium 1.7 GHz, 2010) | | | {:.0} | | | {:.0} |",
+        THESIS_RECON_S * 1e3,
+        THESIS_GRASP_S * 1e3
+    );
+    md.push('\n');
+    match totals {
+        [Some(p), Some(s)] => {
+            let _ = writeln!(
+                md,
+                "Serial / parallel total: **{:.2}×** (the parallel approach is {} in this run).",
+                s / p,
+                if p < s { "faster" } else { "not faster" }
+            );
+        }
+        _ => md.push_str("Serial / parallel total: — (a run failed).\n"),
+    }
+    let _ = writeln!(
+        md,
+        "\nTargets (design.md §5): whole parallel grasp ≤ 25 ms — {}; reconstruction ≤ 10 ms — \
+         {}. Thesis beside ours: whole grasp {:.0} ms vs {}, reconstruction {:.0} ms vs {}.",
+        totals[0].map_or("—".into(), |t| format!(
+            "{t:.1} ms, {}",
+            if t <= 25.0 { "met" } else { "missed" }
+        )),
+        recon_parallel.map_or("—".into(), |t| format!(
+            "{t:.1} ms, {}",
+            if t <= 10.0 { "met" } else { "missed" }
+        )),
+        THESIS_GRASP_S * 1e3,
+        totals[0].map_or("—".into(), |t| format!("{t:.1} ms")),
+        THESIS_RECON_S * 1e3,
+        recon_parallel.map_or("—".into(), |t| format!("{t:.1} ms")),
+    );
+
+    // ---- Chapter 4 -------------------------------------------------------------------
+    md.push_str("\n## Chapter 4 — the planar bimanual case study (Sec. 4.5)\n\n");
+    let t_clik = Instant::now();
+    let run = run_planar_bimanual(&PlanarBimanualParams::default())?;
+    let clik_ms = t_clik.elapsed().as_secs_f64() * 1e3;
+    let figures = write_planar_bimanual_plots(&run, &fig_dir)?;
+    let s = &run.summary;
+    let _ = writeln!(
+        md,
+        "Two 7-joint planar grippers holding a bar along the 44 s path, K = 100 I, dt = 1 ms, \
+         with and without the secondary tasks (a) q₃ ≤ π/2, (b) d₁₃ ≥ 0.3 m, (c) sliding \
+         contacts to the midpoint of contacts 2 and 4 (eq. (4.13)). Both runs took {clik_ms:.0} \
+         ms together ({:.0} ms per 44 s run; target ≤ 1 s). Largest pose-error difference \
+         between the runs: {:.2e} (the tasks act in the null space).\n\n\
+         | run | max pose error | max q₃ (rad) | min d₁₃ (m) | tips crossed | mean contact \
+         offset (m) | max closure residual |\n|---|---|---|---|---|---|---|",
+        clik_ms / 2.0,
+        s.max_pose_error_difference
+    );
+    summary_row(&mut md, "with tasks", &s.with_tasks);
+    summary_row(&mut md, "without tasks", &s.without_tasks);
+    let _ = writeln!(
+        md,
+        "\nπ/2 = {:.4} rad. Figures (both runs on each):\n",
+        std::f64::consts::FRAC_PI_2
+    );
+    for f in &figures {
+        if let Some(name) = f.file_name().and_then(|n| n.to_str()) {
+            let _ = writeln!(md, "![{name}](bench/{name})");
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\n---\nReport computed in {:.1} s.",
+        t_report.elapsed().as_secs_f64()
+    );
+    Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_built_objects_are_closed_about_6_cm_and_rest_on_the_table() {
+        let prism = rounded_prism_mesh().unwrap();
+        for (mesh, long) in [(egg_mesh(), 0.06), (prism, 0.06)] {
+            let (lo, hi) = mesh.bounds();
+            assert!(lo.z.abs() < 1e-12, "rests on z = 0: {}", lo.z);
+            let ext = hi - lo;
+            assert!((ext.max() - long).abs() < 0.006, "extent {ext:?}");
+            // Closed and outward: the winding number is 1 inside, 0 outside.
+            let inside = Point3::new(0.0, 0.0, 0.5 * hi.z);
+            assert!((mesh.winding_number(&inside) - 1.0).abs() < 1e-9);
+            assert!(
+                mesh.winding_number(&Point3::new(0.0, 0.0, 2.0 * hi.z))
+                    .abs()
+                    < 1e-9
+            );
+        }
+    }
+
+    #[test]
+    fn the_egg_is_blunter_at_plus_x() {
+        let egg = egg_mesh();
+        let width_near = |x0: f64| {
+            egg.vertices
+                .iter()
+                .filter(|v| (v.x - x0).abs() < 0.004)
+                .map(|v| v.y.abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(width_near(0.02) > 1.2 * width_near(-0.02));
+    }
+
+    #[test]
+    fn the_prism_cross_section_has_the_stated_sides() {
+        let prism = rounded_prism_mesh().unwrap();
+        // The flat face opposite the top corner lies at y = −inradius (side 6 cm).
+        let inradius = 0.06 / (2.0 * 3f64.sqrt());
+        let lo_y = prism.vertices.iter().map(|v| v.y).fold(f64::MAX, f64::min);
+        assert!((lo_y + inradius).abs() < 1e-12, "{lo_y} vs {}", -inradius);
+    }
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(vec![]), None);
+        let t = StageTimings {
+            vision: Some(1.0),
+            total: 5.0,
+            ..StageTimings::default()
+        };
+        let m = median_timings(&[t.clone(), t]);
+        assert_eq!(m[0], Some(1.0));
+        assert_eq!(m[2], None);
+        assert_eq!(m[5], Some(5.0));
+    }
+
+    #[test]
+    fn ratios_need_a_positive_global_value() {
+        assert_eq!(ratio(0.5, Some(1.0)), "0.50");
+        assert_eq!(ratio(0.5, Some(0.0)), "—");
+        assert_eq!(ratio(0.5, None), "—");
+    }
+}

@@ -1,0 +1,308 @@
+//! The manipulation scenarios of Chapter 4 as files: `history.csv`, `summary.json` and the
+//! PNG plots of Figs. 4.5–4.7 (the `grasp manipulate` command and `cargo xtask bench`).
+//!
+//! **Scenario 1** (`planar-bimanual`, the thesis' case study of Sec. 4.5): the two planar
+//! grippers holding the bar, run with and without the three secondary tasks (eq. (4.13)):
+//! `history.csv` is the run with the tasks, `history_without_tasks.csv` the run without
+//! (columns of [`History::write_csv`]); `summary.json` is clik's [`Summary`]
+//! (`with_tasks.{max_pose_error, max_q3, min_tip_1_3_distance, …}`, the same under
+//! `without_tasks`, the largest pose-error difference and the DOF counts). Plots (time in s
+//! on the horizontal axis, both runs on each):
+//! - `pose_error.png`: the mean planar pose error `‖e_o‖` (m and rad combined, Fig. 4.5);
+//! - `q3.png`: joint `q₃` (rad) with the bound `π/2` (Fig. 4.6);
+//! - `tip_1_3_distance.png`: the signed distance `d₁₃` (m) along the bar with the bound 0.3 m;
+//! - `contact_positions.png`: the sliding contacts' positions `ξ₁`, `ξ₃` along the bar (m,
+//!   object frame) and the midpoint of contacts 2 and 4 they are drawn to (Fig. 4.7).
+//!
+//! **Hand scenarios** (`hand-sphere`, `hand-ellipsoid`): not available yet — clik has no
+//! hand–object scenario; they return [`PipelineError::Usage`] saying so.
+
+use std::f64::consts::FRAC_PI_2;
+use std::fmt;
+use std::fs;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use clik::scenario::planar_bimanual::{
+    History, PlanarBimanualParams, ScenarioRun, Summary, XI1, XI3, run_planar_bimanual,
+};
+
+use crate::error::PipelineError;
+use crate::plots::{BLUE_RGB, GREEN_RGB, LinePlot, ORANGE_RGB, PlotSeries, RED_RGB};
+
+/// Width and height (pixels) of the Chapter 4 plots.
+const PLOT_SIZE: (u32, u32) = (900, 500);
+
+/// The bound of secondary task (b), `d₁₃ ≥ 0.3 m` (Sec. 4.5).
+const TIP_DISTANCE_BOUND: f64 = 0.3;
+
+/// A manipulation scenario of Chapter 4 (the `--scenario` of `grasp manipulate`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ManipulationScenario {
+    /// The thesis' case study (Sec. 4.5): two planar grippers and a bar.
+    PlanarBimanual,
+    /// The DEXMART-like hand holding a sphere (beyond the thesis).
+    HandSphere,
+    /// The DEXMART-like hand holding an ellipsoid (beyond the thesis).
+    HandEllipsoid,
+}
+
+impl ManipulationScenario {
+    /// Every scenario, in the order of the docs.
+    pub const ALL: [ManipulationScenario; 3] = [
+        ManipulationScenario::PlanarBimanual,
+        ManipulationScenario::HandSphere,
+        ManipulationScenario::HandEllipsoid,
+    ];
+
+    /// The command-line name (`planar-bimanual`, `hand-sphere`, `hand-ellipsoid`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ManipulationScenario::PlanarBimanual => "planar-bimanual",
+            ManipulationScenario::HandSphere => "hand-sphere",
+            ManipulationScenario::HandEllipsoid => "hand-ellipsoid",
+        }
+    }
+}
+
+impl fmt::Display for ManipulationScenario {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for ManipulationScenario {
+    type Err = PipelineError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|c| c.name() == s)
+            .ok_or_else(|| PipelineError::Usage {
+                message: format!(
+                    "unknown scenario '{s}' (expected one of: planar-bimanual, hand-sphere, \
+                     hand-ellipsoid)"
+                ),
+            })
+    }
+}
+
+/// What [`run_manipulation`] produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ManipulationReport {
+    /// The scenario run.
+    pub scenario: ManipulationScenario,
+    /// The summary written to `summary.json` (scenario 1: both runs).
+    pub summary: Summary,
+    /// Every file written, in writing order.
+    pub files: Vec<PathBuf>,
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PipelineError + '_ {
+    move |source| PipelineError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn write_history(history: &History, path: &Path) -> Result<(), PipelineError> {
+    let file = fs::File::create(path).map_err(io_err(path))?;
+    let mut w = BufWriter::new(file);
+    history.write_csv(&mut w)?;
+    std::io::Write::flush(&mut w).map_err(io_err(path))
+}
+
+fn series(
+    label: &str,
+    history: &History,
+    rgb: (u8, u8, u8),
+    f: impl Fn(usize) -> f64,
+) -> PlotSeries {
+    PlotSeries {
+        label: label.to_string(),
+        points: history
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (r.t, f(i)))
+            .collect(),
+        rgb,
+    }
+}
+
+/// Writes the four PNGs of Figs. 4.5–4.7 for a scenario-1 run into `dir` (module doc) and
+/// returns their paths.
+///
+/// # Errors
+/// [`PipelineError::Io`] when the directory or a file cannot be written.
+pub fn write_planar_bimanual_plots(
+    run: &ScenarioRun,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, PipelineError> {
+    fs::create_dir_all(dir).map_err(io_err(dir))?;
+    let (w, wo) = (&run.with_tasks, &run.without_tasks);
+    let both = |label: &str, f: &dyn Fn(&History, usize) -> f64| {
+        vec![
+            series(&format!("{label}, with tasks"), w, BLUE_RGB, |i| f(w, i)),
+            series(&format!("{label}, without tasks"), wo, ORANGE_RGB, |i| {
+                f(wo, i)
+            }),
+        ]
+    };
+    let midpoint = |h: &History, i: usize| {
+        let r = &h.rows[i];
+        r.x[XI1] - r.contact_offsets[0]
+    };
+    let mut contacts = both("ξ₁", &|h, i| h.rows[i].x[XI1]);
+    contacts.extend([
+        series("ξ₃, with tasks", w, GREEN_RGB, |i| w.rows[i].x[XI3]),
+        series("ξ₃, without tasks", wo, RED_RGB, |i| wo.rows[i].x[XI3]),
+        series("midpoint of contacts 2 and 4", w, (120, 120, 120), |i| {
+            midpoint(w, i)
+        }),
+    ]);
+    let plots = [
+        (
+            "pose_error.png",
+            LinePlot {
+                title: "Object pose error (Fig. 4.5)".into(),
+                x_label: "t (s)".into(),
+                y_label: "mean ‖e_o‖ (m, rad)".into(),
+                series: both("‖e_o‖", &|h, i| h.rows[i].pose_error),
+                reference_lines: vec![],
+            },
+        ),
+        (
+            "q3.png",
+            LinePlot {
+                title: "Joint q3 of gripper A (Fig. 4.6)".into(),
+                x_label: "t (s)".into(),
+                y_label: "q3 (rad)".into(),
+                series: both("q3", &|h, i| h.rows[i].q3),
+                reference_lines: vec![(FRAC_PI_2, "bound π/2".into())],
+            },
+        ),
+        (
+            "tip_1_3_distance.png",
+            LinePlot {
+                title: "Signed tip 1 – tip 3 distance along the bar".into(),
+                x_label: "t (s)".into(),
+                y_label: "d13 (m)".into(),
+                series: both("d13", &|h, i| h.rows[i].tip_1_3_distance),
+                reference_lines: vec![(TIP_DISTANCE_BOUND, "bound 0.3 m".into())],
+            },
+        ),
+        (
+            "contact_positions.png",
+            LinePlot {
+                title: "Sliding contacts along the bar (Fig. 4.7)".into(),
+                x_label: "t (s)".into(),
+                y_label: "x along the bar (m)".into(),
+                series: contacts,
+                reference_lines: vec![],
+            },
+        ),
+    ];
+    let mut files = Vec::with_capacity(plots.len());
+    for (name, plot) in plots {
+        let path = dir.join(name);
+        plot.write_png(&path, PLOT_SIZE.0, PLOT_SIZE.1)?;
+        files.push(path);
+    }
+    Ok(files)
+}
+
+/// Writes a scenario-1 run's histories, summary and plots into `out` (module doc).
+///
+/// # Errors
+/// [`PipelineError::Io`] when a file cannot be written.
+pub fn write_planar_bimanual(run: &ScenarioRun, out: &Path) -> Result<Vec<PathBuf>, PipelineError> {
+    fs::create_dir_all(out).map_err(io_err(out))?;
+    let mut files = Vec::new();
+    for (name, history) in [
+        ("history.csv", &run.with_tasks),
+        ("history_without_tasks.csv", &run.without_tasks),
+    ] {
+        let path = out.join(name);
+        write_history(history, &path)?;
+        files.push(path);
+    }
+    let path = out.join("summary.json");
+    let json = serde_json::to_string_pretty(&run.summary).map_err(|e| PipelineError::Json {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    fs::write(&path, json + "\n").map_err(io_err(&path))?;
+    files.push(path);
+    files.extend(write_planar_bimanual_plots(run, out)?);
+    Ok(files)
+}
+
+/// Runs scenario `s` with its default parameters and writes its files into `out` (module
+/// doc).
+///
+/// # Errors
+/// [`PipelineError::Usage`] for the hand scenarios (not available yet);
+/// [`PipelineError::Clik`] when the scenario fails; [`PipelineError::Io`] when a file cannot
+/// be written.
+pub fn run_manipulation(
+    s: ManipulationScenario,
+    out: &Path,
+) -> Result<ManipulationReport, PipelineError> {
+    match s {
+        ManipulationScenario::PlanarBimanual => {
+            let run = run_planar_bimanual(&PlanarBimanualParams::default())?;
+            let files = write_planar_bimanual(&run, out)?;
+            Ok(ManipulationReport {
+                scenario: s,
+                summary: run.summary,
+                files,
+            })
+        }
+        ManipulationScenario::HandSphere | ManipulationScenario::HandEllipsoid => {
+            Err(PipelineError::Usage {
+                message: format!(
+                    "scenario '{s}' is not available yet: clik has no hand-object scenario \
+                     (only planar-bimanual runs today)"
+                ),
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scenario_names_round_trip_and_unknown_names_are_usage_errors() {
+        for s in ManipulationScenario::ALL {
+            assert_eq!(s.name().parse::<ManipulationScenario>().unwrap(), s);
+            assert_eq!(s.to_string(), s.name());
+        }
+        let e = "planar".parse::<ManipulationScenario>().unwrap_err();
+        assert!(
+            matches!(e, PipelineError::Usage { ref message } if message.contains("planar-bimanual"))
+        );
+    }
+
+    #[test]
+    fn hand_scenarios_report_that_they_are_missing() {
+        let dir = std::env::temp_dir().join("manipulation-report-missing");
+        for s in [
+            ManipulationScenario::HandSphere,
+            ManipulationScenario::HandEllipsoid,
+        ] {
+            let e = run_manipulation(s, &dir).unwrap_err();
+            assert!(
+                matches!(e, PipelineError::Usage { ref message } if message.contains("not available")),
+                "{e}"
+            );
+        }
+        assert!(
+            !dir.exists(),
+            "nothing is written for an unavailable scenario"
+        );
+    }
+}

@@ -1,0 +1,100 @@
+//! The benchmark report (`grasp bench`, `cargo xtask bench`) in quick mode on a temporary
+//! directory, and the Chapter 4 manipulation files.
+
+use std::path::Path;
+
+use grasp_pipeline::{BenchOptions, ManipulationScenario, bench_report, run_manipulation};
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let img = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    (img.width(), img.height())
+}
+
+#[test]
+fn quick_bench_report_has_every_table_and_writes_the_figures() {
+    let dir = std::env::temp_dir().join(format!("grasp_bench_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let md = bench_report(&dir, &BenchOptions { quick: true }).unwrap();
+    for heading in [
+        "## Table 3.1",
+        "**k_cm = 1**",
+        "| object | Q1 local | Q1 global | Q2 local | Q2 global | Q3 local | Q3 global |",
+        "## App. A.3",
+        "| egg-like object |",
+        "| prism with smooth lateral corners |",
+        "## Timing",
+        "| parallel |",
+        "| serial |",
+        "## Chapter 4",
+        "| with tasks |",
+        "| without tasks |",
+        "Quick run",
+    ] {
+        assert!(md.contains(heading), "missing '{heading}' in:\n{md}");
+    }
+    // Quick mode skips k_cm = 0; the bottle row carries numbers (thesis values in brackets).
+    assert!(!md.contains("**k_cm = 0**"));
+    let bottle = md
+        .lines()
+        .find(|l| l.starts_with("| bottle"))
+        .expect("a bottle row");
+    assert!(bottle.contains("(0.016)"), "{bottle}");
+    for fig in [
+        "pose_error.png",
+        "q3.png",
+        "tip_1_3_distance.png",
+        "contact_positions.png",
+    ] {
+        assert!(md.contains(&format!("](bench/{fig})")), "{fig} not linked");
+        assert_eq!(png_size(&dir.join("bench").join(fig)), (900, 500));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn planar_bimanual_writes_histories_summary_and_plots() {
+    let dir = std::env::temp_dir().join(format!("grasp_manip_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let report = run_manipulation(ManipulationScenario::PlanarBimanual, &dir).unwrap();
+    assert_eq!(report.files.len(), 7);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for run in ["with_tasks", "without_tasks"] {
+        for key in ["max_pose_error", "max_q3", "min_tip_1_3_distance"] {
+            assert!(summary[run][key].is_f64(), "{run}.{key}");
+        }
+    }
+    // The thesis' claims, read back from the file: with tasks q3 stays under π/2 and d13
+    // over 0.3 m; without, q3 exceeds π/2 and the tips cross.
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    assert!(summary["with_tasks"]["max_q3"].as_f64().unwrap() <= half_pi + 1e-3);
+    assert!(summary["without_tasks"]["max_q3"].as_f64().unwrap() > half_pi);
+    assert!(
+        summary["with_tasks"]["min_tip_1_3_distance"]
+            .as_f64()
+            .unwrap()
+            >= 0.3 - 1e-3
+    );
+    assert!(
+        summary["without_tasks"]["min_tip_1_3_distance"]
+            .as_f64()
+            .unwrap()
+            < 0.0
+    );
+    for csv in ["history.csv", "history_without_tasks.csv"] {
+        let text = std::fs::read_to_string(dir.join(csv)).unwrap();
+        let header = text.lines().next().unwrap();
+        assert!(header.starts_with("t,pose_error,q_a1"), "{header}");
+        assert!(header.contains(",q3,tip_1_3_distance,"), "{header}");
+        assert_eq!(text.lines().count(), report.summary.with_tasks.steps + 2);
+    }
+    for fig in [
+        "pose_error.png",
+        "q3.png",
+        "tip_1_3_distance.png",
+        "contact_positions.png",
+    ] {
+        assert_eq!(png_size(&dir.join(fig)), (900, 500));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

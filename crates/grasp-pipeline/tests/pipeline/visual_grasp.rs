@@ -1,0 +1,142 @@
+//! The visual grasp end to end: spheres, an ellipsoid and the bottle-like object through the
+//! real vision path; lock-step determinism; the serial approach; bad input.
+
+use grasp_pipeline::grasp_core::{Point3, Vector3};
+use grasp_pipeline::hand_model::{Hand, HandOptions};
+use grasp_pipeline::vision::TriangleMesh;
+use grasp_pipeline::{
+    FeedMode, GraspApproach, PipelineError, VisualGraspParams, bottle_like_mesh,
+    grasp_planner::TableIndex, visual_grasp,
+};
+
+fn hand() -> Hand {
+    Hand::from_urdf_str(
+        grasp_pipeline::hand_model::DEXMART_LIKE_URDF,
+        &HandOptions::default(),
+    )
+    .unwrap()
+}
+
+fn sphere(radius: f64) -> TriangleMesh {
+    TriangleMesh::uv_sphere(Point3::new(0.0, 0.0, radius), radius, 48, 96)
+}
+
+fn lock_step(fingers: usize) -> VisualGraspParams {
+    VisualGraspParams {
+        fingers,
+        approach: GraspApproach::Parallel {
+            feed: FeedMode::LockStep { capacity: 4 },
+        },
+        ..VisualGraspParams::default()
+    }
+}
+
+/// Distance from `c` to the plane through the first three contacts.
+fn plane_offset(
+    contacts: &[(Point3, grasp_pipeline::grasp_core::Unit<Vector3>)],
+    c: Point3,
+) -> f64 {
+    let p: Vec<Point3> = contacts.iter().map(|x| x.0).collect();
+    let n = (p[1] - p[0]).cross(&(p[2] - p[0])).normalize();
+    (c - p[0]).dot(&n).abs()
+}
+
+#[test]
+fn a_sphere_is_grasped_through_its_centre_with_spread_contacts() {
+    let hand = hand();
+    let mesh = sphere(0.025);
+    let g = visual_grasp(&mesh, 0.0, &hand, &lock_step(3)).unwrap();
+    assert_eq!(g.contacts.len(), 3);
+    let c = Point3::new(0.0, 0.0, 0.025);
+    // k_cm = 1: the grasp plane passes within 5 mm of the centre of mass.
+    assert!(plane_offset(&g.contacts, c) < 0.005, "{:?}", g.contacts);
+    // Contacts on the reconstructed surface, near the true sphere.
+    for (p, _) in &g.contacts {
+        assert!(((p - c).norm() - 0.025).abs() < 0.004, "{p}");
+    }
+    // Spread: every pair of contacts at least 60° apart about the centre.
+    for i in 0..3 {
+        for j in i + 1..3 {
+            let a = (g.contacts[i].0 - c)
+                .normalize()
+                .dot(&(g.contacts[j].0 - c).normalize())
+                .acos();
+            assert!(a.to_degrees() > 60.0, "{}", a.to_degrees());
+        }
+    }
+    assert!(g.quality.q3_epsilon > 0.2, "{:?}", g.quality);
+    assert!(g.iterations.snapshots >= 2);
+    // Timings of every stage are reported.
+    for ms in [
+        g.timing_ms.vision,
+        g.timing_ms.preshape,
+        g.timing_ms.recon,
+        g.timing_ms.plan,
+    ] {
+        assert!(ms.is_some_and(|v| v >= 0.0));
+    }
+}
+
+#[test]
+fn lock_step_runs_are_identical() {
+    let hand = hand();
+    let mesh = TriangleMesh::uv_sphere(Point3::new(0.0, 0.0, 0.03), 0.025, 32, 64).transformed(
+        &grasp_pipeline::grasp_core::Matrix3::from_diagonal(&Vector3::new(1.0, 0.8, 1.3)),
+        &Vector3::zeros(),
+    );
+    let (lo, _) = mesh.bounds();
+    let a = visual_grasp(&mesh, lo.z, &hand, &lock_step(3)).unwrap();
+    let b = visual_grasp(&mesh, lo.z, &hand, &lock_step(3)).unwrap();
+    assert_eq!(a.contacts, b.contacts);
+    assert_eq!(a.q, b.q);
+    assert_eq!(a.history, b.history);
+    assert_eq!(a.fingers, b.fingers);
+    assert_eq!(
+        serde_json::to_string(&a.quality).unwrap(),
+        serde_json::to_string(&b.quality).unwrap()
+    );
+    assert_eq!(a.iterations, b.iterations);
+}
+
+#[test]
+fn the_bottle_like_object_with_four_fingers_and_the_serial_approach() {
+    let hand = hand();
+    let mesh = bottle_like_mesh(48, 48).unwrap();
+    let par = visual_grasp(&mesh, 0.0, &hand, &lock_step(4)).unwrap();
+    assert_eq!(par.contacts.len(), 4);
+    assert!(par.quality.q3_epsilon > 0.0, "{:?}", par.quality);
+    let serial = VisualGraspParams {
+        fingers: 4,
+        approach: GraspApproach::Serial {
+            index: TableIndex::Epsilon,
+        },
+        ..VisualGraspParams::default()
+    };
+    let ser = visual_grasp(&mesh, 0.0, &hand, &serial).unwrap();
+    assert_eq!(ser.contacts.len(), 4);
+    // The global search maximises Q3 over its candidate set; the local planner follows the
+    // force field, not Q3 (the measured ratio is in docs/bench.md; here: the same order).
+    assert!(ser.quality.q3_epsilon > 0.0);
+    assert!(
+        par.quality.q3_epsilon >= 0.5 * ser.quality.q3_epsilon,
+        "local {} global {}",
+        par.quality.q3_epsilon,
+        ser.quality.q3_epsilon
+    );
+}
+
+#[test]
+fn bad_input_is_reported_with_the_stage() {
+    let hand = hand();
+    let err = visual_grasp(&sphere(0.025), 0.0, &hand, &lock_step(6)).unwrap_err();
+    assert!(matches!(err, PipelineError::Planner(_)), "{err}");
+    assert!(err.to_string().contains("6 fingers requested"), "{err}");
+    // Far too big for the hand: the plan stage reports that nothing is reachable.
+    let big = sphere(0.1);
+    let err = visual_grasp(&big, 0.0, &hand, &lock_step(3)).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("plan stage") && text.contains("no reachable configuration"),
+        "{text}"
+    );
+}
