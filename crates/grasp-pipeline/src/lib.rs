@@ -49,8 +49,8 @@ pub use grasp_picture::grasp_picture;
 pub use hand_report::{FingerReport, HandReport};
 pub use hull_carving::{CarvedHull, carve_hull, nearest_point_distances};
 pub use manipulation_report::{
-    ManipulationReport, ManipulationScenario, run_manipulation, write_planar_bimanual,
-    write_planar_bimanual_plots,
+    ManipulationReport, ManipulationScenario, ManipulationSummary, run_manipulation,
+    write_hand_scenario, write_planar_bimanual, write_planar_bimanual_plots,
 };
 pub use plots::{LinePlot, PlotSeries};
 pub use preshape_pictures::{ellipsoid_overlay, silhouette_picture};

@@ -52,6 +52,10 @@ enum Command {
     /// Classic and thesis quality indices of given contacts (JSON of design.md §4); with
     /// `--batch`, JSON Lines in, JSON Lines out.
     Quality(QualityArgs),
+    /// CLIK manipulation scenarios (thesis Ch. 4): `planar-bimanual` (the case study of
+    /// Sec. 4.5), `hand-sphere`, `hand-ellipsoid`; writes `history.csv`, `summary.json` and
+    /// PNG plots into `--out`.
+    Manipulate(ManipulateArgs),
     /// Regenerate the benchmark report (used by `cargo xtask bench`).
     #[command(hide = true)]
     Bench(BenchArgs),
@@ -105,6 +109,16 @@ struct QualityArgs {
     /// Read JSON Lines and write one JSON line per request (errors as lines too).
     #[arg(long)]
     batch: bool,
+}
+
+#[derive(Debug, Args)]
+struct ManipulateArgs {
+    /// `planar-bimanual`, `hand-sphere` or `hand-ellipsoid`.
+    #[arg(long)]
+    scenario: String,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
 }
 
 #[derive(Debug, Args)]
@@ -460,10 +474,26 @@ fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> 
 }
 
 fn bench_command(args: &BenchArgs) -> Result<String, PipelineError> {
-    let _ = args;
-    Err(PipelineError::Usage {
-        message: "the benchmark report is not wired yet".into(),
-    })
+    let markdown = grasp_pipeline::bench_report(
+        &args.out,
+        &grasp_pipeline::BenchOptions { quick: args.quick },
+    )?;
+    std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
+    let path = args.out.join("bench.md");
+    std::fs::write(&path, &markdown).map_err(io_err(&path))?;
+    Ok(serde_json::json!({ "written": path.display().to_string() }).to_string())
+}
+
+fn manipulate_command(args: &ManipulateArgs) -> Result<String, PipelineError> {
+    let scenario: grasp_pipeline::ManipulationScenario =
+        args.scenario.parse().map_err(|e: PipelineError| e)?;
+    let report = grasp_pipeline::run_manipulation(scenario, &args.out)?;
+    Ok(serde_json::to_string_pretty(&serde_json::json!({
+        "scenario": args.scenario,
+        "summary": report.summary,
+        "files": report.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+    }))
+    .expect("serialisable"))
 }
 
 fn load_hand(path: Option<&Path>) -> Result<Hand, PipelineError> {
@@ -698,6 +728,7 @@ fn main() -> ExitCode {
         Command::Run(args) => run_command(args).map_err(|e| e.to_string()),
         Command::Quality(args) => quality_command(args).map_err(|e| e.to_string()),
         Command::Bench(args) => bench_command(args).map_err(|e| e.to_string()),
+        Command::Manipulate(args) => manipulate_command(args).map_err(|e| e.to_string()),
     };
     match result {
         Ok(json) => {

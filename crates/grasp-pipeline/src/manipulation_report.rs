@@ -14,8 +14,14 @@
 //! - `contact_positions.png`: the sliding contacts' positions `ξ₁`, `ξ₃` along the bar (m,
 //!   object frame) and the midpoint of contacts 2 and 4 they are drawn to (Fig. 4.7).
 //!
-//! **Hand scenarios** (`hand-sphere`, `hand-ellipsoid`): not available yet — clik has no
-//! hand–object scenario; they return [`PipelineError::Usage`] saying so.
+//! **Scenario 2** (`hand-sphere`, `hand-ellipsoid`, beyond the thesis): the DEXMART-like hand
+//! holding a 2.5 cm sphere with 3 fingers or a (3.0, 2.5, 2.2) cm ellipsoid with 4, translated
+//! and rotated (clik's `hand_object` presets), with joint-limit and manipulability tasks, run
+//! with and without them: `history.csv` / `history_without_tasks.csv` (columns of
+//! [`HandHistory::write_csv`]), `summary.json` (clik's [`HandScenarioSummary`]: the tracking
+//! error and whether the limits held, at the top level for the run with the tasks, and per
+//! run), `pose_error.png` (the largest `‖e_oi‖` over the fingers) and `limit_margin.png` (the
+//! smallest joint-to-limit distance, rad, with the 0 line).
 
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
@@ -24,9 +30,13 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
+use clik::scenario::hand_object::{
+    HandHistory, HandScenarioParams, HandScenarioRun, HandScenarioSummary, run_hand_scenario,
+};
 use clik::scenario::planar_bimanual::{
     History, PlanarBimanualParams, ScenarioRun, Summary, XI1, XI3, run_planar_bimanual,
 };
+use serde::Serialize;
 
 use crate::error::PipelineError;
 use crate::plots::{BLUE_RGB, GREEN_RGB, LinePlot, ORANGE_RGB, PlotSeries, RED_RGB};
@@ -88,13 +98,23 @@ impl FromStr for ManipulationScenario {
     }
 }
 
+/// The content of `summary.json`: clik's summary of the scenario run (serialised as is).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum ManipulationSummary {
+    /// Scenario 1: both runs of the planar case study.
+    PlanarBimanual(Summary),
+    /// Scenario 2: tracking and limit figures of the hand scenario.
+    Hand(HandScenarioSummary),
+}
+
 /// What [`run_manipulation`] produced.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ManipulationReport {
     /// The scenario run.
     pub scenario: ManipulationScenario,
-    /// The summary written to `summary.json` (scenario 1: both runs).
-    pub summary: Summary,
+    /// The summary written to `summary.json`.
+    pub summary: ManipulationSummary,
     /// Every file written, in writing order.
     pub files: Vec<PathBuf>,
 }
@@ -106,11 +126,22 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PipelineError + '_ {
     }
 }
 
-fn write_history(history: &History, path: &Path) -> Result<(), PipelineError> {
+fn write_csv(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<fs::File>) -> Result<(), clik::ClikError>,
+) -> Result<(), PipelineError> {
     let file = fs::File::create(path).map_err(io_err(path))?;
     let mut w = BufWriter::new(file);
-    history.write_csv(&mut w)?;
+    write(&mut w)?;
     std::io::Write::flush(&mut w).map_err(io_err(path))
+}
+
+fn write_summary(summary: &impl Serialize, path: &Path) -> Result<(), PipelineError> {
+    let json = serde_json::to_string_pretty(summary).map_err(|e| PipelineError::Json {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    fs::write(path, json + "\n").map_err(io_err(path))
 }
 
 fn series(
@@ -225,17 +256,85 @@ pub fn write_planar_bimanual(run: &ScenarioRun, out: &Path) -> Result<Vec<PathBu
         ("history_without_tasks.csv", &run.without_tasks),
     ] {
         let path = out.join(name);
-        write_history(history, &path)?;
+        write_csv(&path, |w| history.write_csv(w))?;
         files.push(path);
     }
     let path = out.join("summary.json");
-    let json = serde_json::to_string_pretty(&run.summary).map_err(|e| PipelineError::Json {
-        path: path.clone(),
-        message: e.to_string(),
-    })?;
-    fs::write(&path, json + "\n").map_err(io_err(&path))?;
+    write_summary(&run.summary, &path)?;
     files.push(path);
     files.extend(write_planar_bimanual_plots(run, out)?);
+    Ok(files)
+}
+
+fn hand_series(
+    label: &str,
+    h: &HandHistory,
+    rgb: (u8, u8, u8),
+    f: fn(&clik::scenario::hand_object::HandHistoryRow) -> f64,
+) -> PlotSeries {
+    PlotSeries {
+        label: label.to_string(),
+        points: h.rows.iter().map(|r| (r.t, f(r))).collect(),
+        rgb,
+    }
+}
+
+/// Writes a scenario-2 run's histories, summary and plots into `out` (module doc).
+///
+/// # Errors
+/// [`PipelineError::Io`] when a file cannot be written.
+pub fn write_hand_scenario(
+    run: &HandScenarioRun,
+    title: &str,
+    out: &Path,
+) -> Result<Vec<PathBuf>, PipelineError> {
+    fs::create_dir_all(out).map_err(io_err(out))?;
+    let mut files = Vec::new();
+    for (name, history) in [
+        ("history.csv", &run.with_tasks),
+        ("history_without_tasks.csv", &run.without_tasks),
+    ] {
+        let path = out.join(name);
+        write_csv(&path, |w| history.write_csv(w))?;
+        files.push(path);
+    }
+    let path = out.join("summary.json");
+    write_summary(&run.summary, &path)?;
+    files.push(path);
+    let (w, wo) = (&run.with_tasks, &run.without_tasks);
+    let plots = [
+        (
+            "pose_error.png",
+            LinePlot {
+                title: format!("{title}: object pose error"),
+                x_label: "t (s)".into(),
+                y_label: "max ‖e_oi‖ (m, rad)".into(),
+                series: vec![
+                    hand_series("with tasks", w, BLUE_RGB, |r| r.pose_error),
+                    hand_series("without tasks", wo, ORANGE_RGB, |r| r.pose_error),
+                ],
+                reference_lines: vec![],
+            },
+        ),
+        (
+            "limit_margin.png",
+            LinePlot {
+                title: format!("{title}: smallest joint-limit margin"),
+                x_label: "t (s)".into(),
+                y_label: "margin (rad)".into(),
+                series: vec![
+                    hand_series("with tasks", w, BLUE_RGB, |r| r.min_limit_margin),
+                    hand_series("without tasks", wo, ORANGE_RGB, |r| r.min_limit_margin),
+                ],
+                reference_lines: vec![(0.0, "limit".into())],
+            },
+        ),
+    ];
+    for (name, plot) in plots {
+        let path = out.join(name);
+        plot.write_png(&path, PLOT_SIZE.0, PLOT_SIZE.1)?;
+        files.push(path);
+    }
     Ok(files)
 }
 
@@ -243,7 +342,6 @@ pub fn write_planar_bimanual(run: &ScenarioRun, out: &Path) -> Result<Vec<PathBu
 /// doc).
 ///
 /// # Errors
-/// [`PipelineError::Usage`] for the hand scenarios (not available yet);
 /// [`PipelineError::Clik`] when the scenario fails; [`PipelineError::Io`] when a file cannot
 /// be written.
 pub fn run_manipulation(
@@ -256,16 +354,22 @@ pub fn run_manipulation(
             let files = write_planar_bimanual(&run, out)?;
             Ok(ManipulationReport {
                 scenario: s,
-                summary: run.summary,
+                summary: ManipulationSummary::PlanarBimanual(run.summary),
                 files,
             })
         }
         ManipulationScenario::HandSphere | ManipulationScenario::HandEllipsoid => {
-            Err(PipelineError::Usage {
-                message: format!(
-                    "scenario '{s}' is not available yet: clik has no hand-object scenario \
-                     (only planar-bimanual runs today)"
-                ),
+            let (params, title) = if s == ManipulationScenario::HandSphere {
+                (HandScenarioParams::sphere(3), "Sphere, 3 fingers")
+            } else {
+                (HandScenarioParams::ellipsoid(4), "Ellipsoid, 4 fingers")
+            };
+            let run = run_hand_scenario(&params)?;
+            let files = write_hand_scenario(&run, title, out)?;
+            Ok(ManipulationReport {
+                scenario: s,
+                summary: ManipulationSummary::Hand(run.summary),
+                files,
             })
         }
     }
@@ -284,25 +388,6 @@ mod tests {
         let e = "planar".parse::<ManipulationScenario>().unwrap_err();
         assert!(
             matches!(e, PipelineError::Usage { ref message } if message.contains("planar-bimanual"))
-        );
-    }
-
-    #[test]
-    fn hand_scenarios_report_that_they_are_missing() {
-        let dir = std::env::temp_dir().join("manipulation-report-missing");
-        for s in [
-            ManipulationScenario::HandSphere,
-            ManipulationScenario::HandEllipsoid,
-        ] {
-            let e = run_manipulation(s, &dir).unwrap_err();
-            assert!(
-                matches!(e, PipelineError::Usage { ref message } if message.contains("not available")),
-                "{e}"
-            );
-        }
-        assert!(
-            !dir.exists(),
-            "nothing is written for an unavailable scenario"
         );
     }
 }

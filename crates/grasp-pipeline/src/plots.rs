@@ -43,7 +43,7 @@ pub struct LinePlot {
     pub y_label: String,
     /// The series.
     pub series: Vec<PlotSeries>,
-    /// Horizontal reference lines `(y, legend label)`, drawn in grey.
+    /// Horizontal reference lines `(y, legend label)`, drawn in purple.
     pub reference_lines: Vec<(f64, String)>,
 }
 
@@ -153,12 +153,17 @@ impl LinePlot {
             .draw()
             .map_err(|e| err(&e))?;
         for (y, label) in &self.reference_lines {
-            let grey = RGBColor(120, 120, 120);
+            let purple = RGBColor(148, 103, 189);
             chart
-                .draw_series(LineSeries::new([(x0, *y), (x1, *y)], grey.stroke_width(1)))
+                .draw_series(LineSeries::new(
+                    [(x0, *y), (x1, *y)],
+                    purple.stroke_width(2),
+                ))
                 .map_err(|e| err(&e))?
                 .label(label.as_str())
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], grey));
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], purple.stroke_width(2))
+                });
         }
         for s in &self.series {
             let colour = RGBColor(s.rgb.0, s.rgb.1, s.rgb.2);

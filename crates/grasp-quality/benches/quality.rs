@@ -1,5 +1,6 @@
 //! grasp-quality benchmarks (design.md §5): Q1/Q2 for 4 contacts (target ≤ 1 µs), Q3 for
-//! 4 contacts × 8 cone edges in 6-D (target ≤ 50 µs), force closure LP, and batch JSON Lines
+//! 4 contacts × 8 cone edges in 6-D (target ≤ 50 µs; pruned nearest-facet search, and the
+//! full hull for reference), force closure LP, and batch JSON Lines
 //! throughput (grasps/s).
 
 use std::hint::black_box;
@@ -7,8 +8,8 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use grasp_core::{Contact, ContactModel, Point3, Vector3};
 use grasp_quality::{
-    GraspGeometry, QualityWorkspace, WrenchSpaceNorm, evaluate_batch, ferrari_canny, force_closure,
-    li_sastry_measures,
+    GraspGeometry, QualityWorkspace, WrenchSpaceNorm, evaluate_batch, ferrari_canny,
+    ferrari_canny_full_hull, force_closure, li_sastry_measures,
 };
 
 fn four_contacts() -> Vec<Contact> {
@@ -36,6 +37,21 @@ fn classic(c: &mut Criterion) {
         b.iter(|| {
             black_box(
                 ferrari_canny(
+                    black_box(&contacts),
+                    &g,
+                    None,
+                    8,
+                    WrenchSpaceNorm::L1,
+                    &mut ws,
+                )
+                .unwrap(),
+            )
+        })
+    });
+    grp.bench_function("q3_6d_8_edges_full_hull", |b| {
+        b.iter(|| {
+            black_box(
+                ferrari_canny_full_hull(
                     black_box(&contacts),
                     &g,
                     None,

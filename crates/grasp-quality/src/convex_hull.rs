@@ -19,12 +19,17 @@
 // Dimension-generic loops index several fixed-size arrays with one k < dim.
 #![allow(clippy::needless_range_loop)]
 
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
 use crate::error::QualityError;
 
 /// Largest supported dimension.
 pub const MAX_DIM: usize = 6;
 
 const NONE: u32 = u32::MAX;
+/// A ridge-table slot whose two facets are already paired.
+const PAIRED: u32 = u32::MAX - 1;
 
 /// One simplicial facet: `dim` vertices, the neighbour across each vertex, the outward unit
 /// normal and the offset `normal · x = offset` of its hyperplane.
@@ -37,6 +42,11 @@ struct Facet {
     alive: bool,
     visible_mark: u32,
     outside: Vec<u32>,
+    /// Support value `h(normal) = max_i normal · p_i` over all input points (nearest-facet
+    /// search only; `NAN` until computed).
+    support: f64,
+    /// The input point attaining `support`.
+    support_point: u32,
 }
 
 /// A facet of a finished hull, as read by [`ConvexHull::facets`].
@@ -62,12 +72,65 @@ pub struct ConvexHull {
     visible: Vec<u32>,
     stack: Vec<u32>,
     new_facets: Vec<u32>,
-    ridge_keys: Vec<([u32; MAX_DIM], u32, u8)>,
+    ridge_keys: Vec<(u128, u32, u8)>,
+    ridge_table: Vec<(u128, u32, u8)>,
     orphans: Vec<u32>,
     interior: [f64; MAX_DIM],
     tolerance: f64,
     mark: u32,
     full_dimensional: bool,
+    complete: bool,
+    owner: Vec<u32>,
+    is_vertex: Vec<bool>,
+    heap: BinaryHeap<Pending>,
+    created: usize,
+}
+
+/// A facet waiting in the nearest-facet search, ordered so that the smallest offset pops
+/// first from the max-heap.
+#[derive(Debug, Clone, Copy)]
+struct Pending {
+    offset: f64,
+    facet: u32,
+}
+
+impl PartialEq for Pending {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Pending {}
+impl PartialOrd for Pending {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Pending {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .offset
+            .total_cmp(&self.offset)
+            .then(other.facet.cmp(&self.facet))
+    }
+}
+
+/// What [`ConvexHull::nearest_facet`] found: the distance from the origin to the boundary
+/// of the hull (signed: negative when the origin is outside).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NearestFacet {
+    /// Whether the points span ℝ^d.
+    pub status: HullStatus,
+    /// `min over unit u of h(u)`, `h(u) = max_i u · p_i`: for an origin strictly inside
+    /// the hull, the smallest facet offset (the radius of the largest origin-centred ball
+    /// inside). When the search stopped early because it found `h(u) ≤ tolerance` (the
+    /// origin is not strictly inside), this is that `h(u)`, an upper bound. Exact up to the
+    /// hull's tolerance; `0` when degenerate.
+    pub distance: f64,
+    /// Unit direction `u` attaining `distance` (the nearest facet's outward normal; first
+    /// `dim` entries; zero when degenerate).
+    pub normal: [f64; MAX_DIM],
+    /// Facets created by the search (the full hull would create more).
+    pub facets_visited: usize,
 }
 
 /// What [`ConvexHull::compute`] found.
@@ -89,6 +152,13 @@ impl ConvexHull {
     /// The dimension of the last hull.
     pub fn dim(&self) -> usize {
         self.dim
+    }
+
+    /// Whether the stored hull is the hull of all input points ([`ConvexHull::compute`]);
+    /// false after [`ConvexHull::nearest_facet`], which stores the hull of the points it
+    /// added (a valid hull of a subset: its facets and volume are those of that subset).
+    pub fn is_complete(&self) -> bool {
+        self.complete
     }
 
     /// Whether the last hull was full-dimensional.
@@ -135,14 +205,13 @@ impl ConvexHull {
         self.facets.iter().filter(|f| f.alive).count()
     }
 
-    /// Computes the hull of `points` (each a `[f64; 6]` of which the first `dim` entries are
-    /// used). Errors on `dim ∉ 2..=6`, on non-finite coordinates and on fewer than one
-    /// point; returns [`HullStatus::Degenerate`] when the points do not span ℝ^dim.
-    pub fn compute(
+    /// Validates and copies the input, builds the initial simplex and assigns the outside
+    /// sets; `None` when degenerate, else the initial facets.
+    fn setup(
         &mut self,
         dim: usize,
         points: &[[f64; MAX_DIM]],
-    ) -> Result<HullStatus, QualityError> {
+    ) -> Result<Option<[u32; MAX_DIM + 1]>, QualityError> {
         if !(2..=MAX_DIM).contains(&dim) {
             return Err(QualityError::InvalidParameter {
                 name: "hull dimension",
@@ -182,15 +251,25 @@ impl ConvexHull {
         self.free.clear();
         self.free.extend((0..self.facets.len() as u32).rev());
         self.pending.clear();
+        self.heap.clear();
         self.full_dimensional = false;
+        self.complete = false;
+        self.created = 0;
+        self.owner.clear();
+        self.owner.resize(points.len(), NONE);
+        self.is_vertex.clear();
+        self.is_vertex.resize(points.len(), false);
 
         let Some(simplex) = self.initial_simplex() else {
             for f in &mut self.facets {
                 f.alive = false;
             }
-            return Ok(HullStatus::Degenerate);
+            return Ok(None);
         };
         self.full_dimensional = true;
+        for &v in &simplex[..=dim] {
+            self.is_vertex[v as usize] = true;
+        }
         let mut c = [0.0; MAX_DIM];
         for &v in &simplex[..=dim] {
             for k in 0..dim {
@@ -237,6 +316,7 @@ impl ConvexHull {
             }
             if best.1 != NONE {
                 self.facets[best.1 as usize].outside.push(p);
+                self.owner[p as usize] = best.1;
             }
         }
         for &f in &ids[..=dim] {
@@ -245,6 +325,20 @@ impl ConvexHull {
             }
         }
 
+        Ok(Some(ids))
+    }
+
+    /// Computes the hull of `points` (each a `[f64; 6]` of which the first `dim` entries are
+    /// used). Errors on `dim ∉ 2..=6`, on non-finite coordinates and on fewer than one
+    /// point; returns [`HullStatus::Degenerate`] when the points do not span ℝ^dim.
+    pub fn compute(
+        &mut self,
+        dim: usize,
+        points: &[[f64; MAX_DIM]],
+    ) -> Result<HullStatus, QualityError> {
+        if self.setup(dim, points)?.is_none() {
+            return Ok(HullStatus::Degenerate);
+        }
         while let Some(f) = self.pending.pop() {
             let fac = &self.facets[f as usize];
             if !fac.alive || fac.outside.is_empty() {
@@ -260,36 +354,147 @@ impl ConvexHull {
             }
             self.add_point(f, best.1);
         }
+        self.complete = true;
         Ok(HullStatus::FullDimensional)
+    }
+
+    /// The distance from the origin to the boundary of the hull of `points`, `min over unit u
+    /// of h(u)` with `h(u) = max_i u · p_i`, without building the whole hull: a best-first
+    /// Quickhull that only expands facets whose hyperplane is nearer to the origin than the
+    /// best support value found so far (the Ferrari–Canny ε, [`crate::ferrari_canny`]).
+    ///
+    /// Why it is exact: every facet `F` of an intermediate hull `conv(S)`, `S ⊆ P`, gives
+    /// an upper bound `U ≤ h(n_F)` (computed over all points). If the origin is strictly
+    /// inside `conv(S)`, the point `x*` where the largest inscribed ball touches the final
+    /// boundary lies in the cone from the origin over some current facet `F`, and the final
+    /// boundary in that cone lies beyond `F`'s hyperplane, so `ε = |x*| ≥ offset(F)`. The
+    /// search stops when every current facet has `offset ≥ U` — then `ε ≥ U ≥ ε` — or when
+    /// `U ≤ tolerance` (the origin is not strictly inside: ε is reported as 0 by the
+    /// caller). A facet with `offset < U` always has a point above it (else `h(n_F) =
+    /// offset(F) < U`); that point is added next, so the search never stalls. Facets
+    /// farther than `U` are never refined. Same errors as [`ConvexHull::compute`]; after
+    /// the call the stored hull is the hull of the points added so far
+    /// ([`ConvexHull::is_complete`] is false).
+    pub fn nearest_facet(
+        &mut self,
+        dim: usize,
+        points: &[[f64; MAX_DIM]],
+    ) -> Result<NearestFacet, QualityError> {
+        let mut out = NearestFacet {
+            status: HullStatus::Degenerate,
+            distance: 0.0,
+            normal: [0.0; MAX_DIM],
+            facets_visited: 0,
+        };
+        let Some(ids) = self.setup(dim, points)? else {
+            return Ok(out);
+        };
+        out.status = HullStatus::FullDimensional;
+        self.pending.clear();
+        let mut upper = f64::INFINITY;
+        for &f in &ids[..=dim] {
+            self.consider(f, &mut upper, &mut out.normal);
+        }
+        while upper > self.tolerance {
+            let Some(Pending { offset, facet: f }) = self.heap.pop() else {
+                break;
+            };
+            if offset >= upper {
+                break;
+            }
+            let fac = &self.facets[f as usize];
+            // Skip retired facets and stale entries of recycled slots.
+            if !fac.alive || fac.support.is_nan() || fac.offset.to_bits() != offset.to_bits() {
+                continue;
+            }
+            let p = if fac.outside.is_empty() {
+                let q = fac.support_point;
+                if fac.support - fac.offset <= self.tolerance || self.is_vertex[q as usize] {
+                    // A facet of the final hull (within the tolerance).
+                    continue;
+                }
+                let g = self.owner[q as usize];
+                if g != NONE {
+                    let list = &mut self.facets[g as usize].outside;
+                    if let Some(i) = list.iter().position(|&x| x == q) {
+                        list.swap_remove(i);
+                    }
+                }
+                q
+            } else {
+                let mut best = (f64::NEG_INFINITY, NONE);
+                for &p in &fac.outside {
+                    let d = self.distance(f, p);
+                    if d > best.0 {
+                        best = (d, p);
+                    }
+                }
+                best.1
+            };
+            self.add_point(f, p);
+            self.pending.clear();
+            for ni in 0..self.new_facets.len() {
+                let nf = self.new_facets[ni];
+                self.consider(nf, &mut upper, &mut out.normal);
+            }
+        }
+        out.distance = upper;
+        out.facets_visited = self.created;
+        Ok(out)
+    }
+
+    /// Nearest-facet search: computes the support value of facet `f` when its offset is
+    /// below the bound `upper`, lowers the bound, and queues the facet.
+    fn consider(&mut self, f: u32, upper: &mut f64, normal: &mut [f64; MAX_DIM]) {
+        let fac = &self.facets[f as usize];
+        if fac.offset >= *upper {
+            return;
+        }
+        let mut best = (f64::NEG_INFINITY, NONE);
+        for (i, x) in self.points.iter().enumerate() {
+            let s = dot(&fac.normal, x);
+            if s > best.0 {
+                best = (s, i as u32);
+            }
+        }
+        let offset = fac.offset;
+        if best.0 < *upper {
+            *upper = best.0;
+            *normal = fac.normal;
+        }
+        let fac = &mut self.facets[f as usize];
+        fac.support = best.0;
+        fac.support_point = best.1;
+        self.heap.push(Pending { offset, facet: f });
     }
 
     fn distance(&self, f: u32, p: u32) -> f64 {
         let fac = &self.facets[f as usize];
-        let x = &self.points[p as usize];
-        let mut s = -fac.offset;
-        for k in 0..self.dim {
-            s += fac.normal[k] * x[k];
-        }
-        s
+        dot(&fac.normal, &self.points[p as usize]) - fac.offset
     }
 
     fn alloc_facet(&mut self) -> u32 {
+        self.created += 1;
         if let Some(f) = self.free.pop() {
             let fac = &mut self.facets[f as usize];
             fac.outside.clear();
             fac.alive = true;
             fac.visible_mark = 0;
+            fac.support = f64::NAN;
             f
         } else {
             self.facets.push(Facet {
                 alive: true,
+                support: f64::NAN,
                 ..Facet::default()
             });
             (self.facets.len() - 1) as u32
         }
     }
 
-    /// Stores vertices and neighbours of `f` and computes its outward hyperplane.
+    /// Stores vertices and neighbours of `f` and computes its outward hyperplane. Coordinates
+    /// past `dim` are zero in every stored point, so the dot products run over all
+    /// [`MAX_DIM`] entries (fixed-length, unrolled loops) with the same result.
     fn set_facet(&mut self, f: u32, verts: [u32; MAX_DIM], neigh: [u32; MAX_DIM]) {
         let d = self.dim;
         let v0 = self.points[verts[0] as usize];
@@ -297,48 +502,94 @@ impl ConvexHull {
         let mut basis = [[0.0; MAX_DIM]; MAX_DIM];
         for j in 1..d {
             let vj = self.points[verts[j] as usize];
-            let mut e = [0.0; MAX_DIM];
-            for k in 0..d {
-                e[k] = vj[k] - v0[k];
-            }
+            let mut e = sub(&vj, &v0);
             for _ in 0..2 {
                 for b in basis.iter().take(j - 1) {
-                    let dot: f64 = (0..d).map(|k| e[k] * b[k]).sum();
-                    for k in 0..d {
-                        e[k] -= dot * b[k];
-                    }
+                    let t = dot(&e, b);
+                    axpy(&mut e, -t, b);
                 }
             }
-            let n = (0..d).map(|k| e[k] * e[k]).sum::<f64>().sqrt();
+            let n = dot(&e, &e).sqrt();
             let inv = if n > 0.0 { 1.0 / n } else { 0.0 };
-            for k in 0..d {
+            for k in 0..MAX_DIM {
                 basis[j - 1][k] = e[k] * inv;
             }
         }
         // Normal: the component of (v0 − interior) orthogonal to the facet.
-        let mut nrm = [0.0; MAX_DIM];
-        for k in 0..d {
-            nrm[k] = v0[k] - self.interior[k];
-        }
+        let mut nrm = sub(&v0, &self.interior);
         for _ in 0..2 {
             for b in basis.iter().take(d - 1) {
-                let dot: f64 = (0..d).map(|k| nrm[k] * b[k]).sum();
-                for k in 0..d {
-                    nrm[k] -= dot * b[k];
-                }
+                let t = dot(&nrm, b);
+                axpy(&mut nrm, -t, b);
             }
         }
-        let n = (0..d).map(|k| nrm[k] * nrm[k]).sum::<f64>().sqrt();
+        let n = dot(&nrm, &nrm).sqrt();
         let inv = if n > 0.0 { 1.0 / n } else { 0.0 };
-        for x in nrm.iter_mut().take(d) {
+        for x in nrm.iter_mut() {
             *x *= inv;
         }
-        let offset: f64 = (0..d).map(|k| nrm[k] * v0[k]).sum();
+        let offset = dot(&nrm, &v0);
         let fac = &mut self.facets[f as usize];
         fac.verts = verts;
         fac.neigh = neigh;
         fac.normal = nrm;
         fac.offset = offset;
+    }
+
+    /// Fast path of [`Self::set_facet`] for a facet coned from a horizon ridge: the ridge
+    /// `R = verts[..d − 1]` is shared by the visible facet `f` and the horizon facet `g`, so
+    /// the new normal lies in `span(n_f, n_g)` (the orthogonal complement of `R`'s
+    /// directions); with `e = p − r₀`, `n ∝ (n_f · e) n_g − (n_g · e) n_f` is orthogonal to
+    /// `e` too (a rotation of `n_g` about the ridge). Accepted only when every vertex lies
+    /// on the new hyperplane within `1e-3 · tolerance` and the normal points away from the
+    /// interior point; returns false otherwise (near-coplanar `f`, `g`) and the caller
+    /// falls back to Gram–Schmidt.
+    fn set_facet_by_rotation(
+        &mut self,
+        nf: u32,
+        verts: [u32; MAX_DIM],
+        neigh: [u32; MAX_DIM],
+        f: u32,
+        g: u32,
+    ) -> bool {
+        let d = self.dim;
+        if d < 3 {
+            return false;
+        }
+        let r0 = self.points[verts[0] as usize];
+        let p = self.points[verts[d - 1] as usize];
+        let e = sub(&p, &r0);
+        let (nfv, ngv) = (
+            &self.facets[f as usize].normal,
+            &self.facets[g as usize].normal,
+        );
+        let a = dot(nfv, &e);
+        let b = dot(ngv, &e);
+        let mut n: [f64; MAX_DIM] = std::array::from_fn(|k| a * ngv[k] - b * nfv[k]);
+        let len = dot(&n, &n).sqrt();
+        if len.is_nan() || len <= 1e-6 * (a.abs() + b.abs()) {
+            return false;
+        }
+        let inv = 1.0 / len;
+        for x in n.iter_mut() {
+            *x *= inv;
+        }
+        let offset = dot(&n, &r0);
+        let check = 1e-3 * self.tolerance;
+        for &v in &verts[1..d] {
+            if (dot(&n, &self.points[v as usize]) - offset).abs() > check {
+                return false;
+            }
+        }
+        if dot(&n, &self.interior) >= offset {
+            return false;
+        }
+        let fac = &mut self.facets[nf as usize];
+        fac.verts = verts;
+        fac.neigh = neigh;
+        fac.normal = n;
+        fac.offset = offset;
+        true
     }
 
     /// Greedy affinely independent `dim + 1` points, or `None` when degenerate.
@@ -402,6 +653,8 @@ impl ConvexHull {
             self.mark = 1;
         }
         let mark = self.mark;
+        self.is_vertex[p as usize] = true;
+        self.owner[p as usize] = NONE;
         // Visible set by depth-first search over neighbours.
         self.visible.clear();
         self.stack.clear();
@@ -442,7 +695,9 @@ impl ConvexHull {
                 let mut neigh = [NONE; MAX_DIM];
                 neigh[d - 1] = g;
                 let nf = self.alloc_facet();
-                self.set_facet(nf, verts, neigh);
+                if !self.set_facet_by_rotation(nf, verts, neigh, f, g) {
+                    self.set_facet(nf, verts, neigh);
+                }
                 // Re-link g's neighbour slot that pointed at f.
                 let gfac = &mut self.facets[g as usize];
                 for s in 0..d {
@@ -462,23 +717,35 @@ impl ConvexHull {
                             m += 1;
                         }
                     }
-                    key[..d - 2].sort_unstable();
-                    self.ridge_keys.push((key, nf, j as u8));
+                    self.ridge_keys
+                        .push((ridge_key(&mut key[..d - 2]), nf, j as u8));
                 }
             }
         }
-        // Pair the new facets across their shared ridges.
-        self.ridge_keys.sort_unstable_by_key(|a| a.0);
-        let mut i = 0;
-        while i + 1 < self.ridge_keys.len() {
-            let (ka, fa, sa) = self.ridge_keys[i];
-            let (kb, fb, sb) = self.ridge_keys[i + 1];
-            if ka == kb {
-                self.facets[fa as usize].neigh[sa as usize] = fb;
-                self.facets[fb as usize].neigh[sb as usize] = fa;
-                i += 2;
-            } else {
-                i += 1;
+        // Pair the new facets across their shared ridges (open-addressing hash table).
+        let bits = (2 * self.ridge_keys.len().max(1))
+            .next_power_of_two()
+            .trailing_zeros();
+        let mask = (1usize << bits) - 1;
+        self.ridge_table.clear();
+        self.ridge_table.resize(mask + 1, (0, NONE, 0));
+        for i in 0..self.ridge_keys.len() {
+            let (key, fa, sa) = self.ridge_keys[i];
+            let h = ((key as u64) ^ ((key >> 64) as u64)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            let mut slot = (h >> (64 - bits.max(1))) as usize & mask;
+            loop {
+                let (k, fb, sb) = self.ridge_table[slot];
+                if fb == NONE {
+                    self.ridge_table[slot] = (key, fa, sa);
+                    break;
+                }
+                if fb != PAIRED && k == key {
+                    self.facets[fa as usize].neigh[sa as usize] = fb;
+                    self.facets[fb as usize].neigh[sb as usize] = fa;
+                    self.ridge_table[slot].1 = PAIRED;
+                    break;
+                }
+                slot = (slot + 1) & mask;
             }
         }
         // Redistribute the visible facets' outside points and retire them.
@@ -501,6 +768,7 @@ impl ConvexHull {
                     best = (dq, nf);
                 }
             }
+            self.owner[q as usize] = best.1;
             if best.1 != NONE {
                 self.facets[best.1 as usize].outside.push(q);
             }
@@ -534,6 +802,46 @@ impl ConvexHull {
         }
         total / fact
     }
+}
+
+/// `a · b` over all [`MAX_DIM`] entries.
+#[inline(always)]
+fn dot(a: &[f64; MAX_DIM], b: &[f64; MAX_DIM]) -> f64 {
+    let mut s = 0.0;
+    for k in 0..MAX_DIM {
+        s += a[k] * b[k];
+    }
+    s
+}
+
+/// `a − b`.
+#[inline(always)]
+fn sub(a: &[f64; MAX_DIM], b: &[f64; MAX_DIM]) -> [f64; MAX_DIM] {
+    std::array::from_fn(|k| a[k] - b[k])
+}
+
+/// `y += t x`.
+#[inline(always)]
+fn axpy(y: &mut [f64; MAX_DIM], t: f64, x: &[f64; MAX_DIM]) {
+    for k in 0..MAX_DIM {
+        y[k] += t * x[k];
+    }
+}
+
+/// Order-independent key of a ridge's `≤ 4` vertices other than the new apex: sorted by
+/// insertion and packed 32 bits each.
+#[inline]
+fn ridge_key(verts: &mut [u32]) -> u128 {
+    for i in 1..verts.len() {
+        let mut j = i;
+        while j > 0 && verts[j - 1] > verts[j] {
+            verts.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    verts
+        .iter()
+        .fold(0u128, |acc, &v| (acc << 32) | u128::from(v))
 }
 
 /// Determinant of the leading `d × d` block by Gaussian elimination with partial pivoting

@@ -208,7 +208,7 @@ pub fn basis_columns(
 
 /// Appends the primitive wrenches whose convex hull is the L1 grasp wrench space (Ferrari &
 /// Canny): per contact the edges `−n + μ(cos θⱼ t₁ + sin θⱼ t₂)`, θⱼ = 2πj/m, j < m, with
-/// `t₁` the motion-equivariant tangent of [`cone_tangents`] (`cone_edges` = m ≥ 3; planar: the two edges `−n ± μ t`); frictionless or μ = 0: `−n`
+/// `t₁` the motion-equivariant tangent of `cone_tangents` (`cone_edges` = m ≥ 3; planar: the two edges `−n ± μ t`); frictionless or μ = 0: `−n`
 /// alone; soft finger additionally the two torsion edges `−n` with a normal moment `±γ n`.
 /// Each edge has unit normal component (unit normal force).
 pub fn primitive_wrenches(

@@ -6,9 +6,12 @@
 //! * [`grasp_matrix`] / [`basis_columns`]: G in 3-D (6 × k) or planar (3 × k), frictionless,
 //!   hard-finger and soft-finger contacts, torques scaled by 1/ρ (design.md §4).
 //! * Q1 = σ_min(G) and Q2 = √det(G Gᵀ) (Li & Sastry 1988): [`li_sastry_measures`].
-//! * Q3 = Ferrari–Canny epsilon (1992), exact from the facets of the grasp wrench space,
-//!   with the L∞ variant and the GWS volume: [`ferrari_canny`], built on the crate's own
-//!   Quickhull in ℝ³/ℝ⁶ ([`ConvexHull`]).
+//! * Q3 = Ferrari–Canny epsilon (1992), the exact distance from the origin to the nearest
+//!   facet of the grasp wrench space, L1 and L∞: [`ferrari_canny`] by a best-first pruned
+//!   Quickhull that refines only facets nearer than the best support value found
+//!   ([`ConvexHull::nearest_facet`]); [`ferrari_canny_full_hull`] (every facet, the
+//!   reference) and [`gws_volume`] build the whole hull, the crate's own Quickhull in
+//!   ℝ³/ℝ⁶ ([`ConvexHull`]).
 //! * Force closure by a clarabel LP, independent of the hull: [`force_closure`].
 //! * Grasp-force optimisation, minimum-norm forces in the exact friction cones (SOCP):
 //!   [`optimal_grasp_forces`].
@@ -50,7 +53,7 @@
 //!
 //! The thesis' force-field index (Sec. 3.4.2) and the discretised Mirtich–Canny index
 //! (App. A.2) are merged into this crate separately (`force_field`, `kinematic_barrier`,
-//! `mirtich_canny` modules); [`mirtich_canny_hook`] is where the latter fills the report's
+//! `mirtich_canny` modules); [`mirtich_canny_hook`] fills the report's
 //! `cei_deg` / `eegi_deg`.
 
 mod batch;
@@ -71,10 +74,11 @@ mod request;
 mod workspace;
 
 pub use batch::{BATCH_CHUNK_LINES, BatchError, BatchSummary, evaluate_batch};
-pub use convex_hull::{ConvexHull, HullFacet, HullStatus, MAX_DIM};
+pub use convex_hull::{ConvexHull, HullFacet, HullStatus, MAX_DIM, NearestFacet};
 pub use error::QualityError;
 pub use ferrari_canny::{
-    EpsilonQuality, MAX_MINKOWSKI_POINTS, WrenchSpaceNorm, epsilon_l1, ferrari_canny, gws_volume,
+    EpsilonQuality, MAX_MINKOWSKI_POINTS, WrenchSpaceNorm, epsilon_l1, ferrari_canny,
+    ferrari_canny_full_hull, gws_volume,
 };
 pub use force_closure::{
     FORCE_CLOSURE_MARGIN, ForceClosure, force_closure, force_closure_of_wrenches, ray_exit_distance,

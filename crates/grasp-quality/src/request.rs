@@ -7,14 +7,15 @@
 //!  "center": [0, 0, 0], "planar": true, "plane_normal": [0, 0, 1]}
 //! ```
 
-use grasp_core::{Contact, ContactModel, Point3, Vector3};
+use grasp_core::{Contact, ContactModel, Point3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::QualityError;
-use crate::ferrari_canny::{WrenchSpaceNorm, ferrari_canny};
+use crate::ferrari_canny::{WrenchSpaceNorm, ferrari_canny, gws_volume};
 use crate::force_closure::force_closure;
 use crate::grasp_matrix::{DEFAULT_CONE_EDGES, GraspGeometry, PlanarFrame};
 use crate::li_sastry::li_sastry_measures;
+use crate::mirtich_canny::{MirtichCannyParams, evaluate_mirtich_canny};
 use crate::workspace::QualityWorkspace;
 
 /// Distance (m) at or below which two contacts count as duplicates (same position).
@@ -100,10 +101,10 @@ pub struct QualityReport {
     pub gws_volume: f64,
     /// Force closure by the LP of [`crate::force_closure`] (independent of the hull).
     pub force_closure: bool,
-    /// Mirtich–Canny CEI (deg), three contacts only; filled by [`mirtich_canny_hook`].
+    /// Mirtich–Canny CEI (deg), three contacts only ([`mirtich_canny_hook`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cei_deg: Option<f64>,
-    /// Mirtich–Canny EEGI (deg), three contacts only; filled by [`mirtich_canny_hook`].
+    /// Mirtich–Canny EEGI (deg), three contacts only ([`mirtich_canny_hook`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub eegi_deg: Option<f64>,
 }
@@ -247,7 +248,7 @@ impl ValidatedRequest {
             q2_ellipsoid_volume: sv.q2_ellipsoid_volume,
             q3_epsilon: fc.epsilon,
             q3_linf_epsilon,
-            gws_volume: fc.gws_volume,
+            gws_volume: gws_volume(c, g, None, self.cone_edges, ws)?,
             force_closure: closure.force_closure,
             cei_deg,
             eegi_deg,
@@ -255,10 +256,20 @@ impl ValidatedRequest {
     }
 }
 
-/// MERGE HOOK for the discretised Mirtich–Canny index (thesis App. A.2, file
-/// `src/mirtich_canny.rs`, written separately): returns `(cei_deg, eegi_deg)` for three
-/// contacts. Until that module is merged it returns `(None, None)`, and the report omits
-/// both fields.
-pub fn mirtich_canny_hook(_request: &ValidatedRequest) -> (Option<f64>, Option<f64>) {
-    (None, None)
+/// The discretised Mirtich–Canny index (thesis App. A.2, [`evaluate_mirtich_canny`] with the
+/// default [`MirtichCannyParams`]) of a request: `(Some(cei_deg), Some(eegi_deg))` for
+/// exactly three contacts, in degrees (CEI = mean |ϑⱼ − 90°|, EEGI = mean |φⱼ − 120°|).
+/// Any other contact count, and three contacts on which the index is undefined (collinear
+/// contacts, a normal parallel to the grip-plane normal), give `(None, None)`, and the
+/// report omits both fields.
+pub fn mirtich_canny_hook(request: &ValidatedRequest) -> (Option<f64>, Option<f64>) {
+    if request.contacts.len() != 3 {
+        return (None, None);
+    }
+    let positions: [Point3; 3] = std::array::from_fn(|j| request.contacts[j].position);
+    let normals: [Unit<Vector3>; 3] = std::array::from_fn(|j| request.contacts[j].normal);
+    match evaluate_mirtich_canny(&MirtichCannyParams::default(), &positions, &normals) {
+        Ok(e) => (Some(e.cei_deg), Some(e.eegi_deg)),
+        Err(_) => (None, None),
+    }
 }

@@ -20,7 +20,10 @@ impl QualityWorkspace {
         Self::default()
     }
 
-    /// The hull computed by the last Q3 / GWS call (for inspection and tests).
+    /// The hull computed by the last Q3 / GWS call (for inspection and tests): after
+    /// [`crate::ferrari_canny`] the hull of the wrenches its pruned search added
+    /// ([`ConvexHull::is_complete`] false), after [`crate::ferrari_canny_full_hull`] and
+    /// [`crate::gws_volume`] the hull of all of them.
     pub fn hull(&self) -> &ConvexHull {
         &self.hull
     }

@@ -98,3 +98,33 @@ fn planar_bimanual_writes_histories_summary_and_plots() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn hand_sphere_writes_tracking_and_limit_figures() {
+    let dir = std::env::temp_dir().join(format!("grasp_manip_hand_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let report = run_manipulation(ManipulationScenario::HandSphere, &dir).unwrap();
+    assert_eq!(report.files.len(), 5);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    // Tracking error small and limits held with the tasks, at the top level and per run.
+    let max_err = summary["max_pose_error"].as_f64().unwrap();
+    assert!(max_err.is_finite() && max_err < 0.01, "{max_err}");
+    assert_eq!(summary["joint_limits_held"], serde_json::Value::Bool(true));
+    assert_eq!(
+        summary["with_tasks"]["max_pose_error"].as_f64(),
+        Some(max_err)
+    );
+    assert!(summary["without_tasks"]["min_limit_margin"].is_f64());
+    let header = std::fs::read_to_string(dir.join("history.csv")).unwrap();
+    let header = header.lines().next().unwrap().to_string();
+    assert!(
+        header.starts_with("t,pose_error,")
+            && header.ends_with(",min_limit_margin,closure_residual"),
+        "{header}"
+    );
+    for fig in ["pose_error.png", "limit_margin.png"] {
+        assert_eq!(png_size(&dir.join(fig)), (900, 500));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

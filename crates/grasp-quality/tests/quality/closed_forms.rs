@@ -4,7 +4,7 @@ use approx::assert_relative_eq;
 use grasp_core::{ContactModel, Point3, Vector3};
 use grasp_quality::{
     GraspGeometry, PlanarFrame, QualityWorkspace, WrenchSpaceNorm, epsilon_l1, ferrari_canny,
-    grasp_matrix, li_sastry_measures,
+    ferrari_canny_full_hull, grasp_matrix, li_sastry_measures,
 };
 
 use crate::{disk_grasp, random_sphere_grasp, rng};
@@ -76,7 +76,10 @@ fn frictionless_3d_grasps_with_fewer_than_seven_contacts_have_zero_epsilon() {
             let g = GraspGeometry::new(&c, Point3::origin(), None, None, None).unwrap();
             let q = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
             assert_eq!(q.epsilon, 0.0, "{n} contacts");
-            assert_eq!(q.gws_volume, 0.0);
+            assert_eq!(q.gws_volume, None);
+            let full = ferrari_canny_full_hull(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws);
+            let full = full.unwrap();
+            assert_eq!((full.epsilon, full.gws_volume), (0.0, Some(0.0)));
         }
     }
     // Seven or more frictionless contacts can be force closure: among random 7- to
@@ -100,10 +103,14 @@ fn linf_epsilon_dominates_l1_and_volume_matches_planar_hull() {
     let c = disk_grasp(0.0, ContactModel::HardFinger { friction: 0.5 });
     let g = planar(&c);
     let mut ws = QualityWorkspace::new();
-    let l1 = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
-    let li = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::LInf, &mut ws).unwrap();
+    let l1 = ferrari_canny_full_hull(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
+    let li = ferrari_canny_full_hull(&c, &g, None, 8, WrenchSpaceNorm::LInf, &mut ws).unwrap();
     assert!(li.epsilon >= l1.epsilon - 1e-12);
-    assert!(li.gws_volume > l1.gws_volume);
+    assert!(li.gws_volume.unwrap() > l1.gws_volume.unwrap());
+    let l1_fast = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
+    let li_fast = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::LInf, &mut ws).unwrap();
+    assert!((l1_fast.epsilon - l1.epsilon).abs() < 1e-12);
+    assert!((li_fast.epsilon - li.epsilon).abs() < 1e-12);
     // L1 hull volume by an independent decomposition: the hull of the 6 points
     // (−r_i ± μ t_i, ±μ) is an antiprism-like solid; compare with a Monte-Carlo-free
     // formula: split into the two triangles τ = ±μ and the band between them.
@@ -143,7 +150,7 @@ fn linf_epsilon_dominates_l1_and_volume_matches_planar_hull() {
     }
     let hull2 = convex_hull_2d(&mids);
     let v = 2.0 * mu / 6.0 * (area(&top) + area(&bot) + 4.0 * area(&hull2));
-    assert_relative_eq!(l1.gws_volume, v, max_relative = 1e-10);
+    assert_relative_eq!(l1.gws_volume.unwrap(), v, max_relative = 1e-10);
 }
 
 /// Andrew's monotone chain (test helper).
@@ -186,4 +193,76 @@ fn planar_hard_finger_disk_singular_values() {
         3.0 * 3f64.sqrt(),
         max_relative = 1e-12
     );
+}
+
+/// Q1 (Laguerre iteration on the Cholesky factors of `G Gᵀ − xI`) and Q2 (`∏ Lᵢᵢ`) against
+/// nalgebra's SVD of G on 2000 seeded random grasps (3-D and planar, 2 to 6 contacts, all
+/// three models), and on the octahedral frictionless grasp whose `G Gᵀ` has repeated
+/// eigenvalues: σ_min and ∏σ agree to 1e-9 relative to σ_max (resp. ∏σ).
+#[test]
+fn q1_q2_match_the_svd_of_the_grasp_matrix() {
+    use rand::Rng;
+    let mut r = rng(99);
+    let mut ws = QualityWorkspace::new();
+    let check = |c: &[grasp_core::Contact], g: &GraspGeometry, ws: &mut QualityWorkspace| {
+        let m = li_sastry_measures(c, g, None, ws).unwrap();
+        let d = g.dim();
+        let cols = ws.wrenches();
+        let gm = nalgebra::DMatrix::from_fn(d, cols.len(), |i, j| cols[j][i]);
+        let sv = gm.singular_values();
+        let smax = sv.max();
+        let smin = if cols.len() >= d { sv.min() } else { 0.0 };
+        if smin > 1e-6 * smax {
+            assert!(
+                (m.q1_min_singular_value - smin).abs() <= 1e-9 * smax,
+                "Q1 {} vs SVD {smin}",
+                m.q1_min_singular_value
+            );
+            let prod: f64 = sv.iter().product();
+            assert!(
+                (m.q2_ellipsoid_volume - prod).abs() <= 1e-9 * prod,
+                "Q2 {} vs {prod}",
+                m.q2_ellipsoid_volume
+            );
+            true
+        } else {
+            if smin < 1e-9 * smax {
+                assert_eq!(m.q1_min_singular_value, 0.0);
+            }
+            false
+        }
+    };
+    let mut compared = 0;
+    for k in 0..2000 {
+        let mu = r.random_range(0.1..1.0);
+        let model = match k % 3 {
+            0 => ContactModel::Frictionless,
+            1 => ContactModel::HardFinger { friction: mu },
+            _ => ContactModel::SoftFinger {
+                friction: mu,
+                torsional: 0.3,
+            },
+        };
+        let n = r.random_range(2..=6);
+        let c = random_sphere_grasp(&mut r, n, model);
+        let plane = (k % 4 == 0).then(|| PlanarFrame::new(Vector3::z()).unwrap());
+        let g = GraspGeometry::new(&c, Point3::origin(), None, None, plane).unwrap();
+        compared += usize::from(check(&c, &g, &mut ws));
+    }
+    assert!(compared > 800, "only {compared} full-rank grasps compared");
+    // Octahedron: six frictionless contacts with tilted normals (repeated eigenvalues).
+    let mut c = Vec::new();
+    for k in 0..3 {
+        for s in [1.0, -1.0] {
+            let mut p = [0.0; 3];
+            p[k] = s;
+            let mut n = p;
+            n[(k + 1) % 3] = 0.3 * s;
+            c.push(crate::contact(p, n, ContactModel::Frictionless));
+        }
+    }
+    let g = GraspGeometry::new(&c, Point3::origin(), None, None, None).unwrap();
+    assert!(check(&c, &g, &mut ws));
+    let m = li_sastry_measures(&c, &g, None, &mut ws).unwrap();
+    assert!(m.q1_min_singular_value > 0.1, "{m:?}");
 }

@@ -1,12 +1,15 @@
 //! Q3 from the hull's facets against independent methods: the LP ray distance along the
 //! nearest facet normal equals ε, and along random directions is ≥ ε; the support
-//! function in the nearest facet's normal equals ε.
+//! function in the nearest facet's normal equals ε; the pruned nearest-facet search of
+//! `ferrari_canny` equals the full hull's minimum facet distance.
 
+use grasp_core::Vector3;
 use grasp_core::{ContactModel, Point3};
 use grasp_quality::{
-    ConvexHull, GraspGeometry, HullStatus, MAX_DIM, QualityWorkspace, WrenchSpaceNorm,
-    ferrari_canny, primitive_wrenches, ray_exit_distance,
+    ConvexHull, GraspGeometry, HullStatus, MAX_DIM, PlanarFrame, QualityWorkspace, WrenchSpaceNorm,
+    ferrari_canny, ferrari_canny_full_hull, primitive_wrenches, ray_exit_distance,
 };
+use rand::Rng;
 
 use crate::{random_sphere_grasp, random_unit, rng};
 
@@ -81,4 +84,64 @@ fn hull_contains_every_primitive_wrench() {
             }
         }
     }
+}
+
+/// The pruned search of `ferrari_canny` against the full hull (`ferrari_canny_full_hull`)
+/// on 3000 seeded random grasps — 3 to 6 hard or soft fingers, μ ∈ [0.1, 1], 4 to 8 cone
+/// edges, 6-D and planar, with and without force closure, plus small L∞ cases: the same ε
+/// to 1e-9 (relative to the wrench scale), and both zero together. The pruned search also
+/// visits fewer facets than the full hull has on the 6-D grasps.
+#[test]
+fn pruned_nearest_facet_equals_full_hull_epsilon() {
+    let mut r = rng(2026);
+    let mut ws = QualityWorkspace::new();
+    let (mut positive, mut zero, mut visited, mut full_facets) = (0, 0, 0usize, 0usize);
+    for k in 0..3000 {
+        let n = r.random_range(3..=6);
+        let mu = r.random_range(0.1..1.0);
+        let model = if k % 5 == 4 {
+            ContactModel::SoftFinger {
+                friction: mu,
+                torsional: 0.2,
+            }
+        } else {
+            ContactModel::HardFinger { friction: mu }
+        };
+        let c = random_sphere_grasp(&mut r, n, model);
+        let plane = (k % 4 == 3).then(|| PlanarFrame::new(Vector3::z()).unwrap());
+        let planar = plane.is_some();
+        let g = GraspGeometry::new(&c, Point3::origin(), None, None, plane).unwrap();
+        let edges = r.random_range(4..=8);
+        let norm = if planar && k % 8 == 7 {
+            WrenchSpaceNorm::LInf
+        } else {
+            WrenchSpaceNorm::L1
+        };
+        let fast = ferrari_canny(&c, &g, None, edges, norm, &mut ws).unwrap();
+        let full = ferrari_canny_full_hull(&c, &g, None, edges, norm, &mut ws).unwrap();
+        assert!(
+            (fast.epsilon - full.epsilon).abs() < 1e-9,
+            "grasp {k}: pruned {} vs full {}",
+            fast.epsilon,
+            full.epsilon
+        );
+        assert_eq!(fast.epsilon > 0.0, full.epsilon > 0.0, "grasp {k}");
+        if fast.epsilon > 0.0 {
+            positive += 1;
+            if !planar {
+                visited += fast.facets;
+                full_facets += full.facets;
+            }
+        } else {
+            zero += 1;
+        }
+    }
+    assert!(
+        positive > 300 && zero > 300,
+        "{positive} positive, {zero} zero"
+    );
+    assert!(
+        visited < full_facets,
+        "visited {visited} vs full {full_facets}"
+    );
 }

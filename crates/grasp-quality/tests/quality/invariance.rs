@@ -6,7 +6,7 @@ use grasp_core::{
 };
 use grasp_quality::{
     EllipsoidVolume, FerrariCannyEpsilon, GraspGeometry, MinSingularValue, QualityConfig,
-    QualityWorkspace, WrenchSpaceNorm, ferrari_canny, force_closure,
+    QualityWorkspace, WrenchSpaceNorm, ferrari_canny, force_closure, gws_volume,
 };
 use proptest::prelude::*;
 
@@ -74,9 +74,9 @@ proptest! {
         let mut ws = QualityWorkspace::new();
         let g0 = GraspGeometry::new(&c, com, None, None, None).unwrap();
         let g1 = GraspGeometry::new(&perm, iso * com, None, None, None).unwrap();
-        let e0 = ferrari_canny(&c, &g0, None, 4, WrenchSpaceNorm::L1, &mut ws).unwrap();
-        let e1 = ferrari_canny(&perm, &g1, None, 4, WrenchSpaceNorm::L1, &mut ws).unwrap();
-        prop_assert!(close(e0.gws_volume, e1.gws_volume), "{} vs {}", e0.gws_volume, e1.gws_volume);
+        let v0 = gws_volume(&c, &g0, None, 4, &mut ws).unwrap();
+        let v1 = gws_volume(&perm, &g1, None, 4, &mut ws).unwrap();
+        prop_assert!(close(v0, v1), "{} vs {}", v0, v1);
         if n <= 3 {
             let l0 = ferrari_canny(&c, &g0, None, 4, WrenchSpaceNorm::LInf, &mut ws).unwrap();
             let l1 = ferrari_canny(&perm, &g1, None, 4, WrenchSpaceNorm::LInf, &mut ws).unwrap();

@@ -20,6 +20,53 @@ fn disk_request(model: &str) -> String {
     )
 }
 
+/// The report's `cei_deg` / `eegi_deg`: three contacts on the unit circle with normals
+/// tilted out of the grip plane by 10°, 20°, 30° (ϑⱼ = 80°, 70°, 60°: CEI = 20°) and
+/// projected normals 120° apart (EEGI = 0); absent for four contacts and for collinear
+/// contacts (grip plane undefined).
+#[test]
+fn mirtich_canny_fields_for_three_contacts_only() {
+    let tilts = [10f64, 20.0, 30.0];
+    let mut cs = Vec::new();
+    for (i, t) in tilts.iter().enumerate() {
+        let a = std::f64::consts::TAU * i as f64 / 3.0;
+        let t = t.to_radians();
+        cs.push(format!(
+            r#"{{"position":[{},{},0.0],"normal":[{},{},{}]}}"#,
+            a.cos(),
+            a.sin(),
+            t.cos() * a.cos(),
+            t.cos() * a.sin(),
+            t.sin()
+        ));
+    }
+    let text = format!(r#"{{"contacts":[{}],"friction":0.5}}"#, cs.join(","));
+    let report = QualityRequest::from_json(&text)
+        .unwrap()
+        .evaluate(&mut QualityWorkspace::new())
+        .unwrap();
+    assert!((report.cei_deg.unwrap() - 20.0).abs() < 1e-9, "{report:?}");
+    assert!(report.eegi_deg.unwrap().abs() < 1e-9, "{report:?}");
+    let json: serde_json::Value = serde_json::to_value(&report).unwrap();
+    assert!((json["cei_deg"].as_f64().unwrap() - 20.0).abs() < 1e-9);
+
+    let four = r#"{"contacts":[{"position":[1,0,0],"normal":[1,0,0]},{"position":[-1,0,0],"normal":[-1,0,0]},{"position":[0,1,0],"normal":[0,1,0]},{"position":[0,-1,0],"normal":[0,-1,0]}]}"#;
+    let r = QualityRequest::from_json(four)
+        .unwrap()
+        .evaluate(&mut QualityWorkspace::new())
+        .unwrap();
+    assert_eq!((r.cei_deg, r.eegi_deg), (None, None));
+    let json = serde_json::to_value(&r).unwrap();
+    assert!(json.get("cei_deg").is_none() && json.get("eegi_deg").is_none());
+
+    let collinear = r#"{"contacts":[{"position":[1,0,0],"normal":[1,0,0]},{"position":[-1,0,0],"normal":[-1,0,0]},{"position":[0,0,0],"normal":[0,1,0]}]}"#;
+    let r = QualityRequest::from_json(collinear)
+        .unwrap()
+        .evaluate(&mut QualityWorkspace::new())
+        .unwrap();
+    assert_eq!((r.cei_deg, r.eegi_deg), (None, None));
+}
+
 #[test]
 fn request_round_trip_and_planar_disk_report() {
     let text = disk_request("hard_finger");
@@ -31,7 +78,17 @@ fn request_round_trip_and_planar_disk_report() {
     assert!((report.q3_epsilon - 0.5).abs() < 1e-10);
     assert!(report.force_closure);
     assert!((report.q1_min_singular_value - 3f64.sqrt()).abs() < 1e-9);
-    assert_eq!(report.cei_deg, None);
+    // Radial normals in the grip plane, 120° apart: the ideal Mirtich–Canny grasp.
+    assert!(
+        report.cei_deg.unwrap().abs() < 1e-10,
+        "{:?}",
+        report.cei_deg
+    );
+    assert!(
+        report.eegi_deg.unwrap().abs() < 1e-10,
+        "{:?}",
+        report.eegi_deg
+    );
     let json = serde_json::to_value(&report).unwrap();
     for key in [
         "q1_min_singular_value",
@@ -41,7 +98,8 @@ fn request_round_trip_and_planar_disk_report() {
     ] {
         assert!(json.get(key).is_some(), "missing {key}");
     }
-    assert!(json.get("cei_deg").is_none());
+    assert!(json["cei_deg"].as_f64().unwrap().abs() < 1e-10);
+    assert!(json["eegi_deg"].as_f64().unwrap().abs() < 1e-10);
     let back: QualityReport = serde_json::from_value(json).unwrap();
     assert_eq!(back, report);
     // Frictionless radial: Q1 = Q2 = Q3 = 0, not force closure.
