@@ -225,6 +225,14 @@ pub fn grasp_trajectory(
     )?)
 }
 
+/// What the plan and trajectory stages hand out: the grasp, each finger's visits with its
+/// final contact, and the trajectory (or why there is none).
+type PlanOut = (
+    LocalGrasp,
+    Vec<Vec<TargetVisit>>,
+    Result<HandTrajectory, String>,
+);
+
 /// What the preshape stage hands on.
 struct PreshapeOut {
     preshape: Preshape,
@@ -337,11 +345,7 @@ fn parallel(
     let (plan_pre_tx, plan_pre_rx) = stage_channel::<Arc<PreshapeOut>>(1);
     let (publisher, feed) = snapshot_link::<Arc<SurfaceGrid>>(feed_mode, runner.cancellation());
     let mut recon_out: Option<ReconOut> = None;
-    let mut plan_out: Option<(
-        LocalGrasp,
-        Vec<Vec<TargetVisit>>,
-        Result<HandTrajectory, String>,
-    )> = None;
+    let mut plan_out: Option<PlanOut> = None;
     let (traj_tx, traj_rx) = stage_channel::<(LocalGrasp, Arc<SurfaceGrid>)>(1);
     let mut preshape_out: Option<Arc<PreshapeOut>> = None;
     let recon_slot = &mut recon_out;
