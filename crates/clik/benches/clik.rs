@@ -1,10 +1,12 @@
 //! Benchmarks of the Sec. 4.5 case study: one CLIK step with the three prioritised tasks
-//! (target ≤ 20 µs) and the whole 44 s scenario at 1 kHz (target ≤ 1 s).
+//! (target ≤ 20 µs) and the whole 44 s scenario at 1 kHz (target ≤ 1 s); one step of
+//! scenario 2 (the DEXMART-like hand and a sphere, 3 hard fingers; target ≤ 30 µs).
 //!
 //! `cargo bench -p clik --bench clik -- --warm-up-time 1 --measurement-time 2`
 
 use std::hint::black_box;
 
+use clik::scenario::hand_object::{HandScenario, HandScenarioParams};
 use clik::scenario::planar_bimanual::{PlanarBimanual, PlanarBimanualParams, StepWorkspace};
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -33,6 +35,38 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut y = x.clone();
             black_box(sc.step(&mut y, t, false, &mut ws).expect("step"))
+        })
+    });
+    // Scenario 2: advance to t = 3.3 s (first rotation, joint-limit tasks engaged).
+    let hs = HandScenario::new(HandScenarioParams::sphere(3)).expect("hand scenario");
+    let mut hx = hs.initial_configuration().clone();
+    let mut hws = hs.workspace();
+    let hn = (3.3 / hs.params.dt) as usize;
+    for k in 0..hn {
+        hs.step(&mut hx, k as f64 * hs.params.dt, true, &mut hws)
+            .expect("step");
+    }
+    let ht = hn as f64 * hs.params.dt;
+    c.bench_function("hand_sphere_3_fingers_step_with_tasks", |b| {
+        b.iter(|| {
+            let mut y = hx.clone();
+            black_box(hs.step(&mut y, ht, true, &mut hws).expect("step"))
+        })
+    });
+    let mut lp = HandScenarioParams::sphere(3);
+    lp.manipulability_gain = 0.0;
+    let ls = HandScenario::new(lp).expect("hand scenario");
+    let mut lws = ls.workspace();
+    c.bench_function("hand_sphere_3_fingers_step_limit_tasks_only", |b| {
+        b.iter(|| {
+            let mut y = hx.clone();
+            black_box(ls.step(&mut y, ht, true, &mut lws).expect("step"))
+        })
+    });
+    c.bench_function("hand_sphere_3_fingers_step_no_tasks", |b| {
+        b.iter(|| {
+            let mut y = hx.clone();
+            black_box(hs.step(&mut y, ht, false, &mut hws).expect("step"))
         })
     });
     let mut g = c.benchmark_group("whole");

@@ -5,6 +5,11 @@
 //! method for prioritised secondary tasks, task activation with smooth transitions, time
 //! laws and paths.
 //!
+//! Worked scenarios ([`scenario`]): the thesis' planar bimanual case study (Sec. 4.5,
+//! `scenario::planar_bimanual`) and scenario 2, the DEXMART-like hand of `hand-model`
+//! translating and rotating a sphere or an ellipsoid with 3 or 4 hard-finger contacts
+//! (`scenario::hand_object::run_hand_scenario`).
+//!
 //! ```
 //! use nalgebra::{DMatrix, DVector};
 //! use clik::{augmented_projection, Damping, JointLimitTask, PriorityWorkspace, SecondaryTask,

@@ -673,3 +673,234 @@ fn scenario_planar_contact_matches_contact_kinematics() {
         assert!(d.abs() < 1e-14, "{side:?} contact angle");
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Scenario 2: the DEXMART-like hand manipulating a sphere / an ellipsoid.
+
+mod hand_scenario {
+    use super::*;
+    use clik::ClikError;
+    use clik::scenario::hand_object::{
+        HandObject, HandScenario, HandScenarioParams, HandScenarioRun, ObjectRotation,
+        run_hand_scenario,
+    };
+    use grasp_core::UnitQuaternion;
+
+    fn sphere_run() -> &'static HandScenarioRun {
+        static RUN: OnceLock<HandScenarioRun> = OnceLock::new();
+        RUN.get_or_init(|| run_hand_scenario(&HandScenarioParams::sphere(3)).expect("runs"))
+    }
+
+    fn ellipsoid_run() -> &'static HandScenarioRun {
+        static RUN: OnceLock<HandScenarioRun> = OnceLock::new();
+        RUN.get_or_init(|| run_hand_scenario(&HandScenarioParams::ellipsoid(4)).expect("runs"))
+    }
+
+    /// Measured (sphere, 3 fingers, and ellipsoid, 4 fingers; translation 1.4 cm then 20°
+    /// about x and 20° about y, 2 s quintics): max pose error 2.5e-6, final 2.4e-7, closure
+    /// residual < 2e-11, limits held with the tasks (margins 0.011 and 0.050 rad), violated
+    /// without them (−0.21 and −0.14 rad).
+    fn check_claims(run: &HandScenarioRun, min_margin: f64) {
+        let s = &run.summary;
+        eprintln!("{s:?}");
+        assert!(s.max_pose_error < 5e-6, "{}", s.max_pose_error);
+        assert!(s.final_pose_error < 1e-6, "{}", s.final_pose_error);
+        assert!(s.max_closure_residual < 1e-6, "{}", s.max_closure_residual);
+        assert!(s.with_tasks.max_closure_residual < 1e-9);
+        assert!(s.without_tasks.max_closure_residual < 1e-9);
+        // The tasks act in the null space: same pose error with and without them.
+        assert!(
+            s.max_pose_error_difference < 1e-9,
+            "{}",
+            s.max_pose_error_difference
+        );
+        assert!(s.joint_limits_held && s.min_limit_margin >= min_margin);
+        assert!(
+            s.with_tasks.max_limit_activation > 0.5,
+            "a limit task engaged"
+        );
+        assert!(!s.without_tasks.joint_limits_held);
+        assert!(s.without_tasks.min_limit_margin < -0.1);
+        assert_eq!(s.with_tasks.steps, 6600);
+    }
+
+    #[test]
+    fn sphere_three_fingers_tracks_and_holds_limits() {
+        check_claims(sphere_run(), 0.005);
+    }
+
+    #[test]
+    fn ellipsoid_four_fingers_tracks_and_holds_limits() {
+        check_claims(ellipsoid_run(), 0.02);
+    }
+
+    #[test]
+    fn other_presets_track_and_hold_limits() {
+        for p in [
+            HandScenarioParams::sphere(4),
+            HandScenarioParams::ellipsoid(3),
+        ] {
+            check_claims(&run_hand_scenario(&p).unwrap(), 0.005);
+        }
+    }
+
+    #[test]
+    fn history_csv_and_summary_json() {
+        let run = sphere_run();
+        let h = &run.with_tasks;
+        let mut buf = Vec::new();
+        h.write_csv(&mut buf).unwrap();
+        let text = String::from_utf8(buf).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(&header[..3], &["t", "pose_error", "thumb_abd"]);
+        assert!(header.contains(&"theta_little_3"));
+        assert!(header.contains(&"h_upper_index_pip"));
+        assert!(header.contains(&"h_manipulability"));
+        assert_eq!(*header.last().unwrap(), "closure_residual");
+        assert_eq!(header.len(), 2 + 21 + h.task_names.len() + 2);
+        assert_eq!(lines.count(), h.rows.len());
+        let fields = summary_fields(&run.summary);
+        for key in [
+            "max_pose_error",
+            "final_pose_error",
+            "joint_limits_held",
+            "without_tasks",
+        ] {
+            assert!(fields.contains(key), "{key}");
+        }
+    }
+
+    /// The summary's field names (no `serde_json` dev-dependency here: the `Debug` output of
+    /// the serialisable type carries the same names; `Serialize` is checked at compile time).
+    fn summary_fields<T: serde::Serialize + std::fmt::Debug>(v: &T) -> String {
+        format!("{v:?}")
+    }
+
+    #[test]
+    fn initial_grasp_is_closed_and_on_the_surface() {
+        for p in [
+            HandScenarioParams::sphere(3),
+            HandScenarioParams::ellipsoid(4),
+        ] {
+            let centre = Vector3::from(p.object_position);
+            let sc = HandScenario::new(p).unwrap();
+            let x = sc.initial_configuration();
+            assert_eq!(sc.n_variables(), 7 * sc.n_rows() / 6);
+            for pose in sc.object_poses(x).unwrap() {
+                assert!((pose.translation.vector - centre).norm() < 1e-9);
+                assert!(pose.rotation.angle() < 1e-9);
+            }
+            assert!(sc.closure_residual(x).unwrap() < 1e-9);
+            assert!(sc.min_limit_margin(x) > 0.0);
+        }
+    }
+
+    /// Central differences of the object pose seen by each finger along a direction `d`
+    /// against the stacked `J̃ d = Gᵀ v_o` (eq. (4.9)).
+    fn check_jacobian(sc: &HandScenario, x: &DVector<f64>) -> f64 {
+        let n = sc.n_variables();
+        let d = DVector::from_fn(n, |k, _| (k as f64 * 1.7 + 0.3).sin());
+        let h = 1e-6;
+        let plus = sc.object_poses(&(x + &d * h)).unwrap();
+        let minus = sc.object_poses(&(x - &d * h)).unwrap();
+        let (j, gt) = sc.stacked_jacobian(x).unwrap();
+        let mut v = DVector::zeros(gt.ncols());
+        for i in 0..plus.len() {
+            let dp = (plus[i].translation.vector - minus[i].translation.vector) / (2.0 * h);
+            let w = (plus[i].rotation * minus[i].rotation.inverse()).scaled_axis() / (2.0 * h);
+            for k in 0..3 {
+                v[6 * i + k] = dp[k];
+                v[6 * i + 3 + k] = w[k];
+            }
+        }
+        let lhs = &j * &d;
+        let rhs = &gt * &v;
+        (lhs - &rhs).amax() / rhs.amax()
+    }
+
+    #[test]
+    fn stacked_jacobian_matches_finite_differences() {
+        for p in [
+            HandScenarioParams::sphere(3),
+            HandScenarioParams::ellipsoid(4),
+        ] {
+            let sc = HandScenario::new(p).unwrap();
+            let x0 = sc.initial_configuration().clone();
+            assert!(check_jacobian(&sc, &x0) < 1e-7);
+            // And off the initial grasp (mid-run, joints and θ moved).
+            let mut x = x0.clone();
+            let mut ws = sc.workspace();
+            for k in 0..1500 {
+                sc.step(&mut x, k as f64 * 1e-3, true, &mut ws).unwrap();
+            }
+            assert!((&x - &x0).amax() > 1e-3);
+            assert!(check_jacobian(&sc, &x) < 1e-7);
+        }
+    }
+
+    #[test]
+    fn desired_motion_ends_at_the_composed_pose_and_twist_is_its_derivative() {
+        let p = HandScenarioParams::sphere(3);
+        let sc = HandScenario::new(p.clone()).unwrap();
+        let (end, v_end) = sc.desired(sc.duration());
+        let a = 20f64.to_radians();
+        let expected = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), a)
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), a);
+        assert!(end.rotation.angle_to(&expected) < 1e-12);
+        let t_end = Vector3::from(p.object_position) + Vector3::from(p.translation);
+        assert!((end.translation.vector - t_end).norm() < 1e-15);
+        assert!(v_end.norm() < 1e-12);
+        for t in [1.0, 3.3, 5.9] {
+            let h = 1e-5;
+            let (a, v) = sc.desired(t);
+            let (pp, _) = sc.desired(t + h);
+            let (pm, _) = sc.desired(t - h);
+            let lin = (pp.translation.vector - pm.translation.vector) / (2.0 * h);
+            let ang = (pp.rotation * pm.rotation.inverse()).scaled_axis() / (2.0 * h);
+            assert!((lin - v.fixed_rows::<3>(0)).norm() < 1e-8);
+            assert!((ang - v.fixed_rows::<3>(3)).norm() < 1e-8);
+            let _ = a;
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_typed_errors() {
+        let bad = |f: &dyn Fn(&mut HandScenarioParams)| {
+            let mut p = HandScenarioParams::sphere(3);
+            f(&mut p);
+            HandScenario::new(p).err().expect("must fail")
+        };
+        let invalid = |e: ClikError| matches!(e, ClikError::InvalidParameter { .. });
+        assert!(invalid(bad(&|p| p.dt = 0.0)));
+        assert!(invalid(bad(&|p| p.gain = f64::NAN)));
+        assert!(invalid(bad(&|p| p.fingers.truncate(2))));
+        assert!(invalid(bad(&|p| p.fingers[1] = "sixth".into())));
+        assert!(invalid(bad(&|p| p.fingers[1] = "thumb".into())));
+        assert!(invalid(bad(
+            &|p| p.object = HandObject::Sphere { radius: -0.01 }
+        )));
+        assert!(invalid(bad(&|p| p.object = HandObject::Ellipsoid {
+            semi_axes: [0.03, 0.0, 0.02]
+        })));
+        assert!(invalid(bad(
+            &|p| p.joint_limit_full = p.joint_limit_activation
+        )));
+        assert!(invalid(bad(&|p| p.rotations[0] = ObjectRotation {
+            axis: [0.0; 3],
+            angle: 0.1
+        })));
+        assert!(matches!(
+            bad(&|p| p.translation[0] = f64::NAN),
+            ClikError::NonFinite { .. }
+        ));
+        // Out of reach.
+        assert!(invalid(bad(&|p| p.object_position = [0.0, 0.5, 0.5])));
+        // A wrong-sized state.
+        let sc = HandScenario::new(HandScenarioParams::sphere(3)).unwrap();
+        assert!(matches!(
+            sc.object_poses(&DVector::zeros(5)),
+            Err(ClikError::DimensionMismatch { .. })
+        ));
+    }
+}

@@ -1,0 +1,1201 @@
+//! Scenario 2 — beyond the thesis: the DEXMART-like hand (`hand-model`) manipulating a
+//! sphere or an ellipsoid with 3 or 4 hard-finger contacts.
+//!
+//! **Model.** Frames: everything in the hand's palm (`base`) frame (x thumb side, y towards
+//! the fingers, z out of the palm), lengths in m, angles in rad, twists `[linear; angular]`.
+//! The object frame has its origin at the object's centre. Each grasping finger `i` is an
+//! extended finger (eq. (4.9)) with its `n_i` chain joints and a hard-finger contact: `ξ_i`
+//! (the material contact point on the object) is constant, the ball-joint angles `θ_i`
+//! (XYZ Euler, eq. (4.6)) vary — 3 passive variables per finger. Variables, per finger in
+//! block order: `x = [q_1, θ_1, q_2, θ_2, …]` (e.g. 3 fingers × (4 + 3) = 21). Through finger
+//! `i` the object pose is, in closed form, `R_o = R_f R(θ_i) R_c^o(ξ_i)ᵀ`,
+//! `o_o = p_f − R_o c^o(ξ_i)` (`R_f`, `p_f` the fingertip pose from FK), and
+//! `J̃_i [q̇_i; θ̇_i] = G_iᵀ v_o` with `J̃_i = [J_i  J_θ]` (`contact_kinematics`'
+//! [`ExtendedFingerJacobian`], `G_i` of eq. (4.5)).
+//!
+//! **Initial grasp** ([`HandScenario::new`]): the object is placed at `object_position`
+//! (identity orientation); each finger, from the hand's mid configuration, is brought onto
+//! the surface by minimum-norm Newton steps on the scalar surface equation `f(p_f(q)) = 0`
+//! (`f` the sphere's `‖p‖ − r` or the ellipsoid's `‖D⁻¹p‖ − 1`; steps of at most 0.2 rad,
+//! joints clamped `joint_limit_full` inside their limits, so the grasp starts near the
+//! middle of the ranges, away from the stretched-finger singularity and with no limit task
+//! active), and [`contact_closure`] then gives `ξ_i` (kept fixed) and the initial `θ_i`. A
+//! finger that cannot reach the surface (to 1e-9) is a typed error.
+//!
+//! **Motion.** A pause, then a translation by `translation`, then each rotation of
+//! `rotations` (about an axis through the object centre, base-frame axis), each a quintic of
+//! `segment_duration` s preceded by a pause of `pause` s.
+//!
+//! **CLIK** (as scenario 1): stacked `J̃ ẋ = Gᵀ (v_d + K e_o)` (`6 n_f × Σ(n_i + 3)`),
+//! `e_o` the pose error of [`crate::pose_error`] (quaternion vector part) of each finger's
+//! object pose, solved by eq. (4.10) (weighted `W = I`, damped) plus the augmented
+//! projection (eq. (4.13)) of the secondary tasks in decreasing priority: joint limits (an
+//! upper and a lower [`JointLimitTask`] per finger joint, active within
+//! `joint_limit_activation` of the bound) and last a [`ManipulabilityTask`] on
+//! `w = Σ_i √det(J_P,i J_P,iᵀ) / w_0` (`w_0` its initial value; climbs towards
+//! `manipulability_target`; its finite-difference gradient is refreshed every
+//! `manipulability_period` steps). Only the *active* tasks are passed to the projection, and at
+//! most `n − m + 1` of them (`n` variables, `m` primary rows): an inactive task neither acts
+//! nor blocks (priority module), and a task beyond that count would only be projected onto
+//! an empty null space.
+//!
+//! **Integration with re-closure**: explicit Euler, then a (chord-)Newton projection that
+//! makes each finger's object pose equal to its first-order prediction
+//! (`o + dt v`, `exp(dt ω) R`), so the chains stay closed (the four — or three — fingers see
+//! the same object, checked with [`closure_residual`]) and the pose error follows the same
+//! discrete law with and without tasks.
+
+use std::cell::RefCell;
+use std::io::Write;
+
+use contact_kinematics::{
+    ClosureParams, ContactJacobians, ContactKinematicsError, ContactVariables, EllipsoidChart,
+    ExtendedFingerJacobian, GaussFrame, SphereChart, SurfaceChart, closure_residual,
+    contact_closure, xyz_euler_rotation,
+};
+use grasp_core::{
+    ContactModel, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
+    Vector6,
+};
+use hand_model::{FingertipKinematics, Hand, HandError, HandOptions};
+use nalgebra::{DMatrix, DVector, Matrix3x4, Unit};
+
+use crate::activation::{BoundSide, Threshold};
+use crate::error::{ClikError, check_non_negative, check_positive};
+use crate::pose_error::pose_error;
+use crate::priority::{PriorityWorkspace, augmented_projection};
+use crate::pseudo_inverse::{Damping, RightInverse};
+use crate::task::{JointLimitTask, ManipulabilityTask, SecondaryTask, TaskOutput};
+use crate::time_law::QuinticTimeLaw;
+
+/// The manipulated object, centred at the object frame's origin (object frame, m).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum HandObject {
+    /// A sphere of radius `radius` (m).
+    Sphere {
+        /// Radius (m, > 0).
+        radius: f64,
+    },
+    /// An ellipsoid with semi-axes `(a, b, c)` along the object frame's x, y, z (m).
+    Ellipsoid {
+        /// Semi-axes (m, each > 0).
+        semi_axes: [f64; 3],
+    },
+}
+
+impl HandObject {
+    fn chart(&self) -> Result<Box<dyn SurfaceChart>, ClikError> {
+        match *self {
+            HandObject::Sphere { radius } => {
+                check_positive("object radius", radius)?;
+                Ok(Box::new(
+                    SphereChart::new(Point3::origin(), radius).map_err(contact_error)?,
+                ))
+            }
+            HandObject::Ellipsoid { semi_axes } => {
+                for a in semi_axes {
+                    check_positive("object semi-axis", a)?;
+                }
+                Ok(Box::new(
+                    EllipsoidChart::new(
+                        Point3::origin(),
+                        Rotation3::identity(),
+                        Vector3::from(semi_axes),
+                    )
+                    .map_err(contact_error)?,
+                ))
+            }
+        }
+    }
+
+    /// A level function `f(p)` of the surface (`f = 0` on it, `> 0` outside; m for the
+    /// sphere, dimensionless for the ellipsoid) and its gradient, `p` from the centre
+    /// (object frame).
+    fn level(&self, p: &Vector3) -> (f64, Vector3) {
+        match *self {
+            HandObject::Sphere { radius } => {
+                let n = p.norm().max(1e-300);
+                (n - radius, p / n)
+            }
+            HandObject::Ellipsoid { semi_axes } => {
+                let s = Vector3::new(p.x / semi_axes[0], p.y / semi_axes[1], p.z / semi_axes[2]);
+                let n = s.norm().max(1e-300);
+                let g =
+                    Vector3::new(s.x / semi_axes[0], s.y / semi_axes[1], s.z / semi_axes[2]) / n;
+                (n - 1.0, g)
+            }
+        }
+    }
+}
+
+/// A rotation of the object about an axis through its centre (base-frame axis, rad).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ObjectRotation {
+    /// Axis (base frame; normalised on use, must be non-zero).
+    pub axis: [f64; 3],
+    /// Angle (rad, right-hand rule about `axis`).
+    pub angle: f64,
+}
+
+/// Parameters of scenario 2 (see the module docs; no thesis values exist for it).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HandScenarioParams {
+    /// The object.
+    pub object: HandObject,
+    /// The grasping fingers by `hand-model` name (3 or 4, distinct).
+    pub fingers: Vec<String>,
+    /// Initial object centre (palm frame, m). Default `(0.01, 0.07, 0.10)`.
+    pub object_position: [f64; 3],
+    /// Translation of the first motion segment (palm frame, m). Default `(0, 0.01, −0.01)`.
+    pub translation: [f64; 3],
+    /// The rotations that follow. Default 20° about x, then 20° about y.
+    pub rotations: Vec<ObjectRotation>,
+    /// Duration of each motion segment (s). Default 2.
+    pub segment_duration: f64,
+    /// Pause before each segment (s, ≥ 0). Default 0.2.
+    pub pause: f64,
+    /// Integration step (s). Default 1 ms.
+    pub dt: f64,
+    /// Primary gain `K = k I` (1/s). Default 100.
+    pub gain: f64,
+    /// Joint-limit tasks act within this distance of a bound (rad). Default 0.15.
+    pub joint_limit_activation: f64,
+    /// … and are fully active within this distance (rad, < activation). Default 0.05.
+    pub joint_limit_full: f64,
+    /// Joint-limit task gain at the activation threshold (1/s). Default 20.
+    pub joint_limit_gain: f64,
+    /// Manipulability task gain (1/s); 0 disables the task. Default 0.5.
+    pub manipulability_gain: f64,
+    /// Target of the normalised manipulability (1 = initial value). Default 1.5.
+    pub manipulability_target: f64,
+    /// The manipulability gradient (central differences over every variable, the costly part
+    /// of a step) is re-evaluated every this many steps and held in between (≥ 1).
+    /// Default 10 (10 ms at 1 kHz).
+    pub manipulability_period: usize,
+    /// Damping of the primary inverse. Default `ε = 1e-3`, `λ_max = 0.05`.
+    pub damping: Damping,
+    /// Newton tolerance of the re-closure (m, rad). Default 1e-12.
+    pub closure_tolerance: f64,
+}
+
+impl HandScenarioParams {
+    fn preset(object: HandObject, n_fingers: usize) -> Self {
+        let fingers: &[&str] = if n_fingers >= 4 {
+            &["thumb", "index", "ring", "little"]
+        } else {
+            &["thumb", "index", "little"]
+        };
+        Self {
+            object,
+            fingers: fingers.iter().map(|s| s.to_string()).collect(),
+            object_position: [0.01, 0.07, 0.10],
+            translation: [0.0, 0.01, -0.01],
+            rotations: vec![
+                ObjectRotation {
+                    axis: [1.0, 0.0, 0.0],
+                    angle: 20f64.to_radians(),
+                },
+                ObjectRotation {
+                    axis: [0.0, 1.0, 0.0],
+                    angle: 20f64.to_radians(),
+                },
+            ],
+            segment_duration: 2.0,
+            pause: 0.2,
+            dt: 1e-3,
+            gain: 100.0,
+            joint_limit_activation: 0.15,
+            joint_limit_full: 0.05,
+            joint_limit_gain: 20.0,
+            manipulability_gain: 0.5,
+            manipulability_target: 1.5,
+            manipulability_period: 10,
+            damping: Damping {
+                epsilon: 1e-3,
+                lambda_max: 0.05,
+            },
+            closure_tolerance: 1e-12,
+        }
+    }
+
+    /// A sphere of radius 2.5 cm held by 3 (thumb, index, little) or 4 (thumb, index, ring,
+    /// little) fingers; other counts are kept as given and rejected by the run.
+    pub fn sphere(n_fingers: usize) -> Self {
+        let mut p = Self::preset(HandObject::Sphere { radius: 0.025 }, n_fingers);
+        p.object_position = [0.0, 0.08, 0.06];
+        p.fingers.truncate(n_fingers);
+        p
+    }
+
+    /// An ellipsoid of semi-axes (3.0, 2.5, 2.2) cm held by 3 or 4 fingers (as
+    /// [`HandScenarioParams::sphere`]).
+    pub fn ellipsoid(n_fingers: usize) -> Self {
+        let mut p = Self::preset(
+            HandObject::Ellipsoid {
+                semi_axes: [0.030, 0.025, 0.022],
+            },
+            n_fingers,
+        );
+        p.object_position = [0.0, 0.08, 0.06];
+        p.fingers.truncate(n_fingers);
+        p
+    }
+}
+
+/// One grasping finger of the model.
+#[derive(Debug, Clone)]
+struct GraspFinger {
+    /// Finger index in the hand.
+    hand_index: usize,
+    /// Hand dof index of each chain joint.
+    dofs: Vec<usize>,
+    /// First column of the finger's block in `x`.
+    offset: usize,
+    /// Chain length `n_i`.
+    n_joints: usize,
+    /// Constant chart coordinates ξ_i.
+    xi: nalgebra::Vector2<f64>,
+    /// `c^o(ξ_i)` (object frame, m).
+    point: Vector3,
+    /// `R_c^o(ξ_i)` (object frame).
+    frame: Matrix3,
+    /// The Gauss frame at ξ_i.
+    gauss: GaussFrame,
+}
+
+/// Iterations of the initial-grasp search (Newton on the surface level function).
+const GRASP_ITERATIONS: usize = 200;
+
+type Measure = Box<dyn Fn(&DVector<f64>) -> Result<f64, ClikError>>;
+
+/// The model of scenario 2: hand, object, grasp and tasks (build with [`HandScenario::new`]).
+pub struct HandScenario {
+    /// Parameters.
+    pub params: HandScenarioParams,
+    hand: Hand,
+    chart: Box<dyn SurfaceChart>,
+    fingers: Vec<GraspFinger>,
+    n_vars: usize,
+    base_q: Vec<f64>,
+    x0: DVector<f64>,
+    limits: Vec<JointLimitTask>,
+    joint_columns: Vec<(usize, f64, f64)>,
+    manipulability: Option<ManipulabilityTask<Measure>>,
+    variable_names: Vec<String>,
+    task_names: Vec<String>,
+    motion: Vec<(Motion, f64)>,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Motion {
+    Translate(Vector3),
+    Rotate(Unit<Vector3>, f64),
+}
+
+/// Buffers of [`HandScenario::step`]; reuse across steps.
+#[derive(Debug, Clone)]
+pub struct HandStepWorkspace {
+    kin: FingertipKinematics,
+    q_full: Vec<f64>,
+    ext: Vec<ExtendedFingerJacobian>,
+    jac: DMatrix<f64>,
+    rhs: DVector<f64>,
+    xdot: DVector<f64>,
+    est: Vec<Isometry3>,
+    offsets: Vec<Vector3>,
+    targets: Vec<Isometry3>,
+    priority: PriorityWorkspace,
+    tasks: Vec<TaskOutput>,
+    newton: RightInverse,
+    /// Steps since the manipulability task was last evaluated (`None`: never).
+    manipulability_age: Option<usize>,
+}
+
+/// What one step did (state *before* the step).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HandStepReport {
+    /// Largest `‖e_oi‖` over the fingers (m and dimensionless combined).
+    pub pose_error: f64,
+    /// Activation of every task, [`HandScenario::task_names`] order (0 when off).
+    pub activations: Vec<f64>,
+    /// Newton iterations of the re-closure.
+    pub closure_iterations: usize,
+}
+
+/// Per-instant observation (one CSV row).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct HandHistoryRow {
+    /// Time (s).
+    pub t: f64,
+    /// Largest `‖e_oi‖` over the fingers.
+    pub pose_error: f64,
+    /// The variables, [`HandScenario::variable_names`] order (rad).
+    pub x: Vec<f64>,
+    /// Task activations, [`HandScenario::task_names`] order.
+    pub activations: Vec<f64>,
+    /// Smallest distance of a finger joint to its nearest limit (rad; < 0 when violated).
+    pub min_limit_margin: f64,
+    /// Largest closed-chain residual `‖closure_residual‖∞` of the fingers with respect to the
+    /// object pose seen by the first finger (m, rad).
+    pub closure_residual: f64,
+}
+
+/// A run's history with its column names.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct HandHistory {
+    /// Variable names (CSV columns).
+    pub variable_names: Vec<String>,
+    /// Task names (CSV columns `h_<name>`).
+    pub task_names: Vec<String>,
+    /// Rows, one per step plus the final state.
+    pub rows: Vec<HandHistoryRow>,
+}
+
+impl HandHistory {
+    /// Writes the CSV: `t, pose_error, <variables>, h_<task>…, min_limit_margin,
+    /// closure_residual`.
+    pub fn write_csv(&self, w: &mut impl Write) -> Result<(), ClikError> {
+        write!(w, "t,pose_error")?;
+        for n in &self.variable_names {
+            write!(w, ",{n}")?;
+        }
+        for n in &self.task_names {
+            write!(w, ",h_{n}")?;
+        }
+        writeln!(w, ",min_limit_margin,closure_residual")?;
+        for r in &self.rows {
+            write!(w, "{},{:e}", r.t, r.pose_error)?;
+            for v in &r.x {
+                write!(w, ",{v}")?;
+            }
+            for v in &r.activations {
+                write!(w, ",{v}")?;
+            }
+            writeln!(w, ",{},{:e}", r.min_limit_margin, r.closure_residual)?;
+        }
+        Ok(())
+    }
+}
+
+/// Tracking and limit figures of one run.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct HandRunSummary {
+    /// Largest pose error over the run.
+    pub max_pose_error: f64,
+    /// Pose error at the end.
+    pub final_pose_error: f64,
+    /// Largest closed-chain residual (m, rad).
+    pub max_closure_residual: f64,
+    /// Whether every finger joint stayed within its limits throughout.
+    pub joint_limits_held: bool,
+    /// Smallest joint-limit margin over the run (rad).
+    pub min_limit_margin: f64,
+    /// Largest activation of any joint-limit task.
+    pub max_limit_activation: f64,
+    /// Integration steps.
+    pub steps: usize,
+}
+
+/// The serde summary of [`run_hand_scenario`]: the with-tasks figures at the top level, and
+/// both runs.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct HandScenarioSummary {
+    /// With tasks: largest pose error.
+    pub max_pose_error: f64,
+    /// With tasks: final pose error.
+    pub final_pose_error: f64,
+    /// With tasks: largest closure residual.
+    pub max_closure_residual: f64,
+    /// With tasks: whether the limits held.
+    pub joint_limits_held: bool,
+    /// With tasks: smallest limit margin (rad).
+    pub min_limit_margin: f64,
+    /// With the secondary tasks.
+    pub with_tasks: HandRunSummary,
+    /// Without them (primary task only).
+    pub without_tasks: HandRunSummary,
+    /// Largest difference of the pose error between the two runs.
+    pub max_pose_error_difference: f64,
+}
+
+/// Both runs and their summary.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct HandScenarioRun {
+    /// With the secondary tasks.
+    pub with_tasks: HandHistory,
+    /// Without them.
+    pub without_tasks: HandHistory,
+    /// Summary.
+    pub summary: HandScenarioSummary,
+}
+
+/// `ClikError` has no `hand-model` variant: the failure is reported as an invalid
+/// configuration (the scenario only calls FK on validated, finite configurations).
+fn hand_error(_: HandError) -> ClikError {
+    ClikError::InvalidParameter {
+        name: "hand model",
+        value: f64::NAN,
+        expected: "a configuration the hand-model accepts",
+    }
+}
+
+fn contact_error(e: ContactKinematicsError) -> ClikError {
+    match e {
+        ContactKinematicsError::OffSurface { distance, .. } => ClikError::ClosureFailed {
+            t: f64::NAN,
+            residual: distance,
+        },
+        _ => ClikError::InvalidParameter {
+            name: "contact kinematics (chart, closure or Euler singularity)",
+            value: f64::NAN,
+            expected: "a regular contact",
+        },
+    }
+}
+
+fn iso(r: &Matrix3, p: &Vector3) -> Isometry3 {
+    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
+    Isometry3::from_parts(Translation3::from(*p), q)
+}
+
+impl HandScenario {
+    /// Validates the parameters, loads the DEXMART-like hand and finds the initial grasp.
+    pub fn new(params: HandScenarioParams) -> Result<Self, ClikError> {
+        check_positive("dt", params.dt)?;
+        check_positive("gain", params.gain)?;
+        check_positive("segment_duration", params.segment_duration)?;
+        check_non_negative("pause", params.pause)?;
+        check_positive("joint_limit_activation", params.joint_limit_activation)?;
+        check_positive("joint_limit_full", params.joint_limit_full)?;
+        check_positive("joint_limit_gain", params.joint_limit_gain)?;
+        check_non_negative("manipulability_gain", params.manipulability_gain)?;
+        check_positive("manipulability_target", params.manipulability_target)?;
+        check_positive("closure_tolerance", params.closure_tolerance)?;
+        check_positive("manipulability_period", params.manipulability_period as f64)?;
+        params.damping.validate()?;
+        if params.joint_limit_full >= params.joint_limit_activation {
+            return Err(ClikError::InvalidParameter {
+                name: "joint_limit_full",
+                value: params.joint_limit_full,
+                expected: "< joint_limit_activation",
+            });
+        }
+        if !(3..=4).contains(&params.fingers.len()) {
+            return Err(ClikError::InvalidParameter {
+                name: "fingers (count)",
+                value: params.fingers.len() as f64,
+                expected: "3 or 4 grasping fingers",
+            });
+        }
+        for v in params.object_position.iter().chain(&params.translation) {
+            if !v.is_finite() {
+                return Err(ClikError::NonFinite {
+                    what: "object position or translation",
+                });
+            }
+        }
+        let mut motion = vec![(
+            Motion::Translate(Vector3::from(params.translation)),
+            params.segment_duration,
+        )];
+        for r in &params.rotations {
+            let a = Vector3::from(r.axis);
+            if !(a.iter().all(|v| v.is_finite()) && r.angle.is_finite()) {
+                return Err(ClikError::NonFinite {
+                    what: "rotation axis or angle",
+                });
+            }
+            let n = a.norm();
+            if n < 1e-12 {
+                return Err(ClikError::InvalidParameter {
+                    name: "rotation axis norm",
+                    value: n,
+                    expected: "non-zero",
+                });
+            }
+            motion.push((
+                Motion::Rotate(Unit::new_normalize(a), r.angle),
+                params.segment_duration,
+            ));
+        }
+        let chart = params.object.chart()?;
+        let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default())
+            .map_err(hand_error)?;
+        // Fingers: names, chains, columns.
+        let mut fingers = Vec::new();
+        let mut offset = 0;
+        let mut variable_names = Vec::new();
+        let mut joint_columns = Vec::new();
+        for (i, name) in params.fingers.iter().enumerate() {
+            let f = hand.finger_index(name).ok_or(ClikError::InvalidParameter {
+                name: "fingers (unknown finger name; index in the list)",
+                value: i as f64,
+                expected: "thumb, index, middle, ring or little",
+            })?;
+            if fingers.iter().any(|g: &GraspFinger| g.hand_index == f) {
+                return Err(ClikError::InvalidParameter {
+                    name: "fingers (duplicate; index in the list)",
+                    value: i as f64,
+                    expected: "distinct fingers",
+                });
+            }
+            let finger = hand.finger(f).map_err(hand_error)?;
+            let mut dofs = Vec::new();
+            for &j in &finger.joints {
+                let joint = &hand.joints()[j];
+                let dof = joint.dof.ok_or(ClikError::InvalidParameter {
+                    name: "hand joint without dof",
+                    value: j as f64,
+                    expected: "movable chain joints",
+                })?;
+                if joint.mimic.is_some() {
+                    return Err(ClikError::InvalidParameter {
+                        name: "coupled (mimic) finger joint",
+                        value: j as f64,
+                        expected: "independent joints (DEXMART_LIKE_URDF)",
+                    });
+                }
+                joint_columns.push((offset + dofs.len(), joint.limits.lower, joint.limits.upper));
+                variable_names.push(joint.name.clone());
+                dofs.push(dof);
+            }
+            for k in 1..=3 {
+                variable_names.push(format!("theta_{name}_{k}"));
+            }
+            let n_joints = dofs.len();
+            fingers.push(GraspFinger {
+                hand_index: f,
+                dofs,
+                offset,
+                n_joints,
+                xi: nalgebra::Vector2::zeros(),
+                point: Vector3::zeros(),
+                frame: Matrix3::identity(),
+                gauss: GaussFrame::new(&*chart, &nalgebra::Vector2::zeros())
+                    .map_err(contact_error)?,
+            });
+            offset += n_joints + 3;
+        }
+        let n_vars = offset;
+        // Initial grasp.
+        let centre = Vector3::from(params.object_position);
+        let pose0 = Isometry3::from_parts(Translation3::from(centre), UnitQuaternion::identity());
+        let mut q = hand.mid_configuration();
+        let mut kin = FingertipKinematics::new(&hand);
+        let margin = params.joint_limit_full;
+        let mut x0 = DVector::zeros(n_vars);
+        for g in fingers.iter_mut() {
+            let mut residual = f64::INFINITY;
+            for _ in 0..GRASP_ITERATIONS {
+                hand.fingertip_kinematics(&q, &mut kin)
+                    .map_err(hand_error)?;
+                let p = kin.tip_position(g.hand_index).coords - centre;
+                let (f, grad) = params.object.level(&p);
+                residual = f.abs();
+                if residual <= 1e-13 {
+                    break;
+                }
+                let j = kin.jacobian(g.hand_index);
+                let row: Vec<f64> = (0..g.n_joints)
+                    .map(|c| (0..3).map(|r| grad[r] * j[(r, c)]).sum())
+                    .collect();
+                let nn: f64 = row.iter().map(|v| v * v).sum();
+                if nn < 1e-24 {
+                    break;
+                }
+                let big = row.iter().map(|v| (v * f / nn).abs()).fold(0.0, f64::max);
+                let scale = if big > 0.2 { 0.2 / big } else { 1.0 };
+                for (c, &d) in g.dofs.iter().enumerate() {
+                    let l = hand.dof_joint(d).limits;
+                    let v = q[d] - scale * row[c] * f / nn;
+                    q[d] = v.clamp(l.lower + margin, l.upper - margin);
+                }
+            }
+            if residual > 1e-9 {
+                return Err(ClikError::InvalidParameter {
+                    name: "initial grasp: finger cannot reach the object (surface distance)",
+                    value: residual,
+                    expected: "an object within reach of every grasping finger",
+                });
+            }
+            let tip = hand.fingertip_pose(g.hand_index, &q).map_err(hand_error)?;
+            let (eta, _) = contact_closure(&*chart, &pose0, &tip, None, &ClosureParams::default())
+                .map_err(contact_error)?;
+            let gauss = GaussFrame::new(&*chart, &eta.xi).map_err(contact_error)?;
+            g.xi = eta.xi;
+            g.point = gauss.point.coords;
+            g.frame = gauss.rotation;
+            g.gauss = gauss;
+            for (k, &d) in g.dofs.iter().enumerate() {
+                x0[g.offset + k] = q[d];
+            }
+            for k in 0..3 {
+                x0[g.offset + g.n_joints + k] = eta.theta[k];
+            }
+        }
+        // Tasks.
+        let mut limits = Vec::new();
+        let mut task_names = Vec::new();
+        let (a, f, k0) = (
+            params.joint_limit_activation,
+            params.joint_limit_full,
+            params.joint_limit_gain,
+        );
+        for &(col, lo, up) in &joint_columns {
+            let name = &variable_names[col];
+            if up.is_finite() {
+                limits.push(JointLimitTask {
+                    name: format!("upper_{name}"),
+                    index: col,
+                    threshold: Threshold {
+                        side: BoundSide::Upper,
+                        bound: up,
+                        activate: up - a,
+                        full: up - f,
+                        gain: k0,
+                    },
+                });
+            }
+            if lo.is_finite() {
+                limits.push(JointLimitTask {
+                    name: format!("lower_{name}"),
+                    index: col,
+                    threshold: Threshold {
+                        side: BoundSide::Lower,
+                        bound: lo,
+                        activate: lo + a,
+                        full: lo + f,
+                        gain: k0,
+                    },
+                });
+            }
+        }
+        for l in &limits {
+            l.threshold.validate()?;
+            task_names.push(l.name.clone());
+        }
+        let mut scenario = Self {
+            params,
+            hand,
+            chart,
+            fingers,
+            n_vars,
+            base_q: q,
+            x0,
+            limits,
+            joint_columns,
+            manipulability: None,
+            variable_names,
+            task_names,
+            motion,
+        };
+        if scenario.params.manipulability_gain > 0.0 {
+            let raw = scenario.manipulability_measure();
+            let w0 = raw(&scenario.x0)?;
+            if w0 <= 1e-18 {
+                return Err(ClikError::Singular {
+                    what: "initial finger position Jacobians (manipulability)",
+                    sigma_min: w0,
+                    tolerance: 1e-18,
+                });
+            }
+            let measure: Measure = Box::new(move |x| Ok(raw(x)? / w0));
+            scenario.manipulability = Some(ManipulabilityTask {
+                name: "manipulability".into(),
+                measure,
+                target: scenario.params.manipulability_target,
+                gain: scenario.params.manipulability_gain,
+                fd_step: 1e-6,
+            });
+            scenario.task_names.push("manipulability".into());
+        }
+        Ok(scenario)
+    }
+
+    /// `x ↦ Σ_i √det(J_P,i J_P,iᵀ)` (m³) over the grasping fingers.
+    fn manipulability_measure(&self) -> impl Fn(&DVector<f64>) -> Result<f64, ClikError> + 'static {
+        let hand = self.hand.clone();
+        let fingers: Vec<(usize, usize, Vec<usize>)> = self
+            .fingers
+            .iter()
+            .map(|g| (g.hand_index, g.offset, g.dofs.clone()))
+            .collect();
+        let ws = RefCell::new((FingertipKinematics::new(&hand), self.base_q.clone()));
+        move |x: &DVector<f64>| {
+            let mut guard = ws.borrow_mut();
+            let (kin, q) = &mut *guard;
+            for (_, off, dofs) in &fingers {
+                for (k, &d) in dofs.iter().enumerate() {
+                    q[d] = x[off + k];
+                }
+            }
+            hand.fingertip_kinematics(q, kin).map_err(hand_error)?;
+            let mut w = 0.0;
+            for (f, _, dofs) in &fingers {
+                let j = kin.jacobian(*f);
+                let mut jp = Matrix3x4::zeros();
+                for c in 0..dofs.len().min(4) {
+                    for r in 0..3 {
+                        jp[(r, c)] = j[(r, c)];
+                    }
+                }
+                let det = (jp * jp.transpose()).determinant();
+                w += det.max(0.0).sqrt();
+            }
+            Ok(w)
+        }
+    }
+
+    /// Number of variables `Σ (n_i + 3)`.
+    pub fn n_variables(&self) -> usize {
+        self.n_vars
+    }
+
+    /// Rows of the stacked Jacobian (`6 n_f`).
+    pub fn n_rows(&self) -> usize {
+        6 * self.fingers.len()
+    }
+
+    /// Variable names (`x` order): joint names, then `theta_<finger>_<k>` per finger block.
+    pub fn variable_names(&self) -> &[String] {
+        &self.variable_names
+    }
+
+    /// Task names in priority order.
+    pub fn task_names(&self) -> &[String] {
+        &self.task_names
+    }
+
+    /// The initial configuration (the grasp found by [`HandScenario::new`]).
+    pub fn initial_configuration(&self) -> &DVector<f64> {
+        &self.x0
+    }
+
+    /// The fixed chart coordinates ξ_i of each contact.
+    pub fn contact_coordinates(&self) -> Vec<[f64; 2]> {
+        self.fingers.iter().map(|g| [g.xi[0], g.xi[1]]).collect()
+    }
+
+    /// `(x index, lower, upper)` of every finger joint (rad).
+    pub fn joint_columns(&self) -> &[(usize, f64, f64)] {
+        &self.joint_columns
+    }
+
+    /// Total duration of the motion (s).
+    pub fn duration(&self) -> f64 {
+        self.motion.iter().map(|(_, d)| d + self.params.pause).sum()
+    }
+
+    /// Number of integration steps of the whole motion.
+    pub fn steps(&self) -> usize {
+        (self.duration() / self.params.dt).round() as usize
+    }
+
+    /// The desired object pose and twist `[ȯ; ω]` at `t` (palm frame).
+    pub fn desired(&self, t: f64) -> (Isometry3, Vector6) {
+        let mut p = Vector3::from(self.params.object_position);
+        let mut r = UnitQuaternion::identity();
+        let mut v = Vector6::zeros();
+        let mut t0 = 0.0;
+        for (m, d) in &self.motion {
+            t0 += self.params.pause;
+            let (s, sd, _) = QuinticTimeLaw { duration: *d }.sample(t - t0);
+            match m {
+                Motion::Translate(dp) => {
+                    p += dp * s;
+                    v.fixed_rows_mut::<3>(0).axpy(sd, dp, 1.0);
+                }
+                Motion::Rotate(axis, angle) => {
+                    r = UnitQuaternion::from_axis_angle(axis, angle * s) * r;
+                    v.fixed_rows_mut::<3>(3)
+                        .axpy(sd * angle, &axis.into_inner(), 1.0);
+                }
+            }
+            t0 += d;
+        }
+        (Isometry3::from_parts(Translation3::from(p), r), v)
+    }
+
+    /// A fresh workspace.
+    pub fn workspace(&self) -> HandStepWorkspace {
+        let nf = self.fingers.len();
+        HandStepWorkspace {
+            kin: FingertipKinematics::new(&self.hand),
+            q_full: self.base_q.clone(),
+            ext: self
+                .fingers
+                .iter()
+                .map(|g| {
+                    ExtendedFingerJacobian::new(
+                        g.n_joints,
+                        ContactModel::HardFinger { friction: 1.0 },
+                    )
+                })
+                .collect(),
+            jac: DMatrix::zeros(6 * nf, self.n_vars),
+            rhs: DVector::zeros(6 * nf),
+            xdot: DVector::zeros(self.n_vars),
+            est: vec![Isometry3::identity(); nf],
+            offsets: vec![Vector3::zeros(); nf],
+            targets: vec![Isometry3::identity(); nf],
+            priority: PriorityWorkspace::new(),
+            tasks: (0..self.task_names.len())
+                .map(|_| TaskOutput::zeros(1, self.n_vars))
+                .collect(),
+            newton: RightInverse::new(6 * nf, self.n_vars),
+            manipulability_age: None,
+        }
+    }
+
+    /// FK of the grasping fingers at `x`; fills the object pose seen by each finger, the
+    /// contact offsets `r_i = p_f − o_o`, and (if `with_jacobian`) the stacked `J̃`.
+    fn evaluate(
+        &self,
+        x: &DVector<f64>,
+        ws: &mut HandStepWorkspace,
+        with_jacobian: bool,
+    ) -> Result<(), ClikError> {
+        if x.len() != self.n_vars {
+            return Err(ClikError::DimensionMismatch {
+                what: "hand scenario state",
+                expected: self.n_vars,
+                got: x.len(),
+            });
+        }
+        for g in &self.fingers {
+            for (k, &d) in g.dofs.iter().enumerate() {
+                ws.q_full[d] = x[g.offset + k];
+            }
+        }
+        self.hand
+            .fingertip_kinematics(&ws.q_full, &mut ws.kin)
+            .map_err(hand_error)?;
+        if with_jacobian {
+            ws.jac.fill(0.0);
+        }
+        for (i, g) in self.fingers.iter().enumerate() {
+            let theta = Vector3::new(
+                x[g.offset + g.n_joints],
+                x[g.offset + g.n_joints + 1],
+                x[g.offset + g.n_joints + 2],
+            );
+            let r_f = *ws.kin.tip_rotation(g.hand_index);
+            let p_f = ws.kin.tip_position(g.hand_index).coords;
+            let r_c = r_f * xyz_euler_rotation(&theta);
+            let r_o = r_c * g.frame.transpose();
+            let r = r_o * g.point;
+            ws.offsets[i] = r;
+            ws.est[i] = iso(&r_o, &(p_f - r));
+            if with_jacobian {
+                let contact = ContactJacobians::new(&ws.est[i], &g.gauss, &r_f, &theta)
+                    .map_err(contact_error)?;
+                ws.ext[i]
+                    .update(ws.kin.jacobian(g.hand_index), &contact)
+                    .map_err(contact_error)?;
+                let m = ws.ext[i].matrix();
+                ws.jac
+                    .view_mut((6 * i, g.offset), (6, g.n_joints + 3))
+                    .copy_from(m);
+            }
+        }
+        Ok(())
+    }
+
+    /// The object pose seen through each finger's extended chain at `x`.
+    pub fn object_poses(&self, x: &DVector<f64>) -> Result<Vec<Isometry3>, ClikError> {
+        let mut ws = self.workspace();
+        self.evaluate(x, &mut ws, false)?;
+        Ok(ws.est)
+    }
+
+    /// The stacked `J̃` (`6 n_f × n`) and the block-diagonal `Gᵀ` (`6 n_f × 6 n_f`) at `x`:
+    /// `J̃ ẋ = Gᵀ [v_o,1; …; v_o,n_f]` with `v_o,i` the twist of the object pose seen by finger
+    /// `i` (eq. (4.9)).
+    pub fn stacked_jacobian(
+        &self,
+        x: &DVector<f64>,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), ClikError> {
+        let mut ws = self.workspace();
+        self.evaluate(x, &mut ws, true)?;
+        let nf = self.fingers.len();
+        let mut g = DMatrix::zeros(6 * nf, 6 * nf);
+        for i in 0..nf {
+            let gi = contact_kinematics::grasp_matrix(&ws.offsets[i]).transpose();
+            g.view_mut((6 * i, 6 * i), (6, 6)).copy_from(&gi);
+        }
+        Ok((ws.jac, g))
+    }
+
+    /// Writes `G_iᵀ u` (`[u_lin + u_ang × r; u_ang]`) into `rhs` rows `6i..6i+6`.
+    fn grasp_transpose_into(rhs: &mut DVector<f64>, i: usize, r: &Vector3, u: &Vector6) {
+        let lin = u.fixed_rows::<3>(0) + u.fixed_rows::<3>(3).cross(r);
+        for k in 0..3 {
+            rhs[6 * i + k] = lin[k];
+            rhs[6 * i + 3 + k] = u[3 + k];
+        }
+    }
+
+    /// One CLIK step at `t` (eq. (4.10), plus eq. (4.13) when `with_tasks`), Euler
+    /// integration over `dt` and re-closure. Reports the state *before* the step.
+    pub fn step(
+        &self,
+        x: &mut DVector<f64>,
+        t: f64,
+        with_tasks: bool,
+        ws: &mut HandStepWorkspace,
+    ) -> Result<HandStepReport, ClikError> {
+        let dt = self.params.dt;
+        let k = self.params.gain;
+        let (xd, vd) = self.desired(t);
+        self.evaluate(x, ws, true)?;
+        let mut report = HandStepReport {
+            activations: vec![0.0; self.task_names.len()],
+            ..HandStepReport::default()
+        };
+        for i in 0..self.fingers.len() {
+            let e = pose_error(&xd, &ws.est[i]);
+            report.pose_error = report.pose_error.max(e.norm());
+            let u = vd + e * k;
+            Self::grasp_transpose_into(&mut ws.rhs, i, &ws.offsets[i], &u);
+            let dp = u.fixed_rows::<3>(0) * dt;
+            let dr = UnitQuaternion::from_scaled_axis(u.fixed_rows::<3>(3) * dt);
+            let p = ws.est[i].translation.vector + dp;
+            ws.targets[i] = Isometry3::from_parts(Translation3::from(p), dr * ws.est[i].rotation);
+        }
+        if with_tasks {
+            let mut active: Vec<usize> = Vec::new();
+            let cap = self.n_vars + 1 - self.n_rows().min(self.n_vars);
+            for (j, task) in self.limits.iter().enumerate() {
+                if active.len() >= cap {
+                    break;
+                }
+                task.evaluate(x, &mut ws.tasks[j])?;
+                if ws.tasks[j].activation > 0.0 {
+                    active.push(j);
+                }
+            }
+            if let Some(m) = &self.manipulability {
+                let j = self.limits.len();
+                if active.len() < cap {
+                    match ws.manipulability_age {
+                        Some(a) if a + 1 < self.params.manipulability_period => {
+                            ws.manipulability_age = Some(a + 1);
+                        }
+                        _ => {
+                            m.evaluate(x, &mut ws.tasks[j])?;
+                            ws.manipulability_age = Some(0);
+                        }
+                    }
+                    active.push(j);
+                }
+            }
+            let refs: Vec<&TaskOutput> = active.iter().map(|&j| &ws.tasks[j]).collect();
+            let info = augmented_projection(
+                &ws.jac,
+                &ws.rhs,
+                &refs,
+                None,
+                &self.params.damping,
+                &mut ws.priority,
+                &mut ws.xdot,
+            )?;
+            for (a, &j) in active.iter().enumerate() {
+                report.activations[j] = info.activations[a];
+            }
+        } else {
+            augmented_projection(
+                &ws.jac,
+                &ws.rhs,
+                &[],
+                None,
+                &self.params.damping,
+                &mut ws.priority,
+                &mut ws.xdot,
+            )?;
+        }
+        x.axpy(dt, &ws.xdot, 1.0);
+        // Re-closure: chord-Newton on est_i(x) = target_i with the step's factorisation
+        // (a fresh one if it stalls), as in scenario 1.
+        let mut residual = f64::INFINITY;
+        let mut fresh = false;
+        for it in 0..12 {
+            self.evaluate(x, ws, false)?;
+            let mut rn: f64 = 0.0;
+            for i in 0..self.fingers.len() {
+                let dp = ws.targets[i].translation.vector - ws.est[i].translation.vector;
+                let dr = (ws.targets[i].rotation * ws.est[i].rotation.inverse()).scaled_axis();
+                let r = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
+                rn = rn.max(r.amax());
+                Self::grasp_transpose_into(&mut ws.rhs, i, &ws.offsets[i], &r);
+            }
+            report.closure_iterations = it;
+            if rn <= self.params.closure_tolerance {
+                residual = rn;
+                break;
+            }
+            let stalled = rn > 0.1 * residual;
+            residual = rn;
+            let inv = match ws.priority.primary_inverse_mut() {
+                Some(inv) if !fresh && !stalled => inv,
+                _ => {
+                    self.evaluate(x, ws, true)?;
+                    ws.newton.factor(&ws.jac, None, &Damping::none())?;
+                    fresh = true;
+                    &mut ws.newton
+                }
+            };
+            inv.solve_into(&ws.rhs, &mut ws.xdot)?;
+            *x += &ws.xdot;
+        }
+        if residual.is_nan() || residual > 1e3 * self.params.closure_tolerance {
+            return Err(ClikError::ClosureFailed { t, residual });
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(ClikError::NonFinite { what: "state" });
+        }
+        Ok(report)
+    }
+
+    /// Smallest distance of a finger joint of `x` to its nearest limit (rad, < 0 if outside).
+    pub fn min_limit_margin(&self, x: &DVector<f64>) -> f64 {
+        self.joint_columns
+            .iter()
+            .map(|&(c, lo, up)| (x[c] - lo).min(up - x[c]))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Largest `‖closure_residual‖∞` (contact-kinematics) of every finger with respect to the
+    /// object pose seen by the first finger, at the fixed `ξ_i`.
+    pub fn closure_residual(&self, x: &DVector<f64>) -> Result<f64, ClikError> {
+        let mut ws = self.workspace();
+        self.evaluate(x, &mut ws, false)?;
+        let object = ws.est[0];
+        let mut worst: f64 = 0.0;
+        for g in &self.fingers {
+            let tip = ws.kin.tip_pose(g.hand_index);
+            let theta = Vector3::new(
+                x[g.offset + g.n_joints],
+                x[g.offset + g.n_joints + 1],
+                x[g.offset + g.n_joints + 2],
+            );
+            let r = closure_residual(
+                &*self.chart,
+                &object,
+                &tip,
+                &ContactVariables { xi: g.xi, theta },
+            )
+            .map_err(contact_error)?;
+            worst = worst.max(r.amax());
+        }
+        Ok(worst)
+    }
+
+    fn observe(
+        &self,
+        x: &DVector<f64>,
+        t: f64,
+        report: &HandStepReport,
+    ) -> Result<HandHistoryRow, ClikError> {
+        Ok(HandHistoryRow {
+            t,
+            pose_error: report.pose_error,
+            x: x.iter().copied().collect(),
+            activations: report.activations.clone(),
+            min_limit_margin: self.min_limit_margin(x),
+            closure_residual: self.closure_residual(x)?,
+        })
+    }
+
+    /// Runs the whole motion from the initial grasp.
+    pub fn run(&self, with_tasks: bool) -> Result<HandHistory, ClikError> {
+        let mut x = self.x0.clone();
+        let mut ws = self.workspace();
+        let n = self.steps();
+        let mut rows = Vec::with_capacity(n + 1);
+        for k in 0..n {
+            let t = k as f64 * self.params.dt;
+            let before = x.clone();
+            let rep = self.step(&mut x, t, with_tasks, &mut ws)?;
+            rows.push(self.observe(&before, t, &rep)?);
+        }
+        let t = n as f64 * self.params.dt;
+        let (xd, _) = self.desired(t);
+        let est = self.object_poses(&x)?;
+        let pose_error = est
+            .iter()
+            .map(|e| pose_error(&xd, e).norm())
+            .fold(0.0, f64::max);
+        let last = rows
+            .last()
+            .map_or(vec![0.0; self.task_names.len()], |r: &HandHistoryRow| {
+                r.activations.clone()
+            });
+        rows.push(self.observe(
+            &x,
+            t,
+            &HandStepReport {
+                pose_error,
+                activations: last,
+                closure_iterations: 0,
+            },
+        )?);
+        Ok(HandHistory {
+            variable_names: self.variable_names.clone(),
+            task_names: self.task_names.clone(),
+            rows,
+        })
+    }
+}
+
+/// Summarises one history (`n_limit_tasks`: the first task columns that are joint limits).
+pub fn summarize_hand(history: &HandHistory, n_limit_tasks: usize) -> HandRunSummary {
+    let mut s = HandRunSummary {
+        min_limit_margin: f64::INFINITY,
+        steps: history.rows.len().saturating_sub(1),
+        joint_limits_held: true,
+        ..HandRunSummary::default()
+    };
+    for r in &history.rows {
+        s.max_pose_error = s.max_pose_error.max(r.pose_error);
+        s.max_closure_residual = s.max_closure_residual.max(r.closure_residual);
+        s.min_limit_margin = s.min_limit_margin.min(r.min_limit_margin);
+        for &h in r.activations.iter().take(n_limit_tasks) {
+            s.max_limit_activation = s.max_limit_activation.max(h);
+        }
+    }
+    s.joint_limits_held = s.min_limit_margin >= 0.0;
+    if let Some(r) = history.rows.last() {
+        s.final_pose_error = r.pose_error;
+    }
+    s
+}
+
+/// Runs scenario 2 with and without the secondary tasks and summarises both.
+pub fn run_hand_scenario(params: &HandScenarioParams) -> Result<HandScenarioRun, ClikError> {
+    let sc = HandScenario::new(params.clone())?;
+    let with_tasks = sc.run(true)?;
+    let without_tasks = sc.run(false)?;
+    let n_limits = sc.limits.len();
+    let w = summarize_hand(&with_tasks, n_limits);
+    let wo = summarize_hand(&without_tasks, n_limits);
+    let max_pose_error_difference = with_tasks
+        .rows
+        .iter()
+        .zip(&without_tasks.rows)
+        .map(|(a, b)| (a.pose_error - b.pose_error).abs())
+        .fold(0.0, f64::max);
+    Ok(HandScenarioRun {
+        summary: HandScenarioSummary {
+            max_pose_error: w.max_pose_error,
+            final_pose_error: w.final_pose_error,
+            max_closure_residual: w.max_closure_residual,
+            joint_limits_held: w.joint_limits_held,
+            min_limit_margin: w.min_limit_margin,
+            with_tasks: w,
+            without_tasks: wo,
+            max_pose_error_difference,
+        },
+        with_tasks,
+        without_tasks,
+    })
+}
