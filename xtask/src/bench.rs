@@ -71,8 +71,14 @@ mod tests {
 
     #[test]
     fn parses_quick_and_rejects_anything_else() {
-        assert_eq!(BenchArgs::parse::<&str>(&[]).unwrap(), BenchArgs { quick: false });
-        assert_eq!(BenchArgs::parse(&["--quick"]).unwrap(), BenchArgs { quick: true });
+        assert_eq!(
+            BenchArgs::parse::<&str>(&[]).unwrap(),
+            BenchArgs { quick: false }
+        );
+        assert_eq!(
+            BenchArgs::parse(&["--quick"]).unwrap(),
+            BenchArgs { quick: true }
+        );
         assert!(BenchArgs::parse(&["--full"]).is_err());
     }
 
@@ -81,12 +87,24 @@ mod tests {
         let root = Path::new("/some/root");
         let cmd = bench_command(root, &BenchArgs { quick: true });
         assert_eq!(cmd.get_current_dir(), Some(root));
-        let args: Vec<_> = cmd.get_args().map(|a| a.to_string_lossy().into_owned()).collect();
+        let args: Vec<_> = cmd
+            .get_args()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect();
         assert_eq!(
             args,
             [
-                "run", "--release", "-p", "grasp-pipeline", "--bin", "grasp", "--", "bench",
-                "--out", "docs", "--quick"
+                "run",
+                "--release",
+                "-p",
+                "grasp-pipeline",
+                "--bin",
+                "grasp",
+                "--",
+                "bench",
+                "--out",
+                "docs",
+                "--quick"
             ]
         );
         let plain = bench_command(root, &BenchArgs::default());

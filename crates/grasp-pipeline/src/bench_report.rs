@@ -22,7 +22,8 @@
 //!   search for Q3) in the same run, the median of 3 repetitions per stage, beside the
 //!   thesis' 1.5 s (whole grasp) and 80 ms (reconstruction) and the design.md §5 targets.
 //! - **Chapter 4**: the planar bimanual case study (Sec. 4.5) with and without the secondary
-//!   tasks: the summary numbers and the plots of Figs. 4.5–4.7.
+//!   tasks: the summary numbers and the plots of Figs. 4.5–4.7; outside quick mode also the
+//!   hand scenarios (sphere, ellipsoid) with their tracking and limit figures.
 //!
 //! A failing object or search becomes a line of the report (with its error), not a failed
 //! report; only I/O errors and the Chapter 4 scenario abort it.
@@ -38,6 +39,7 @@ use grasp_quality::{MirtichCannyParams, evaluate_mirtich_canny};
 use hand_model::{Hand, HandOptions};
 use vision::TriangleMesh;
 
+use clik::scenario::hand_object::{HandScenarioParams, run_hand_scenario};
 use clik::scenario::planar_bimanual::{PlanarBimanualParams, RunSummary, run_planar_bimanual};
 
 use crate::error::PipelineError;
@@ -614,6 +616,42 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     for f in &figures {
         if let Some(name) = f.file_name().and_then(|n| n.to_str()) {
             let _ = writeln!(md, "![{name}](bench/{name})");
+        }
+    }
+    if !opts.quick {
+        md.push_str(
+            "\n**Scenario 2** (beyond the thesis): the DEXMART-like hand translating and rotating \
+             a sphere (3 fingers) and an ellipsoid (4 fingers), joint-limit and manipulability \
+             tasks (`grasp manipulate --scenario hand-sphere|hand-ellipsoid`).\n\n\
+             | scenario | run | max pose error | final pose error | limits held | min limit margin \
+             (rad) | ms per run |\n|---|---|---|---|---|---|---|\n",
+        );
+        for (name, params) in [
+            ("hand-sphere", HandScenarioParams::sphere(3)),
+            ("hand-ellipsoid", HandScenarioParams::ellipsoid(4)),
+        ] {
+            let t = Instant::now();
+            match run_hand_scenario(&params) {
+                Ok(run) => {
+                    let ms = 0.5 * t.elapsed().as_secs_f64() * 1e3;
+                    for (label, r) in [
+                        ("with tasks", &run.summary.with_tasks),
+                        ("without tasks", &run.summary.without_tasks),
+                    ] {
+                        let _ = writeln!(
+                            md,
+                            "| {name} | {label} | {:.3e} | {:.3e} | {} | {:.4} | {ms:.0} |",
+                            r.max_pose_error,
+                            r.final_pose_error,
+                            if r.joint_limits_held { "yes" } else { "no" },
+                            r.min_limit_margin
+                        );
+                    }
+                }
+                Err(e) => {
+                    let _ = writeln!(md, "| {name} | failed: {e} | | | | | |");
+                }
+            }
         }
     }
     let _ = writeln!(

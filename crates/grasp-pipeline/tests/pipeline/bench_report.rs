@@ -3,7 +3,9 @@
 
 use std::path::Path;
 
-use grasp_pipeline::{BenchOptions, ManipulationScenario, bench_report, run_manipulation};
+use grasp_pipeline::{
+    BenchOptions, ManipulationScenario, ManipulationSummary, bench_report, run_manipulation,
+};
 
 fn png_size(path: &Path) -> (u32, u32) {
     let img = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -86,7 +88,10 @@ fn planar_bimanual_writes_histories_summary_and_plots() {
         let header = text.lines().next().unwrap();
         assert!(header.starts_with("t,pose_error,q_a1"), "{header}");
         assert!(header.contains(",q3,tip_1_3_distance,"), "{header}");
-        assert_eq!(text.lines().count(), report.summary.with_tasks.steps + 2);
+        let ManipulationSummary::PlanarBimanual(summary) = &report.summary else {
+            panic!("scenario 1 has the planar summary");
+        };
+        assert_eq!(text.lines().count(), summary.with_tasks.steps + 2);
     }
     for fig in [
         "pose_error.png",
