@@ -18,7 +18,7 @@
 //!   of the DEXMART-like hand sit side by side (0.1 mm apart at mid-range) and the thumb's
 //!   base overlaps the palm box, so link-level distances would keep the barrier always on.
 //!
-//! Each distance feeds a hyperbolic barrier `g (1/d − 1/d₀)` for `d < d₀` (zero beyond
+//! Each distance feeds grasp-quality's hyperbolic barrier `g (1/d − 1/d₀)` for `d < d₀` (zero beyond
 //! `d₀`, growing as `d → 0`), saturated at [`HandReachParams::unreachable_magnitude`];
 //! unreachable points get that magnitude for every term so the field pushes away from them,
 //! and the planner never moves a finger there. A collision (`d_c ≤ 0`) is reported as an
@@ -27,6 +27,7 @@
 
 use grasp_core::parry_bridge::{parry, to_parry_pose};
 use grasp_core::{Isometry3, Matrix3, Point3, Unit, Vector3};
+use grasp_quality::hyperbolic_barrier;
 use hand_model::{FingertipKinematics, Hand, IkParams, IkWorkspace};
 
 use crate::error::PlannerError;
@@ -130,18 +131,6 @@ impl HandReachParams {
             });
         }
         Ok(())
-    }
-}
-
-/// The hyperbolic barrier `gain (1/d − 1/d₀)` for `0 < d < d₀`, 0 for `d ≥ d₀`, +∞ for
-/// `d ≤ 0` (thesis Sec. 3.4.2: zero far from the limit, growing hyperbolically near it).
-pub fn hyperbolic(distance: f64, activation: f64, gain: f64) -> f64 {
-    if distance >= activation {
-        0.0
-    } else if distance <= 0.0 {
-        f64::INFINITY
-    } else {
-        gain * (1.0 / distance - 1.0 / activation)
     }
 }
 
@@ -316,29 +305,22 @@ impl<'h> HandReach<'h> {
         let jjt: Matrix3 = jp * jp.transpose();
         let d_s = jjt.symmetric_eigenvalues().min().max(0.0).sqrt();
         let d_c = self.collision_distance(k, f)?;
-        // In contact or interpenetrating: infinite (the global planner rejects it), else the
-        // hyperbola.
-        let collision = hyperbolic(d_c, p.collision_activation, p.collision_gain);
-        if !collision.is_finite() {
-            return Ok(ReachCandidate {
-                reachable: true,
-                residual: info.residual,
-                joint_limit: hyperbolic(d_j, p.joint_limit_activation, p.joint_limit_gain)
-                    .min(p.unreachable_magnitude),
-                singularity: hyperbolic(d_s, p.singularity_activation, p.singularity_gain)
-                    .min(p.unreachable_magnitude),
-                collision,
-                finger_q,
-            });
-        }
+        // Saturated at the cap; a collision (d_c <= 0) stays infinite so the global planner
+        // rejects it.
+        let cap = p.unreachable_magnitude;
+        let collision = hyperbolic_barrier(d_c, p.collision_activation, p.collision_gain);
         Ok(ReachCandidate {
             reachable: true,
             residual: info.residual,
-            joint_limit: hyperbolic(d_j, p.joint_limit_activation, p.joint_limit_gain)
-                .min(p.unreachable_magnitude),
-            singularity: hyperbolic(d_s, p.singularity_activation, p.singularity_gain)
-                .min(p.unreachable_magnitude),
-            collision: collision.min(p.unreachable_magnitude),
+            joint_limit: hyperbolic_barrier(d_j, p.joint_limit_activation, p.joint_limit_gain)
+                .min(cap),
+            singularity: hyperbolic_barrier(d_s, p.singularity_activation, p.singularity_gain)
+                .min(cap),
+            collision: if collision.is_finite() {
+                collision.min(cap)
+            } else {
+                collision
+            },
             finger_q,
         })
     }

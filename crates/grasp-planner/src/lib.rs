@@ -36,9 +36,7 @@ pub use global_planner::{
     GlobalGrasp, GlobalPlannerParams, GlobalSearchInfo, PlaneFamily, global_search,
     hemisphere_directions, planar_candidates,
 };
-pub use hand_reach::{
-    HandReach, HandReachParams, ReachCandidate, hyperbolic, tip_radius, touching_point,
-};
+pub use hand_reach::{HandReach, HandReachParams, ReachCandidate, tip_radius, touching_point};
 pub use local_planner::{
     LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, SnapshotInfo, SnapshotStop,
     TargetVisit, plane_basis,
