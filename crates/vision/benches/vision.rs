@@ -63,6 +63,9 @@ fn bench(c: &mut Criterion) {
             black_box(triangulate_rays(&rays).unwrap())
         })
     });
+    c.bench_function("hull_build_13_views_640x480", |b| {
+        b.iter(|| black_box(SilhouetteHull::new(&cameras, black_box(&sils)).unwrap()))
+    });
     let hull = SilhouetteHull::new(&cameras, &sils).unwrap();
     let points: Vec<Point3> = (0..1500)
         .map(|i| {

@@ -32,12 +32,14 @@
 //! assert!(!hull.contains(&Point3::new(0.0, 0.0, 0.12)));
 //! ```
 
+mod binary_morphology;
 mod camera_model;
 mod detection;
 mod error;
 mod image_source;
 mod mesh;
 mod renderer;
+mod run_components;
 mod silhouette;
 mod silhouette_hull;
 mod stations;

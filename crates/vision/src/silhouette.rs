@@ -5,18 +5,19 @@
 //! 2. **Polarity**: the object is the class that occupies less of the image border (the
 //!    thesis assumes the object is distinguishable from the background, not that it is
 //!    brighter), so dark objects on bright tables work too.
-//! 3. **Opening** then **closing** (imageproc morphology, L∞ disks) against noise, shadow
-//!    edges and poor lighting.
-//! 4. The **largest 8-connected component** (flood fill) is the object; small holes in it (specular
+//! 3. **Opening** then **closing** (L∞ disks; imageproc's result by separable passes,
+//!    `binary_morphology`) against noise, shadow edges and poor lighting.
+//! 4. The **largest 8-connected component** (run-length labelling, `run_components`) is
+//!    the object; small holes in it (specular
 //!    spots, labels: below `max_hole_fraction` of its area) are filled, larger ones — the
 //!    background seen through a handle or between limbs — are kept.
 //! 5. The **bounding box** is the smallest pixel rectangle holding the silhouette.
 
-use image::{GrayImage, Luma};
-use imageproc::distance_transform::Norm;
-use imageproc::region_labelling::{Connectivity, connected_components};
+use image::GrayImage;
 
+use crate::binary_morphology;
 use crate::error::VisionError;
+use crate::run_components::{self, Adjacency, Run};
 
 /// Parameters of [`extract_silhouette`]; `Default` gives the documented values.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -122,13 +123,13 @@ pub fn extract_silhouette(
         return Err(VisionError::EmptyImage { view });
     }
     let raw = image.as_raw();
-    let (lo, hi) = raw
-        .iter()
-        .fold((u8::MAX, 0u8), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    let hist = histogram(raw);
+    let lo = hist.iter().position(|&n| n > 0).unwrap_or(0);
+    let hi = hist.iter().rposition(|&n| n > 0).unwrap_or(0);
     if lo == hi {
         return Err(VisionError::NoObject { view });
     }
-    let t = imageproc::contrast::otsu_level(image);
+    let t = otsu_level(&hist);
     let (wu, hu) = (w as usize, h as usize);
     // Polarity: the object is the class holding the smaller share of the border.
     let mut border_bright = 0usize;
@@ -148,26 +149,22 @@ pub fn extract_silhouette(
     } else {
         Polarity::Dark
     };
-    let mut fg_lut = [false; 256];
-    for (v, f) in fg_lut.iter_mut().enumerate() {
-        *f = match polarity {
-            Polarity::Bright => v as u8 > t,
-            Polarity::Dark => v as u8 <= t,
-        };
-    }
-    let is_fg = |p: u8| fg_lut[p as usize];
+    let dark = polarity == Polarity::Dark;
+    // Foreground byte (1/0) of a pixel: branch-free, so the full-image pass vectorises.
+    let fg = |p: u8| u8::from(p > t) ^ u8::from(dark);
     // Region of interest: rows and columns holding at least 3 foreground pixels (isolated
     // noise specks do not, and the opening would remove anything thinner anyway), grown by a
     // margin that covers the morphology. Everything after runs inside it.
     let mut rows = vec![0u32; hu];
     let mut cols = vec![0u32; wu];
-    for y in 0..hu {
-        for (x, &p) in raw[y * wu..(y + 1) * wu].iter().enumerate() {
-            if is_fg(p) {
-                rows[y] += 1;
-                cols[x] += 1;
-            }
+    for (row_count, row) in rows.iter_mut().zip(raw.chunks_exact(wu)) {
+        let mut n = 0u32;
+        for (c, &p) in cols.iter_mut().zip(row) {
+            let f = u32::from(fg(p));
+            *c += f;
+            n += f;
         }
+        *row_count = n;
     }
     let span = |c: &[u32]| {
         Some((
@@ -182,116 +179,87 @@ pub fn extract_silhouette(
     let (x0, y0) = (rx0.saturating_sub(margin), ry0.saturating_sub(margin));
     let (x1, y1) = ((rx1 + margin).min(wu - 1), (ry1 + margin).min(hu - 1));
     let (rw, rh) = (x1 - x0 + 1, y1 - y0 + 1);
-    let mut roi = GrayImage::new(rw as u32, rh as u32);
-    for (ry, row) in roi.as_mut().chunks_exact_mut(rw).enumerate() {
+    let mut roi = vec![0u8; rw * rh];
+    for (ry, row) in roi.chunks_exact_mut(rw).enumerate() {
         let src = &raw[(y0 + ry) * wu + x0..(y0 + ry) * wu + x0 + rw];
         for (d, &p) in row.iter_mut().zip(src) {
-            *d = if is_fg(p) { 255 } else { 0 };
+            *d = fg(p).wrapping_neg(); // 1 → 255
         }
     }
-    if params.opening_radius > 0 {
-        imageproc::morphology::open_mut(&mut roi, Norm::LInf, params.opening_radius);
+    // Opening then closing (binary_morphology: imageproc's result, separable passes).
+    let mut scratch = Vec::new();
+    binary_morphology::open_linf(&mut roi, rw, rh, params.opening_radius, &mut scratch);
+    binary_morphology::close_linf(&mut roi, rw, rh, params.closing_radius, &mut scratch);
+    // Largest 8-connected component (run_components; ties go to the first in raster order).
+    let (runs, row_start) = run_components::runs_of_mask(&roi, rw, rh);
+    let labels = run_components::label_runs(&runs, &row_start, Adjacency::Eight);
+    let mut size = vec![0usize; runs.len()];
+    for (r, &l) in runs.iter().zip(&labels) {
+        size[l as usize] += r.len();
     }
-    if params.closing_radius > 0 {
-        imageproc::morphology::close_mut(&mut roi, Norm::LInf, params.closing_radius);
-    }
-    // Largest 8-connected component, by flood fill (an order of magnitude faster here than
-    // a full labelling, and only the largest component is needed).
-    let fg: Vec<bool> = roi.as_raw().iter().map(|&p| p != 0).collect();
-    let mut comp = vec![u32::MAX; rw * rh];
-    let mut stack: Vec<usize> = Vec::new();
-    let (mut best, mut best_size, mut next) = (u32::MAX, 0usize, 0u32);
-    for start in 0..rw * rh {
-        if !fg[start] || comp[start] != u32::MAX {
-            continue;
-        }
-        let mut size = 0usize;
-        comp[start] = next;
-        stack.push(start);
-        while let Some(i) = stack.pop() {
-            size += 1;
-            let (x, y) = (i % rw, i / rw);
-            for dy in [-1i64, 0, 1] {
-                for dx in [-1i64, 0, 1] {
-                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                    if nx < 0 || ny < 0 || nx >= rw as i64 || ny >= rh as i64 {
-                        continue;
-                    }
-                    let j = ny as usize * rw + nx as usize;
-                    if fg[j] && comp[j] == u32::MAX {
-                        comp[j] = next;
-                        stack.push(j);
-                    }
-                }
-            }
-        }
-        if size > best_size {
-            best_size = size;
-            best = next;
-        }
-        next += 1;
-    }
-    if best_size == 0 {
+    let Some((best, best_size)) = size.iter().enumerate().filter(|(_, s)| **s > 0).fold(
+        None,
+        |acc: Option<(usize, usize)>, (i, &s)| match acc {
+            Some((_, bs)) if bs >= s => acc,
+            _ => Some((i, s)),
+        },
+    ) else {
         return Err(VisionError::NoObject { view });
-    }
-    // Keep it and fill its small holes. The background reachable from the ROI border (which
-    // lies outside the object's margin) is flooded first; only if something is left — holes —
-    // are those labelled to measure their areas.
-    let keep: Vec<bool> = comp.iter().map(|&l| l == best).collect();
-    let mut reached = vec![false; rw * rh];
-    let mut stack: Vec<usize> = Vec::new();
-    for i in 0..rw * rh {
-        let (x, y) = (i % rw, i / rw);
-        if (x == 0 || y == 0 || x == rw - 1 || y == rh - 1) && !keep[i] && !reached[i] {
-            reached[i] = true;
-            stack.push(i);
-        }
-    }
-    while let Some(i) = stack.pop() {
-        let (x, y) = (i % rw, i / rw);
-        let mut visit = |j: usize| {
-            if !keep[j] && !reached[j] {
-                reached[j] = true;
-                stack.push(j);
-            }
-        };
-        if x > 0 {
-            visit(i - 1);
-        }
-        if x + 1 < rw {
-            visit(i + 1);
-        }
-        if y > 0 {
-            visit(i - rw);
-        }
-        if y + 1 < rh {
-            visit(i + rw);
-        }
-    }
-    let has_holes = keep.iter().zip(&reached).any(|(k, r)| !k && !r);
-    let holes = GrayImage::from_raw(
-        rw as u32,
-        rh as u32,
-        keep.iter()
-            .zip(&reached)
-            .map(|(&k, &r)| if !k && !r { 255 } else { 0 })
-            .collect(),
-    )
-    .expect("sized");
-    let bg_labels = if has_holes {
-        connected_components(&holes, Connectivity::Four, Luma([0u8]))
-    } else {
-        image::ImageBuffer::new(rw as u32, rh as u32)
     };
-    let bl = bg_labels.as_raw();
-    let n_labels = bl.iter().copied().max().unwrap_or(0) as usize + 1;
-    let touches = vec![false; n_labels];
-    let mut hole_area = vec![0usize; n_labels];
-    for &l in bl {
-        hole_area[l as usize] += 1;
+    // The object's runs, per row.
+    let mut object_row_start = Vec::with_capacity(rh + 1);
+    let mut object: Vec<Run> = Vec::with_capacity(runs.len());
+    for y in 0..rh {
+        object_row_start.push(object.len());
+        object.extend(
+            (row_start[y]..row_start[y + 1])
+                .filter(|&k| labels[k] as usize == best)
+                .map(|k| runs[k]),
+        );
     }
-    let object_area = keep.iter().filter(|k| **k).count();
-    let fill_limit = params.max_hole_fraction * object_area as f64;
+    object_row_start.push(object.len());
+    // Background runs of the ROI (the complement of the object, row by row), 4-connected;
+    // a component that reaches the ROI border (outside the object's margin) is the
+    // background, the others are holes, filled when smaller than `max_hole_fraction` of the
+    // object's area.
+    let mut gaps: Vec<Run> = Vec::new();
+    let mut gap_row_start = Vec::with_capacity(rh + 1);
+    for y in 0..rh {
+        gap_row_start.push(gaps.len());
+        let mut x = 0u32;
+        for r in &object[object_row_start[y]..object_row_start[y + 1]] {
+            if r.x0 > x {
+                gaps.push(Run {
+                    y: y as u32,
+                    x0: x,
+                    x1: r.x0,
+                });
+            }
+            x = r.x1;
+        }
+        if (x as usize) < rw {
+            gaps.push(Run {
+                y: y as u32,
+                x0: x,
+                x1: rw as u32,
+            });
+        }
+    }
+    gap_row_start.push(gaps.len());
+    let gap_labels = run_components::label_runs(&gaps, &gap_row_start, Adjacency::Four);
+    let mut gap_area = vec![0usize; gaps.len()];
+    let mut gap_outside = vec![false; gaps.len()];
+    for (r, &l) in gaps.iter().zip(&gap_labels) {
+        gap_area[l as usize] += r.len();
+        if r.y == 0 || r.y as usize == rh - 1 || r.x0 == 0 || r.x1 as usize == rw {
+            gap_outside[l as usize] = true;
+        }
+    }
+    let fill_limit = params.max_hole_fraction * best_size as f64;
+    let filled = |k: usize| {
+        let l = gap_labels[k] as usize;
+        !gap_outside[l] && (gap_area[l] as f64) < fill_limit
+    };
     let mut area = 0usize;
     let (mut su, mut sv) = (0.0f64, 0.0f64);
     let (mut u0, mut v0, mut u1, mut v1) = (u32::MAX, u32::MAX, 0u32, 0u32);
@@ -300,21 +268,20 @@ pub fn extract_silhouette(
         let dst = out.as_mut();
         for ry in 0..rh {
             let (mut row_n, mut row_su) = (0usize, 0usize);
-            for rx in 0..rw {
-                let i = ry * rw + rx;
-                let inside = keep[i]
-                    || (has_holes && {
-                        let l = bl[i] as usize;
-                        l != 0 && !touches[l] && (hole_area[l] as f64) < fill_limit
-                    });
-                if inside {
-                    let x = x0 + rx;
-                    dst[(y0 + ry) * wu + x] = 255;
-                    row_n += 1;
-                    row_su += x;
-                    u0 = u0.min(x as u32);
-                    u1 = u1.max(x as u32);
-                }
+            let inside_runs = object[object_row_start[ry]..object_row_start[ry + 1]]
+                .iter()
+                .chain(
+                    (gap_row_start[ry]..gap_row_start[ry + 1])
+                        .filter(|&k| filled(k))
+                        .map(|k| &gaps[k]),
+                );
+            for r in inside_runs {
+                let (a, b) = (x0 + r.x0 as usize, x0 + r.x1 as usize);
+                dst[(y0 + ry) * wu + a..(y0 + ry) * wu + b].fill(255);
+                row_n += b - a;
+                row_su += (a + b - 1) * (b - a) / 2;
+                u0 = u0.min(a as u32);
+                u1 = u1.max(b as u32 - 1);
             }
             if row_n > 0 {
                 let y = (y0 + ry) as u32;
@@ -359,6 +326,56 @@ pub fn extract_silhouette(
     })
 }
 
+/// The intensity histogram, with four interleaved counters (independent increments, so the
+/// pass is not serialised on one counter's store-to-load latency).
+fn histogram(raw: &[u8]) -> [u32; 256] {
+    let mut h = [[0u32; 256]; 4];
+    let mut chunks = raw.chunks_exact(4);
+    for c in &mut chunks {
+        h[0][c[0] as usize] += 1;
+        h[1][c[1] as usize] += 1;
+        h[2][c[2] as usize] += 1;
+        h[3][c[3] as usize] += 1;
+    }
+    for &p in chunks.remainder() {
+        h[0][p as usize] += 1;
+    }
+    std::array::from_fn(|i| h[0][i] + h[1][i] + h[2][i] + h[3][i])
+}
+
+/// Otsu's threshold of a histogram: the level maximising the between-class variance
+/// w_b w_f (μ_b − μ_f)², pixels `≤ level` in the first class — imageproc's `otsu_level`
+/// (same sums, same tie rule: the lowest level wins), computed from the histogram of the
+/// fused pass instead of a second one over the image.
+fn otsu_level(hist: &[u32; 256]) -> u8 {
+    let total: u32 = hist.iter().sum();
+    let total_sum = hist
+        .iter()
+        .enumerate()
+        .fold(0f64, |s, (t, &n)| s + (t as u32 * n) as f64);
+    let (mut w_b, mut sum_b) = (0u32, 0f64);
+    let (mut best_var, mut best) = (0f64, 0u8);
+    for (level, &n) in hist.iter().enumerate() {
+        w_b += n;
+        if w_b == 0 {
+            continue;
+        }
+        let w_f = total - w_b;
+        if w_f == 0 {
+            break;
+        }
+        sum_b += (level as u32 * n) as f64;
+        let mean_b = sum_b / f64::from(w_b);
+        let mean_f = (total_sum - sum_b) / f64::from(w_f);
+        let var = f64::from(w_b) * f64::from(w_f) * (mean_b - mean_f).powi(2);
+        if var > best_var {
+            best_var = var;
+            best = level as u8;
+        }
+    }
+    best
+}
+
 /// Intersection over union of two masks of equal size (non-zero = set).
 pub fn mask_iou(a: &GrayImage, b: &GrayImage) -> f64 {
     let (mut inter, mut union) = (0usize, 0usize);
@@ -371,5 +388,35 @@ pub fn mask_iou(a: &GrayImage, b: &GrayImage) -> f64 {
         1.0
     } else {
         inter as f64 / union as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        /// The fused histogram and Otsu level equal imageproc's on random images, bimodal
+        /// and flat ones alike.
+        #[test]
+        fn otsu_level_matches_imageproc(
+            w in 1u32..40, h in 1u32..40, a in any::<u8>(), b in any::<u8>(), spread in 0u8..60,
+            seed in any::<u64>(),
+        ) {
+            use rand::{Rng, SeedableRng};
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let px: Vec<u8> = (0..w * h)
+                .map(|_| {
+                    let c = if rng.random_bool(0.3) { a } else { b };
+                    c.saturating_add(rng.random_range(0..=spread))
+                })
+                .collect();
+            let img = GrayImage::from_raw(w, h, px.clone()).expect("sized");
+            let hist = histogram(&px);
+            prop_assert_eq!(&hist[..], &imageproc::stats::histogram(&img).channels[0][..]);
+            prop_assert_eq!(otsu_level(&hist), imageproc::contrast::otsu_level(&img));
+        }
     }
 }

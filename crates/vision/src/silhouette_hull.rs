@@ -75,10 +75,8 @@ impl SilhouetteHull {
             }
             let raw = s.mask.as_raw();
             let mut inside = vec![0u64; raw.len().div_ceil(64)];
-            for (i, &p) in raw.iter().enumerate() {
-                if p != 0 {
-                    inside[i / 64] |= 1 << (i % 64);
-                }
+            for (word, bytes) in inside.iter_mut().zip(raw.chunks(64)) {
+                *word = pack_nonzero_bits(bytes);
             }
             let signed_px = sdf.then(|| signed_distance_px(&s.mask));
             let world_to_camera = camera.pinhole.pose.inverse();
@@ -148,6 +146,30 @@ impl SilhouetteHull {
             z,
         ))
     }
+}
+
+/// Bit `k` of the result is set iff `bytes[k] != 0` (up to 64 bytes). Eight bytes at a time
+/// (SWAR): the high bit of each byte flags a non-zero byte, and one multiplication gathers
+/// the eight flags into the top byte.
+fn pack_nonzero_bits(bytes: &[u8]) -> u64 {
+    const LOW7: u64 = 0x7f7f_7f7f_7f7f_7f7f;
+    const GATHER: u64 = 0x0102_0408_1020_4080;
+    let flags = |x: u64| ((((x & LOW7) + LOW7) | x) & !LOW7) >> 7; // 1 at bit 8i iff byte i ≠ 0
+    let mut word = 0u64;
+    let mut chunks = bytes.chunks_exact(8);
+    let mut k = 0;
+    for chunk in &mut chunks {
+        let x = u64::from_le_bytes(chunk.try_into().expect("8 bytes"));
+        word |= (flags(x).wrapping_mul(GATHER) >> 56) << (8 * k);
+        k += 1;
+    }
+    let rest = chunks.remainder();
+    if !rest.is_empty() {
+        let mut eight = [0u8; 8];
+        eight[..rest.len()].copy_from_slice(rest);
+        word |= (flags(u64::from_le_bytes(eight)).wrapping_mul(GATHER) >> 56) << (8 * k);
+    }
+    word
 }
 
 /// Signed Euclidean distance (pixels) to the silhouette boundary: negative inside.
@@ -238,5 +260,22 @@ impl VisualHull for SilhouetteHull {
             best = best.max(d);
         }
         Some(best)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pack_nonzero_bits;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn packs_the_nonzero_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..=64)) {
+            let expected = bytes
+                .iter()
+                .enumerate()
+                .fold(0u64, |acc, (k, &b)| acc | (u64::from(b != 0) << k));
+            prop_assert_eq!(pack_nonzero_bits(&bytes), expected);
+        }
     }
 }
