@@ -4,7 +4,9 @@
 //! it is compared with (the full reconstruction, then the global search of Sec. 3.6).
 //!
 //! Stages and channels (bounded, crossbeam; [`StageRunner`]):
-//! - **vision**: silhouettes of the acquisition views and the least-squares centre;
+//! - **vision**: silhouettes of the acquisition views and the least-squares centre, sent to
+//!   the preshape; then the visual-hull oracle of the silhouettes ([`SilhouetteHull`]), sent
+//!   to recon — it is built while the preshape computes the ellipsoid, off the critical path;
 //! - **preshape**: the bounding-box polyhedron, the enlarged ellipsoid and the initial grasp
 //!   (Sec. 3.4.1), sent to recon and to the planner;
 //! - **recon**: the elastic reticulum, publishing a snapshot every
@@ -237,7 +239,6 @@ type PlanOut = (
 struct PreshapeOut {
     preshape: Preshape,
     centroid: Point3,
-    hull: SilhouetteHull,
     initial: Vec<Point3>,
 }
 
@@ -320,7 +321,6 @@ fn preshape_stage(
 ) -> Result<PreshapeOut, PipelineError> {
     let preshape =
         preshape_from_silhouettes(&acq.cameras, silhouettes, &params.reconstruction.preshape)?;
-    let hull = SilhouetteHull::new(&acq.cameras, silhouettes)?;
     let initial = preshape::initial_grasp(&preshape.ellipsoid, params.fingers)?
         .into_iter()
         .map(|(p, _)| p)
@@ -328,7 +328,6 @@ fn preshape_stage(
     Ok(PreshapeOut {
         preshape,
         centroid,
-        hull,
         initial,
     })
 }
@@ -341,6 +340,7 @@ fn parallel(
 ) -> Result<VisualGrasp, PipelineError> {
     let runner = StageRunner::new();
     let (vis_tx, vis_rx) = stage_channel(1);
+    let (hull_tx, hull_rx) = stage_channel::<SilhouetteHull>(1);
     let (pre_tx, pre_rx) = stage_channel::<Arc<PreshapeOut>>(1);
     let (plan_pre_tx, plan_pre_rx) = stage_channel::<Arc<PreshapeOut>>(1);
     let (publisher, feed) = snapshot_link::<Arc<SurfaceGrid>>(feed_mode, runner.cancellation());
@@ -353,10 +353,14 @@ fn parallel(
     let pre_slot = &mut preshape_out;
     let recon_params = params.reconstruction.recon.clone();
     let info = runner
-        .stage_with(Stage::Vision, vis_tx, |ctx, tx| {
+        .stage_with(Stage::Vision, (vis_tx, hull_tx), |ctx, (tx, hull_tx)| {
             ctx.start_work();
-            let out = segment_views(&acq.cameras, &acq.views, &params.reconstruction.preshape)?;
-            ctx.send(tx, out)
+            let (silhouettes, centroid) =
+                segment_views(&acq.cameras, &acq.views, &params.reconstruction.preshape)?;
+            let silhouettes = Arc::new(silhouettes);
+            ctx.send(tx, (Arc::clone(&silhouettes), centroid))?;
+            let hull = SilhouetteHull::new(&acq.cameras, &silhouettes)?;
+            ctx.send(hull_tx, hull)
         })
         .stage_with(
             Stage::Preshape,
@@ -374,8 +378,11 @@ fn parallel(
         )
         .stage_with(
             Stage::Recon,
-            (pre_rx, publisher),
-            move |ctx, (rx, publisher)| {
+            (pre_rx, hull_rx, publisher),
+            move |ctx, (rx, hull_rx, publisher)| {
+                let Some(hull) = ctx.recv(hull_rx)? else {
+                    return Ok(());
+                };
                 let Some(pre) = ctx.recv(rx)? else {
                     return Ok(());
                 };
@@ -383,7 +390,7 @@ fn parallel(
                 let (mut recon, _factor) = wrapped_reconstruction(
                     &pre.preshape.ellipsoid,
                     pre.centroid,
-                    &pre.hull,
+                    &hull,
                     &recon_params,
                 )?;
                 let mut failure: Option<PipelineError> = None;
@@ -395,7 +402,7 @@ fn parallel(
                     }
                 };
                 let info = recon.run(
-                    &pre.hull,
+                    &hull,
                     Observers {
                         slot: None,
                         callback: Some(&mut publish),
@@ -538,6 +545,8 @@ fn serial(
     let (silhouettes, centroid) =
         segment_views(&acq.cameras, &acq.views, &params.reconstruction.preshape)
             .map_err(|e| stage(Stage::Vision, e))?;
+    let hull = SilhouetteHull::new(&acq.cameras, &silhouettes)
+        .map_err(|e| stage(Stage::Vision, e.into()))?;
     let vision_ms = t0.elapsed().as_secs_f64() * 1e3;
     let t1 = Instant::now();
     let pre = preshape_stage(acq, &silhouettes, centroid.point, params)
@@ -547,12 +556,12 @@ fn serial(
     let (mut recon, _) = wrapped_reconstruction(
         &pre.preshape.ellipsoid,
         pre.centroid,
-        &pre.hull,
+        &hull,
         &params.reconstruction.recon,
     )
     .map_err(|e| stage(Stage::Recon, e))?;
     let recon_info = recon.run(
-        &pre.hull,
+        &hull,
         Observers {
             slot: None,
             callback: None,

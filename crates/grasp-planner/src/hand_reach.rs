@@ -24,6 +24,14 @@
 //! and the planner never moves a finger there. A collision (`d_c ≤ 0`) is reported as an
 //! infinite collision magnitude (the planners exclude such points; the force field sees the
 //! saturated value).
+//!
+//! **Memo.** Everything but the finger–finger clearance depends only on the finger, the
+//! target and the (fixed) palm, so [`HandReach`] memoises it per (finger, point, normal):
+//! the planner re-evaluates every contour after each move, and only the points new to a
+//! contour cost IK. The finger–finger term is recomputed from the other fingertips' current
+//! positions (updated by [`HandReach::commit`] and [`HandReach::set_configuration`]).
+
+use std::collections::HashMap;
 
 use grasp_core::parry_bridge::{parry, to_parry_pose};
 use grasp_core::{Isometry3, Matrix3, Point3, Unit, Vector3};
@@ -173,6 +181,27 @@ pub struct HandReach<'h> {
     ik_ws: IkWorkspace,
     kin: FingertipKinematics,
     palm_shapes: Vec<(parry::math::Pose, parry::shape::SharedShape)>,
+    /// Palm-frame tip centres of the used fingers at `q` (for finger–finger clearances).
+    tips: Vec<Vector3>,
+    /// What does not depend on the other fingers, per evaluated (finger, point, normal).
+    memo: HashMap<MemoKey, FingerReach>,
+}
+
+/// A memo key: the planner finger index and the exact bits of the point and normal.
+type MemoKey = (usize, [u64; 6]);
+
+/// The part of an evaluation that depends only on the finger, the target and the palm.
+#[derive(Debug, Clone)]
+struct FingerReach {
+    reachable: bool,
+    residual: f64,
+    joint_limit: f64,
+    singularity: f64,
+    /// Palm-frame tip centre at the solution.
+    tip: Vector3,
+    /// Clearance to the palm's shapes and the ground (m; infinite when not checked).
+    static_clearance: f64,
+    finger_q: Vec<f64>,
 }
 
 impl<'h> HandReach<'h> {
@@ -201,8 +230,16 @@ impl<'h> HandReach<'h> {
                     .map(move |s| (to_parry_pose(&(pose * s.origin)), s.shape.clone()))
             })
             .collect();
+        let mut kin = FingertipKinematics::new(hand);
+        hand.fingertip_kinematics(&q, &mut kin)?;
+        let tips = fingers
+            .iter()
+            .map(|&f| kin.tip_position(f).coords)
+            .collect();
         Ok(Self {
             palm_shapes,
+            tips,
+            memo: HashMap::new(),
             hand,
             fingers: fingers.to_vec(),
             palm_pose,
@@ -212,7 +249,7 @@ impl<'h> HandReach<'h> {
             q,
             params,
             ik_ws: IkWorkspace::new(hand),
-            kin: FingertipKinematics::new(hand),
+            kin,
         })
     }
 
@@ -248,6 +285,73 @@ impl<'h> HandReach<'h> {
             requested: k + 1,
             available: self.fingers.len(),
         })?;
+        let key: MemoKey = (
+            k,
+            [
+                point.x.to_bits(),
+                point.y.to_bits(),
+                point.z.to_bits(),
+                normal.x.to_bits(),
+                normal.y.to_bits(),
+                normal.z.to_bits(),
+            ],
+        );
+        let reach = match self.memo.get(&key) {
+            Some(r) => r.clone(),
+            None => {
+                let r = self.finger_reach(f, point, normal)?;
+                self.memo.insert(key, r.clone());
+                r
+            }
+        };
+        let p = self.params;
+        if !reach.reachable {
+            let m = p.unreachable_magnitude;
+            return Ok(ReachCandidate {
+                reachable: false,
+                residual: reach.residual,
+                joint_limit: m,
+                singularity: m,
+                collision: m,
+                finger_q: reach.finger_q,
+            });
+        }
+        // The clearance to the other used fingertips, at their current joints.
+        let r = self.tip_radius(f);
+        let mut d_c = reach.static_clearance;
+        for (kk, &g) in self.fingers.iter().enumerate() {
+            if kk != k {
+                d_c = d_c.min((self.tips[kk] - reach.tip).norm() - r - self.tip_radius(g));
+            }
+        }
+        // Saturated at the cap; a collision (d_c <= 0) stays infinite so the global planner
+        // rejects it.
+        let cap = p.unreachable_magnitude;
+        let collision = hyperbolic_barrier(d_c, p.collision_activation, p.collision_gain);
+        Ok(ReachCandidate {
+            reachable: true,
+            residual: reach.residual,
+            joint_limit: reach.joint_limit,
+            singularity: reach.singularity,
+            collision: if collision.is_finite() {
+                collision.min(cap)
+            } else {
+                collision
+            },
+            finger_q: reach.finger_q,
+        })
+    }
+
+    /// The IK, joint-limit, singularity and static-clearance part of [`evaluate`]
+    /// (Self::evaluate) for hand finger `f`: it depends on the finger, the target and the
+    /// palm only, so it is memoised for the life of this `HandReach` (the palm is fixed; the
+    /// IK is warm-started from the finger's joints at the first evaluation).
+    fn finger_reach(
+        &mut self,
+        f: usize,
+        point: &Point3,
+        normal: &Unit<Vector3>,
+    ) -> Result<FingerReach, PlannerError> {
         let floating = point + normal.into_inner() * self.params.delta_f;
         let local = self.palm_inv * floating;
         self.scratch.copy_from_slice(&self.q);
@@ -275,10 +379,7 @@ impl<'h> HandReach<'h> {
                 )?
                 .residual;
         }
-        let info = hand_model::IkInfo {
-            residual: info.residual.max(contact_residual),
-            ..info
-        };
+        let residual = info.residual.max(contact_residual);
         let finger = self.hand.finger(f)?;
         let finger_q: Vec<f64> = finger
             .joints
@@ -286,14 +387,14 @@ impl<'h> HandReach<'h> {
             .map(|&j| self.scratch[self.hand.joints()[j].dof.unwrap_or(0)])
             .collect();
         let p = self.params;
-        if info.residual > p.reach_tolerance {
-            let m = p.unreachable_magnitude;
-            return Ok(ReachCandidate {
+        if residual > p.reach_tolerance {
+            return Ok(FingerReach {
                 reachable: false,
-                residual: info.residual,
-                joint_limit: m,
-                singularity: m,
-                collision: m,
+                residual,
+                joint_limit: p.unreachable_magnitude,
+                singularity: p.unreachable_magnitude,
+                tip: local.coords,
+                static_clearance: f64::INFINITY,
                 finger_q,
             });
         }
@@ -304,42 +405,29 @@ impl<'h> HandReach<'h> {
         let jp = jac.fixed_rows::<3>(0);
         let jjt: Matrix3 = jp * jp.transpose();
         let d_s = jjt.symmetric_eigenvalues().min().max(0.0).sqrt();
-        let d_c = self.collision_distance(k, f)?;
-        // Saturated at the cap; a collision (d_c <= 0) stays infinite so the global planner
-        // rejects it.
+        let tip = self.kin.tip_position(f);
         let cap = p.unreachable_magnitude;
-        let collision = hyperbolic_barrier(d_c, p.collision_activation, p.collision_gain);
-        Ok(ReachCandidate {
+        Ok(FingerReach {
             reachable: true,
-            residual: info.residual,
+            residual,
             joint_limit: hyperbolic_barrier(d_j, p.joint_limit_activation, p.joint_limit_gain)
                 .min(cap),
             singularity: hyperbolic_barrier(d_s, p.singularity_activation, p.singularity_gain)
                 .min(cap),
-            collision: if collision.is_finite() {
-                collision.min(cap)
-            } else {
-                collision
-            },
+            tip: tip.coords,
+            static_clearance: self.static_clearance(f, &tip),
             finger_q,
         })
     }
 
-    /// Smallest collision clearance of finger `f` (planner index `k`) at `self.scratch`,
-    /// with `self.kin` holding its kinematics.
-    fn collision_distance(&mut self, k: usize, f: usize) -> Result<f64, PlannerError> {
+    /// Smallest clearance of finger `f`'s tip sphere (centre `tip`, palm frame) to the ground
+    /// (when set) and to the palm's collision shapes (when near the palm plane).
+    fn static_clearance(&self, f: usize, tip: &Point3) -> f64 {
         let p = self.params;
-        let tip = self.kin.tip_position(f);
         let r = self.tip_radius(f);
         let mut d = f64::INFINITY;
         if let Some(h) = p.ground_height {
             d = d.min((self.palm_pose * tip).z - h - r);
-        }
-        for (kk, &g) in self.fingers.iter().enumerate() {
-            if kk != k {
-                let other = self.kin.tip_position(g);
-                d = d.min((other - tip).norm() - r - self.tip_radius(g));
-            }
         }
         if tip.z.abs() < p.collision_check_radius {
             let ball = parry::shape::Ball::new(r.max(1e-6));
@@ -350,7 +438,16 @@ impl<'h> HandReach<'h> {
                 }
             }
         }
-        Ok(d)
+        d
+    }
+
+    /// Recomputes the used fingertips' positions at `self.q`.
+    fn refresh_tips(&mut self) -> Result<(), PlannerError> {
+        self.hand.fingertip_kinematics(&self.q, &mut self.kin)?;
+        for (t, &f) in self.tips.iter_mut().zip(&self.fingers) {
+            *t = self.kin.tip_position(f).coords;
+        }
+        Ok(())
     }
 
     fn tip_radius(&self, f: usize) -> f64 {
@@ -361,7 +458,7 @@ impl<'h> HandReach<'h> {
     pub fn set_configuration(&mut self, q: &[f64]) -> Result<(), PlannerError> {
         self.hand.check_configuration(q)?;
         self.q.copy_from_slice(q);
-        Ok(())
+        self.refresh_tips()
     }
 
     /// Makes `candidate` (from [`evaluate`](Self::evaluate) for finger `k`) the finger's
@@ -378,7 +475,7 @@ impl<'h> HandReach<'h> {
             }
         }
         self.hand.apply_mimic(&mut self.q);
-        Ok(())
+        self.refresh_tips()
     }
 }
 

@@ -1,10 +1,11 @@
 //! Binary opening and closing with L∞ disks (squares of side 2r + 1), the dilation/erosion
 //! step of the silhouettes (thesis Sec. 3.2.2).
 //!
-//! The result is the one of imageproc's `open_mut` / `close_mut` with `Norm::LInf` on every
+//! Each erosion and dilation is imageproc's `erode` / `dilate` with `Norm::LInf` on every
 //! image holding both classes (a test checks it pixel for pixel; on an image of one class
 //! imageproc's distance transform has no reference pixel, and here the image is left as
-//! it is, as the definition says): a pixel is eroded when a background pixel lies within L∞
+//! it is, as the definition says — which matters inside an opening that erodes everything):
+//! a pixel is eroded when a background pixel lies within L∞
 //! distance r *inside the image* and dilated when a foreground pixel does (the outside of
 //! the image is neither). The L∞ disk is separable and a radius-r window is r radius-1
 //! windows, so every pass is a 3-tap running min/max over contiguous rows — loops the
@@ -108,33 +109,59 @@ mod tests {
         .expect("sized")
     }
 
+    /// The definition: the extremum over the clipped (2r+1)² window.
+    fn brute_force(img: &[u8], w: usize, h: usize, r: usize, e: Extremum) -> Vec<u8> {
+        (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                let mut acc = img[i];
+                for yy in y.saturating_sub(r)..=(y + r).min(h - 1) {
+                    for xx in x.saturating_sub(r)..=(x + r).min(w - 1) {
+                        acc = pick(e, acc, img[yy * w + xx]);
+                    }
+                }
+                acc
+            })
+            .collect()
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(200))]
-        /// Pixel for pixel the result of imageproc's morphology, including at the borders
-        /// and on one-pixel-wide images (images of one class are the test below).
+        /// Each erosion and dilation is pixel for pixel imageproc's (images holding both
+        /// classes), and the opening and closing are the definition's, borders and
+        /// one-pixel-wide images included.
         #[test]
-        fn matches_imageproc(
-            w in 1u32..24, h in 1u32..24, r in 0u8..4, density in 0.0f64..1.0,
+        fn matches_imageproc_and_the_definition(
+            w in 1usize..24, h in 1usize..24, r in 0u8..4, density in 0.0f64..1.0,
             seed in any::<u64>(),
         ) {
             use rand::{Rng, SeedableRng};
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
             let bits: Vec<bool> = (0..w * h).map(|_| rng.random_bool(density)).collect();
-            prop_assume!(bits.iter().any(|&b| b) && bits.iter().any(|&b| !b));
-            let img = binary(w, h, &bits);
+            let img = binary(w as u32, h as u32, &bits);
+            let raw = img.as_raw();
             let mut tmp = Vec::new();
-
-            let mut ours = img.as_raw().clone();
-            open_linf(&mut ours, w as usize, h as usize, r, &mut tmp);
-            let mut theirs = img.clone();
-            imageproc::morphology::open_mut(&mut theirs, Norm::LInf, r);
-            prop_assert_eq!(&ours, theirs.as_raw());
-
-            let mut ours = img.as_raw().clone();
-            close_linf(&mut ours, w as usize, h as usize, r, &mut tmp);
-            let mut theirs = img.clone();
-            imageproc::morphology::close_mut(&mut theirs, Norm::LInf, r);
-            prop_assert_eq!(&ours, theirs.as_raw());
+            let both = bits.iter().any(|&b| b) && bits.iter().any(|&b| !b);
+            for (e, theirs) in [
+                (Extremum::Min, imageproc::morphology::erode(&img, Norm::LInf, r)),
+                (Extremum::Max, imageproc::morphology::dilate(&img, Norm::LInf, r)),
+            ] {
+                let mut ours = raw.clone();
+                repeat(&mut ours, w, h, e, r, &mut tmp);
+                prop_assert_eq!(&ours, &brute_force(raw, w, h, usize::from(r), e));
+                if both {
+                    prop_assert_eq!(&ours, theirs.as_raw());
+                }
+            }
+            let r_us = usize::from(r);
+            let mut ours = raw.clone();
+            open_linf(&mut ours, w, h, r, &mut tmp);
+            let eroded = brute_force(raw, w, h, r_us, Extremum::Min);
+            prop_assert_eq!(&ours, &brute_force(&eroded, w, h, r_us, Extremum::Max));
+            let mut ours = raw.clone();
+            close_linf(&mut ours, w, h, r, &mut tmp);
+            let dilated = brute_force(raw, w, h, r_us, Extremum::Max);
+            prop_assert_eq!(&ours, &brute_force(&dilated, w, h, r_us, Extremum::Min));
         }
     }
 

@@ -23,8 +23,14 @@ struct HullView {
     world_to_camera: grasp_core::Pose,
     /// `K [R | t]` rows for an undistorted camera: `u = r0·x̃ / r2·x̃`, `v = r1·x̃ / r2·x̃`.
     projection: Option<[[f64; 4]; 3]>,
-    /// Silhouette pixels as a packed bitset (row-major): 13 views at 640×480 fit in L2.
+    /// Silhouette pixels of the bounding box as a packed bitset (row-major, each row padded
+    /// to whole 64-bit words): a few kB a view, so the 13 views stay in L1/L2 while the reticulum is tested.
     inside: Vec<u64>,
+    /// The bounding box: first column and row, width and height (pixels).
+    box_u: usize,
+    box_v: usize,
+    box_w: usize,
+    box_h: usize,
     signed_px: Option<Vec<f32>>,
 }
 
@@ -36,7 +42,8 @@ pub struct SilhouetteHull {
 
 impl SilhouetteHull {
     /// A hull from cameras and their silhouettes (same order). Errors when the counts or the
-    /// mask sizes disagree with the cameras, or on fewer than one view.
+    /// mask sizes disagree with the cameras, or on fewer than one view. Only the rows of each
+    /// silhouette's bounding box are read (the silhouette lies inside it by definition).
     pub fn new(cameras: &[CameraModel], silhouettes: &[Silhouette]) -> Result<Self, VisionError> {
         Self::build(cameras, silhouettes, false)
     }
@@ -74,9 +81,25 @@ impl SilhouetteHull {
                 });
             }
             let raw = s.mask.as_raw();
-            let mut inside = vec![0u64; raw.len().div_ceil(64)];
-            for (word, bytes) in inside.iter_mut().zip(raw.chunks(64)) {
-                *word = pack_nonzero_bits(bytes);
+            // Only the bounding box is read: by its definition the silhouette lies inside it
+            // (the untouched rest of a fresh mask is never even paged in).
+            let stride = w as usize;
+            let box_u = (s.bbox.u_min as usize).min(stride - 1);
+            let box_v = (s.bbox.v_min as usize).min(h as usize - 1);
+            let box_w = (s.bbox.u_max as usize + 1)
+                .min(stride)
+                .saturating_sub(box_u);
+            let box_h = (s.bbox.v_max as usize + 1)
+                .min(h as usize)
+                .saturating_sub(box_v);
+            // Rows padded to whole words, so each packs 64 mask bytes at a time.
+            let row_words = box_w.div_ceil(64);
+            let mut inside = vec![0u64; row_words * box_h];
+            for (r, words) in inside.chunks_exact_mut(row_words.max(1)).enumerate() {
+                let start = (box_v + r) * stride + box_u;
+                for (word, bytes) in words.iter_mut().zip(raw[start..start + box_w].chunks(64)) {
+                    *word = pack_nonzero_bits(bytes);
+                }
             }
             let signed_px = sdf.then(|| signed_distance_px(&s.mask));
             let world_to_camera = camera.pinhole.pose.inverse();
@@ -97,6 +120,10 @@ impl SilhouetteHull {
                 world_to_camera,
                 projection,
                 inside,
+                box_u,
+                box_v,
+                box_w,
+                box_h,
                 signed_px,
             });
         }
@@ -113,8 +140,19 @@ impl SilhouetteHull {
         self.views.is_empty()
     }
 
+    /// Whether pixel (u, v) is a silhouette pixel.
     #[inline]
-    fn pixel(view: &HullView, p: &Point3) -> Option<(usize, f64)> {
+    fn is_set(view: &HullView, u: usize, v: usize) -> bool {
+        let (c, r) = (u.wrapping_sub(view.box_u), v.wrapping_sub(view.box_v));
+        if c >= view.box_w || r >= view.box_h {
+            return false;
+        }
+        view.inside[r * view.box_w.div_ceil(64) + c / 64] >> (c % 64) & 1 == 1
+    }
+
+    /// The pixel (u, v) a point projects to in `view` and its depth.
+    #[inline]
+    fn pixel(view: &HullView, p: &Point3) -> Option<(usize, usize, f64)> {
         let (u, v, z) = match &view.projection {
             Some([a, b, c]) => {
                 let z = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
@@ -141,10 +179,7 @@ impl SilhouetteHull {
         if !(u >= 0.0 && v >= 0.0 && u < w && v < h) {
             return None;
         }
-        Some((
-            v as usize * view.camera.pinhole.width as usize + u as usize,
-            z,
-        ))
+        Some((u as usize, v as usize, z))
     }
 }
 
@@ -197,9 +232,9 @@ fn signed_distance_px(mask: &GrayImage) -> Vec<f32> {
 
 impl VisualHull for SilhouetteHull {
     fn contains(&self, point: &Point3) -> bool {
-        self.views.iter().all(|v| {
-            Self::pixel(v, point).is_some_and(|(i, _)| v.inside[i / 64] >> (i % 64) & 1 == 1)
-        })
+        self.views
+            .iter()
+            .all(|v| Self::pixel(v, point).is_some_and(|(u, vv, _)| Self::is_set(v, u, vv)))
     }
 
     fn contains_batch(&self, points: &[Point3], inside: &mut [bool]) {
@@ -207,7 +242,6 @@ impl VisualHull for SilhouetteHull {
             *out = true;
         }
         for v in &self.views {
-            let bit = |i: usize| v.inside[i / 64] >> (i % 64) & 1 == 1;
             match &v.projection {
                 // The hot path of the reconstruction: one 3×4 product per point and view.
                 Some([a, b, c]) => {
@@ -235,13 +269,14 @@ impl VisualHull for SilhouetteHull {
                             ((x * iz) as usize).min(stride - 1),
                             ((y * iz) as usize).min(rows - 1),
                         );
-                        *out = bit(vv * stride + u);
+                        *out = Self::is_set(v, u, vv);
                     }
                 }
                 None => {
                     for (p, out) in points.iter().zip(inside.iter_mut()) {
                         if *out {
-                            *out = Self::pixel(v, p).is_some_and(|(i, _)| bit(i));
+                            *out =
+                                Self::pixel(v, p).is_some_and(|(u, vv, _)| Self::is_set(v, u, vv));
                         }
                     }
                 }
@@ -254,7 +289,10 @@ impl VisualHull for SilhouetteHull {
         for v in &self.views {
             let sdf = v.signed_px.as_ref()?;
             let d = match Self::pixel(v, point) {
-                Some((i, z)) => f64::from(sdf[i]) * z / v.camera.pinhole.fx,
+                Some((u, vv, z)) => {
+                    let i = vv * v.camera.pinhole.width as usize + u;
+                    f64::from(sdf[i]) * z / v.camera.pinhole.fx
+                }
                 None => return Some(f64::INFINITY),
             };
             best = best.max(d);
@@ -265,8 +303,94 @@ impl VisualHull for SilhouetteHull {
 
 #[cfg(test)]
 mod tests {
-    use super::pack_nonzero_bits;
+    use super::*;
+    use crate::silhouette::{BoundingBox, Polarity};
+    use grasp_core::Camera;
     use proptest::prelude::*;
+
+    /// A silhouette of the pixels `inside(u, v)` on a `w × h` image, with its bounding box.
+    fn silhouette(w: u32, h: u32, inside: impl Fn(u32, u32) -> bool) -> Silhouette {
+        let mask = GrayImage::from_fn(w, h, |u, v| Luma([if inside(u, v) { 255 } else { 0 }]));
+        let set: Vec<(u32, u32)> = mask
+            .enumerate_pixels()
+            .filter(|(_, _, p)| p[0] != 0)
+            .map(|(u, v, _)| (u, v))
+            .collect();
+        let bbox = BoundingBox {
+            u_min: set.iter().map(|p| p.0).min().unwrap(),
+            v_min: set.iter().map(|p| p.1).min().unwrap(),
+            u_max: set.iter().map(|p| p.0).max().unwrap(),
+            v_max: set.iter().map(|p| p.1).max().unwrap(),
+        };
+        Silhouette {
+            mask,
+            bbox,
+            area: set.len(),
+            centroid: (0.0, 0.0),
+            threshold: 128,
+            polarity: Polarity::Bright,
+            touches_border: false,
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Membership by the bounding-box bitsets equals projecting the point and reading the
+        /// mask, for points in front of, behind and beside the cameras.
+        #[test]
+        fn membership_equals_reading_the_masks(
+            seed in any::<u64>(), cx in 34.0f64..48.0, cy in 24.0f64..36.0, r in 10.0f64..25.0,
+        ) {
+            use rand::{Rng, SeedableRng};
+            let (w, h) = (83u32, 61u32); // rows not a multiple of 64 bits
+            let cameras: Vec<CameraModel> = [
+                (Point3::new(0.0, 0.0, 0.5), Point3::origin()),
+                (Point3::new(0.4, 0.1, 0.2), Point3::new(0.0, 0.0, 0.02)),
+            ]
+            .iter()
+            .map(|(eye, at)| {
+                let pose = crate::look_at(eye, at).unwrap();
+                CameraModel::pinhole(Camera::new(90.0, 90.0, 41.0, 30.0, w, h, pose).unwrap())
+            })
+            .collect();
+            let sils: Vec<Silhouette> = (0..2)
+                .map(|k| {
+                    let (x0, y0) = (cx + 5.0 * k as f64, cy - 3.0 * k as f64);
+                    silhouette(w, h, |u, v| {
+                        let (du, dv) = (f64::from(u) + 0.5 - x0, f64::from(v) + 0.5 - y0);
+                        du * du + 0.5 * dv * dv < r * r && (u + v) % 7 != 0
+                    })
+                })
+                .collect();
+            let hull = SilhouetteHull::new(&cameras, &sils).unwrap();
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let points: Vec<Point3> = (0..400)
+                .map(|_| {
+                    // Mostly near the objects' centre, some far off and behind the cameras.
+                    let s = if rng.random_bool(0.8) { 0.05 } else { 1.0 };
+                    Point3::new(
+                        rng.random_range(-s..s),
+                        rng.random_range(-s..s),
+                        rng.random_range(-s..s),
+                    )
+                })
+                .collect();
+            let mut batch = vec![false; points.len()];
+            hull.contains_batch(&points, &mut batch);
+            let n_in = batch.iter().filter(|&&b| b).count();
+            prop_assert!(n_in >= 10 && n_in < points.len() * 9 / 10, "{} inside", n_in);
+            for (p, &b) in points.iter().zip(&batch) {
+                let expected = cameras.iter().zip(&sils).all(|(c, s)| {
+                    c.project(p).is_some_and(|(u, v)| {
+                        u >= 0.0 && v >= 0.0 && u < f64::from(w) && v < f64::from(h)
+                            && s.mask.get_pixel(u as u32, v as u32)[0] != 0
+                    })
+                });
+                prop_assert_eq!(hull.contains(p), expected, "{:?}", p);
+                prop_assert_eq!(b, expected, "{:?}", p);
+            }
+        }
+    }
 
     proptest! {
         #[test]

@@ -2,5 +2,6 @@
 
 mod global;
 mod local;
+mod reach;
 mod surfaces;
 mod trajectory;
