@@ -161,25 +161,50 @@ fn lock_step() -> GraspApproach {
     }
 }
 
+/// Reticulum rings of one step of the index-driven local planner rows (Table 3.1, second
+/// table): the same for every object and k_cm.
+pub const INDEX_DRIVEN_RINGS: usize = 3;
+
+/// Largest centre-of-grip to centre-of-mass distance (m) for k_cm = 1, in the global search
+/// and in the index-driven local planner alike.
+const GRIP_TOLERANCE: f64 = 0.01;
+
 fn local_grasp(
     mesh: &TriangleMesh,
     hand: &Hand,
     fingers: usize,
     k_cm: f64,
+    rule: PlannerRule,
 ) -> Result<VisualGrasp, PipelineError> {
     let mut params = VisualGraspParams {
         fingers,
         approach: lock_step(),
+        rule,
         ..VisualGraspParams::default()
     };
     params.planner.force_field.k_cm = k_cm;
+    if matches!(rule, PlannerRule::Table { .. }) {
+        params.planner.contour_rings = INDEX_DRIVEN_RINGS;
+    }
     visual_grasp(mesh, mesh.bounds().0.z, hand, &params)
 }
 
-/// One Table 3.1 row: ours (local, global per index) or the reason it is missing.
+/// One object's Table 3.1 numbers for one k_cm.
+struct TableNumbers {
+    /// Q1–Q3 of the force-field grasp (the thesis' local column).
+    force_field: [f64; 3],
+    /// The global optimum per index.
+    global: [Option<f64>; 3],
+    /// The balanced bound: the best smallest ratio any one candidate reaches.
+    balanced: Option<f64>,
+    /// Q_k of the local planner driven by Q_k itself (or why it failed).
+    index_driven: [Result<f64, String>; 3],
+}
+
+/// One Table 3.1 row: ours or the reason it is missing.
 struct TableRow {
     object: String,
-    result: Result<([f64; 3], [Option<f64>; 3]), String>,
+    result: Result<TableNumbers, String>,
 }
 
 fn table_row(
@@ -189,11 +214,11 @@ fn table_row(
     fingers: usize,
     k_cm: f64,
     quick: bool,
-) -> Result<([f64; 3], [Option<f64>; 3]), PipelineError> {
-    let local = local_grasp(mesh, hand, fingers, k_cm)?;
+) -> Result<TableNumbers, PipelineError> {
+    let local = local_grasp(mesh, hand, fingers, k_cm, PlannerRule::ForceField)?;
     let planes = if k_cm > 0.0 {
         PlaneFamily::ThroughCenterOfMass {
-            grip_tolerance: 0.01,
+            grip_tolerance: GRIP_TOLERANCE,
         }
     } else {
         PlaneFamily::Offsets {
@@ -230,10 +255,25 @@ fn table_row(
     for (g, best) in global.iter_mut().zip(&search.best) {
         *g = Some(best.value);
     }
-    Ok((
-        [q.q1_min_singular_value, q.q2_ellipsoid_volume, q.q3_epsilon],
+    let index_driven = TableIndex::ALL.map(|index| {
+        let rule = PlannerRule::Table {
+            index,
+            grip_tolerance: (k_cm > 0.0).then_some(GRIP_TOLERANCE),
+        };
+        local_grasp(mesh, hand, fingers, k_cm, rule)
+            .map(|g| match index {
+                TableIndex::MinSingularValue => g.quality.q1_min_singular_value,
+                TableIndex::EllipsoidVolume => g.quality.q2_ellipsoid_volume,
+                TableIndex::Epsilon => g.quality.q3_epsilon,
+            })
+            .map_err(|e| e.to_string())
+    });
+    Ok(TableNumbers {
+        force_field: [q.q1_min_singular_value, q.q2_ellipsoid_volume, q.q3_epsilon],
         global,
-    ))
+        balanced: search.balanced.map(|b| b.value),
+        index_driven,
+    })
 }
 
 fn fmt_opt(v: Option<f64>) -> String {
@@ -250,24 +290,26 @@ fn ratio(local: f64, global: Option<f64>) -> String {
 fn write_table_3_1(md: &mut String, k_index: usize, k_cm: f64, rows: &[TableRow]) {
     let _ = writeln!(
         md,
-        "\n**k_cm = {k_cm}** — ours (thesis in brackets); local/global ratio ours (thesis)\n"
+        "\n**k_cm = {k_cm}** — the force-field grasp (the thesis' protocol); ours (thesis in \
+         brackets); local/global ratio ours (thesis); balanced: the best smallest ratio any \
+         one candidate of the global search reaches on Q1, Q2 and Q3 at once\n"
     );
     md.push_str(
         "| object | Q1 local | Q1 global | Q2 local | Q2 global | Q3 local | Q3 global | \
-         Q1 l/g | Q2 l/g | Q3 l/g |\n|---|---|---|---|---|---|---|---|---|---|\n",
+         Q1 l/g | Q2 l/g | Q3 l/g | balanced |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (r, row) in rows.iter().enumerate() {
         let thesis = THESIS_TABLE_3_1[k_index][r.min(1)];
         match &row.result {
-            Ok((local, global)) => {
+            Ok(t) => {
                 let _ = write!(md, "| {} ", row.object);
                 for i in 0..3 {
                     let _ = write!(
                         md,
                         "| {:.3} ({:.3}) | {} ({:.3}) ",
-                        local[i],
+                        t.force_field[i],
                         thesis[2 * i],
-                        fmt_opt(global[i]),
+                        fmt_opt(t.global[i]),
                         thesis[2 * i + 1]
                     );
                 }
@@ -275,21 +317,58 @@ fn write_table_3_1(md: &mut String, k_index: usize, k_cm: f64, rows: &[TableRow]
                     let _ = write!(
                         md,
                         "| {} ({:.2}) ",
-                        ratio(local[i], global[i]),
+                        ratio(t.force_field[i], t.global[i]),
                         thesis[2 * i] / thesis[2 * i + 1]
                     );
                 }
-                md.push_str("|\n");
+                let _ = writeln!(md, "| {} |", fmt_opt(t.balanced));
             }
             Err(e) => {
                 let _ = writeln!(
                     md,
-                    "| {} | failed: {} | | | | | | | | |",
+                    "| {} | failed: {} | | | | | | | | | |",
                     row.object,
                     e.replace('|', "/")
                 );
             }
         }
+    }
+    let _ = writeln!(
+        md,
+        "\n**k_cm = {k_cm}** — the local planner driven by each index itself (steepest ascent, \
+         {INDEX_DRIVEN_RINGS}-ring steps{}), parallel with the reconstruction, vs the global \
+         search for that index\n",
+        if k_cm > 0.0 {
+            ", centre of grip within 1 cm of the centre of mass as in the global search"
+        } else {
+            ""
+        }
+    );
+    md.push_str(
+        "| object | Q1 local | Q1 global | Q2 local | Q2 global | Q3 local | Q3 global | \
+         Q1 l/g | Q2 l/g | Q3 l/g |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for row in rows {
+        let Ok(t) = &row.result else {
+            let _ = writeln!(md, "| {} | failed (above) | | | | | | | | |", row.object);
+            continue;
+        };
+        let _ = write!(md, "| {} ", row.object);
+        for i in 0..3 {
+            let local = match &t.index_driven[i] {
+                Ok(v) => format!("{v:.3}"),
+                Err(e) => format!("failed: {}", e.replace('|', "/")),
+            };
+            let _ = write!(md, "| {local} | {} ", fmt_opt(t.global[i]));
+        }
+        for i in 0..3 {
+            let r = match &t.index_driven[i] {
+                Ok(v) => ratio(*v, t.global[i]),
+                Err(_) => "—".into(),
+            };
+            let _ = write!(md, "| {r} ");
+        }
+        md.push_str("|\n");
     }
 }
 
@@ -375,7 +454,14 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
          Ferrari–Canny epsilon, hard fingers with μ = 0.5; torques scaled by 1/ρ (ρ the largest \
          centre-of-mass-to-contact distance). The thesis computed its values in other units \
          and conventions, so its absolute numbers are not comparable with ours: the \
-         **local/global ratios** are what compares.\n",
+         **local/global ratios** are what compares.\n\n\
+         Two readings of \"local\". The thesis' protocol judges the one force-field grasp by \
+         all three indices, each against its own global optimum; the **balanced** column \
+         bounds that protocol — no single candidate of the global search comes closer to all \
+         three optima at once — so a ratio target above it cannot be met by any planner \
+         returning one grasp. The second table runs the parallel planner driven by each index \
+         itself (`PlannerRule::Table`): local search against global search for the same \
+         index, under the same constraints.\n",
     );
     let bottle = TriangleMesh::load(&fixture("ycb_006_mustard_bottle.obj"))?;
     let koala_src = TriangleMesh::load(&fixture("koala_low_resolution.obj"))?;
@@ -490,16 +576,19 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     }
 
     // ---- Timing ----------------------------------------------------------------------
-    let reps = if opts.quick { 1 } else { 3 };
+    let reps = if opts.quick { 1 } else { 11 };
     let _ = writeln!(
         md,
         "\n## Timing — parallel vs serial (bottle, 4 fingers, median of {reps})\n"
     );
     md.push_str(
-        "Wall-clock ms per stage (`timing_ms`); rendering the synthetic views is outside the \
-         clock (it stands in for the camera). Parallel: stages on their own threads, \
-         free-running feed (stage times overlap, so they do not add up to the total). Serial: \
-         the full reconstruction, then the global search for Q3.\n\n\
+        "Wall-clock ms per stage (`timing_ms`), the median of each column over the runs; the \
+         two approaches alternate run by run after one unrecorded warm-up run of each. \
+         Rendering the synthetic views is outside the clock (it stands in for the camera). \
+         Parallel: stages on their own threads, free-running feed (stage times overlap, so \
+         they do not add up to the total; vision includes building the visual-hull oracle, \
+         which overlaps the preshape). Serial: the full reconstruction, then the global search \
+         for Q3.\n\n\
          | approach | vision | preshape | recon | plan | trajectories | total |\n\
          |---|---|---|---|---|---|---|\n",
     );
@@ -517,33 +606,36 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
             },
         ),
     ];
-    let mut totals = [None; 2];
-    let mut recon_parallel = None;
-    for (a, (name, approach)) in approaches.into_iter().enumerate() {
-        let params = VisualGraspParams {
-            fingers: 4,
-            approach,
-            ..VisualGraspParams::default()
-        };
-        let mut runs = Vec::with_capacity(reps);
-        let mut failure = None;
-        for _ in 0..reps {
+    let mut runs: [Vec<StageTimings>; 2] = [Vec::new(), Vec::new()];
+    let mut failures: [Option<String>; 2] = [None, None];
+    for rep in 0..=reps {
+        for (a, (_, approach)) in approaches.iter().enumerate() {
+            if failures[a].is_some() {
+                continue;
+            }
+            let params = VisualGraspParams {
+                fingers: 4,
+                approach: *approach,
+                ..VisualGraspParams::default()
+            };
             match visual_grasp(&bottle, bottle.bounds().0.z, &hand, &params) {
-                Ok(g) => runs.push(g.timing_ms),
-                Err(e) => {
-                    failure = Some(e.to_string());
-                    break;
-                }
+                Ok(g) if rep > 0 => runs[a].push(g.timing_ms),
+                Ok(_) => {}
+                Err(e) => failures[a] = Some(e.to_string()),
             }
         }
-        if let Some(e) = failure {
+    }
+    let mut totals = [None; 2];
+    let mut recon_alone = None;
+    for (a, (name, _)) in approaches.iter().enumerate() {
+        if let Some(e) = &failures[a] {
             let _ = writeln!(md, "| {name} | failed: {} | | | | | |", e.replace('|', "/"));
             continue;
         }
-        let m = median_timings(&runs);
+        let m = median_timings(&runs[a]);
         totals[a] = m[5];
-        if a == 0 {
-            recon_parallel = m[2];
+        if a == 1 {
+            recon_alone = m[2];
         }
         let cells: Vec<String> = m
             .iter()
@@ -571,20 +663,22 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     }
     let _ = writeln!(
         md,
-        "\nTargets (design.md §5): whole parallel grasp ≤ 25 ms — {}; reconstruction ≤ 10 ms — \
-         {}. Thesis beside ours: whole grasp {:.0} ms vs {}, reconstruction {:.0} ms vs {}.",
+        "\nTargets (design.md §5): whole parallel grasp ≤ 25 ms — {}; reconstruction ≤ 10 ms \
+         (alone, as in the serial approach; in the parallel approach it shares the two cores \
+         with the planner) — {}. Thesis beside ours: whole grasp {:.0} ms vs {}, \
+         reconstruction {:.0} ms vs {}.",
         totals[0].map_or("—".into(), |t| format!(
             "{t:.1} ms, {}",
             if t <= 25.0 { "met" } else { "missed" }
         )),
-        recon_parallel.map_or("—".into(), |t| format!(
+        recon_alone.map_or("—".into(), |t| format!(
             "{t:.1} ms, {}",
             if t <= 10.0 { "met" } else { "missed" }
         )),
         THESIS_GRASP_S * 1e3,
         totals[0].map_or("—".into(), |t| format!("{t:.1} ms")),
         THESIS_RECON_S * 1e3,
-        recon_parallel.map_or("—".into(), |t| format!("{t:.1} ms")),
+        recon_alone.map_or("—".into(), |t| format!("{t:.1} ms")),
     );
 
     // ---- Chapter 4 -------------------------------------------------------------------

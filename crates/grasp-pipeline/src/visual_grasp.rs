@@ -23,9 +23,9 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use grasp_core::{Isometry3, Point3, SurfaceGrid, Unit, Vector3};
+use grasp_core::{GraspQualityIndex, Isometry3, Point3, SurfaceGrid, Unit, Vector3};
 use grasp_planner::{
-    FingerTargets, GlobalPlannerParams, HandTrajectory, LocalGrasp, LocalPlanner,
+    FingerTargets, GlobalPlannerParams, GripCentredIndex, HandTrajectory, LocalGrasp, LocalPlanner,
     LocalPlannerParams, LocalRule, PlannerError, SurfaceTarget, TableIndex, TableQuality,
     TargetVisit, TrajectoryParams, global_search, plan_trajectory, table_quality,
 };
@@ -65,6 +65,16 @@ pub enum PlannerRule {
     ForceField,
     /// The discretised Mirtich–Canny index of App. A (three fingers), by steepest ascent.
     MirtichCanny(grasp_quality::MirtichCannyParams),
+    /// One of the Table 3.1 indices (planar Q1, Q2 or Q3), by steepest ascent: the local
+    /// counterpart of the global search for that index. With `grip_tolerance` (m) the
+    /// grasp's centre of grip must stay that close to the centre of mass, the k_cm = 1
+    /// constraint of the global search ([`grasp_planner::GripCentredIndex`]).
+    Table {
+        /// The index.
+        index: TableIndex,
+        /// Largest centre-of-grip to centre-of-mass distance (m), or no constraint.
+        grip_tolerance: Option<f64>,
+    },
 }
 
 /// Parameters of [`visual_grasp`].
@@ -431,14 +441,25 @@ fn parallel(
                     last_unreachable: None,
                 };
                 let mut planner: Option<LocalPlanner<'_>> = None;
-                let mc = match params.rule {
-                    PlannerRule::MirtichCanny(p) => {
-                        Some(grasp_quality::MirtichCannyIndex { params: p })
-                    }
+                let index: Option<Box<dyn GraspQualityIndex>> = match params.rule {
                     PlannerRule::ForceField => None,
+                    PlannerRule::MirtichCanny(p) => {
+                        Some(Box::new(grasp_quality::MirtichCannyIndex { params: p }))
+                    }
+                    PlannerRule::Table {
+                        index,
+                        grip_tolerance: None,
+                    } => Some(Box::new(index)),
+                    PlannerRule::Table {
+                        index,
+                        grip_tolerance: Some(tolerance),
+                    } => Some(Box::new(GripCentredIndex {
+                        inner: index,
+                        tolerance,
+                    })),
                 };
-                let rule = match &mc {
-                    Some(index) => LocalRule::Index(index),
+                let rule = match &index {
+                    Some(index) => LocalRule::Index(index.as_ref()),
                     None => LocalRule::ForceField,
                 };
                 let mut last: Option<Arc<SurfaceGrid>> = None;

@@ -4,6 +4,8 @@
 
 use std::time::Instant;
 
+use rayon::prelude::*;
+
 use grasp_core::{Camera, Ellipsoid, Point3, Vector3};
 use preshape::{Preshape, PreshapeParams, ViewCone};
 use serde::Serialize;
@@ -196,15 +198,17 @@ pub fn acquire_views(
     })
 }
 
-/// The vision stage (Sec. 3.2.2): silhouettes of the views and the least-squares centre of
-/// their centroid rays.
+/// The vision stage (Sec. 3.2.2): silhouettes of the views (extracted in parallel) and the
+/// least-squares centre of their centroid rays.
 pub fn segment_views(
     cameras: &[CameraModel],
     views: &[RenderedView],
     params: &VisualPreshapeParams,
 ) -> Result<(Vec<Silhouette>, Triangulation), PipelineError> {
+    // The views are independent: extracted in parallel (rayon), collected in view order, so
+    // the result does not depend on the thread count.
     let silhouettes = views
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(i, v)| vision::extract_silhouette(&v.image, i, &params.silhouette))
         .collect::<Result<Vec<_>, _>>()?;

@@ -25,9 +25,60 @@ pub fn contour_of(grid: &SurfaceGrid, index: usize, out: &mut Vec<usize>) {
     out.dedup();
 }
 
+/// Fills `out` with the `rings`-ring of point `index`: every point at most `rings` reticulum
+/// links away, excluding `index`, ascending and without duplicates. `rings = 2` is
+/// [`contour_of`]; `rings = 0` (or an index out of bounds) gives an empty set. A wider
+/// neighbourhood lets a local search driven by an index escape the shallow optima of the
+/// 2-ring (the planner's [`contour_rings`](crate::LocalPlannerParams::contour_rings)).
+pub fn rings_of(grid: &SurfaceGrid, index: usize, rings: usize, out: &mut Vec<usize>) {
+    out.clear();
+    if index >= grid.neighbours.len() || rings == 0 {
+        return;
+    }
+    let mut frontier = vec![index];
+    let mut seen = vec![index];
+    for _ in 0..rings {
+        let mut next: Vec<usize> = frontier
+            .iter()
+            .flat_map(|&i| grid.neighbours[i].iter().copied())
+            .filter(|j| seen.binary_search(j).is_err())
+            .collect();
+        next.sort_unstable();
+        next.dedup();
+        for &j in &next {
+            if let Err(at) = seen.binary_search(&j) {
+                seen.insert(at, j);
+            }
+        }
+        out.extend(&next);
+        frontier = next;
+    }
+    out.sort_unstable();
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn two_rings_are_the_contour_and_rings_grow_outward() {
+        let g = torus(9);
+        for i in [0usize, 40, 80] {
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            contour_of(&g, i, &mut a);
+            rings_of(&g, i, 2, &mut b);
+            assert_eq!(a, b);
+            // On the 4-neighbour torus the r-ring holds 2r(r + 1) points (a diamond).
+            for r in 1..=3 {
+                rings_of(&g, i, r, &mut b);
+                assert_eq!(b.len(), 2 * r * (r + 1), "r = {r}");
+                assert!(!b.contains(&i));
+            }
+        }
+        let mut c = vec![1];
+        rings_of(&g, 10_000, 3, &mut c);
+        assert!(c.is_empty());
+    }
     use grasp_core::{Point3, Unit, Vector3};
 
     /// A 5×5 torus grid (indices wrap): every point has 4 cross neighbours.

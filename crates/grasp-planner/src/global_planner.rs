@@ -117,6 +117,12 @@ pub struct GlobalSearchInfo {
     pub undefined: usize,
     /// The best grasp per index, in the order of the indices given.
     pub best: Vec<GlobalGrasp>,
+    /// With two or more indices: the reachable candidate that maximises the smallest
+    /// ratio `value_k / best_k` over the indices — how close any *single* grasp of the
+    /// candidate set comes to every optimum at once (a bound for a planner that returns one
+    /// grasp judged by all the indices). Its `index` is `"balanced"` and its `value` that
+    /// smallest ratio. `None` with one index or when an optimum is ≤ 0.
+    pub balanced: Option<GlobalGrasp>,
 }
 
 /// `n` unit directions on the hemisphere `d · approach ≥ 0` (Fibonacci lattice).
@@ -344,10 +350,48 @@ pub fn global_search(
             ),
         })?);
     }
+    let optima: Vec<f64> = best.iter().map(|b| b.value).collect();
+    let balanced = if optima.len() >= 2 && optima.iter().all(|&v| v > 0.0) {
+        let ratio = |c: usize| {
+            values[c]
+                .iter()
+                .zip(&optima)
+                .map(|(v, o)| v.map(|v| v / o))
+                .try_fold(f64::INFINITY, |m, r| r.map(|r| m.min(r)))
+        };
+        let mut order: Vec<(f64, usize)> = (0..total)
+            .filter_map(|c| ratio(c).map(|r| (r, c)))
+            .collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        let mut found = None;
+        for (checks, &(r, c)) in order.iter().enumerate() {
+            if let Some((targets, palm_pose, q)) =
+                hand_check(hand, fingers, grid, &candidates[c], &q0, params)?
+            {
+                found = Some(GlobalGrasp {
+                    index: "balanced".into(),
+                    value: r,
+                    contacts: targets
+                        .iter()
+                        .map(|&i| (grid.points[i], grid.normals[i]))
+                        .collect(),
+                    targets,
+                    palm_pose,
+                    q,
+                    hand_checks: checks + 1,
+                });
+                break;
+            }
+        }
+        found
+    } else {
+        None
+    };
     Ok(GlobalSearchInfo {
         candidates: total,
         undefined,
         best,
+        balanced,
     })
 }
 

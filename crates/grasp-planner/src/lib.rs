@@ -24,18 +24,20 @@
 mod contour;
 mod error;
 mod global_planner;
+mod grip_centred_index;
 mod hand_reach;
 mod local_planner;
 mod palm_placement;
 mod table_quality;
 pub mod trajectory;
 
-pub use contour::contour_of;
+pub use contour::{contour_of, rings_of};
 pub use error::PlannerError;
 pub use global_planner::{
     GlobalGrasp, GlobalPlannerParams, GlobalSearchInfo, PlaneFamily, global_search,
     hemisphere_directions, planar_candidates,
 };
+pub use grip_centred_index::GripCentredIndex;
 pub use hand_reach::{HandReach, HandReachParams, ReachCandidate, tip_radius, touching_point};
 pub use local_planner::{
     LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, SnapshotInfo, SnapshotStop,

@@ -49,7 +49,7 @@ use grasp_quality::{
 };
 use hand_model::Hand;
 
-use crate::contour::contour_of;
+use crate::contour::{contour_of, rings_of};
 use crate::error::PlannerError;
 use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate, touching_point};
 use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward};
@@ -82,6 +82,11 @@ pub struct LocalPlannerParams {
     /// visible effect, whereas the thesis reports that k_cm = 1 puts the grasp plane through
     /// the centre of mass. Millimetres reproduce that behaviour; σ_f stays 0.002 N.
     pub length_unit: f64,
+    /// Reticulum rings a finger may move across in one step (default 2: the contour of
+    /// Fig. 3.9, [`contour_of`](crate::contour_of)). Wider rings (more IK per step) let an
+    /// index-driven local search ([`LocalRule::Index`]) step over the shallow optima of the
+    /// 2-ring; the force field is meant for the thesis' 2-ring.
+    pub contour_rings: usize,
 }
 
 impl Default for LocalPlannerParams {
@@ -95,6 +100,7 @@ impl Default for LocalPlannerParams {
             max_palm_placements: 3,
             contact_model: ContactModel::HardFinger { friction: 0.5 },
             length_unit: 1e-3,
+            contour_rings: 2,
         }
     }
 }
@@ -251,6 +257,13 @@ impl<'h> LocalPlanner<'h> {
         params: LocalPlannerParams,
     ) -> Result<Self, PlannerError> {
         params.reach.validate()?;
+        if params.contour_rings == 0 {
+            return Err(PlannerError::InvalidParameter {
+                name: "contour_rings",
+                value: 0.0,
+                expected: ">= 1",
+            });
+        }
         if !(params.length_unit.is_finite() && params.length_unit > 0.0) {
             return Err(PlannerError::InvalidParameter {
                 name: "length_unit",
@@ -763,7 +776,12 @@ impl<'h> LocalPlanner<'h> {
     ) -> Result<(), PlannerError> {
         let cap = self.params.reach.unreachable_magnitude;
         for k in 0..self.fingers.len() {
-            contour_of(grid, self.targets[k], &mut self.contours[k]);
+            rings_of(
+                grid,
+                self.targets[k],
+                self.params.contour_rings,
+                &mut self.contours[k],
+            );
             self.contour_points[k].clear();
             self.candidates[k].clear();
             for &j in &self.contours[k] {

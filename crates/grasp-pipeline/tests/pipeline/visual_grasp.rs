@@ -5,7 +5,7 @@ use grasp_pipeline::grasp_core::{Point3, Vector3};
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_pipeline::vision::TriangleMesh;
 use grasp_pipeline::{
-    FeedMode, GraspApproach, PipelineError, VisualGraspParams, bottle_like_mesh,
+    FeedMode, GraspApproach, PipelineError, PlannerRule, VisualGraspParams, bottle_like_mesh,
     grasp_planner::TableIndex, visual_grasp,
 };
 
@@ -122,6 +122,43 @@ fn the_bottle_like_object_with_four_fingers_and_the_serial_approach() {
         "local {} global {}",
         par.quality.q3_epsilon,
         ser.quality.q3_epsilon
+    );
+}
+
+#[test]
+fn an_index_driven_planner_climbs_its_index_and_keeps_the_grip_centred() {
+    let hand = hand();
+    let mesh = bottle_like_mesh(48, 48).unwrap();
+    let ff = visual_grasp(&mesh, 0.0, &hand, &lock_step(4)).unwrap();
+    let mut params = lock_step(4);
+    params.rule = PlannerRule::Table {
+        index: TableIndex::Epsilon,
+        grip_tolerance: Some(0.01),
+    };
+    params.planner.contour_rings = 3;
+    let a = visual_grasp(&mesh, 0.0, &hand, &params).unwrap();
+    // Steepest ascent on Q3 ends at least as high as the force field's grasp, which does not
+    // look at Q3; it is deterministic in lock-step.
+    assert!(
+        a.quality.q3_epsilon >= ff.quality.q3_epsilon,
+        "index-driven {} force field {}",
+        a.quality.q3_epsilon,
+        ff.quality.q3_epsilon
+    );
+    assert!(a.iterations.moves > 0);
+    let b = visual_grasp(&mesh, 0.0, &hand, &params).unwrap();
+    assert_eq!(a.contacts, b.contacts);
+    // The centre of grip stays within the 1 cm of the centre of mass (of the final surface).
+    let com = a.surface.centroid().unwrap();
+    let grip = a
+        .contacts
+        .iter()
+        .fold(Vector3::zeros(), |s, (p, _)| s + p.coords)
+        / a.contacts.len() as f64;
+    assert!(
+        (grip - com.coords).norm() <= 0.01,
+        "{}",
+        (grip - com.coords).norm()
     );
 }
 

@@ -6,7 +6,9 @@ use grasp_planner::{
     global_search, planar_candidates, table_quality,
 };
 
-use crate::surfaces::{consecutive_angles, dexmart, fingers, on_equator, sphere_grid};
+use crate::surfaces::{
+    consecutive_angles, dexmart, ellipsoid_grid, fingers, on_equator, sphere_grid,
+};
 
 #[test]
 fn table_quality_of_an_equilateral_grasp_on_a_circle() {
@@ -92,6 +94,8 @@ fn global_search_on_a_sphere_matches_the_local_planner() {
     let nrm = (pts[1] - pts[0]).cross(&(pts[2] - pts[0])).normalize();
     assert!((q3.value - 0.5).abs() < 0.05, "{}", q3.value);
     assert!(((c - pts[0]).dot(&nrm)).abs() < 0.006);
+    // Q1 and Q2 vanish on a sphere (radial normals resist no torque): no balanced grasp.
+    assert!(info.balanced.is_none());
     // The local planner reaches the same quality from a lopsided start.
     let start = on_equator(c, 0.025, &[0.0, 80.0, 210.0]);
     let mut local =
@@ -117,4 +121,40 @@ fn global_search_on_a_sphere_matches_the_local_planner() {
         angles.iter().all(|a| (a - 120.0).abs() <= 10.0 + 1e-9), // one grid step (360°/36)
         "{angles:?}"
     );
+}
+
+#[test]
+fn the_balanced_grasp_bounds_every_index_at_once() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.1, -0.05, 0.2);
+    let grid = ellipsoid_grid(c, Vector3::new(0.034, 0.024, 0.03), 36);
+    let indices: [&dyn GraspQualityIndex; 3] = [
+        &TableIndex::MinSingularValue,
+        &TableIndex::EllipsoidVolume,
+        &TableIndex::Epsilon,
+    ];
+    let params = GlobalPlannerParams {
+        plane_directions: 6,
+        ..GlobalPlannerParams::default()
+    };
+    let info = global_search(&hand, &f, &grid, &indices, &params, &|_, _| {}).unwrap();
+    // The balanced grasp: its value is its smallest ratio to the three optima, recomputed
+    // here from its contacts; no optimum is exceeded, and it is at most 1.
+    let balanced = info.balanced.as_ref().expect("three indices");
+    assert_eq!(balanced.index, "balanced");
+    let bq = table_quality(&balanced.contacts, grid.centroid().unwrap()).unwrap();
+    let ratios = [
+        bq.q1_min_singular_value / info.best[0].value,
+        bq.q2_ellipsoid_volume / info.best[1].value,
+        bq.q3_epsilon / info.best[2].value,
+    ];
+    let smallest = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(
+        (balanced.value - smallest).abs() < 1e-9,
+        "{balanced:?} {ratios:?}"
+    );
+    assert!(balanced.value > 0.0 && balanced.value <= 1.0 + 1e-12);
+    // A single grasp is not the optimum of all three here.
+    assert!(balanced.value < 1.0, "{}", balanced.value);
 }

@@ -182,6 +182,30 @@ fn more_fingers_than_the_hand_has_is_an_error() {
     );
 }
 
+#[test]
+fn zero_contour_rings_is_an_error() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.1, -0.05, 0.2);
+    let grid = sphere_grid(c, R, 24);
+    let start = on_equator(c, R, &[0.0, 120.0, 240.0]);
+    let params = LocalPlannerParams {
+        contour_rings: 0,
+        ..LocalPlannerParams::default()
+    };
+    let err = LocalPlanner::new(&hand, &f, &grid, &start, params).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            PlannerError::InvalidParameter {
+                name: "contour_rings",
+                ..
+            }
+        ),
+        "{err}"
+    );
+}
+
 /// A user-defined index, written outside the crate: the perimeter of the contact polygon.
 struct Perimeter;
 impl GraspQualityIndex for Perimeter {
