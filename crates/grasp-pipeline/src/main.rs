@@ -584,6 +584,7 @@ fn write_grasp(
         "palm_pose": {"translation": [t.x, t.y, t.z], "quaternion_wxyz": [r.w, r.i, r.j, r.k]},
         "timing_ms": g.timing_ms,
         "iterations": g.iterations,
+        "reachable": g.reachable,
         "recon": {"points": g.recon_info.points, "iterations": g.recon_info.iterations, "converged": g.recon_info.converged},
         "trajectory": match &g.trajectory {
             Ok(t) => serde_json::json!({

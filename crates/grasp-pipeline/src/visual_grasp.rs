@@ -172,6 +172,10 @@ pub struct VisualGrasp {
     pub timing_ms: StageTimings,
     /// Iteration counts.
     pub iterations: GraspIterations,
+    /// Whether the hand reaches every contact's floating and touching points from
+    /// `palm_pose` (always, for the serial approach; for the parallel one, as checked on the
+    /// last snapshot — a grasp the hand cannot reach is reported, never hidden).
+    pub reachable: bool,
 }
 
 /// The trajectories of Sec. 3.5 for a planned grasp: each finger's visited targets (the
@@ -232,9 +236,27 @@ pub fn grasp_trajectory(
                 .collect(),
         })
         .collect();
-    Ok(plan_trajectory(
-        hand, palm_pose, &q_start, &requests, params,
-    )?)
+    match plan_trajectory(hand, palm_pose, &q_start, &requests, params) {
+        Ok(t) => Ok(t),
+        Err(PlannerError::IkFailed { .. }) if history.iter().any(|h| h.len() > 1) => {
+            // The fallback: each finger's final target only, from the planner's floating
+            // configuration — the final approach along the normal, whose ends the planner
+            // checked reachable.
+            tracing::warn!(
+                "the smoothed path through the visited targets leaves the palm's reach; \
+                 planning the final approach alone"
+            );
+            let finals: Vec<FingerTargets> = requests
+                .into_iter()
+                .map(|r| FingerTargets {
+                    finger: r.finger,
+                    targets: r.targets.last().copied().into_iter().collect(),
+                })
+                .collect();
+            Ok(plan_trajectory(hand, palm_pose, q, &finals, params)?)
+        }
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// What the plan and trajectory stages hand out: the grasp, each finger's visits with its
@@ -547,6 +569,7 @@ fn parallel(
             moves: grasp.moves,
             evaluations: grasp.iterations,
         },
+        reachable: grasp.reachable,
         surface: recon.surface,
     })
 }
@@ -659,6 +682,7 @@ fn serial(
             moves: 0,
             evaluations: search.candidates,
         },
+        reachable: true,
         recon_info,
         surface,
         triangles,

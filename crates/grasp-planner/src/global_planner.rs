@@ -409,12 +409,11 @@ fn hand_check(
     let n = fingers.len();
     for shift in 0..n {
         let assigned: Vec<usize> = (0..n).map(|k| tuple[(k + shift) % n]).collect();
+        // The palm is placed for the floating points, as in the local planner; HandReach then
+        // checks the touching points too.
         let floating: Vec<Point3> = assigned
             .iter()
-            .zip(fingers)
-            .map(|(&i, &f)| {
-                crate::hand_reach::touching_point(hand, f, &grid.points[i], &grid.normals[i])
-            })
+            .map(|&i| grid.points[i] + grid.normals[i].into_inner() * params.reach.delta_f)
             .collect();
         let fit = place_palm(hand, fingers, &floating, &params.approach, q0, &params.palm)?;
         if !fit.reachable {

@@ -3,10 +3,12 @@
 //! field of eq. (3.2) — or by any [`GraspQualityIndex`] — until a local optimum, snapshot
 //! after snapshot.
 //!
-//! **Per snapshot.** The palm is placed for the current targets — the fingertips touching
-//! them, the end of the final approach ([`place_palm`](crate::place_palm),
-//! [`touching_point`](crate::touching_point)) — and kept fixed while the targets move on this
-//! snapshot. Each finger's *contour* (Fig. 3.9, [`contour_of`](crate::contour_of)) is
+//! **Per snapshot.** The palm is placed for the current targets — the fingertips floating
+//! δ_f above them ([`place_palm`](crate::place_palm); the reach check then also asks for the
+//! touching point, [`touching_point`](crate::touching_point), the end of the final
+//! approach) — and kept fixed while the targets move on this snapshot. The planner's
+//! configuration is always the floating one, and a snapshot's `reachable` says whether the
+//! final targets are reached, floating and touching, from the final palm pose. Each finger's *contour* (Fig. 3.9, [`contour_of`](crate::contour_of)) is
 //! evaluated by the hand ([`HandReach`]): reachability and the kinematic-barrier magnitudes.
 //! Then, with the force field ([`LocalRule::ForceField`]):
 //! 1. the field f_i and its tangential part f'_i = f_i − (f_iᵀ v_i) v_i are evaluated
@@ -51,7 +53,7 @@ use hand_model::Hand;
 
 use crate::contour::{contour_of, rings_of};
 use crate::error::PlannerError;
-use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate, touching_point};
+use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate};
 use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward};
 
 /// Parameters of the [`LocalPlanner`]; `Default` gives the thesis' values (k_Π = k_cm =
@@ -151,7 +153,8 @@ pub struct SnapshotInfo {
     pub residual: f64,
     /// Why it stopped.
     pub stop: SnapshotStop,
-    /// Whether every finger reaches its floating point with the palm of this snapshot.
+    /// Whether every finger reaches its final target — floating and touching points — from
+    /// the palm of this snapshot (`HandReach`).
     pub reachable: bool,
 }
 
@@ -189,6 +192,9 @@ pub struct LocalGrasp {
     pub moves: usize,
     /// Total field (or index) evaluations.
     pub iterations: usize,
+    /// Whether the hand reaches every final target, floating and touching, from
+    /// `palm_pose` (the last snapshot's [`SnapshotInfo::reachable`]; false before any).
+    pub reachable: bool,
 }
 
 /// The local planner's state (module doc).
@@ -204,6 +210,7 @@ pub struct LocalPlanner<'h> {
     snapshots: usize,
     moves: usize,
     iterations: usize,
+    reachable: bool,
     grid_len: usize,
     last_contacts: Vec<(Point3, Unit<Vector3>)>,
     // Scratch, reused across iterations.
@@ -328,7 +335,7 @@ impl<'h> LocalPlanner<'h> {
             let floating: Vec<Point3> = assigned
                 .iter()
                 .zip(fingers)
-                .map(|(&i, &f)| touching_point(hand, f, &grid.points[i], &grid.normals[i]))
+                .map(|(&i, _)| floating_point(&params.reach, &grid.points[i], &grid.normals[i]))
                 .collect();
             let fit = place_palm(
                 hand,
@@ -377,6 +384,7 @@ impl<'h> LocalPlanner<'h> {
             snapshots: 0,
             moves: 0,
             iterations: 0,
+            reachable: false,
             grid_len: grid.points.len(),
             last_contacts: Vec::new(),
             contours: vec![Vec::new(); n],
@@ -502,7 +510,9 @@ impl<'h> LocalPlanner<'h> {
                 .targets
                 .iter()
                 .zip(&self.fingers)
-                .map(|(&i, &f)| touching_point(self.hand, f, &grid.points[i], &grid.normals[i]))
+                .map(|(&i, _)| {
+                    floating_point(&self.params.reach, &grid.points[i], &grid.normals[i])
+                })
                 .collect();
             let fit = place_palm(
                 self.hand,
@@ -737,6 +747,26 @@ impl<'h> LocalPlanner<'h> {
                 break;
             }
         }
+        // The final targets from the final palm: floating and touching reached? The joints
+        // become the floating solutions, so `q` reaches every floating point it can.
+        let mut reach = HandReach::new(
+            self.hand,
+            &self.fingers,
+            self.palm_pose,
+            self.q.clone(),
+            self.params.reach,
+        )?;
+        let mut all = true;
+        for (k, &i) in self.targets.iter().enumerate() {
+            let c = reach.evaluate(k, &grid.points[i], &grid.normals[i])?;
+            all &= c.reachable;
+            if c.reachable {
+                reach.commit(k, &c)?;
+            }
+        }
+        self.q = reach.configuration().to_vec();
+        info.reachable = all;
+        self.reachable = all;
         self.snapshots += 1;
         self.moves += info.moves;
         self.iterations += info.iterations;
@@ -809,8 +839,14 @@ impl<'h> LocalPlanner<'h> {
             snapshots: self.snapshots,
             moves: self.moves,
             iterations: self.iterations,
+            reachable: self.reachable,
         }
     }
+}
+
+/// Where a fingertip floats over surface point `p` with outward normal `n`: `p + δ_f n`.
+fn floating_point(reach: &HandReachParams, p: &Point3, n: &Unit<Vector3>) -> Point3 {
+    p + n.into_inner() * reach.delta_f
 }
 
 /// An orthonormal basis (u, v) of the plane with unit normal `n`, with u × v = n.

@@ -66,6 +66,9 @@ fn a_sphere_is_grasped_through_its_centre_with_spread_contacts() {
     }
     assert!(g.quality.q3_epsilon > 0.2, "{:?}", g.quality);
     assert!(g.iterations.snapshots >= 2);
+    // The hand reaches the final grasp from its palm, and the trajectory to it exists.
+    assert!(g.reachable);
+    assert!(g.trajectory.is_ok(), "{:?}", g.trajectory.err());
     // Timings of every stage are reported.
     for ms in [
         g.timing_ms.vision,
@@ -105,6 +108,8 @@ fn the_bottle_like_object_with_four_fingers_and_the_serial_approach() {
     let par = visual_grasp(&mesh, 0.0, &hand, &lock_step(4)).unwrap();
     assert_eq!(par.contacts.len(), 4);
     assert!(par.quality.q3_epsilon > 0.0, "{:?}", par.quality);
+    assert!(par.reachable);
+    assert!(par.trajectory.is_ok(), "{:?}", par.trajectory.err());
     let serial = VisualGraspParams {
         fingers: 4,
         approach: GraspApproach::Serial {
