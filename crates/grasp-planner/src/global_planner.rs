@@ -409,11 +409,20 @@ fn hand_check(
     let n = fingers.len();
     for shift in 0..n {
         let assigned: Vec<usize> = (0..n).map(|k| tuple[(k + shift) % n]).collect();
-        // The palm is placed for the floating points, as in the local planner; HandReach then
-        // checks the touching points too.
+        // The palm is placed as in the local planner (the middle of each final approach);
+        // HandReach then checks the floating and the touching points.
         let floating: Vec<Point3> = assigned
             .iter()
-            .map(|&i| grid.points[i] + grid.normals[i].into_inner() * params.reach.delta_f)
+            .zip(fingers)
+            .map(|(&i, &f)| {
+                crate::local_planner::placement_point(
+                    hand,
+                    f,
+                    &params.reach,
+                    &grid.points[i],
+                    &grid.normals[i],
+                )
+            })
             .collect();
         let fit = place_palm(hand, fingers, &floating, &params.approach, q0, &params.palm)?;
         if !fit.reachable {

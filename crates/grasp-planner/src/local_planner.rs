@@ -3,10 +3,16 @@
 //! field of eq. (3.2) — or by any [`GraspQualityIndex`] — until a local optimum, snapshot
 //! after snapshot.
 //!
-//! **Per snapshot.** The palm is placed for the current targets — the fingertips floating
-//! δ_f above them ([`place_palm`](crate::place_palm); the reach check then also asks for the
-//! touching point, [`touching_point`](crate::touching_point), the end of the final
-//! approach) — and kept fixed while the targets move on this snapshot. The planner's
+//! **Per snapshot.** The palm is placed for the current targets — for the middle of each
+//! finger's final approach, between the floating point δ_f above the target and the
+//! touching point ([`touching_point`](crate::touching_point)) where the approach ends, so
+//! both are within reach ([`place_palm`](crate::place_palm)) — and kept fixed while the
+//! targets move on this snapshot. A new placement is kept only if it reaches the targets
+//! (floating and touching points) or the old one does not either; a target still out of
+//! reach is **repaired** — the finger moves to the nearest reachable, collision-free
+//! point of its contour (or of wider rings) — before the fingers move and again at the end,
+//! where the palm may also be re-placed for the floating, then the touching points. The
+//! snapshot's `reachable` is the final verdict. The planner's
 //! configuration is always the floating one, and a snapshot's `reachable` says whether the
 //! final targets are reached, floating and touching, from the final palm pose. Each finger's *contour* (Fig. 3.9, [`contour_of`](crate::contour_of)) is
 //! evaluated by the hand ([`HandReach`]): reachability and the kinematic-barrier magnitudes.
@@ -149,7 +155,9 @@ pub struct SnapshotInfo {
     pub iterations: usize,
     /// Finger moves.
     pub moves: usize,
-    /// Final residual: max ‖f'_i‖ (N) for the force field; the negated index otherwise.
+    /// Final residual: max ‖f'_i‖ (N) for the force field (of the configuration the moves
+    /// ended in, before a final reach repair); the negated index of the final targets
+    /// otherwise.
     pub residual: f64,
     /// Why it stopped.
     pub stop: SnapshotStop,
@@ -335,7 +343,9 @@ impl<'h> LocalPlanner<'h> {
             let floating: Vec<Point3> = assigned
                 .iter()
                 .zip(fingers)
-                .map(|(&i, _)| floating_point(&params.reach, &grid.points[i], &grid.normals[i]))
+                .map(|(&i, &f)| {
+                    placement_point(hand, f, &params.reach, &grid.points[i], &grid.normals[i])
+                })
                 .collect();
             let fit = place_palm(
                 hand,
@@ -510,8 +520,14 @@ impl<'h> LocalPlanner<'h> {
                 .targets
                 .iter()
                 .zip(&self.fingers)
-                .map(|(&i, _)| {
-                    floating_point(&self.params.reach, &grid.points[i], &grid.normals[i])
+                .map(|(&i, &f)| {
+                    placement_point(
+                        self.hand,
+                        f,
+                        &self.params.reach,
+                        &grid.points[i],
+                        &grid.normals[i],
+                    )
                 })
                 .collect();
             let fit = place_palm(
@@ -522,8 +538,22 @@ impl<'h> LocalPlanner<'h> {
                 &self.q,
                 &self.params.palm,
             )?;
+            // A placement from which the targets (floating and touching) are not reached
+            // replaces the palm only if the current one does not reach them either
+            // (re-placing must not lose the grasp).
+            let old = (self.palm_pose, std::mem::replace(&mut self.q, fit.q));
             self.palm_pose = fit.palm_pose;
-            self.q = fit.q;
+            if !self.reaches_all(grid)? {
+                let (palm, q) = (self.palm_pose, std::mem::replace(&mut self.q, old.1));
+                self.palm_pose = old.0;
+                if !self.reaches_all(grid)? {
+                    self.palm_pose = palm;
+                    self.q = q;
+                }
+            }
+            // Targets the palm does not reach are repaired before the fingers move, so the
+            // moves start from a grasp the hand holds.
+            self.verify(grid, snapshot, &mut info)?;
             let mut reach = HandReach::new(
                 self.hand,
                 &self.fingers,
@@ -747,26 +777,69 @@ impl<'h> LocalPlanner<'h> {
                 break;
             }
         }
-        // The final targets from the final palm: floating and touching reached? The joints
-        // become the floating solutions, so `q` reaches every floating point it can.
-        let mut reach = HandReach::new(
-            self.hand,
-            &self.fingers,
-            self.palm_pose,
-            self.q.clone(),
-            self.params.reach,
-        )?;
-        let mut all = true;
-        for (k, &i) in self.targets.iter().enumerate() {
-            let c = reach.evaluate(k, &grid.points[i], &grid.normals[i])?;
-            all &= c.reachable;
-            if c.reachable {
-                reach.commit(k, &c)?;
+        // The final targets from the final palm: floating and touching reached? (`verify`).
+        // If not, the palm is re-placed for the floating points, then for the touching
+        // points, and the best of the attempts is kept.
+        let before_verify = self.targets.clone();
+        let mut best_attempt: Option<VerifyAttempt> = None;
+        for attempt in 0..3 {
+            if attempt > 0 {
+                let points: Vec<Point3> = self
+                    .targets
+                    .iter()
+                    .zip(&self.fingers)
+                    .map(|(&i, &f)| {
+                        let d = if attempt == 1 {
+                            self.params.reach.delta_f
+                        } else {
+                            crate::hand_reach::tip_radius(self.hand, f)
+                        };
+                        grid.points[i] + grid.normals[i].into_inner() * d
+                    })
+                    .collect();
+                let fit = place_palm(
+                    self.hand,
+                    &self.fingers,
+                    &points,
+                    &self.params.approach,
+                    &self.q,
+                    &self.params.palm,
+                )?;
+                self.palm_pose = fit.palm_pose;
+                self.q = fit.q;
+            }
+            let unreachable = self.verify(grid, snapshot, &mut info)?;
+            let history_len: Vec<usize> = self.history.iter().map(Vec::len).collect();
+            if best_attempt.as_ref().is_none_or(|b| unreachable < b.0) {
+                best_attempt = Some((
+                    unreachable,
+                    self.palm_pose,
+                    self.q.clone(),
+                    self.targets.clone(),
+                    history_len,
+                ));
+            }
+            if unreachable == 0 {
+                break;
             }
         }
-        self.q = reach.configuration().to_vec();
-        info.reachable = all;
-        self.reachable = all;
+        if let Some((unreachable, palm, q, targets, history_len)) = best_attempt {
+            self.palm_pose = palm;
+            self.q = q;
+            self.targets = targets;
+            // Repairs of the attempts not kept leave the history.
+            for (h, len) in self.history.iter_mut().zip(history_len) {
+                h.truncate(len);
+            }
+            info.reachable = unreachable == 0;
+            self.reachable = info.reachable;
+        }
+        if self.targets != before_verify
+            && let LocalRule::Index(index) = rule
+            && let Ok(v) = self.index_value(grid, com, index, &self.targets)
+        {
+            info.residual = -v;
+        }
         self.snapshots += 1;
         self.moves += info.moves;
         self.iterations += info.iterations;
@@ -776,6 +849,97 @@ impl<'h> LocalPlanner<'h> {
             .map(|&i| (grid.points[i], grid.normals[i]))
             .collect();
         Ok(info)
+    }
+
+    /// Whether every current target is reached (floating and touching) from the current palm.
+    fn reaches_all(&self, grid: &SurfaceGrid) -> Result<bool, PlannerError> {
+        let mut reach = HandReach::new(
+            self.hand,
+            &self.fingers,
+            self.palm_pose,
+            self.q.clone(),
+            self.params.reach,
+        )?;
+        for (k, &i) in self.targets.iter().enumerate() {
+            if !reach
+                .evaluate(k, &grid.points[i], &grid.normals[i])?
+                .reachable
+            {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    /// Verifies the current targets from the current palm (`self.palm_pose`, `self.q`):
+    /// each reachable target's floating solution becomes the finger's joints; an unreachable
+    /// one is repaired by moving the finger to the nearest reachable, collision-free point of
+    /// its contour, or of rings up to four times as wide (recorded in the history). Returns the number of fingers left unreachable.
+    fn verify(
+        &mut self,
+        grid: &SurfaceGrid,
+        snapshot: usize,
+        info: &mut SnapshotInfo,
+    ) -> Result<usize, PlannerError> {
+        let mut reach = HandReach::new(
+            self.hand,
+            &self.fingers,
+            self.palm_pose,
+            self.q.clone(),
+            self.params.reach,
+        )?;
+        let mut unreachable = 0;
+        for k in 0..self.fingers.len() {
+            let i = self.targets[k];
+            let c = reach.evaluate(k, &grid.points[i], &grid.normals[i])?;
+            if c.reachable {
+                reach.commit(k, &c)?;
+                continue;
+            }
+            // The nearest reachable, collision-free point, in the contour or, failing that, in
+            // rings twice and four times as wide.
+            let mut nearest: Option<(f64, usize, ReachCandidate)> = None;
+            for widen in [1, 2, 4] {
+                rings_of(
+                    grid,
+                    i,
+                    widen * self.params.contour_rings,
+                    &mut self.contours[k],
+                );
+                for &j in &self.contours[k] {
+                    if self.targets.contains(&j) {
+                        continue;
+                    }
+                    let cj = reach.evaluate(k, &grid.points[j], &grid.normals[j])?;
+                    let d = (grid.points[j] - grid.points[i]).norm();
+                    if cj.reachable
+                        && cj.collision.is_finite()
+                        && nearest.as_ref().is_none_or(|b| d < b.0)
+                    {
+                        nearest = Some((d, j, cj));
+                    }
+                }
+                if nearest.is_some() {
+                    break;
+                }
+            }
+            match nearest {
+                Some((_, j, cj)) => {
+                    reach.commit(k, &cj)?;
+                    self.targets[k] = j;
+                    self.history[k].push(TargetVisit {
+                        snapshot,
+                        index: j,
+                        position: grid.points[j],
+                        normal: grid.normals[j],
+                    });
+                    info.moves += 1;
+                }
+                None => unreachable += 1,
+            }
+        }
+        self.q = reach.configuration().to_vec();
+        Ok(unreachable)
     }
 
     fn index_value(
@@ -844,9 +1008,21 @@ impl<'h> LocalPlanner<'h> {
     }
 }
 
-/// Where a fingertip floats over surface point `p` with outward normal `n`: `p + δ_f n`.
-fn floating_point(reach: &HandReachParams, p: &Point3, n: &Unit<Vector3>) -> Point3 {
-    p + n.into_inner() * reach.delta_f
+/// One final-verification attempt: fingers left unreachable, palm, joints, targets and the
+/// history lengths after it.
+type VerifyAttempt = (usize, Isometry3, Vec<f64>, Vec<usize>, Vec<usize>);
+
+/// Where the palm is placed for a finger on surface point `p` (outward normal `n`): the
+/// middle of the final approach, between the floating point `p + δ_f n` and the touching
+/// point `p + r n` (`r` the tip radius), so that both ends stay within reach.
+pub(crate) fn placement_point(
+    hand: &Hand,
+    finger: usize,
+    reach: &HandReachParams,
+    p: &Point3,
+    n: &Unit<Vector3>,
+) -> Point3 {
+    p + n.into_inner() * (0.5 * (reach.delta_f + crate::hand_reach::tip_radius(hand, finger)))
 }
 
 /// An orthonormal basis (u, v) of the plane with unit normal `n`, with u × v = n.

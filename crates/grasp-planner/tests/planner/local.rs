@@ -248,7 +248,13 @@ fn a_user_defined_index_drives_the_planner_through_the_trait() {
     assert!(p1 > p0 + 0.01, "perimeter {p0} -> {p1}");
     // The largest perimeter of a triangle on a sphere: equilateral on a great circle, 3√3 R.
     assert!(p1 > 0.9 * 3.0 * 3f64.sqrt() * R, "{p1}"); // within the hand's reach
-    assert!((info.residual + p1).abs() < 1e-12);
+    assert!(
+        (info.residual + p1).abs() < 1e-12,
+        "{} {} {:?}",
+        info.residual,
+        p1,
+        info
+    );
 }
 
 #[test]
