@@ -163,7 +163,7 @@ fn lock_step() -> GraspApproach {
 
 /// Reticulum rings of one step of the index-driven local planner rows (Table 3.1, second
 /// table): the same for every object and k_cm.
-pub const INDEX_DRIVEN_RINGS: usize = 3;
+pub const INDEX_DRIVEN_RINGS: usize = 2;
 
 /// Largest centre-of-grip to centre-of-mass distance (m) for k_cm = 1, in the global search
 /// and in the index-driven local planner alike.

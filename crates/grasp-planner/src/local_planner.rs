@@ -34,7 +34,10 @@
 //!
 //! With a scalar index ([`LocalRule::Index`], e.g. App. A's Mirtich–Canny index), each
 //! finger in turn moves to the reachable contour point that most increases the index
-//! (steepest ascent, Gauss–Seidel), until a sweep improves nothing.
+//! (steepest ascent, Gauss–Seidel); when no single finger improves it, the best improving
+//! move of two fingers together is taken (coupled contacts: one finger alone may lose
+//! what two gain); the snapshot ends when neither improves anything, and the palm is
+//! re-placed for the new targets while the index still climbs.
 //!
 //! **Across snapshots.** Targets are carried over by reticulum index (the reticulum's
 //! topology never changes); the newest snapshot is optimised from the previous optimum. The
@@ -708,6 +711,46 @@ impl<'h> LocalPlanner<'h> {
                             }
                         }
                         if moves.is_empty() {
+                            // No single finger improves the index: try two fingers moving
+                            // together (the best improving pair of reachable contour points).
+                            let mut best: Option<(f64, usize, usize, usize, usize)> = None;
+                            for a in 0..n {
+                                for b in a + 1..n {
+                                    for (ca, &ja) in self.contours[a].iter().enumerate() {
+                                        if !self.candidates[a][ca].reachable || trial.contains(&ja)
+                                        {
+                                            continue;
+                                        }
+                                        for (cb, &jb) in self.contours[b].iter().enumerate() {
+                                            if !self.candidates[b][cb].reachable
+                                                || jb == ja
+                                                || trial.contains(&jb)
+                                            {
+                                                continue;
+                                            }
+                                            let (ka, kb) = (trial[a], trial[b]);
+                                            trial[a] = ja;
+                                            trial[b] = jb;
+                                            let v = self.index_value(grid, com, index, &trial);
+                                            trial[a] = ka;
+                                            trial[b] = kb;
+                                            if let Ok(v) = v
+                                                && v > value + 1e-12 * value.abs().max(1e-12)
+                                                && best.is_none_or(|x| v > x.0)
+                                            {
+                                                best = Some((v, a, ca, b, cb));
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                            if let Some((v, a, ca, b, cb)) = best {
+                                value = v;
+                                moves.push((a, ca));
+                                moves.push((b, cb));
+                            }
+                        }
+                        if moves.is_empty() {
                             info.stop = SnapshotStop::AtRest;
                             break;
                         }
@@ -773,7 +816,10 @@ impl<'h> LocalPlanner<'h> {
                 }
             }
             self.q = reach.configuration().to_vec();
-            if info.stop == SnapshotStop::AtRest || self.targets == placed {
+            // The force field at rest is the snapshot's optimum. An index at a local maximum
+            // for this palm may climb further once the palm is re-placed for the new targets.
+            let index_moved = matches!(rule, LocalRule::Index(_)) && self.targets != placed;
+            if (info.stop == SnapshotStop::AtRest && !index_moved) || self.targets == placed {
                 break;
             }
         }
