@@ -643,6 +643,18 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
             .collect();
         let _ = writeln!(md, "| {name} | {} |", cells.join(" | "));
     }
+    for (a, (name, _)) in approaches.iter().enumerate() {
+        let mut totals: Vec<f64> = runs[a].iter().map(|t| t.total).collect();
+        totals.sort_by(f64::total_cmp);
+        if let (Some(lo), Some(hi)) = (totals.first(), totals.last()) {
+            let within = totals.iter().filter(|&&t| t <= 25.0).count();
+            let _ = writeln!(
+                md,
+                "| {name}: total over the {} runs | | | | | | {lo:.1} – {hi:.1} ({within} ≤ 25 ms) |",
+                totals.len()
+            );
+        }
+    }
     let _ = writeln!(
         md,
         "| thesis (Pentium 1.7 GHz, 2010) | | | {:.0} | | | {:.0} |",
