@@ -313,42 +313,31 @@ pub fn global_search(
         .collect();
     let undefined = values.iter().flatten().filter(|v| v.is_none()).count();
     let q0 = hand.mid_configuration();
+    let check = FirstReachable {
+        hand,
+        fingers,
+        grid,
+        candidates: &candidates,
+        q0: &q0,
+        params,
+    };
     let mut best = Vec::with_capacity(indices.len());
     for (k, index) in indices.iter().enumerate() {
-        let mut order: Vec<usize> = (0..total).filter(|&c| values[c][k].is_some()).collect();
-        order.sort_by(|&a, &b| {
-            values[b][k]
-                .unwrap_or(f64::MIN)
-                .total_cmp(&values[a][k].unwrap_or(f64::MIN))
-                .then(a.cmp(&b))
-        });
-        let mut found = None;
-        for (checks, &c) in order.iter().enumerate() {
-            if let Some((targets, palm_pose, q)) =
-                hand_check(hand, fingers, grid, &candidates[c], &q0, params)?
-            {
-                found = Some(GlobalGrasp {
+        let mut order: Vec<(f64, usize)> = (0..total)
+            .filter_map(|c| values[c][k].map(|v| (v, c)))
+            .collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        best.push(
+            check
+                .find(index.name(), &order)?
+                .ok_or_else(|| PlannerError::NoCandidate {
                     index: index.name().to_string(),
-                    value: values[c][k].unwrap_or(f64::NAN),
-                    contacts: targets
-                        .iter()
-                        .map(|&i| (grid.points[i], grid.normals[i]))
-                        .collect(),
-                    targets,
-                    palm_pose,
-                    q,
-                    hand_checks: checks + 1,
-                });
-                break;
-            }
-        }
-        best.push(found.ok_or_else(|| PlannerError::NoCandidate {
-            index: index.name().to_string(),
-            reason: format!(
-                "none of {} candidates is reachable by the hand",
-                order.len()
-            ),
-        })?);
+                    reason: format!(
+                        "none of {} candidates is reachable by the hand",
+                        order.len()
+                    ),
+                })?,
+        );
     }
     let optima: Vec<f64> = best.iter().map(|b| b.value).collect();
     let balanced = if optima.len() >= 2 && optima.iter().all(|&v| v > 0.0) {
@@ -363,27 +352,7 @@ pub fn global_search(
             .filter_map(|c| ratio(c).map(|r| (r, c)))
             .collect();
         order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        let mut found = None;
-        for (checks, &(r, c)) in order.iter().enumerate() {
-            if let Some((targets, palm_pose, q)) =
-                hand_check(hand, fingers, grid, &candidates[c], &q0, params)?
-            {
-                found = Some(GlobalGrasp {
-                    index: "balanced".into(),
-                    value: r,
-                    contacts: targets
-                        .iter()
-                        .map(|&i| (grid.points[i], grid.normals[i]))
-                        .collect(),
-                    targets,
-                    palm_pose,
-                    q,
-                    hand_checks: checks + 1,
-                });
-                break;
-            }
-        }
-        found
+        check.find("balanced", &order)?
     } else {
         None
     };
@@ -393,6 +362,51 @@ pub fn global_search(
         best,
         balanced,
     })
+}
+
+/// The hand check over candidates in a given order.
+struct FirstReachable<'a> {
+    hand: &'a Hand,
+    fingers: &'a [usize],
+    grid: &'a SurfaceGrid,
+    candidates: &'a [Vec<usize>],
+    q0: &'a [f64],
+    params: &'a GlobalPlannerParams,
+}
+
+impl FirstReachable<'_> {
+    /// The first of `order` ((value, candidate), best first) that passes the hand check, as
+    /// the grasp named `name` with that value.
+    fn find(
+        &self,
+        name: &str,
+        order: &[(f64, usize)],
+    ) -> Result<Option<GlobalGrasp>, PlannerError> {
+        for (checks, &(value, c)) in order.iter().enumerate() {
+            if let Some((targets, palm_pose, q)) = hand_check(
+                self.hand,
+                self.fingers,
+                self.grid,
+                &self.candidates[c],
+                self.q0,
+                self.params,
+            )? {
+                return Ok(Some(GlobalGrasp {
+                    index: name.to_string(),
+                    value,
+                    contacts: targets
+                        .iter()
+                        .map(|&i| (self.grid.points[i], self.grid.normals[i]))
+                        .collect(),
+                    targets,
+                    palm_pose,
+                    q,
+                    hand_checks: checks + 1,
+                }));
+            }
+        }
+        Ok(None)
+    }
 }
 
 /// Places the palm for `tuple` (trying every cyclic assignment to the fingers) and checks

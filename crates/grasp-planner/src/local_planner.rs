@@ -777,14 +777,8 @@ impl<'h> LocalPlanner<'h> {
                 for (k, c) in moved {
                     let j = self.contours[k][c];
                     steps.push((k, self.targets[k], j));
-                    reach.commit(k, &self.candidates[k][c])?;
-                    self.targets[k] = j;
-                    self.history[k].push(TargetVisit {
-                        snapshot,
-                        index: j,
-                        position: grid.points[j],
-                        normal: grid.normals[j],
-                    });
+                    let candidate = self.candidates[k][c].clone();
+                    self.step_finger(&mut reach, grid, snapshot, (k, j, &candidate))?;
                     info.moves += 1;
                 }
                 if !seen.insert(self.targets.clone()) {
@@ -897,6 +891,26 @@ impl<'h> LocalPlanner<'h> {
         Ok(info)
     }
 
+    /// Moves finger `k` to reticulum point `j` with the joints of `candidate` (its
+    /// evaluation), recording the visit.
+    fn step_finger(
+        &mut self,
+        reach: &mut HandReach<'_>,
+        grid: &SurfaceGrid,
+        snapshot: usize,
+        (k, j, candidate): (usize, usize, &ReachCandidate),
+    ) -> Result<(), PlannerError> {
+        reach.commit(k, candidate)?;
+        self.targets[k] = j;
+        self.history[k].push(TargetVisit {
+            snapshot,
+            index: j,
+            position: grid.points[j],
+            normal: grid.normals[j],
+        });
+        Ok(())
+    }
+
     /// Whether every current target is reached (floating and touching) from the current palm.
     fn reaches_all(&self, grid: &SurfaceGrid) -> Result<bool, PlannerError> {
         let mut reach = HandReach::new(
@@ -971,14 +985,7 @@ impl<'h> LocalPlanner<'h> {
             }
             match nearest {
                 Some((_, j, cj)) => {
-                    reach.commit(k, &cj)?;
-                    self.targets[k] = j;
-                    self.history[k].push(TargetVisit {
-                        snapshot,
-                        index: j,
-                        position: grid.points[j],
-                        normal: grid.normals[j],
-                    });
+                    self.step_finger(&mut reach, grid, snapshot, (k, j, &cj))?;
                     info.moves += 1;
                 }
                 None => unreachable += 1,
