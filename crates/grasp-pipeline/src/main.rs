@@ -10,7 +10,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_pipeline::{
-    FeedMode, GraspApproach, VisualGraspParams, bottle_like_mesh, grasp_picture,
+    FeedMode, GraspApproach, PlannerRule, VisualGraspParams, bottle_like_mesh, grasp_picture,
     grasp_planner::TableIndex, grasp_quality, vision, visual_grasp,
 };
 use grasp_pipeline::{
@@ -86,6 +86,12 @@ struct PlanArgs {
     /// Snapshot feed of the parallel approach: `free-running` or `lock-step` (deterministic).
     #[arg(long, default_value = "free-running")]
     feed: String,
+    /// What moves the fingertips in the parallel approach: `force-field` (eq. (3.2), the
+    /// thesis), `mirtich-canny` (App. A, Φ_CEI = 15°, Φ_EEGI = 10°, three fingers), or
+    /// `q1`, `q2`, `q3` (the Table 3.1 index itself by steepest ascent; with --kcm > 0 the
+    /// centre of grip stays within 1 cm of the centre of mass).
+    #[arg(long, default_value = "force-field")]
+    rule: String,
     /// Reticulum points n_s.
     #[arg(long, default_value_t = 1500)]
     points: usize,
@@ -506,6 +512,28 @@ fn load_hand(path: Option<&Path>) -> Result<Hand, PipelineError> {
     })
 }
 
+fn parse_rule(rule: &str, k_cm: f64) -> Result<PlannerRule, PipelineError> {
+    let table = |index| PlannerRule::Table {
+        index,
+        grip_tolerance: (k_cm > 0.0).then_some(0.01),
+    };
+    match rule {
+        "force-field" => Ok(PlannerRule::ForceField),
+        "mirtich-canny" => Ok(PlannerRule::MirtichCanny(
+            grasp_quality::MirtichCannyParams {
+                phi_cei_deg: 15.0,
+                phi_eegi_deg: 10.0,
+            },
+        )),
+        "q1" => Ok(table(TableIndex::MinSingularValue)),
+        "q2" => Ok(table(TableIndex::EllipsoidVolume)),
+        "q3" => Ok(table(TableIndex::Epsilon)),
+        other => Err(PipelineError::Usage {
+            message: format!("--rule {other}: expected force-field, mirtich-canny, q1, q2 or q3"),
+        }),
+    }
+}
+
 fn parse_approach(approach: &str, feed: &str) -> Result<GraspApproach, PipelineError> {
     let feed = match feed {
         "free-running" => FeedMode::FreeRunning,
@@ -658,6 +686,7 @@ fn plan_command(args: &PlanArgs) -> Result<String, PipelineError> {
         ..VisualGraspParams::default()
     };
     params.planner.force_field.k_cm = args.kcm;
+    params.rule = parse_rule(&args.rule, args.kcm)?;
     params.reconstruction.recon.n_points = args.points;
     let report = write_grasp(
         &mesh,

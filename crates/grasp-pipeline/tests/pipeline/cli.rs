@@ -161,3 +161,37 @@ fn views_writes_pictures_and_the_preshape_json() {
     let (ok, _, stderr) = grasp(&["views", "--object", "/no/such.obj", "--out", "/tmp/x"]);
     assert!(!ok && stderr.contains("/no/such.obj"), "{stderr}");
 }
+
+#[test]
+fn plan_with_an_index_rule_writes_a_reachable_grasp_and_rejects_unknown_rules() {
+    let dir = std::env::temp_dir().join(format!("grasp_cli_plan_{}", std::process::id()));
+    let object = fixture("third_party/ycb_006_mustard_bottle.obj");
+    let out = dir.to_str().unwrap();
+    let (ok, stdout, stderr) = grasp(&[
+        "plan",
+        "--object",
+        &object,
+        "--fingers",
+        "4",
+        "--rule",
+        "q3",
+        "--feed",
+        "lock-step",
+        "--out",
+        out,
+    ]);
+    assert!(ok, "{stderr}");
+    let report: Value = serde_json::from_str(&stdout).unwrap();
+    let written: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("grasp.json")).unwrap()).unwrap();
+    assert_eq!(report, written);
+    assert_eq!(written["reachable"], Value::Bool(true));
+    assert_eq!(written["contacts"].as_array().unwrap().len(), 4);
+    // Steepest ascent on the planar epsilon ends well inside force closure (0.5 is the
+    // equilateral optimum of the convention).
+    let q3 = written["quality"]["q3_epsilon"].as_f64().unwrap();
+    assert!(q3 > 0.3 && q3 <= 0.6, "{q3}");
+    let (ok, _, stderr) = grasp(&["plan", "--object", &object, "--rule", "bogus", "--out", out]);
+    assert!(!ok && stderr.contains("--rule bogus"), "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}
