@@ -25,7 +25,9 @@ use crate::error::PlannerError;
 /// Parameters of [`place_palm`]; `Default` gives the documented values.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PalmPlacementParams {
-    /// Gauss–Newton iterations of the joint palm + fingers solve (default 60).
+    /// Gauss–Newton iterations of the joint palm + fingers solve (default 60). A solve that
+    /// has not reached its targets stops earlier when its worst residual has not improved by
+    /// 1 % (or 10 µm) in 8 rounds.
     pub max_rounds: usize,
     /// A target counts as reached when the tip is within this distance (m, default 1e-4).
     pub reach_tolerance: f64,
@@ -241,6 +243,10 @@ pub fn place_palm(
             }
         })
         .unzip();
+    // The worst residual of recent rounds: an unreachable assignment stops once it has not
+    // improved by 1 % (or 10 µm) in `STALL` rounds instead of running all `max_rounds`.
+    const STALL: usize = 8;
+    let mut history: Vec<f64> = Vec::with_capacity(params.max_rounds.max(1));
     for _ in 0..params.max_rounds.max(1) {
         rounds += 1;
         hand.fingertip_kinematics(&q, &mut kin)?;
@@ -273,6 +279,14 @@ pub fn place_palm(
             }
         }
         let reached = residuals.iter().all(|x| *x <= params.reach_tolerance);
+        let worst = residuals.iter().copied().fold(0.0, f64::max);
+        if !reached
+            && history.len() >= STALL
+            && worst > history[history.len() - STALL] * 0.99 - 1e-5
+        {
+            break;
+        }
+        history.push(worst);
         // Damped least squares with a joint-centring secondary task in the null space:
         // Δx = Jᵀ(JJᵀ + λ²I)⁻¹ r + (I − J⁺J) z, z = −k ∂/∂q Σ((q − q_mid)/range)².
         // Joints at a limit whose step points outward are locked (their columns removed)
