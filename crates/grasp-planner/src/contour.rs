@@ -38,6 +38,9 @@ pub fn rings_of(grid: &SurfaceGrid, index: usize, rings: usize, out: &mut Vec<us
     let mut frontier = vec![index];
     let mut seen = vec![index];
     for _ in 0..rings {
+        if frontier.is_empty() {
+            break;
+        }
         let mut next: Vec<usize> = frontier
             .iter()
             .flat_map(|&i| grid.neighbours[i].iter().copied())

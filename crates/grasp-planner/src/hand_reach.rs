@@ -25,11 +25,16 @@
 //! infinite collision magnitude (the planners exclude such points; the force field sees the
 //! saturated value).
 //!
-//! **Memo.** Everything but the finger–finger clearance depends only on the finger, the
-//! target and the (fixed) palm, so [`HandReach`] memoises it per (finger, point, normal):
-//! the planner re-evaluates every contour after each move, and only the points new to a
-//! contour cost IK. The finger–finger term is recomputed from the other fingertips' current
-//! positions (updated by [`HandReach::commit`] and [`HandReach::set_configuration`]).
+//! **Memo.** Everything but the finger–finger clearance depends only on the finger's own
+//! joints (the IK's start), the target and the (fixed) palm, so [`HandReach`] memoises it
+//! per (finger, point, normal) until that finger's joints change: [`HandReach::commit`]
+//! forgets the committed finger's entries and [`HandReach::set_configuration`] all of them,
+//! so a memoised candidate is exactly what a fresh evaluation at the current configuration
+//! returns. The planner re-evaluates every contour after each move, so the fingers that did
+//! not move cost no IK. The finger–finger term is recomputed from the other fingertips'
+//! current positions. On a hand where a finger's joints drive another used finger's (a
+//! mimic across fingers, e.g. a shared spread joint) nothing is memoised and the other
+//! fingertips are taken at the candidate's configuration.
 
 use std::collections::HashMap;
 
@@ -185,6 +190,8 @@ pub struct HandReach<'h> {
     tips: Vec<Vector3>,
     /// What does not depend on the other fingers, per evaluated (finger, point, normal).
     memo: HashMap<MemoKey, FingerReach>,
+    /// Whether moving one used finger's joints moves another used fingertip (no memo then).
+    coupled: bool,
 }
 
 /// A memo key: the planner finger index and the exact bits of the point and normal.
@@ -232,14 +239,38 @@ impl<'h> HandReach<'h> {
             .collect();
         let mut kin = FingertipKinematics::new(hand);
         hand.fingertip_kinematics(&q, &mut kin)?;
-        let tips = fingers
+        let tips: Vec<Vector3> = fingers
             .iter()
             .map(|&f| kin.tip_position(f).coords)
             .collect();
+        // Cross-finger coupling: nudge each used finger's joints and see whether another used
+        // fingertip moves.
+        let mut coupled = false;
+        let mut nudged_kin = FingertipKinematics::new(hand);
+        for &f in fingers {
+            let mut qq = q.clone();
+            for &j in &hand.finger(f)?.joints {
+                if let Some(d) = hand.joints()[j].dof {
+                    let l = hand.joints()[j].limits;
+                    qq[d] = if qq[d] + 1e-3 <= l.upper {
+                        qq[d] + 1e-3
+                    } else {
+                        qq[d] - 1e-3
+                    };
+                }
+            }
+            hand.apply_mimic(&mut qq);
+            hand.fingertip_kinematics(&qq, &mut nudged_kin)?;
+            coupled |= fingers
+                .iter()
+                .zip(&tips)
+                .any(|(&g, t)| g != f && (nudged_kin.tip_position(g).coords - t).norm() > 1e-12);
+        }
         Ok(Self {
             palm_shapes,
             tips,
             memo: HashMap::new(),
+            coupled,
             hand,
             fingers: fingers.to_vec(),
             palm_pose,
@@ -300,7 +331,9 @@ impl<'h> HandReach<'h> {
             Some(r) => r.clone(),
             None => {
                 let r = self.finger_reach(f, point, normal)?;
-                self.memo.insert(key, r.clone());
+                if !self.coupled {
+                    self.memo.insert(key, r.clone());
+                }
                 r
             }
         };
@@ -316,12 +349,18 @@ impl<'h> HandReach<'h> {
                 finger_q: reach.finger_q,
             });
         }
-        // The clearance to the other used fingertips, at their current joints.
+        // The clearance to the other used fingertips, at their current joints (on a coupled
+        // hand, at the candidate's configuration: `self.kin` holds it).
         let r = self.tip_radius(f);
         let mut d_c = reach.static_clearance;
         for (kk, &g) in self.fingers.iter().enumerate() {
             if kk != k {
-                d_c = d_c.min((self.tips[kk] - reach.tip).norm() - r - self.tip_radius(g));
+                let other = if self.coupled {
+                    self.kin.tip_position(g).coords
+                } else {
+                    self.tips[kk]
+                };
+                d_c = d_c.min((other - reach.tip).norm() - r - self.tip_radius(g));
             }
         }
         // Saturated at the cap; a collision (d_c <= 0) stays infinite so the global planner
@@ -344,7 +383,7 @@ impl<'h> HandReach<'h> {
 
     /// The IK, joint-limit, singularity and static-clearance part of [`evaluate`]
     /// (Self::evaluate) for hand finger `f`: it depends on the finger, the target and the
-    /// palm only, so it is memoised for the life of this `HandReach` (the palm is fixed; the
+    /// palm only, so it is memoised until the finger's joints change (the palm is fixed; the
     /// IK is warm-started from the finger's joints at the first evaluation).
     fn finger_reach(
         &mut self,
@@ -458,6 +497,7 @@ impl<'h> HandReach<'h> {
     pub fn set_configuration(&mut self, q: &[f64]) -> Result<(), PlannerError> {
         self.hand.check_configuration(q)?;
         self.q.copy_from_slice(q);
+        self.memo.clear();
         self.refresh_tips()
     }
 
@@ -475,6 +515,7 @@ impl<'h> HandReach<'h> {
             }
         }
         self.hand.apply_mimic(&mut self.q);
+        self.memo.retain(|key, _| key.0 != k);
         self.refresh_tips()
     }
 }

@@ -821,9 +821,19 @@ impl<'h> LocalPlanner<'h> {
         // If not, the palm is re-placed for the floating points, then for the touching
         // points, and the best of the attempts is kept.
         let before_verify = self.targets.clone();
+        let saved_q = self.q.clone();
+        let saved_history: Vec<usize> = self.history.iter().map(Vec::len).collect();
+        let saved_moves = info.moves;
         let mut best_attempt: Option<VerifyAttempt> = None;
         for attempt in 0..3 {
             if attempt > 0 {
+                // Every attempt starts from the targets the moves ended on.
+                self.targets.clone_from(&before_verify);
+                self.q.clone_from(&saved_q);
+                for (h, &len) in self.history.iter_mut().zip(&saved_history) {
+                    h.truncate(len);
+                }
+                info.moves = saved_moves;
                 let points: Vec<Point3> = self
                     .targets
                     .iter()
@@ -857,16 +867,18 @@ impl<'h> LocalPlanner<'h> {
                     self.q.clone(),
                     self.targets.clone(),
                     history_len,
+                    info.moves,
                 ));
             }
             if unreachable == 0 {
                 break;
             }
         }
-        if let Some((unreachable, palm, q, targets, history_len)) = best_attempt {
+        if let Some((unreachable, palm, q, targets, history_len, moves)) = best_attempt {
             self.palm_pose = palm;
             self.q = q;
             self.targets = targets;
+            info.moves = moves;
             // Repairs of the attempts not kept leave the history.
             for (h, len) in self.history.iter_mut().zip(history_len) {
                 h.truncate(len);
@@ -911,7 +923,8 @@ impl<'h> LocalPlanner<'h> {
         Ok(())
     }
 
-    /// Whether every current target is reached (floating and touching) from the current palm.
+    /// Whether every current target is reached (floating and touching), without a fingertip
+    /// collision, from the current palm.
     fn reaches_all(&self, grid: &SurfaceGrid) -> Result<bool, PlannerError> {
         let mut reach = HandReach::new(
             self.hand,
@@ -921,10 +934,8 @@ impl<'h> LocalPlanner<'h> {
             self.params.reach,
         )?;
         for (k, &i) in self.targets.iter().enumerate() {
-            if !reach
-                .evaluate(k, &grid.points[i], &grid.normals[i])?
-                .reachable
-            {
+            let c = reach.evaluate(k, &grid.points[i], &grid.normals[i])?;
+            if !c.reachable || !c.collision.is_finite() {
                 return Ok(false);
             }
         }
@@ -932,8 +943,8 @@ impl<'h> LocalPlanner<'h> {
     }
 
     /// Verifies the current targets from the current palm (`self.palm_pose`, `self.q`):
-    /// each reachable target's floating solution becomes the finger's joints; an unreachable
-    /// one is repaired by moving the finger to the nearest reachable, collision-free point of
+    /// each reachable, collision-free target's floating solution becomes the finger's joints;
+    /// an unreachable or colliding one is repaired by moving the finger to the nearest reachable, collision-free point of
     /// its contour, or of rings up to four times as wide (recorded in the history). Returns the number of fingers left unreachable.
     fn verify(
         &mut self,
@@ -952,18 +963,18 @@ impl<'h> LocalPlanner<'h> {
         for k in 0..self.fingers.len() {
             let i = self.targets[k];
             let c = reach.evaluate(k, &grid.points[i], &grid.normals[i])?;
-            if c.reachable {
+            if c.reachable && c.collision.is_finite() {
                 reach.commit(k, &c)?;
                 continue;
             }
             // The nearest reachable, collision-free point, in the contour or, failing that, in
             // rings twice and four times as wide.
             let mut nearest: Option<(f64, usize, ReachCandidate)> = None;
-            for widen in [1, 2, 4] {
+            for widen in [1usize, 2, 4] {
                 rings_of(
                     grid,
                     i,
-                    widen * self.params.contour_rings,
+                    widen.saturating_mul(self.params.contour_rings),
                     &mut self.contours[k],
                 );
                 for &j in &self.contours[k] {
@@ -1061,9 +1072,9 @@ impl<'h> LocalPlanner<'h> {
     }
 }
 
-/// One final-verification attempt: fingers left unreachable, palm, joints, targets and the
-/// history lengths after it.
-type VerifyAttempt = (usize, Isometry3, Vec<f64>, Vec<usize>, Vec<usize>);
+/// One final-verification attempt: fingers left unreachable, palm, joints, targets, the
+/// history lengths and the move count after it.
+type VerifyAttempt = (usize, Isometry3, Vec<f64>, Vec<usize>, Vec<usize>, usize);
 
 /// Where the palm is placed for a finger on surface point `p` (outward normal `n`): the
 /// middle of the final approach, between the floating point `p + δ_f n` and the touching

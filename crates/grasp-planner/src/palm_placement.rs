@@ -26,8 +26,8 @@ use crate::error::PlannerError;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PalmPlacementParams {
     /// Gauss–Newton iterations of the joint palm + fingers solve (default 60). A solve that
-    /// has not reached its targets stops earlier when its worst residual has not improved by
-    /// 1 % (or 10 µm) in 8 rounds.
+    /// has not reached its targets stops earlier when its worst residual improved by less
+    /// than 1 % of itself plus 10 µm in the last 8 rounds.
     pub max_rounds: usize,
     /// A target counts as reached when the tip is within this distance (m, default 1e-4).
     pub reach_tolerance: f64,
@@ -243,8 +243,9 @@ pub fn place_palm(
             }
         })
         .unzip();
-    // The worst residual of recent rounds: an unreachable assignment stops once it has not
-    // improved by 1 % (or 10 µm) in `STALL` rounds instead of running all `max_rounds`.
+    // The worst residual of recent rounds: an unreachable assignment stops once it has
+    // improved by less than 1 % of itself plus 10 µm in `STALL` rounds, instead of running
+    // all `max_rounds`.
     const STALL: usize = 8;
     let mut history: Vec<f64> = Vec::with_capacity(params.max_rounds.max(1));
     for _ in 0..params.max_rounds.max(1) {
@@ -280,11 +281,11 @@ pub fn place_palm(
         }
         let reached = residuals.iter().all(|x| *x <= params.reach_tolerance);
         let worst = residuals.iter().copied().fold(0.0, f64::max);
-        if !reached
-            && history.len() >= STALL
-            && worst > history[history.len() - STALL] * 0.99 - 1e-5
-        {
-            break;
+        if !reached && history.len() >= STALL {
+            let before = history[history.len() - STALL];
+            if before - worst < 0.01 * before + 1e-5 {
+                break;
+            }
         }
         history.push(worst);
         // Damped least squares with a joint-centring secondary task in the null space:

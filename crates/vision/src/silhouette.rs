@@ -98,7 +98,9 @@ impl BoundingBox {
 pub struct Silhouette {
     /// 255 on the object, 0 elsewhere.
     pub mask: GrayImage,
-    /// The bounding box.
+    /// The bounding box: the smallest rectangle holding every set pixel of `mask` (a
+    /// silhouette built by hand must keep this; [`SilhouetteHull`](crate::SilhouetteHull)
+    /// reads only the box).
     pub bbox: BoundingBox,
     /// Object area (pixels).
     pub area: usize,
@@ -345,14 +347,15 @@ fn histogram(raw: &[u8]) -> [u32; 256] {
 
 /// Otsu's threshold of a histogram: the level maximising the between-class variance
 /// w_b w_f (μ_b − μ_f)², pixels `≤ level` in the first class — imageproc's `otsu_level`
-/// (same sums, same tie rule: the lowest level wins), computed from the histogram of the
-/// fused pass instead of a second one over the image.
+/// (same sums, same tie rule: the lowest level wins; the intensity sums in f64, where
+/// imageproc's u32 products would overflow beyond 16.8 M pixels of one level), computed from
+/// the histogram of the fused pass instead of a second one over the image.
 fn otsu_level(hist: &[u32; 256]) -> u8 {
     let total: u32 = hist.iter().sum();
     let total_sum = hist
         .iter()
         .enumerate()
-        .fold(0f64, |s, (t, &n)| s + (t as u32 * n) as f64);
+        .fold(0f64, |s, (t, &n)| s + t as f64 * f64::from(n));
     let (mut w_b, mut sum_b) = (0u32, 0f64);
     let (mut best_var, mut best) = (0f64, 0u8);
     for (level, &n) in hist.iter().enumerate() {
@@ -364,7 +367,7 @@ fn otsu_level(hist: &[u32; 256]) -> u8 {
         if w_f == 0 {
             break;
         }
-        sum_b += (level as u32 * n) as f64;
+        sum_b += level as f64 * f64::from(n);
         let mean_b = sum_b / f64::from(w_b);
         let mean_f = (total_sum - sum_b) / f64::from(w_f);
         let var = f64::from(w_b) * f64::from(w_f) * (mean_b - mean_f).powi(2);

@@ -1,5 +1,6 @@
-//! `HandReach`: its memo of finger evaluations agrees with a fresh evaluation, also after
-//! another finger moved (only the finger–finger clearance depends on the others).
+//! `HandReach`: its memo of finger evaluations agrees with a fresh evaluation, after another
+//! finger moved (only the finger–finger clearance depends on the others) and after the
+//! finger itself moved (its memo is forgotten).
 
 use grasp_core::Point3;
 use grasp_planner::{
@@ -63,5 +64,24 @@ fn memoised_evaluations_match_fresh_ones_after_another_finger_moves() {
         ] {
             assert!((x - y).abs() <= 1e-12 * (1.0 + x.abs()), "{a:?} vs {b:?}");
         }
+    }
+    // Finger 0 itself moves: its memo is forgotten, so its candidates are again those of a
+    // fresh HandReach at the new joints (the IK starts from them), joints included.
+    let own = ring0
+        .iter()
+        .map(|&j| eval(&mut reach, 0, j))
+        .find(|c| c.reachable)
+        .expect("a reachable neighbour for finger 0");
+    reach.commit(0, &own).unwrap();
+    let mut fresh = HandReach::new(
+        &hand,
+        &f,
+        g.palm_pose,
+        reach.configuration().to_vec(),
+        params,
+    )
+    .unwrap();
+    for &j in &ring0 {
+        assert_eq!(eval(&mut reach, 0, j), eval(&mut fresh, 0, j));
     }
 }
