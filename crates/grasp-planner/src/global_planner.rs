@@ -425,20 +425,9 @@ fn hand_check(
         let assigned: Vec<usize> = (0..n).map(|k| tuple[(k + shift) % n]).collect();
         // The palm is placed as in the local planner (the middle of each final approach);
         // HandReach then checks the floating and the touching points.
-        let floating: Vec<Point3> = assigned
-            .iter()
-            .zip(fingers)
-            .map(|(&i, &f)| {
-                crate::local_planner::placement_point(
-                    hand,
-                    f,
-                    &params.reach,
-                    &grid.points[i],
-                    &grid.normals[i],
-                )
-            })
-            .collect();
-        let fit = place_palm(hand, fingers, &floating, &params.approach, q0, &params.palm)?;
+        let points =
+            crate::local_planner::placement_points(hand, fingers, &params.reach, &assigned, grid);
+        let fit = place_palm(hand, fingers, &points, &params.approach, q0, &params.palm)?;
         if !fit.reachable {
             continue;
         }

@@ -343,21 +343,8 @@ impl<'h> LocalPlanner<'h> {
         let q0 = hand.mid_configuration();
         for shift in 0..n {
             let assigned: Vec<usize> = (0..n).map(|k| idx[(k + shift) % n]).collect();
-            let floating: Vec<Point3> = assigned
-                .iter()
-                .zip(fingers)
-                .map(|(&i, &f)| {
-                    placement_point(hand, f, &params.reach, &grid.points[i], &grid.normals[i])
-                })
-                .collect();
-            let fit = place_palm(
-                hand,
-                fingers,
-                &floating,
-                &params.approach,
-                &q0,
-                &params.palm,
-            )?;
+            let points = placement_points(hand, fingers, &params.reach, &assigned, grid);
+            let fit = place_palm(hand, fingers, &points, &params.approach, &q0, &params.palm)?;
             let worst = fit.residuals.iter().copied().fold(0.0, f64::max);
             if best.as_ref().is_none_or(|b| worst < b.0) {
                 best = Some((worst, assigned, fit.palm_pose, fit.q));
@@ -462,13 +449,7 @@ impl<'h> LocalPlanner<'h> {
 
     /// (unreachable contour points, barrier sum) of the current targets.
     fn reach_score(&self, grid: &SurfaceGrid) -> Result<(usize, f64), PlannerError> {
-        let mut reach = HandReach::new(
-            self.hand,
-            &self.fingers,
-            self.palm_pose,
-            self.q.clone(),
-            self.params.reach,
-        )?;
+        let mut reach = self.hand_reach()?;
         let mut contour = Vec::new();
         let (mut bad, mut sum) = (0, 0.0);
         for (k, &t) in self.targets.iter().enumerate() {
@@ -519,24 +500,17 @@ impl<'h> LocalPlanner<'h> {
         let snapshot = self.snapshots;
         for _ in 0..self.params.max_palm_placements.max(1) {
             let placed = self.targets.clone();
-            let floating: Vec<Point3> = self
-                .targets
-                .iter()
-                .zip(&self.fingers)
-                .map(|(&i, &f)| {
-                    placement_point(
-                        self.hand,
-                        f,
-                        &self.params.reach,
-                        &grid.points[i],
-                        &grid.normals[i],
-                    )
-                })
-                .collect();
+            let points = placement_points(
+                self.hand,
+                &self.fingers,
+                &self.params.reach,
+                &self.targets,
+                grid,
+            );
             let fit = place_palm(
                 self.hand,
                 &self.fingers,
-                &floating,
+                &points,
                 &self.params.approach,
                 &self.q,
                 &self.params.palm,
@@ -557,13 +531,7 @@ impl<'h> LocalPlanner<'h> {
             // Targets the palm does not reach are repaired before the fingers move, so the
             // moves start from a grasp the hand holds.
             self.verify(grid, snapshot, &mut info)?;
-            let mut reach = HandReach::new(
-                self.hand,
-                &self.fingers,
-                self.palm_pose,
-                self.q.clone(),
-                self.params.reach,
-            )?;
+            let mut reach = self.hand_reach()?;
             info.reachable = fit.reachable;
             let mut seen: HashSet<Vec<usize>> = HashSet::new();
             seen.insert(self.targets.clone());
@@ -923,16 +891,21 @@ impl<'h> LocalPlanner<'h> {
         Ok(())
     }
 
-    /// Whether every current target is reached (floating and touching), without a fingertip
-    /// collision, from the current palm.
-    fn reaches_all(&self, grid: &SurfaceGrid) -> Result<bool, PlannerError> {
-        let mut reach = HandReach::new(
+    /// The hand at the current palm pose and joints, for evaluating targets.
+    fn hand_reach(&self) -> Result<HandReach<'h>, PlannerError> {
+        HandReach::new(
             self.hand,
             &self.fingers,
             self.palm_pose,
             self.q.clone(),
             self.params.reach,
-        )?;
+        )
+    }
+
+    /// Whether every current target is reached (floating and touching), without a fingertip
+    /// collision, from the current palm.
+    fn reaches_all(&self, grid: &SurfaceGrid) -> Result<bool, PlannerError> {
+        let mut reach = self.hand_reach()?;
         for (k, &i) in self.targets.iter().enumerate() {
             let c = reach.evaluate(k, &grid.points[i], &grid.normals[i])?;
             if !c.reachable || !c.collision.is_finite() {
@@ -952,13 +925,7 @@ impl<'h> LocalPlanner<'h> {
         snapshot: usize,
         info: &mut SnapshotInfo,
     ) -> Result<usize, PlannerError> {
-        let mut reach = HandReach::new(
-            self.hand,
-            &self.fingers,
-            self.palm_pose,
-            self.q.clone(),
-            self.params.reach,
-        )?;
+        let mut reach = self.hand_reach()?;
         let mut unreachable = 0;
         for k in 0..self.fingers.len() {
             let i = self.targets[k];
@@ -1076,17 +1043,24 @@ impl<'h> LocalPlanner<'h> {
 /// history lengths and the move count after it.
 type VerifyAttempt = (usize, Isometry3, Vec<f64>, Vec<usize>, Vec<usize>, usize);
 
-/// Where the palm is placed for a finger on surface point `p` (outward normal `n`): the
-/// middle of the final approach, between the floating point `p + δ_f n` and the touching
-/// point `p + r n` (`r` the tip radius), so that both ends stay within reach.
-pub(crate) fn placement_point(
+/// Where the palm is placed for fingers `fingers` on reticulum points `targets` of `grid`:
+/// for each, the middle of the final approach, between the floating point `p + δ_f n` and
+/// the touching point `p + r n` (`r` the tip radius), so that both ends stay within reach.
+pub(crate) fn placement_points(
     hand: &Hand,
-    finger: usize,
+    fingers: &[usize],
     reach: &HandReachParams,
-    p: &Point3,
-    n: &Unit<Vector3>,
-) -> Point3 {
-    p + n.into_inner() * (0.5 * (reach.delta_f + crate::hand_reach::tip_radius(hand, finger)))
+    targets: &[usize],
+    grid: &SurfaceGrid,
+) -> Vec<Point3> {
+    targets
+        .iter()
+        .zip(fingers)
+        .map(|(&i, &f)| {
+            let depth = 0.5 * (reach.delta_f + crate::hand_reach::tip_radius(hand, f));
+            grid.points[i] + grid.normals[i].into_inner() * depth
+        })
+        .collect()
 }
 
 /// An orthonormal basis (u, v) of the plane with unit normal `n`, with u × v = n.
