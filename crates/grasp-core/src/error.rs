@@ -48,6 +48,12 @@ pub enum CoreError {
         /// The number of points.
         len: usize,
     },
+    /// A local surface patch could not be fitted to the grid points given.
+    #[error("surface patch cannot be fitted: {reason}")]
+    DegenerateSurfacePatch {
+        /// Why.
+        reason: &'static str,
+    },
     /// A grasp-quality index could not be evaluated for these contacts.
     #[error("quality index `{index}` is undefined here: {reason}")]
     QualityUndefined {

@@ -3,7 +3,7 @@
 //! The shared vocabulary of floatgrasp, below every other crate: math aliases (all `f64`),
 //! [`Pose`], [`Twist`], [`Wrench`], [`Contact`] and [`ContactModel`], the pinhole
 //! [`Camera`], the preshaped [`Ellipsoid`], the [`VisualHull`] oracle, the reticulum's
-//! [`SurfaceGrid`], and the [`GraspQualityIndex`] trait that
+//! [`SurfaceGrid`] with its local [`MongePatch`], and the [`GraspQualityIndex`] trait that
 //! lets a user swap the planner's quality index (thesis Sec. 3.4: "any index that works on a
 //! discretised surface can replace the proposed one").
 //!
@@ -32,6 +32,7 @@ mod contact;
 mod ellipsoid;
 mod error;
 mod math;
+mod monge_patch;
 pub mod parry_bridge;
 mod pose;
 mod quality_index;
@@ -48,6 +49,7 @@ pub use math::{
     Isometry3, Matrix3, Point3, Quaternion, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
     Vector6, skew,
 };
+pub use monge_patch::MongePatch;
 pub use pose::{Pose, pose_from_xyz_rpy};
 pub use quality_index::{GraspQualityIndex, GraspQuery};
 pub use surface_grid::SurfaceGrid;

@@ -613,6 +613,7 @@ fn write_grasp(
         "timing_ms": g.timing_ms,
         "iterations": g.iterations,
         "reachable": g.reachable,
+        "sub_grid": g.sub_grid,
         "recon": {"points": g.recon_info.points, "iterations": g.recon_info.iterations, "converged": g.recon_info.converged},
         "trajectory": match &g.trajectory {
             Ok(t) => serde_json::json!({

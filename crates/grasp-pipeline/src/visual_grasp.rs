@@ -26,8 +26,8 @@ use std::time::Instant;
 use grasp_core::{GraspQualityIndex, Isometry3, Point3, SurfaceGrid, Unit, Vector3};
 use grasp_planner::{
     FingerTargets, GlobalPlannerParams, GripCentredIndex, HandTrajectory, LocalGrasp, LocalPlanner,
-    LocalPlannerParams, LocalRule, PlannerError, SurfaceTarget, TableIndex, TableQuality,
-    TargetVisit, TrajectoryParams, global_search, plan_trajectory, table_quality,
+    LocalPlannerParams, LocalRule, PlannerError, SubGridInfo, SurfaceTarget, TableIndex,
+    TableQuality, TargetVisit, TrajectoryParams, global_search, plan_trajectory, table_quality,
 };
 use hand_model::Hand;
 use hand_model::{IkParams, IkWorkspace};
@@ -176,6 +176,9 @@ pub struct VisualGrasp {
     /// `palm_pose` (always, for the serial approach; for the parallel one, as checked on the
     /// last snapshot — a grasp the hand cannot reach is reported, never hidden).
     pub reachable: bool,
+    /// The sub-grid refinement of the force field's final rest point (parallel approach
+    /// with the force field and `planner.sub_grid` set; `None` otherwise).
+    pub sub_grid: Option<SubGridInfo>,
 }
 
 /// The trajectories of Sec. 3.5 for a planned grasp: each finger's visited targets (the
@@ -501,7 +504,7 @@ fn parallel(
                         message: "the reconstruction published no surface".into(),
                     });
                 };
-                let Some(p) = planner else {
+                let Some(mut p) = planner else {
                     return Err(start
                         .last_unreachable
                         .map(PipelineError::from)
@@ -509,14 +512,18 @@ fn parallel(
                             message: "no snapshot to plan on".into(),
                         }));
                 };
+                if matches!(rule, LocalRule::ForceField) {
+                    // Between the grid points of the final surface (beyond the thesis).
+                    p.refine_sub_grid(&last)?;
+                }
                 ctx.send(tx, (p.grasp(), last))
             },
         )
         .stage_with(Stage::Trajectories, traj_rx, move |ctx, rx| {
-            let Some((grasp, last)) = ctx.recv(rx)? else {
+            let Some((grasp, _last)) = ctx.recv(rx)? else {
                 return Ok(());
             };
-            let history = with_final_contacts(&grasp.history, &grasp.targets, &last);
+            let history = with_final_contacts(&grasp.history, &grasp.targets, &grasp.contacts);
             let trajectory = grasp_trajectory(
                 hand,
                 &grasp.fingers,
@@ -541,11 +548,7 @@ fn parallel(
     })?;
     // The planner's last snapshot is the reconstruction's final surface.
     let com = recon.surface.centroid().unwrap_or(pre.centroid);
-    let contacts: Vec<(Point3, Unit<Vector3>)> = grasp
-        .targets
-        .iter()
-        .map(|&i| (recon.surface.points[i], recon.surface.normals[i]))
-        .collect();
+    let contacts = grasp.contacts.clone();
     let quality = table_quality(&contacts, com).map_err(PlannerError::from)?;
     let recon_iterations = recon.info.iterations;
     let pre = Arc::try_unwrap(pre).map_err(|_| PipelineError::Usage {
@@ -570,6 +573,7 @@ fn parallel(
             evaluations: grasp.iterations,
         },
         reachable: grasp.reachable,
+        sub_grid: grasp.sub_grid,
         surface: recon.surface,
     })
 }
@@ -683,6 +687,7 @@ fn serial(
             evaluations: search.candidates,
         },
         reachable: true,
+        sub_grid: None,
         recon_info,
         surface,
         triangles,
@@ -716,18 +721,19 @@ fn choose_fingers(
 fn with_final_contacts(
     history: &[Vec<TargetVisit>],
     targets: &[usize],
-    last: &SurfaceGrid,
+    contacts: &[(Point3, Unit<Vector3>)],
 ) -> Vec<Vec<TargetVisit>> {
     history
         .iter()
         .zip(targets)
-        .map(|(h, &t)| {
+        .zip(contacts)
+        .map(|((h, &t), &(position, normal))| {
             let mut h = h.clone();
             let fin = TargetVisit {
                 snapshot: h.last().map_or(0, |v| v.snapshot),
                 index: t,
-                position: last.points[t],
-                normal: last.normals[t],
+                position,
+                normal,
             };
             if h.last().is_none_or(|v| v.position != fin.position) {
                 h.push(fin);

@@ -28,6 +28,7 @@ mod grip_centred_index;
 mod hand_reach;
 mod local_planner;
 mod palm_placement;
+mod sub_grid_refinement;
 mod table_quality;
 pub mod trajectory;
 
@@ -45,6 +46,9 @@ pub use local_planner::{
 };
 pub use palm_placement::{
     PalmPlacement, PalmPlacementParams, place_palm, plane_normal_toward, polygon_order, rigid_fit,
+};
+pub use sub_grid_refinement::{
+    SubGridGrasp, SubGridInfo, SubGridParams, SubGridStop, refine_force_field,
 };
 pub use table_quality::{TABLE_FRICTION, TableIndex, TableQuality, table_quality};
 pub use trajectory::{

@@ -26,7 +26,11 @@
 //!    aligned neighbour is tried. A step longer than the wanted displacement would overshoot
 //!    and is refused;
 //! 3. repeat until every ‖f'_i‖ ≤ σ_f (**at rest**: the local optimum for this snapshot), no
-//!    finger can move (**stuck**), or the move cap. On a discretised surface the force can
+//!    finger can move (**stuck**), or the move cap. When the fingers are stuck only because
+//!    the points the field wants are out of reach *from this palm*, the ideal arm follows:
+//!    the palm is placed for the wanted targets (the same rule, reachability and the
+//!    barriers of this palm ignored) and, if the hand reaches all of them from there, the
+//!    palm and the fingers move together and the optimisation goes on (a palm placement). On a discretised surface the force can
 //!    stay above σ_f while the wanted displacement is shorter than a grid step, and the
 //!    finger hops back and forth: when a configuration repeats, the moves that closed the
 //!    cycle become *tabu* for this placement, the other fingers go on, and the best
@@ -38,6 +42,12 @@
 //! move of two fingers together is taken (coupled contacts: one finger alone may lose
 //! what two gain); the snapshot ends when neither improves anything, and the palm is
 //! re-placed for the new targets while the index still climbs.
+//!
+//! **Below the grid** (beyond the thesis). After the last snapshot,
+//! [`LocalPlanner::refine_sub_grid`] moves the force field's rest point between the grid
+//! points ([`refine_force_field`]: the contacts on local quadric patches of the surface,
+//! Levenberg–Marquardt on f'_i = 0), checked against the hand; the reticulum's resolution
+//! (≈ 9.5° of longitude with n_s ≈ 1500) no longer limits how equilateral a grasp can be.
 //!
 //! **Across snapshots.** Targets are carried over by reticulum index (the reticulum's
 //! topology never changes); the newest snapshot is optimised from the previous optimum. The
@@ -64,6 +74,7 @@ use crate::contour::{contour_of, rings_of};
 use crate::error::PlannerError;
 use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate};
 use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward};
+use crate::sub_grid_refinement::{SubGridInfo, SubGridParams, refine_force_field};
 
 /// Parameters of the [`LocalPlanner`]; `Default` gives the thesis' values (k_Π = k_cm =
 /// k_e = k_a = 1, σ_f = 0.002 N, δ_f = 0.02 m).
@@ -98,6 +109,10 @@ pub struct LocalPlannerParams {
     /// index-driven local search ([`LocalRule::Index`]) step over the shallow optima of the
     /// 2-ring; the force field is meant for the thesis' 2-ring.
     pub contour_rings: usize,
+    /// The sub-grid refinement of the force field's final rest point
+    /// ([`LocalPlanner::refine_sub_grid`], module [`refine_force_field`]); `None` keeps the
+    /// contacts on grid points as in the thesis. Default: on, with its default parameters.
+    pub sub_grid: Option<SubGridParams>,
 }
 
 impl Default for LocalPlannerParams {
@@ -112,6 +127,7 @@ impl Default for LocalPlannerParams {
             contact_model: ContactModel::HardFinger { friction: 0.5 },
             length_unit: 1e-3,
             contour_rings: 2,
+            sub_grid: Some(SubGridParams::default()),
         }
     }
 }
@@ -187,9 +203,12 @@ pub struct TargetVisit {
 pub struct LocalGrasp {
     /// Hand finger indices, in polygon order ([`polygon_order`](crate::polygon_order)).
     pub fingers: Vec<usize>,
-    /// Reticulum index of each finger's target.
+    /// Reticulum index of each finger's target (after a sub-grid refinement, the grid point
+    /// nearest to its contact).
     pub targets: Vec<usize>,
-    /// The contact points and outward normals on the last snapshot (world).
+    /// The contact points and outward normals on the last snapshot (world): the targets'
+    /// grid points, or the refined points between them after
+    /// [`refine_sub_grid`](LocalPlanner::refine_sub_grid).
     pub contacts: Vec<(Point3, Unit<Vector3>)>,
     /// `T_world_palm` of the last snapshot.
     pub palm_pose: Isometry3,
@@ -206,6 +225,8 @@ pub struct LocalGrasp {
     /// Whether the hand reaches every final target, floating and touching, from
     /// `palm_pose` (the last snapshot's [`SnapshotInfo::reachable`]; false before any).
     pub reachable: bool,
+    /// The sub-grid refinement, if one ran after the last snapshot.
+    pub sub_grid: Option<SubGridInfo>,
 }
 
 /// The local planner's state (module doc).
@@ -224,6 +245,7 @@ pub struct LocalPlanner<'h> {
     reachable: bool,
     grid_len: usize,
     last_contacts: Vec<(Point3, Unit<Vector3>)>,
+    sub_grid: Option<SubGridInfo>,
     // Scratch, reused across iterations.
     contours: Vec<Vec<usize>>,
     contour_points: Vec<Vec<(Point3, Unit<Vector3>)>>,
@@ -387,6 +409,7 @@ impl<'h> LocalPlanner<'h> {
             reachable: false,
             grid_len: grid.points.len(),
             last_contacts: Vec::new(),
+            sub_grid: None,
             contours: vec![Vec::new(); n],
             contour_points: vec![Vec::new(); n],
             candidates: vec![Vec::new(); n],
@@ -500,21 +523,7 @@ impl<'h> LocalPlanner<'h> {
         let snapshot = self.snapshots;
         for _ in 0..self.params.max_palm_placements.max(1) {
             let placed = self.targets.clone();
-            let points = placement_points(
-                self.hand,
-                &self.fingers,
-                &self.params.reach,
-                &self.targets,
-                grid,
-            );
-            let fit = place_palm(
-                self.hand,
-                &self.fingers,
-                &points,
-                &self.params.approach,
-                &self.q,
-                &self.params.palm,
-            )?;
+            let fit = self.place_palm_for(grid, &self.targets)?;
             // A placement from which the targets (floating and touching) are not reached
             // replaces the palm only if the current one does not reach them either
             // (re-placing must not lose the grasp).
@@ -541,6 +550,9 @@ impl<'h> LocalPlanner<'h> {
             // The best configuration seen on this snapshot (residual, targets, joints): a cycle
             // or the move cap falls back to it (the fingers step back, which the history records).
             let mut best: Option<(f64, Vec<usize>, Vec<f64>)> = None;
+            // Force field stuck on the reach of this palm: the moves the field wants, for a
+            // palm placed for them (below).
+            let mut lookahead: Vec<(usize, usize)> = Vec::new();
             loop {
                 info.iterations += 1;
                 self.evaluate_contours(grid, &mut reach)?;
@@ -590,7 +602,6 @@ impl<'h> LocalPlanner<'h> {
                         // not hop back and forth across the optimum.
                         let mut moves = Vec::new();
                         let mut trial: Vec<Point3> = positions.clone();
-                        let empty: Vec<&[(Point3, Unit<Vector3>)]> = vec![&[]; n];
                         for k in 0..n {
                             let ft = self.output.tangential[k];
                             let norm = ft.norm();
@@ -622,21 +633,13 @@ impl<'h> LocalPlanner<'h> {
                                 trial[k] = grid.points[j] * unit;
                                 let mut trial_normals = normals.clone();
                                 trial_normals[k] = grid.normals[j];
-                                let input = ForceFieldInput {
-                                    positions: &trial,
-                                    normals: &trial_normals,
-                                    center_of_mass: com * unit,
-                                    contours: &empty,
-                                };
-                                let ok = evaluate_force_field(
+                                if let Some(f) = trial_force(
                                     &self.params.force_field,
-                                    &input,
-                                    &grasp_quality::NoBarrier,
+                                    (&trial, &trial_normals, com * unit),
+                                    k,
                                     &mut self.trial_output,
-                                )
-                                .is_ok();
-                                if ok {
-                                    let f = self.trial_output.forces[k] + barrier_k;
+                                ) {
+                                    let f = f + barrier_k;
                                     let v = grid.normals[j].into_inner();
                                     let ft_new = f - v * f.dot(&v);
                                     if ft_new.norm() < norm {
@@ -646,6 +649,9 @@ impl<'h> LocalPlanner<'h> {
                                 }
                                 trial[k] = keep;
                             }
+                        }
+                        if moves.is_empty() {
+                            lookahead = self.wanted_moves(grid, com, &positions, &normals);
                         }
                         moves.into_iter().map(|(k, c, _)| (k, c)).collect()
                     }
@@ -778,6 +784,13 @@ impl<'h> LocalPlanner<'h> {
                 }
             }
             self.q = reach.configuration().to_vec();
+            if info.stop == SnapshotStop::Stuck
+                && !lookahead.is_empty()
+                && self.follow_with_palm(grid, snapshot, &lookahead, &mut info)?
+            {
+                // The fingers moved with a palm placed for them; go on from there.
+                continue;
+            }
             // The force field at rest is the snapshot's optimum. An index at a local maximum
             // for this palm may climb further once the palm is re-placed for the new targets.
             let index_moved = matches!(rule, LocalRule::Index(_)) && self.targets != placed;
@@ -815,14 +828,7 @@ impl<'h> LocalPlanner<'h> {
                         grid.points[i] + grid.normals[i].into_inner() * d
                     })
                     .collect();
-                let fit = place_palm(
-                    self.hand,
-                    &self.fingers,
-                    &points,
-                    &self.params.approach,
-                    &self.q,
-                    &self.params.palm,
-                )?;
+                let fit = self.place_palm_at(&points)?;
                 self.palm_pose = fit.palm_pose;
                 self.q = fit.q;
             }
@@ -891,6 +897,33 @@ impl<'h> LocalPlanner<'h> {
         Ok(())
     }
 
+    /// The ideal arm's palm placement for grid points `targets` (the middle of each final
+    /// approach, [`placement_points`]), from the current joints.
+    fn place_palm_for(
+        &self,
+        grid: &SurfaceGrid,
+        targets: &[usize],
+    ) -> Result<crate::palm_placement::PalmPlacement, PlannerError> {
+        let points = placement_points(self.hand, &self.fingers, &self.params.reach, targets, grid);
+        self.place_palm_at(&points)
+    }
+
+    /// The ideal arm's palm placement for fingertip points `points` (world, m), from the
+    /// current joints.
+    fn place_palm_at(
+        &self,
+        points: &[Point3],
+    ) -> Result<crate::palm_placement::PalmPlacement, PlannerError> {
+        place_palm(
+            self.hand,
+            &self.fingers,
+            points,
+            &self.params.approach,
+            &self.q,
+            &self.params.palm,
+        )
+    }
+
     /// The hand at the current palm pose and joints, for evaluating targets.
     fn hand_reach(&self) -> Result<HandReach<'h>, PlannerError> {
         HandReach::new(
@@ -905,13 +938,110 @@ impl<'h> LocalPlanner<'h> {
     /// Whether every current target is reached (floating and touching), without a fingertip
     /// collision, from the current palm.
     fn reaches_all(&self, grid: &SurfaceGrid) -> Result<bool, PlannerError> {
+        self.reaches(grid, &self.targets)
+    }
+
+    /// Whether every one of `targets` is reached (floating and touching), without a
+    /// fingertip collision, from the current palm.
+    fn reaches(&self, grid: &SurfaceGrid, targets: &[usize]) -> Result<bool, PlannerError> {
         let mut reach = self.hand_reach()?;
-        for (k, &i) in self.targets.iter().enumerate() {
+        for (k, &i) in targets.iter().enumerate() {
             let c = reach.evaluate(k, &grid.points[i], &grid.normals[i])?;
             if !c.reachable || !c.collision.is_finite() {
                 return Ok(false);
             }
         }
+        Ok(true)
+    }
+
+    /// The moves the force field wants when no reachable one is left from this palm: for
+    /// each finger with a barrier-free tangential force ‖f'_i − f'_bi‖ > σ_f, the contour
+    /// point best aligned with it whose predicted barrier-free force is smaller (the rule of
+    /// the module doc, reachability from the current palm ignored). `(finger, grid index)`.
+    fn wanted_moves(
+        &mut self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        positions: &[Point3],
+        normals: &[Unit<Vector3>],
+    ) -> Vec<(usize, usize)> {
+        let unit = 1.0 / self.params.length_unit;
+        let sigma = self.params.force_field.sigma_f;
+        let n = self.fingers.len();
+        let mut trial: Vec<Point3> = positions.to_vec();
+        let mut trial_normals: Vec<Unit<Vector3>> = normals.to_vec();
+        let mut wanted: Vec<(usize, usize)> = Vec::new();
+        for k in 0..n {
+            let v = normals[k].into_inner();
+            let f = self.output.forces[k] - self.output.components[k].barrier;
+            let ft = f - v * f.dot(&v);
+            let norm = ft.norm();
+            if norm <= sigma {
+                continue;
+            }
+            let dir = ft / norm;
+            let here = grid.points[self.targets[k]];
+            let mut order: Vec<(f64, usize)> = self.contours[k]
+                .iter()
+                .filter(|&&j| !self.targets.contains(&j) && !wanted.iter().any(|w| w.1 == j))
+                .filter_map(|&j| {
+                    let d = grid.points[j] - here;
+                    let len = d.norm();
+                    (len > 0.0 && d.dot(&dir) > 0.0).then(|| (d.dot(&dir) / len, j))
+                })
+                .collect();
+            order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            for (_, j) in order {
+                let keep = (trial[k], trial_normals[k]);
+                trial[k] = grid.points[j] * unit;
+                trial_normals[k] = grid.normals[j];
+                if let Some(f) = trial_force(
+                    &self.params.force_field,
+                    (&trial, &trial_normals, com * unit),
+                    k,
+                    &mut self.trial_output,
+                ) {
+                    let v = grid.normals[j].into_inner();
+                    if (f - v * f.dot(&v)).norm() < norm {
+                        wanted.push((k, j));
+                        break;
+                    }
+                }
+                (trial[k], trial_normals[k]) = keep;
+            }
+        }
+        wanted
+    }
+
+    /// Places the palm for the targets after the `moves` (`(finger, grid index)`); if the
+    /// fingers reach all of them from there (floating and touching, collision-free), the
+    /// palm, joints and targets move (recorded in the history) and `true` is returned;
+    /// otherwise nothing changes.
+    fn follow_with_palm(
+        &mut self,
+        grid: &SurfaceGrid,
+        snapshot: usize,
+        moves: &[(usize, usize)],
+        info: &mut SnapshotInfo,
+    ) -> Result<bool, PlannerError> {
+        let mut trial = self.targets.clone();
+        for &(k, j) in moves {
+            trial[k] = j;
+        }
+        let fit = self.place_palm_for(grid, &trial)?;
+        let old = (self.palm_pose, std::mem::replace(&mut self.q, fit.q));
+        self.palm_pose = fit.palm_pose;
+        if !self.reaches(grid, &trial)? {
+            (self.palm_pose, self.q) = old;
+            return Ok(false);
+        }
+        let mut reach = self.hand_reach()?;
+        for &(k, j) in moves {
+            let c = reach.evaluate(k, &grid.points[j], &grid.normals[j])?;
+            self.step_finger(&mut reach, grid, snapshot, (k, j, &c))?;
+            info.moves += 1;
+        }
+        self.q = reach.configuration().to_vec();
         Ok(true)
     }
 
@@ -1035,8 +1165,140 @@ impl<'h> LocalPlanner<'h> {
             moves: self.moves,
             iterations: self.iterations,
             reachable: self.reachable,
+            sub_grid: self.sub_grid,
         }
     }
+
+    /// Refines the force field's rest point on `grid` (the last snapshot, already
+    /// optimised) below the grid: [`refine_force_field`] with
+    /// [`LocalPlannerParams::sub_grid`] (`None`: nothing happens, `Ok(None)`). The refinement
+    /// does not see the barriers, so the refined contacts are checked from the current palm:
+    /// floating and touching points reached, no fingertip collision, and barrier magnitudes
+    /// (f_j + f_s + f_c) at most 10 % + 0.01 N above the finger's at its grid point. If a
+    /// finger fails, the refinement is repeated with half the trust region; a finger that
+    /// fails again is kept at its grid point and the others are refined again. The refined contacts become the
+    /// grasp's contacts (recorded in the history), each target the grid point nearest to its
+    /// contact, and the joints the ones reaching them.
+    ///
+    /// Errors: a grid of another size than the planner's, before any
+    /// [`optimise`](Self::optimise), and the errors of [`refine_force_field`].
+    pub fn refine_sub_grid(
+        &mut self,
+        grid: &SurfaceGrid,
+    ) -> Result<Option<SubGridInfo>, PlannerError> {
+        let Some(params) = self.params.sub_grid else {
+            return Ok(None);
+        };
+        if grid.points.len() != self.grid_len || self.snapshots == 0 {
+            return Err(PlannerError::Surface {
+                reason: format!(
+                    "sub-grid refinement needs the optimised snapshot ({} points, {} optimised); got {} points",
+                    self.grid_len,
+                    self.snapshots,
+                    grid.points.len()
+                ),
+            });
+        }
+        let com = grid.centroid().ok_or(PlannerError::Surface {
+            reason: "empty snapshot".into(),
+        })?;
+        let n = self.fingers.len();
+        let mut frozen = vec![false; n];
+        let run = |targets: &[usize], frozen: &[bool], trust_scale: f64| {
+            let attempt = SubGridParams {
+                trust_steps: params.trust_steps * trust_scale,
+                ..params
+            };
+            refine_force_field(
+                grid,
+                targets,
+                frozen,
+                com,
+                &self.params.force_field,
+                self.params.length_unit,
+                &attempt,
+            )
+        };
+        // Trust regions of the full and half radius; then the fingers still missed are
+        // frozen and the sequence starts again (at most n_f + 1 times).
+        loop {
+            let mut missed = vec![false; n];
+            for scale in [1.0, 0.5] {
+                let refined = run(&self.targets, &frozen, scale)?;
+                let mut reach = self.hand_reach()?;
+                missed.fill(false);
+                for (k, (p, nrm)) in refined.contacts.iter().enumerate() {
+                    if frozen[k] {
+                        continue;
+                    }
+                    // Reached, collision-free, and no closer to the hand's limits than at
+                    // the grid point (barrier magnitudes at most 10 % + 0.01 N larger).
+                    let t = self.targets[k];
+                    let at_grid = reach
+                        .evaluate(k, &grid.points[t], &grid.normals[t])?
+                        .total();
+                    let c = reach.evaluate(k, p, nrm)?;
+                    if c.reachable && c.collision.is_finite() && c.total() <= 1.1 * at_grid + 0.01 {
+                        reach.commit(k, &c)?;
+                    } else {
+                        missed[k] = true;
+                    }
+                }
+                if missed.iter().any(|&m| m) {
+                    continue;
+                }
+                self.q = reach.configuration().to_vec();
+                let snapshot = self.snapshots - 1;
+                for (k, (&(p, nrm), &anchor)) in
+                    refined.contacts.iter().zip(&refined.anchors).enumerate()
+                {
+                    if frozen[k] || p == grid.points[self.targets[k]] {
+                        continue;
+                    }
+                    self.targets[k] = anchor;
+                    self.history[k].push(TargetVisit {
+                        snapshot,
+                        index: anchor,
+                        position: p,
+                        normal: nrm,
+                    });
+                }
+                self.last_contacts = refined.contacts;
+                self.sub_grid = Some(refined.info);
+                return Ok(Some(refined.info));
+            }
+            for (f, m) in frozen.iter_mut().zip(&missed) {
+                *f |= *m;
+            }
+            if frozen.iter().all(|&f| f) {
+                // No finger reaches a refined contact: the grid points stay (a run with every
+                // finger frozen reports their residual).
+                let info = run(&self.targets, &frozen, 1.0)?.info;
+                self.sub_grid = Some(info);
+                return Ok(Some(info));
+            }
+        }
+    }
+}
+
+/// The barrier-free force of eq. (3.2) on finger `k` for a trial layout (positions,
+/// normals, centre of mass, all in the field's length unit), or `None` where the field is
+/// undefined (e.g. a degenerate layout).
+fn trial_force(
+    field: &ForceFieldParams,
+    (positions, normals, center_of_mass): (&[Point3], &[Unit<Vector3>], Point3),
+    k: usize,
+    out: &mut ForceFieldOutput,
+) -> Option<Vector3> {
+    let input = ForceFieldInput {
+        positions,
+        normals,
+        center_of_mass,
+        contours: &[],
+    };
+    evaluate_force_field(field, &input, &grasp_quality::NoBarrier, out)
+        .ok()
+        .map(|_| out.forces[k])
 }
 
 /// One final-verification attempt: fingers left unreachable, palm, joints, targets, the

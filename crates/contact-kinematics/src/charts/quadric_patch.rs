@@ -1,9 +1,9 @@
 //! A local chart on a reconstructed surface: a quadric (Monge) patch fitted to a
 //! `grasp_core::SurfaceGrid`, so that a reconstructed object can be manipulated.
 
-use nalgebra::{DMatrix, DVector, Vector2};
+use nalgebra::Vector2;
 
-use grasp_core::{Point3, SurfaceGrid, Vector3};
+use grasp_core::{CoreError, MongePatch, Point3, SurfaceGrid, Vector3};
 
 use crate::chart::{ChartDerivatives, SurfaceChart};
 use crate::error::{ContactKinematicsError, all_finite};
@@ -30,8 +30,9 @@ impl Default for QuadricPatchParams {
 
 /// A Monge patch `c(u, v) = o + u e₁ + v e₂ + h(u, v) n` with the height
 /// `h = a u² + b uv + c v² + d u + e v + f`, fitted by least squares to the k grid points nearest to a query point, in the
-/// local tangent frame (e₁, e₂, n) at the grid point nearest to it (n its grid normal,
-/// outward; u, v in m). Object frame = the grid's frame.
+/// local tangent frame (e₁, e₂, n) at the grid point nearest to it (n the mean outward
+/// normal; u, v in m): the fit of [`grasp_core::MongePatch`] as a chart. Object frame = the
+/// grid's frame.
 ///
 /// Right-handed (`c_u × c_v = n − h_u e₁ − h_v e₂`, outward for a small slope), not exactly
 /// orthogonal (Gram–Schmidt Gauss frame, see [`crate::GaussFrame`]). Valid only near the
@@ -94,74 +95,23 @@ impl QuadricPatch {
         order.truncate(k);
         order.sort_by(|a, b| a.0.total_cmp(&b.0));
         let centre = order[0].1;
-        let origin = grid.points[centre];
-        // Average the neighbours' normals around the centre's (outward) normal.
-        let n0 = grid.normals[centre].into_inner();
-        let sum = order
-            .iter()
-            .map(|&(_, i)| grid.normals[i].into_inner())
-            .filter(|n| n.dot(&n0) > 0.0)
-            .fold(Vector3::zeros(), |a, n| a + n);
-        let normal = if sum.norm() > 1e-12 {
-            sum.normalize()
-        } else {
-            n0
-        };
-        let helper = if normal.x.abs() < 0.9 {
-            Vector3::x()
-        } else {
-            Vector3::y()
-        };
-        let e1 = helper.cross(&normal).normalize();
-        let e2 = normal.cross(&e1);
-        let mut a = DMatrix::<f64>::zeros(k, 6);
-        let mut b = DVector::<f64>::zeros(k);
-        let mut rho: f64 = 0.0;
-        for (row, &(_, i)) in order.iter().enumerate() {
-            let d = grid.points[i] - origin;
-            let (u, v, w) = (d.dot(&e1), d.dot(&e2), d.dot(&normal));
-            rho = rho.max(u.hypot(v));
-            for (col, val) in [u * u, u * v, v * v, u, v, 1.0].into_iter().enumerate() {
-                a[(row, col)] = val;
+        let indices: Vec<usize> = order.iter().map(|&(_, i)| i).collect();
+        let patch = MongePatch::fit(grid, centre, &indices).map_err(|e| match e {
+            CoreError::DegenerateSurfacePatch { reason } => {
+                ContactKinematicsError::Degenerate { what: reason }
             }
-            b[row] = w;
-        }
-        if rho < 1e-12 {
-            return Err(ContactKinematicsError::Degenerate {
-                what: "quadric patch points coincide",
-            });
-        }
-        // Scale the columns (u, v ~ ρ) so the rank test is unit free.
-        let scales = [rho * rho, rho * rho, rho * rho, rho, rho, 1.0];
-        for (col, s) in scales.iter().enumerate() {
-            a.column_mut(col).unscale_mut(*s);
-        }
-        let svd = a.clone().svd(true, true);
-        let smax = svd.singular_values.max();
-        let smin = svd.singular_values.min();
-        if smax <= 0.0 || smin < 1e-8 * smax {
-            return Err(ContactKinematicsError::Degenerate {
-                what: "quadric patch points do not determine a quadric (rank deficient)",
-            });
-        }
-        let x = svd
-            .solve(&b, 1e-12 * smax)
-            .map_err(|_| ContactKinematicsError::Degenerate {
-                what: "quadric patch least squares failed",
-            })?;
-        let rms_residual = ((&a * &x - &b).norm_squared() / k as f64).sqrt();
-        let mut coefficients = [0.0; 6];
-        for (col, s) in scales.iter().enumerate() {
-            coefficients[col] = x[col] / s;
-        }
+            _ => ContactKinematicsError::Degenerate {
+                what: "quadric patch fit failed",
+            },
+        })?;
         Ok(Self {
-            origin,
-            e1,
-            e2,
-            normal,
-            coefficients,
-            domain_radius: params.domain_scale * rho,
-            rms_residual,
+            origin: patch.origin,
+            e1: patch.e1,
+            e2: patch.e2,
+            normal: patch.normal,
+            coefficients: patch.coefficients,
+            domain_radius: params.domain_scale * patch.fit_radius,
+            rms_residual: patch.rms_residual,
         })
     }
 

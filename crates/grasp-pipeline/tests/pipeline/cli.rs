@@ -187,6 +187,8 @@ fn plan_with_an_index_rule_writes_a_reachable_grasp_and_rejects_unknown_rules() 
     assert_eq!(report, written);
     assert_eq!(written["reachable"], Value::Bool(true));
     assert_eq!(written["contacts"].as_array().unwrap().len(), 4);
+    // Only the force field's rest point is refined below the grid.
+    assert!(written["sub_grid"].is_null(), "{}", written["sub_grid"]);
     // Steepest ascent on the planar epsilon ends well inside force closure (0.5 is the
     // equilateral optimum of the convention).
     let q3 = written["quality"]["q3_epsilon"].as_f64().unwrap();

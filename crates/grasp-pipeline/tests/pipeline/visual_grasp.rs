@@ -64,6 +64,20 @@ fn a_sphere_is_grasped_through_its_centre_with_spread_contacts() {
             assert!(a.to_degrees() > 60.0, "{}", a.to_degrees());
         }
     }
+    // Equilateral within 5° (the target for symmetric objects): the central angles
+    // between consecutive contacts, in the grasp plane about the sphere's centre. The
+    // reticulum alone (38 meridians, 9.5° apart) cannot do it; the sub-grid refinement of
+    // the force field's rest point does (the rest remains from the visual hull's facets).
+    let pts: Vec<Point3> = g.contacts.iter().map(|x| x.0).collect();
+    let n = (pts[1] - pts[0]).cross(&(pts[2] - pts[0])).normalize();
+    for k in 0..3 {
+        let a = (pts[k] - c) - n * (pts[k] - c).dot(&n);
+        let b = (pts[(k + 1) % 3] - c) - n * (pts[(k + 1) % 3] - c).dot(&n);
+        let angle = a.normalize().dot(&b.normalize()).clamp(-1.0, 1.0).acos();
+        assert!((angle.to_degrees() - 120.0).abs() < 5.0, "{pts:?}");
+    }
+    let refined = g.sub_grid.expect("the force field's rest point is refined");
+    assert!(refined.residual < refined.residual_before, "{refined:?}");
     assert!(g.quality.q3_epsilon > 0.2, "{:?}", g.quality);
     assert!(g.iterations.snapshots >= 2);
     // The hand reaches the final grasp from its palm, and the trajectory to it exists.

@@ -56,6 +56,174 @@ fn three_fingers_on_a_sphere_end_equilateral_through_the_centre() {
 }
 
 #[test]
+fn the_sub_grid_refinement_ends_three_fingers_equilateral_between_grid_points() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.1, -0.05, 0.2);
+    // 38 meridians (9.5° apart), as the default reticulum of ~1500 points: 120° is 12.6
+    // steps, so the discrete rest point cannot be equilateral.
+    let grid = sphere_grid(c, R, 38);
+    let mut start = on_equator(c, R, &[0.0, 90.0, 200.0]);
+    start[1].z += 0.01;
+    let mut planner =
+        LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
+    planner.optimise(&grid, LocalRule::ForceField).unwrap();
+    let discrete: Vec<Point3> = planner.grasp().contacts.iter().map(|(p, _)| *p).collect();
+    let before = consecutive_angles(c, &discrete);
+    let discrete_error = before.iter().map(|a| (a - 120.0).abs()).fold(0.0, f64::max);
+    assert!(discrete_error > 2.0, "{before:?}");
+    let info = planner.refine_sub_grid(&grid).unwrap().unwrap();
+    assert_eq!(info.frozen, 0, "{info:?}");
+    assert!(info.residual < 0.2 * info.residual_before, "{info:?}");
+    let grasp = planner.grasp();
+    assert_eq!(grasp.sub_grid, Some(info));
+    let pts: Vec<Point3> = grasp.contacts.iter().map(|(p, _)| *p).collect();
+    let after = consecutive_angles(c, &pts);
+    for a in &after {
+        assert!(
+            (a - 120.0).abs() < 1.0,
+            "{after:?} (discrete {before:?}) {info:?}"
+        );
+    }
+    for (k, (p, n)) in grasp.contacts.iter().enumerate() {
+        // On the sphere between its samples (the quadric patch), with its radial normal, and
+        // within one grid step (the trust region) of the discrete rest point.
+        assert!(((p - c).norm() - R).abs() < 2e-5, "{}", (p - c).norm() - R);
+        assert!(n.dot(&(p - c).normalize()) > 0.9999);
+        let step = std::f64::consts::TAU * R / 38.0;
+        assert!((p - discrete[k]).norm() <= step * 1.01);
+        // The history ends at the refined contact; the target is the nearest grid point.
+        assert_eq!(grasp.history[k].last().unwrap().position, *p);
+        let nearest = (0..grid.points.len())
+            .min_by(|&a, &b| {
+                (grid.points[a] - p)
+                    .norm()
+                    .total_cmp(&(grid.points[b] - p).norm())
+            })
+            .unwrap();
+        assert_eq!(grasp.targets[k], nearest);
+    }
+    // The plane still passes through the centre (k_cm = 1).
+    let n = (pts[1] - pts[0]).cross(&(pts[2] - pts[0])).normalize();
+    assert!((c - pts[0]).dot(&n).abs() < 0.001, "{pts:?}");
+    assert!(grasp.reachable);
+}
+
+#[test]
+fn refine_force_field_keeps_frozen_fingers_is_deterministic_and_rejects_bad_input() {
+    use grasp_planner::{SubGridParams, SubGridStop, refine_force_field};
+    use grasp_quality::ForceFieldParams;
+    let c = Point3::new(0.0, 0.0, 0.1);
+    let grid = sphere_grid(c, R, 38);
+    let com = grid.centroid().unwrap();
+    let nearest = |p: &Point3| {
+        (0..grid.points.len())
+            .min_by(|&a, &b| {
+                (grid.points[a] - p)
+                    .norm()
+                    .total_cmp(&(grid.points[b] - p).norm())
+            })
+            .unwrap()
+    };
+    let targets: Vec<usize> = on_equator(c, R, &[0.0, 110.0, 235.0])
+        .iter()
+        .map(nearest)
+        .collect();
+    let (ff, sg) = (ForceFieldParams::default(), SubGridParams::default());
+    let run = |frozen: &[bool]| refine_force_field(&grid, &targets, frozen, com, &ff, 1e-3, &sg);
+    let free = run(&[false; 3]).unwrap();
+    assert_eq!(free, run(&[false; 3]).unwrap(), "deterministic");
+    assert!(
+        free.info.residual < 0.1 * free.info.residual_before,
+        "{:?}",
+        free.info
+    );
+    assert_eq!(free.info.frozen, 0);
+    // A frozen finger stays on its grid point; the others still lower the residual.
+    let one = run(&[true, false, false]).unwrap();
+    assert_eq!(
+        one.contacts[0],
+        (grid.points[targets[0]], grid.normals[targets[0]])
+    );
+    assert_eq!(one.anchors[0], targets[0]);
+    assert_eq!(one.info.frozen, 1);
+    assert!(
+        one.info.residual < one.info.residual_before,
+        "{:?}",
+        one.info
+    );
+    // All frozen: nothing moves.
+    let all = run(&[true; 3]).unwrap();
+    assert_eq!(all.info.steps, 0);
+    assert_eq!(all.info.stop, SubGridStop::StepFloor);
+    assert_eq!(all.info.residual, all.info.residual_before);
+    // Bad input: typed errors.
+    assert!(matches!(
+        run(&[false; 2]),
+        Err(PlannerError::LengthMismatch { .. })
+    ));
+    assert!(matches!(
+        refine_force_field(&grid, &[0, 1, 99_999], &[false; 3], com, &ff, 1e-3, &sg),
+        Err(PlannerError::Surface { .. })
+    ));
+    for bad in [
+        SubGridParams {
+            trust_steps: 0.0,
+            ..sg
+        },
+        SubGridParams {
+            min_step: f64::NAN,
+            ..sg
+        },
+        SubGridParams { max_steps: 0, ..sg },
+        SubGridParams {
+            patch_rings: 0,
+            ..sg
+        },
+    ] {
+        assert!(matches!(
+            refine_force_field(&grid, &targets, &[false; 3], com, &ff, 1e-3, &bad),
+            Err(PlannerError::InvalidParameter { .. })
+        ));
+    }
+    assert!(matches!(
+        refine_force_field(&grid, &targets, &[false; 3], com, &ff, -1.0, &sg),
+        Err(PlannerError::InvalidParameter {
+            name: "length_unit",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn without_sub_grid_parameters_the_contacts_stay_on_grid_points() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.1, -0.05, 0.2);
+    let grid = sphere_grid(c, R, 38);
+    let start = on_equator(c, R, &[0.0, 90.0, 200.0]);
+    let params = LocalPlannerParams {
+        sub_grid: None,
+        ..LocalPlannerParams::default()
+    };
+    let mut planner = LocalPlanner::new(&hand, &f, &grid, &start, params).unwrap();
+    // Before any snapshot: a clear error, not a silent no-op.
+    let mut fresh =
+        LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
+    assert!(matches!(
+        fresh.refine_sub_grid(&grid),
+        Err(PlannerError::Surface { .. })
+    ));
+    planner.optimise(&grid, LocalRule::ForceField).unwrap();
+    let before = planner.grasp();
+    assert_eq!(planner.refine_sub_grid(&grid).unwrap(), None);
+    assert_eq!(planner.grasp(), before);
+    for (k, (p, _)) in before.contacts.iter().enumerate() {
+        assert_eq!(*p, grid.points[before.targets[k]]);
+    }
+}
+
+#[test]
 fn four_fingers_on_a_sphere_end_ninety_degrees_apart() {
     let hand = dexmart();
     let f = fingers(&hand, &["thumb", "index", "ring", "little"]);
