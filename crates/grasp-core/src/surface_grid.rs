@@ -9,15 +9,16 @@ use crate::math::{Point3, Unit, Vector3};
 ///
 /// Points and normals are in one frame named where the grid is stored (normally `world`,
 /// the mesh's frame). Neighbour lists index into `points`; they need not be symmetric but
-/// the reticulum's are.
+/// the reticulum's are. The lists are shared (`Arc`): the reticulum's topology never
+/// changes, so cloning a grid — a snapshot — copies only its points and normals.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SurfaceGrid {
     /// Sample points (m).
     pub points: Vec<Point3>,
     /// Outward unit normals, one per point.
     pub normals: Vec<Unit<Vector3>>,
-    /// Neighbour indices, one list per point.
-    pub neighbours: Vec<Vec<usize>>,
+    /// Neighbour indices, one list per point (shared between snapshots).
+    pub neighbours: std::sync::Arc<Vec<Vec<usize>>>,
 }
 
 impl SurfaceGrid {
@@ -60,7 +61,7 @@ impl SurfaceGrid {
         Ok(Self {
             points,
             normals,
-            neighbours,
+            neighbours: std::sync::Arc::new(neighbours),
         })
     }
 

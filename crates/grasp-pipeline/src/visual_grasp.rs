@@ -429,9 +429,9 @@ fn parallel(
                     &recon_params,
                 )?;
                 let mut failure: Option<PipelineError> = None;
-                let mut publish = |grid: &SurfaceGrid, _step: usize| {
+                let mut publish = |grid: &Arc<SurfaceGrid>, _step: usize| {
                     if failure.is_none()
-                        && let Err(e) = publisher.publish(Arc::new(grid.clone()))
+                        && let Err(e) = publisher.publish(Arc::clone(grid))
                     {
                         failure = Some(e);
                     }

@@ -120,7 +120,9 @@ pub fn visual_reconstruction(
         &params.recon,
     )?;
     let mut snapshots: Vec<(usize, Vec<Point3>)> = vec![(0, recon.positions().to_vec())];
-    let mut keep = |grid: &SurfaceGrid, step: usize| snapshots.push((step, grid.points.clone()));
+    let mut keep = |grid: &std::sync::Arc<SurfaceGrid>, step: usize| {
+        snapshots.push((step, grid.points.clone()))
+    };
     let info = recon.run(
         &hull,
         Observers {

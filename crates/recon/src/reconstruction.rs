@@ -371,10 +371,10 @@ impl Reconstruction {
         SurfaceGrid {
             points: self.positions.clone(),
             normals: self.normals.clone(),
-            neighbours: (**self
-                .neighbour_lists
-                .get_or_insert_with(|| Arc::new(self.reticulum.neighbour_lists())))
-            .clone(),
+            neighbours: Arc::clone(
+                self.neighbour_lists
+                    .get_or_insert_with(|| Arc::new(self.reticulum.neighbour_lists())),
+            ),
         }
     }
 }

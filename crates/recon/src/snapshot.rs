@@ -26,7 +26,7 @@ impl Default for SnapshotSlot {
         Self::new(Arc::new(SurfaceGrid {
             points: Vec::new(),
             normals: Vec::new(),
-            neighbours: Vec::new(),
+            neighbours: Arc::new(Vec::new()),
         }))
     }
 }
@@ -73,8 +73,9 @@ impl SnapshotSlot {
     }
 }
 
-/// A snapshot callback: receives each published grid and its integration step.
-pub type SnapshotCallback<'a> = &'a mut dyn FnMut(&SurfaceGrid, usize);
+/// A snapshot callback: receives each published grid (shared: keeping it is an `Arc` clone)
+/// and its integration step.
+pub type SnapshotCallback<'a> = &'a mut dyn FnMut(&Arc<SurfaceGrid>, usize);
 
 /// Where a run reports its snapshots (every [`crate::ReconParams::snapshot_every`] steps
 /// and once at the end). Both are optional; with neither, no snapshot is built.

@@ -657,7 +657,7 @@ fn snapshots_are_published() {
     let (hull, start) = sphere_case();
     let slot = SnapshotSlot::default();
     let mut seen = Vec::new();
-    let mut cb = |g: &SurfaceGrid, step: usize| seen.push((step, g.len()));
+    let mut cb = |g: &Arc<SurfaceGrid>, step: usize| seen.push((step, g.len()));
     let mut rec = Reconstruction::new(
         &start,
         hull.c,
@@ -686,7 +686,7 @@ fn snapshots_are_published() {
     SurfaceGrid::new(
         grid.points.clone(),
         grid.normals.clone(),
-        grid.neighbours.clone(),
+        grid.neighbours.to_vec(),
     )
     .unwrap();
 }
