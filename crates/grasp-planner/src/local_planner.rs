@@ -1219,6 +1219,18 @@ impl<'h> LocalPlanner<'h> {
                 &attempt,
             )
         };
+        // The barrier magnitudes at the grid points, the bar a refined contact must keep.
+        let mut at_grid = Vec::with_capacity(n);
+        {
+            let mut reach = self.hand_reach()?;
+            for (k, &t) in self.targets.iter().enumerate() {
+                at_grid.push(
+                    reach
+                        .evaluate(k, &grid.points[t], &grid.normals[t])?
+                        .total(),
+                );
+            }
+        }
         // Trust regions of the full and half radius; then the fingers still missed are
         // frozen and the sequence starts again (at most n_f + 1 times).
         loop {
@@ -1233,12 +1245,11 @@ impl<'h> LocalPlanner<'h> {
                     }
                     // Reached, collision-free, and no closer to the hand's limits than at
                     // the grid point (barrier magnitudes at most 10 % + 0.01 N larger).
-                    let t = self.targets[k];
-                    let at_grid = reach
-                        .evaluate(k, &grid.points[t], &grid.normals[t])?
-                        .total();
                     let c = reach.evaluate(k, p, nrm)?;
-                    if c.reachable && c.collision.is_finite() && c.total() <= 1.1 * at_grid + 0.01 {
+                    if c.reachable
+                        && c.collision.is_finite()
+                        && c.total() <= 1.1 * at_grid[k] + 0.01
+                    {
                         reach.commit(k, &c)?;
                     } else {
                         missed[k] = true;

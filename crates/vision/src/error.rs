@@ -82,6 +82,18 @@ pub enum VisionError {
         /// Foreground share, in percent.
         fraction: f64,
     },
+    /// The foreground reaches three or four image borders: the threshold split the
+    /// background (e.g. a lighting gradient), not the object from it — the object is too
+    /// small in the image to shape the histogram, or it is not in view.
+    #[error(
+        "view {view}: the foreground reaches {sides} of the 4 image borders, so the threshold split the background rather than finding an object (object too small in the image, or not in view)"
+    )]
+    BackgroundSplit {
+        /// View index.
+        view: usize,
+        /// How many image borders the foreground touches (3 or 4).
+        sides: u8,
+    },
     /// The object is not in front of a camera (the camera looks away).
     #[error("view {view}: the object is not in front of the camera (it looks away)")]
     ObjectNotInView {

@@ -11,7 +11,13 @@
 //!    the object; small holes in it (specular
 //!    spots, labels: below `max_hole_fraction` of its area) are filled, larger ones — the
 //!    background seen through a handle or between limbs — are kept.
-//! 5. The **bounding box** is the smallest pixel rectangle holding the silhouette.
+//! 5. The **bounding box** is the smallest pixel rectangle holding the silhouette. A
+//!    silhouette that reaches three or four image borders is a *background split*: Otsu's
+//!    level separated two parts of the background (a lighting gradient), which happens when
+//!    the object is too small in the image to shape the histogram. The object is then in
+//!    the class that reached the borders, so Otsu's method runs again on that class's
+//!    histogram (twice at most); a split that remains is refused
+//!    ([`VisionError::BackgroundSplit`]).
 
 use image::GrayImage;
 
@@ -132,8 +138,44 @@ pub fn extract_silhouette(
         return Err(VisionError::NoObject { view });
     }
     let t = otsu_level(&hist);
-    let (wu, hu) = (w as usize, h as usize);
-    // Polarity: the object is the class holding the smaller share of the border.
+    let polarity = border_polarity(image, t);
+    let (mut silhouette, mut sides) = silhouette_at(image, view, params, t, polarity)?;
+    // A background split (module doc, step 5): the object, if any, is inside the class that
+    // reached the borders; Otsu again on that class's histogram, twice at most.
+    for _ in 0..2 {
+        if sides < 3 {
+            break;
+        }
+        let mut class = hist;
+        let t = usize::from(silhouette.threshold);
+        match polarity {
+            Polarity::Bright => class[..=t].fill(0),
+            Polarity::Dark => class[t + 1..].fill(0),
+        }
+        if class.iter().filter(|&&n| n > 0).count() < 2 {
+            break;
+        }
+        (silhouette, sides) = silhouette_at(image, view, params, otsu_level(&class), polarity)?;
+    }
+    if sides >= 3 {
+        return Err(VisionError::BackgroundSplit {
+            view,
+            sides: sides as u8,
+        });
+    }
+    if silhouette.touches_border {
+        tracing::warn!(
+            "view {view}: the silhouette touches the image border; the visual hull is truncated there"
+        );
+    }
+    Ok(silhouette)
+}
+
+/// The polarity at level `t`: the object is the class holding the smaller share of the
+/// image border.
+fn border_polarity(image: &GrayImage, t: u8) -> Polarity {
+    let (wu, hu) = (image.width() as usize, image.height() as usize);
+    let raw = image.as_raw();
     let mut border_bright = 0usize;
     let mut border_total = 0usize;
     for y in 0..hu {
@@ -146,11 +188,25 @@ pub fn extract_silhouette(
             border_total += 2;
         }
     }
-    let polarity = if 2 * border_bright <= border_total {
+    if 2 * border_bright <= border_total {
         Polarity::Bright
     } else {
         Polarity::Dark
-    };
+    }
+}
+
+/// Steps 3–5 of the module doc at level `t` with `polarity`: the silhouette and the number
+/// of image borders it reaches.
+fn silhouette_at(
+    image: &GrayImage,
+    view: usize,
+    params: &SilhouetteParams,
+    t: u8,
+    polarity: Polarity,
+) -> Result<(Silhouette, usize), VisionError> {
+    let (w, h) = image.dimensions();
+    let (wu, hu) = (w as usize, h as usize);
+    let raw = image.as_raw();
     let dark = polarity == Polarity::Dark;
     // Foreground byte (1/0) of a pixel: branch-free, so the full-image pass vectorises.
     let fg = |p: u8| u8::from(p > t) ^ u8::from(dark);
@@ -306,13 +362,11 @@ pub fn extract_silhouette(
             fraction: 100.0 * fraction,
         });
     }
-    let touches_border = u0 == 0 || v0 == 0 || u1 == w - 1 || v1 == h - 1;
-    if touches_border {
-        tracing::warn!(
-            "view {view}: the silhouette touches the image border; the visual hull is truncated there"
-        );
-    }
-    Ok(Silhouette {
+    let sides = [u0 == 0, v0 == 0, u1 == w - 1, v1 == h - 1]
+        .iter()
+        .filter(|&&b| b)
+        .count();
+    let silhouette = Silhouette {
         mask: out,
         bbox: BoundingBox {
             u_min: u0,
@@ -324,8 +378,9 @@ pub fn extract_silhouette(
         centroid: (su / area as f64, sv / area as f64),
         threshold: t,
         polarity,
-        touches_border,
-    })
+        touches_border: sides > 0,
+    };
+    Ok((silhouette, sides))
 }
 
 /// The intensity histogram, with four interleaved counters (independent increments, so the

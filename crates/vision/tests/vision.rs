@@ -407,6 +407,35 @@ fn a_dark_object_on_a_bright_table_and_a_border_touching_object() {
     });
     let s = extract_silhouette(&edge, 0, &SilhouetteParams::default()).unwrap();
     assert!(s.touches_border);
+    // A small bright object on a background lit unevenly (a darker upper half): Otsu first
+    // splits the background, then, on the bright class alone, finds the object.
+    let uneven = GrayImage::from_fn(200, 150, |x, y| {
+        Luma([if (100..108).contains(&x) && (40..48).contains(&y) {
+            230
+        } else if y >= 75 {
+            120
+        } else {
+            60
+        }])
+    });
+    let s = extract_silhouette(&uneven, 0, &SilhouetteParams::default()).unwrap();
+    assert_eq!(
+        (s.bbox.u_min, s.bbox.v_min, s.bbox.u_max, s.bbox.v_max),
+        (100, 40, 107, 47)
+    );
+    assert_eq!(s.area, 64);
+    assert!(s.threshold >= 120 && s.threshold < 230, "{}", s.threshold);
+    assert!(!s.touches_border);
+    // A bright lower half (a lighting gradient, no object): three borders reached.
+    let split = GrayImage::from_fn(80, 60, |_, y| Luma([if y >= 25 { 150 } else { 60 }]));
+    let err = extract_silhouette(&split, 3, &SilhouetteParams::default()).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            vision::VisionError::BackgroundSplit { view: 3, sides: 3 }
+        ),
+        "{err}"
+    );
     // A small hole in the object is filled; a large one (background seen through it) is kept.
     let holed = |side: u32| {
         GrayImage::from_fn(80, 60, move |x, y| {

@@ -187,6 +187,21 @@ fn bad_input_is_reported_with_the_stage() {
     let err = visual_grasp(&sphere(0.025), 0.0, &hand, &lock_step(6)).unwrap_err();
     assert!(matches!(err, PipelineError::Planner(_)), "{err}");
     assert!(err.to_string().contains("6 fingers requested"), "{err}");
+    // Far too small for the cameras (4 mm across: a few pixels, lost in the table's
+    // texture): the views disagree and the preshape says so.
+    let err = visual_grasp(&sphere(0.002), 0.0, &hand, &lock_step(3)).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("preshape stage") && text.contains("bounding boxes are inconsistent"),
+        "{text}"
+    );
+    // Small but visible (2 cm across, ~0.1 % of each image, less than the lighting
+    // gradient's share of the histogram): segmented and grasped.
+    let small = visual_grasp(&sphere(0.01), 0.0, &hand, &lock_step(3)).unwrap();
+    let c = Point3::new(0.0, 0.0, 0.01);
+    for (p, _) in &small.contacts {
+        assert!(((p - c).norm() - 0.01).abs() < 0.003, "{p}");
+    }
     // Far too big for the hand: the plan stage reports that nothing is reachable.
     let big = sphere(0.1);
     let err = visual_grasp(&big, 0.0, &hand, &lock_step(3)).unwrap_err();
