@@ -58,4 +58,4 @@ pub use silhouette::{
 pub use silhouette_hull::SilhouetteHull;
 pub use stations::{Station, StationKind, StationParams, acquisition_stations, look_at};
 pub use triangulation::{Triangulation, triangulate_rays};
-pub use view_geometry::{boundary_rays, bounding_box_rays, centroid_ray};
+pub use view_geometry::{boundary_rays, bounding_box_rays, centroid_ray, pixel_corner_hull};
