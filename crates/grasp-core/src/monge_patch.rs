@@ -15,7 +15,7 @@ use crate::surface_grid::SurfaceGrid;
 /// `world` or `object`); u, v, h and every length in m.
 ///
 /// `n` is the mean of the fitted points' outward normals that agree with the centre's
-/// (outward, unit); e₁ is the first of x, y not nearly parallel to n, made orthogonal to it;
+/// (outward, unit); e₁ = h × n normalised, h the first of x, y not nearly parallel to n;
 /// e₂ = n × e₁, so (e₁, e₂, n) is right-handed and `c_u × c_v` points outward for a small
 /// slope. The patch is meant for points whose (u, v) lie within about the fitted radius.
 #[derive(Debug, Clone, Copy, PartialEq)]

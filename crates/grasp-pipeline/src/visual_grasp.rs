@@ -513,8 +513,13 @@ fn parallel(
                         }));
                 };
                 if matches!(rule, LocalRule::ForceField) {
-                    // Between the grid points of the final surface (beyond the thesis).
-                    p.refine_sub_grid(&last)?;
+                    // Between the grid points of the final surface (beyond the thesis). It only
+                    // polishes a valid grasp: a failure keeps the grid contacts.
+                    if let Err(e) = p.refine_sub_grid(&last) {
+                        tracing::warn!(
+                            "sub-grid refinement failed, keeping the grid contacts: {e}"
+                        );
+                    }
                 }
                 ctx.send(tx, (p.grasp(), last))
             },
@@ -723,6 +728,7 @@ fn with_final_contacts(
     targets: &[usize],
     contacts: &[(Point3, Unit<Vector3>)],
 ) -> Vec<Vec<TargetVisit>> {
+    debug_assert!(history.len() == targets.len() && targets.len() == contacts.len());
     history
         .iter()
         .zip(targets)

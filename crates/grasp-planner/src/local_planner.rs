@@ -204,7 +204,7 @@ pub struct LocalGrasp {
     /// Hand finger indices, in polygon order ([`polygon_order`](crate::polygon_order)).
     pub fingers: Vec<usize>,
     /// Reticulum index of each finger's target (after a sub-grid refinement, the grid point
-    /// nearest to its contact).
+    /// whose quadric patch holds the contact: the nearest one in its anchor's 1-ring).
     pub targets: Vec<usize>,
     /// The contact points and outward normals on the last snapshot (world): the targets'
     /// grid points, or the refined points between them after
@@ -223,7 +223,9 @@ pub struct LocalGrasp {
     /// Total field (or index) evaluations.
     pub iterations: usize,
     /// Whether the hand reaches every final target, floating and touching, from
-    /// `palm_pose` (the last snapshot's [`SnapshotInfo::reachable`]; false before any).
+    /// `palm_pose` (the last snapshot's [`SnapshotInfo::reachable`]; false before any). A
+    /// sub-grid refinement keeps only contacts the hand reaches from the same palm, so the
+    /// verdict holds for the refined contacts too.
     pub reachable: bool,
     /// The sub-grid refinement, if one ran after the last snapshot.
     pub sub_grid: Option<SubGridInfo>,
@@ -297,6 +299,9 @@ impl<'h> LocalPlanner<'h> {
         params: LocalPlannerParams,
     ) -> Result<Self, PlannerError> {
         params.reach.validate()?;
+        if let Some(sub_grid) = &params.sub_grid {
+            sub_grid.validate()?;
+        }
         if params.contour_rings == 0 {
             return Err(PlannerError::InvalidParameter {
                 name: "contour_rings",

@@ -30,7 +30,7 @@ use crate::error::PlannerError;
 /// Parameters of the sub-grid refinement; `Default` gives the documented values.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SubGridParams {
-    /// Step cap: rounds over the fingers (default 200).
+    /// Cap on the Levenberg–Marquardt iterations (default 200).
     pub max_steps: usize,
     /// Radius of each contact's trust region around its discrete rest point, in grid steps
     /// (the mean distance from the point to its reticulum neighbours; default 2: the
@@ -104,7 +104,8 @@ impl SubGridParams {
 pub enum SubGridStop {
     /// Every tangential force is at most σ_f.
     AtRest,
-    /// Every moving finger's step length fell below `min_step` (or no finger could move).
+    /// No damped step longer than `min_step` lowers the merit inside the trust region (the
+    /// damping was exhausted once more from its initial value), or no finger may move.
     StepFloor,
     /// The step cap was hit.
     StepCap,
@@ -113,7 +114,7 @@ pub enum SubGridStop {
 /// What a refinement did. Forces in N (barrier-free field of eq. (3.2)).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SubGridInfo {
-    /// Rounds over the fingers.
+    /// Levenberg–Marquardt iterations.
     pub steps: usize,
     /// Steps kept.
     pub accepted: usize,
@@ -181,6 +182,16 @@ pub fn refine_force_field(
             found: frozen.len(),
         });
     }
+    if grid.normals.len() != grid.points.len() || grid.neighbours.len() != grid.points.len() {
+        return Err(PlannerError::Surface {
+            reason: format!(
+                "grid has {} points, {} normals and {} neighbour lists",
+                grid.points.len(),
+                grid.normals.len(),
+                grid.neighbours.len()
+            ),
+        });
+    }
     if let Some(&bad) = targets.iter().find(|&&i| i >= grid.points.len()) {
         return Err(PlannerError::Surface {
             reason: format!(
@@ -243,7 +254,7 @@ pub fn refine_force_field(
             .map(|t| t.norm())
             .fold(0.0f64, f64::max)
     };
-    let mut merit = evaluate(&positions, &normals, &mut out)?;
+    evaluate(&positions, &normals, &mut out)?;
     let residual_before = max_tangential(&out);
     let mut info = SubGridInfo {
         steps: 0,
@@ -252,6 +263,29 @@ pub fn refine_force_field(
         residual: residual_before,
         stop: SubGridStop::StepCap,
         frozen: frozen.iter().filter(|&&f| f).count(),
+    };
+    // The grid points themselves, returned when no step is kept.
+    let unrefined = |info: SubGridInfo| SubGridGrasp {
+        contacts: targets
+            .iter()
+            .map(|&t| (grid.points[t], grid.normals[t]))
+            .collect(),
+        anchors: targets.to_vec(),
+        info,
+    };
+    // The moving contacts start on their patches (a patch need not pass exactly through its
+    // centre point, nor share its normal): every point the refinement compares lies on the
+    // same surface model.
+    for (k, c) in contacts.iter_mut().enumerate() {
+        if !frozen[k] {
+            (c.point, c.normal) = c.patch.project(&c.point);
+            positions[k] = c.point * unit;
+            normals[k] = c.normal;
+        }
+    }
+    let Ok(mut merit) = evaluate(&positions, &normals, &mut out) else {
+        info.stop = SubGridStop::StepFloor;
+        return Ok(unrefined(info));
     };
     // A point near finger k's contact moved onto the patch of the grid point nearest to it
     // in the anchor's 1-ring.
@@ -298,6 +332,7 @@ pub fn refine_force_field(
             .fold(f64::INFINITY, f64::min)
             .max(1e-9);
     let mut lambda = 1e-3;
+    let mut reset = false;
     let components =
         |out: &ForceFieldOutput, bases: &[(Vector3, Vector3)], r: &mut nalgebra::DVector<f64>| {
             for (k, (t1, t2)) in bases.iter().enumerate() {
@@ -320,13 +355,18 @@ pub fn refine_force_field(
             components(&out, &bases, &mut residual);
             for (col, &k) in active.iter().enumerate() {
                 for a in 0..2 {
+                    // On the contact's own patch (no re-anchoring inside a difference); a
+                    // layout where the field is undefined leaves a zero column.
                     let t = if a == 0 { bases[k].0 } else { bases[k].1 };
-                    let c = project(&(contacts[k].point + t * fd), &contacts[k], &mut ring)?;
-                    positions[k] = c.point * unit;
-                    normals[k] = c.normal;
-                    evaluate(&positions, &normals, &mut trial)?;
-                    components(&trial, &bases, &mut column);
-                    jacobian.set_column(2 * col + a, &((&column - &residual) / fd));
+                    let (p, nrm) = contacts[k].patch.project(&(contacts[k].point + t * fd));
+                    positions[k] = p * unit;
+                    normals[k] = nrm;
+                    if evaluate(&positions, &normals, &mut trial).is_ok() {
+                        components(&trial, &bases, &mut column);
+                        jacobian.set_column(2 * col + a, &((&column - &residual) / fd));
+                    } else {
+                        jacobian.column_mut(2 * col + a).fill(0.0);
+                    }
                 }
                 positions[k] = contacts[k].point * unit;
                 normals[k] = contacts[k].normal;
@@ -364,7 +404,11 @@ pub fn refine_force_field(
                 for (col, &k) in active.iter().enumerate() {
                     let (t1, t2) = bases[k];
                     let x = contacts[k].point + t1 * delta[2 * col] + t2 * delta[2 * col + 1];
-                    let c = project(&x, &contacts[k], &mut ring)?;
+                    // A patch that cannot be fitted at the new anchor rejects the step.
+                    let Ok(c) = project(&x, &contacts[k], &mut ring) else {
+                        inside = false;
+                        break;
+                    };
                     inside &= (c.point - grid.points[targets[k]]).norm()
                         <= params.trust_steps * spacing[k]
                         && c.point.iter().all(|v| v.is_finite());
@@ -399,7 +443,14 @@ pub fn refine_force_field(
                 }
                 lambda *= 4.0;
             }
-            if !accepted {
+            if accepted {
+                reset = false;
+            } else if !reset {
+                // Large damping left over from a hard step may hide a good one: once more
+                // from the initial damping before giving up.
+                reset = true;
+                lambda = 1e-3;
+            } else {
                 info.stop = SubGridStop::StepFloor;
                 break;
             }
@@ -411,6 +462,10 @@ pub fn refine_force_field(
         info.stop = SubGridStop::AtRest;
     }
     info.residual = max_tangential(&out);
+    if info.accepted == 0 {
+        info.residual = residual_before;
+        return Ok(unrefined(info));
+    }
     Ok(SubGridGrasp {
         contacts: contacts.iter().map(|c| (c.point, c.normal)).collect(),
         anchors: contacts.iter().map(|c| c.anchor).collect(),

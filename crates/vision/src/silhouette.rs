@@ -14,10 +14,11 @@
 //! 5. The **bounding box** is the smallest pixel rectangle holding the silhouette. A
 //!    silhouette that reaches three or four image borders is a *background split*: Otsu's
 //!    level separated two parts of the background (a lighting gradient), which happens when
-//!    the object is too small in the image to shape the histogram. The object is then in
-//!    the class that reached the borders, so Otsu's method runs again on that class's
-//!    histogram (twice at most); a split that remains is refused
-//!    ([`VisionError::BackgroundSplit`]).
+//!    the object is too small in the image to shape the histogram. Otsu's method then runs
+//!    again inside each of the two classes (the polarity judged again at the new level), and
+//!    a candidate that reaches no image border is the silhouette (the larger of two); with
+//!    none, the split is refused ([`VisionError::BackgroundSplit`]). A diagonal gradient
+//!    whose bright corner reaches only two borders is not detected.
 
 use image::GrayImage;
 
@@ -139,29 +140,35 @@ pub fn extract_silhouette(
     }
     let t = otsu_level(&hist);
     let polarity = border_polarity(image, t);
-    let (mut silhouette, mut sides) = silhouette_at(image, view, params, t, polarity)?;
-    // A background split (module doc, step 5): the object, if any, is inside the class that
-    // reached the borders; Otsu again on that class's histogram, twice at most.
-    for _ in 0..2 {
-        if sides < 3 {
-            break;
-        }
-        let mut class = hist;
-        let t = usize::from(silhouette.threshold);
-        match polarity {
-            Polarity::Bright => class[..=t].fill(0),
-            Polarity::Dark => class[t + 1..].fill(0),
-        }
-        if class.iter().filter(|&&n| n > 0).count() < 2 {
-            break;
-        }
-        (silhouette, sides) = silhouette_at(image, view, params, otsu_level(&class), polarity)?;
-    }
+    let (mut silhouette, sides) = silhouette_at(image, view, params, t, polarity)?;
     if sides >= 3 {
-        return Err(VisionError::BackgroundSplit {
+        // A background split (module doc, step 5): Otsu again inside each class, with the
+        // polarity judged again at the new level; a candidate must stay clear of every image
+        // border (the larger one wins), else the split is reported.
+        let mut best: Option<Silhouette> = None;
+        for upper in [false, true] {
+            let mut class = hist;
+            let t = usize::from(t);
+            if upper {
+                class[..=t].fill(0);
+            } else {
+                class[t + 1..].fill(0);
+            }
+            if class.iter().filter(|&&n| n > 0).count() < 2 {
+                continue;
+            }
+            let level = otsu_level(&class);
+            if let Ok((candidate, 0)) =
+                silhouette_at(image, view, params, level, border_polarity(image, level))
+                && best.as_ref().is_none_or(|b| candidate.area > b.area)
+            {
+                best = Some(candidate);
+            }
+        }
+        silhouette = best.ok_or(VisionError::BackgroundSplit {
             view,
             sides: sides as u8,
-        });
+        })?;
     }
     if silhouette.touches_border {
         tracing::warn!(

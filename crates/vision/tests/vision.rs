@@ -409,23 +409,27 @@ fn a_dark_object_on_a_bright_table_and_a_border_touching_object() {
     assert!(s.touches_border);
     // A small bright object on a background lit unevenly (a darker upper half): Otsu first
     // splits the background, then, on the bright class alone, finds the object.
-    let uneven = GrayImage::from_fn(200, 150, |x, y| {
-        Luma([if (100..108).contains(&x) && (40..48).contains(&y) {
-            230
-        } else if y >= 75 {
-            120
-        } else {
-            60
-        }])
-    });
-    let s = extract_silhouette(&uneven, 0, &SilhouetteParams::default()).unwrap();
-    assert_eq!(
-        (s.bbox.u_min, s.bbox.v_min, s.bbox.u_max, s.bbox.v_max),
-        (100, 40, 107, 47)
-    );
-    assert_eq!(s.area, 64);
-    assert!(s.threshold >= 120 && s.threshold < 230, "{}", s.threshold);
-    assert!(!s.touches_border);
+    // Either class may hold the border's majority (the split at rows 75, 60 and 90).
+    for split in [75, 60, 90] {
+        let uneven = GrayImage::from_fn(200, 150, |x, y| {
+            Luma([if (100..108).contains(&x) && (40..48).contains(&y) {
+                230
+            } else if y >= split {
+                120
+            } else {
+                60
+            }])
+        });
+        let s = extract_silhouette(&uneven, 0, &SilhouetteParams::default()).unwrap();
+        assert_eq!(
+            (s.bbox.u_min, s.bbox.v_min, s.bbox.u_max, s.bbox.v_max),
+            (100, 40, 107, 47),
+            "split at {split}"
+        );
+        assert_eq!(s.area, 64);
+        assert!(s.threshold >= 120 && s.threshold < 230, "{}", s.threshold);
+        assert!(!s.touches_border);
+    }
     // A bright lower half (a lighting gradient, no object): three borders reached.
     let split = GrayImage::from_fn(80, 60, |_, y| Luma([if y >= 25 { 150 } else { 60 }]));
     let err = extract_silhouette(&split, 3, &SilhouetteParams::default()).unwrap_err();

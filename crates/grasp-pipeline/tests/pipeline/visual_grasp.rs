@@ -188,11 +188,15 @@ fn bad_input_is_reported_with_the_stage() {
     assert!(matches!(err, PipelineError::Planner(_)), "{err}");
     assert!(err.to_string().contains("6 fingers requested"), "{err}");
     // Far too small for the cameras (4 mm across: a few pixels, lost in the table's
-    // texture): the views disagree and the preshape says so.
+    // lighting gradient): the detection says why, instead of a wrong silhouette and a
+    // visual-hull error later.
     let err = visual_grasp(&sphere(0.002), 0.0, &hand, &lock_step(3)).unwrap_err();
     let text = err.to_string();
     assert!(
-        text.contains("preshape stage") && text.contains("bounding boxes are inconsistent"),
+        matches!(
+            err,
+            PipelineError::Vision(grasp_pipeline::vision::VisionError::BackgroundSplit { .. })
+        ) && text.contains("object too small in the image"),
         "{text}"
     );
     // Small but visible (2 cm across, ~0.1 % of each image, less than the lighting

@@ -87,7 +87,7 @@ fn the_sub_grid_refinement_ends_three_fingers_equilateral_between_grid_points() 
     }
     for (k, (p, n)) in grasp.contacts.iter().enumerate() {
         // On the sphere between its samples (the quadric patch), with its radial normal, and
-        // within one grid step (the trust region) of the discrete rest point.
+        // within one grid step of the discrete rest point (the trust region allows two).
         assert!(((p - c).norm() - R).abs() < 2e-5, "{}", (p - c).norm() - R);
         assert!(n.dot(&(p - c).normalize()) > 0.9999);
         let step = std::f64::consts::TAU * R / 38.0;
