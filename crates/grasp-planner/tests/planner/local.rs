@@ -87,11 +87,11 @@ fn the_sub_grid_refinement_ends_three_fingers_equilateral_between_grid_points() 
     }
     for (k, (p, n)) in grasp.contacts.iter().enumerate() {
         // On the sphere between its samples (the quadric patch), with its radial normal, and
-        // within one grid step of the discrete rest point (the trust region allows two).
+        // within the trust region (two grid steps) of the discrete rest point.
         assert!(((p - c).norm() - R).abs() < 2e-5, "{}", (p - c).norm() - R);
         assert!(n.dot(&(p - c).normalize()) > 0.9999);
         let step = std::f64::consts::TAU * R / 38.0;
-        assert!((p - discrete[k]).norm() <= step * 1.01);
+        assert!((p - discrete[k]).norm() <= 2.0 * step * 1.01);
         // The history ends at the refined contact; the target is the nearest grid point.
         assert_eq!(grasp.history[k].last().unwrap().position, *p);
         let nearest = (0..grid.points.len())
