@@ -74,7 +74,7 @@ use crate::contour::{contour_of, rings_of};
 use crate::error::PlannerError;
 use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate};
 use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward};
-use crate::sub_grid_refinement::{SubGridInfo, SubGridParams, refine_force_field};
+use crate::sub_grid_refinement::{SubGridInfo, SubGridParams, SubGridStop, refine_force_field};
 
 /// Parameters of the [`LocalPlanner`]; `Default` gives the thesis' values (k_Π = k_cm =
 /// k_e = k_a = 1, σ_f = 0.002 N, δ_f = 0.02 m).
@@ -1181,9 +1181,11 @@ impl<'h> LocalPlanner<'h> {
     /// floating and touching points reached, no fingertip collision, and barrier magnitudes
     /// (f_j + f_s + f_c) at most 10 % + 0.01 N above the finger's at its grid point. If a
     /// finger fails, the refinement is repeated with half the trust region; a finger that
-    /// fails again is kept at its grid point and the others are refined again. The refined contacts become the
-    /// grasp's contacts (recorded in the history), each target the grid point nearest to its
-    /// contact, and the joints the ones reaching them.
+    /// fails again is kept at its grid point and the others are refined again. A refinement
+    /// that loses the planar force closure the grid contacts had (Table 3.1's Q3 > 0) is
+    /// discarded ([`SubGridStop::LostForceClosure`]). The refined contacts become the
+    /// grasp's contacts (recorded in the history), each target the grid point whose patch
+    /// holds its contact, and the joints the ones reaching them.
     ///
     /// Errors: a grid of another size than the planner's, before any
     /// [`optimise`](Self::optimise), and the errors of [`refine_force_field`].
@@ -1262,6 +1264,25 @@ impl<'h> LocalPlanner<'h> {
                 }
                 if missed.iter().any(|&m| m) {
                     continue;
+                }
+                // The polish must not cost the grasp its force closure.
+                let closure = |contacts: &[(Point3, Unit<Vector3>)]| {
+                    crate::table_quality::table_quality(contacts, com)
+                        .is_ok_and(|q| q.q3_epsilon > 0.0)
+                };
+                let grid_contacts: Vec<(Point3, Unit<Vector3>)> = self
+                    .targets
+                    .iter()
+                    .map(|&t| (grid.points[t], grid.normals[t]))
+                    .collect();
+                if closure(&grid_contacts) && !closure(&refined.contacts) {
+                    let info = SubGridInfo {
+                        stop: SubGridStop::LostForceClosure,
+                        residual: refined.info.residual_before,
+                        ..refined.info
+                    };
+                    self.sub_grid = Some(info);
+                    return Ok(Some(info));
                 }
                 self.q = reach.configuration().to_vec();
                 let snapshot = self.snapshots - 1;

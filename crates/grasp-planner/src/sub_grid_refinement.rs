@@ -109,6 +109,10 @@ pub enum SubGridStop {
     StepFloor,
     /// The step cap was hit.
     StepCap,
+    /// The refined contacts lost the planar force closure the grid contacts had (Table 3.1
+    /// convention, [`table_quality`](crate::table_quality)): the refinement was discarded
+    /// (set by [`LocalPlanner::refine_sub_grid`](crate::LocalPlanner::refine_sub_grid)).
+    LostForceClosure,
 }
 
 /// What a refinement did. Forces in N (barrier-free field of eq. (3.2)).
