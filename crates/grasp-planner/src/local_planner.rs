@@ -616,23 +616,14 @@ impl<'h> LocalPlanner<'h> {
                             let dir = ft / norm;
                             let here = grid.points[self.targets[k]];
                             let barrier_k = self.output.components[k].barrier;
-                            let mut order: Vec<(f64, usize)> = Vec::new();
-                            for (c, &j) in self.contours[k].iter().enumerate() {
-                                if !self.candidates[k][c].reachable
-                                    || self.targets.contains(&j)
-                                    || moves.iter().any(|&(_, _, jj)| jj == j)
-                                    || tabu.contains(&(k, self.targets[k], j))
-                                {
-                                    continue;
-                                }
-                                let d = grid.points[j] - here;
-                                let len = d.norm();
-                                if len > 0.0 && d.dot(&dir) > 0.0 {
-                                    order.push((d.dot(&dir) / len, c));
-                                }
-                            }
-                            order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-                            for (_, c) in order {
+                            let order =
+                                aligned_contour(grid, here, &dir, &self.contours[k], |c, j| {
+                                    self.candidates[k][c].reachable
+                                        && !self.targets.contains(&j)
+                                        && !moves.iter().any(|&(_, _, jj)| jj == j)
+                                        && !tabu.contains(&(k, self.targets[k], j))
+                                });
+                            for c in order {
                                 let j = self.contours[k][c];
                                 let keep = trial[k];
                                 trial[k] = grid.points[j] * unit;
@@ -986,17 +977,10 @@ impl<'h> LocalPlanner<'h> {
             }
             let dir = ft / norm;
             let here = grid.points[self.targets[k]];
-            let mut order: Vec<(f64, usize)> = self.contours[k]
-                .iter()
-                .filter(|&&j| !self.targets.contains(&j) && !wanted.iter().any(|w| w.1 == j))
-                .filter_map(|&j| {
-                    let d = grid.points[j] - here;
-                    let len = d.norm();
-                    (len > 0.0 && d.dot(&dir) > 0.0).then(|| (d.dot(&dir) / len, j))
-                })
-                .collect();
-            order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-            for (_, j) in order {
+            let order = aligned_contour(grid, here, &dir, &self.contours[k], |_, j| {
+                !self.targets.contains(&j) && !wanted.iter().any(|w| w.1 == j)
+            });
+            for j in order.into_iter().map(|c| self.contours[k][c]) {
                 let keep = (trial[k], trial_normals[k]);
                 trial[k] = grid.points[j] * unit;
                 trial_normals[k] = grid.normals[j];
@@ -1316,6 +1300,31 @@ impl<'h> LocalPlanner<'h> {
             }
         }
     }
+}
+
+/// The positions in `contour` (grid indices) of the points that `allowed(position, index)`
+/// admits and that lie ahead of `here` along the unit direction `dir`, best aligned first
+/// (the cosine of the angle; ties by position): the order in which a finger tries its
+/// contour (Fig. 3.9).
+fn aligned_contour(
+    grid: &SurfaceGrid,
+    here: Point3,
+    dir: &Vector3,
+    contour: &[usize],
+    allowed: impl Fn(usize, usize) -> bool,
+) -> Vec<usize> {
+    let mut order: Vec<(f64, usize)> = contour
+        .iter()
+        .enumerate()
+        .filter(|&(c, &j)| allowed(c, j))
+        .filter_map(|(c, &j)| {
+            let d = grid.points[j] - here;
+            let len = d.norm();
+            (len > 0.0 && d.dot(dir) > 0.0).then(|| (d.dot(dir) / len, c))
+        })
+        .collect();
+    order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    order.into_iter().map(|(_, c)| c).collect()
 }
 
 /// The barrier-free force of eq. (3.2) on finger `k` for a trial layout (positions,

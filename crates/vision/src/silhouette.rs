@@ -456,6 +456,37 @@ pub fn mask_iou(a: &GrayImage, b: &GrayImage) -> f64 {
     }
 }
 
+/// A silhouette of a given mask (non-zero = object): its bounding box, area and centroid,
+/// threshold 128, bright. Test scaffolding for the modules that consume silhouettes.
+#[cfg(test)]
+pub(crate) fn silhouette_of_mask(mask: GrayImage) -> Silhouette {
+    let set: Vec<(u32, u32)> = mask
+        .enumerate_pixels()
+        .filter(|(_, _, p)| p[0] != 0)
+        .map(|(u, v, _)| (u, v))
+        .collect();
+    let bbox = BoundingBox {
+        u_min: set.iter().map(|p| p.0).min().unwrap_or(0),
+        v_min: set.iter().map(|p| p.1).min().unwrap_or(0),
+        u_max: set.iter().map(|p| p.0).max().unwrap_or(0),
+        v_max: set.iter().map(|p| p.1).max().unwrap_or(0),
+    };
+    let n = set.len().max(1) as f64;
+    let centroid = (
+        set.iter().map(|p| f64::from(p.0) + 0.5).sum::<f64>() / n,
+        set.iter().map(|p| f64::from(p.1) + 0.5).sum::<f64>() / n,
+    );
+    Silhouette {
+        mask,
+        bbox,
+        area: set.len(),
+        centroid,
+        threshold: 128,
+        polarity: Polarity::Bright,
+        touches_border: false,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -304,33 +304,14 @@ impl VisualHull for SilhouetteHull {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::silhouette::{BoundingBox, Polarity};
     use grasp_core::Camera;
     use proptest::prelude::*;
 
     /// A silhouette of the pixels `inside(u, v)` on a `w × h` image, with its bounding box.
     fn silhouette(w: u32, h: u32, inside: impl Fn(u32, u32) -> bool) -> Silhouette {
-        let mask = GrayImage::from_fn(w, h, |u, v| Luma([if inside(u, v) { 255 } else { 0 }]));
-        let set: Vec<(u32, u32)> = mask
-            .enumerate_pixels()
-            .filter(|(_, _, p)| p[0] != 0)
-            .map(|(u, v, _)| (u, v))
-            .collect();
-        let bbox = BoundingBox {
-            u_min: set.iter().map(|p| p.0).min().unwrap(),
-            v_min: set.iter().map(|p| p.1).min().unwrap(),
-            u_max: set.iter().map(|p| p.0).max().unwrap(),
-            v_max: set.iter().map(|p| p.1).max().unwrap(),
-        };
-        Silhouette {
-            mask,
-            bbox,
-            area: set.len(),
-            centroid: (0.0, 0.0),
-            threshold: 128,
-            polarity: Polarity::Bright,
-            touches_border: false,
-        }
+        crate::silhouette::silhouette_of_mask(GrayImage::from_fn(w, h, |u, v| {
+            Luma([if inside(u, v) { 255 } else { 0 }])
+        }))
     }
 
     proptest! {

@@ -142,32 +142,10 @@ pub fn pixel_corner_hull(silhouette: &Silhouette) -> Vec<(i64, i64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::silhouette::{BoundingBox, Polarity};
     use image::{GrayImage, Luma};
     use proptest::prelude::*;
 
-    fn silhouette(mask: GrayImage) -> Silhouette {
-        let set: Vec<(u32, u32)> = mask
-            .enumerate_pixels()
-            .filter(|(_, _, p)| p[0] != 0)
-            .map(|(u, v, _)| (u, v))
-            .collect();
-        let bbox = BoundingBox {
-            u_min: set.iter().map(|p| p.0).min().unwrap_or(0),
-            v_min: set.iter().map(|p| p.1).min().unwrap_or(0),
-            u_max: set.iter().map(|p| p.0).max().unwrap_or(0),
-            v_max: set.iter().map(|p| p.1).max().unwrap_or(0),
-        };
-        Silhouette {
-            mask,
-            bbox,
-            area: set.len(),
-            centroid: (0.0, 0.0),
-            threshold: 128,
-            polarity: Polarity::Bright,
-            touches_border: false,
-        }
-    }
+    use crate::silhouette::silhouette_of_mask as silhouette;
 
     /// imageproc's hull of every corner of every set pixel (deduplicated), as a sorted set.
     fn reference(mask: &GrayImage) -> Vec<(i64, i64)> {

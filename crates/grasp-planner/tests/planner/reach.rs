@@ -37,6 +37,17 @@ fn memoised_evaluations_match_fresh_ones_after_another_finger_moves() {
     for (&j, c) in ring0.iter().zip(&first) {
         assert_eq!(&eval(&mut reach, 0, j), c);
     }
+    // A fresh HandReach at another's current configuration (nothing memoised).
+    let fresh_at = |reach: &HandReach<'_>| {
+        HandReach::new(
+            &hand,
+            &f,
+            g.palm_pose,
+            reach.configuration().to_vec(),
+            params,
+        )
+        .unwrap()
+    };
     // Finger 1 moves to a reachable neighbour; finger 0's candidates then equal those of a
     // fresh HandReach built at the new configuration.
     let moved = ring1
@@ -45,14 +56,7 @@ fn memoised_evaluations_match_fresh_ones_after_another_finger_moves() {
         .find(|c| c.reachable)
         .expect("a reachable neighbour for finger 1");
     reach.commit(1, &moved).unwrap();
-    let mut fresh = HandReach::new(
-        &hand,
-        &f,
-        g.palm_pose,
-        reach.configuration().to_vec(),
-        params,
-    )
-    .unwrap();
+    let mut fresh = fresh_at(&reach);
     for &j in &ring0 {
         let (a, b) = (eval(&mut reach, 0, j), eval(&mut fresh, 0, j));
         assert_eq!(a.reachable, b.reachable);
@@ -73,14 +77,7 @@ fn memoised_evaluations_match_fresh_ones_after_another_finger_moves() {
         .find(|c| c.reachable)
         .expect("a reachable neighbour for finger 0");
     reach.commit(0, &own).unwrap();
-    let mut fresh = HandReach::new(
-        &hand,
-        &f,
-        g.palm_pose,
-        reach.configuration().to_vec(),
-        params,
-    )
-    .unwrap();
+    let mut fresh = fresh_at(&reach);
     for &j in &ring0 {
         assert_eq!(eval(&mut reach, 0, j), eval(&mut fresh, 0, j));
     }
