@@ -41,7 +41,11 @@
 //! (steepest ascent, Gauss–Seidel); when no single finger improves it, the best improving
 //! move of two fingers together is taken (coupled contacts: one finger alone may lose
 //! what two gain); the snapshot ends when neither improves anything, and the palm is
-//! re-placed for the new targets while the index still climbs.
+//! re-placed for the new targets while the index still climbs. At a maximum for the
+//! palm placed for the current targets, the ideal arm follows the index as it follows the
+//! force field: the improving single-finger moves this palm does not reach are tried, best
+//! first (at most four), each with the palm placed for the targets after it; the first the
+//! hand reaches from its palm is taken and the climb goes on.
 //!
 //! **Below the grid** (beyond the thesis). After the last snapshot,
 //! [`LocalPlanner::refine_sub_grid`] moves the force field's rest point between the grid
@@ -75,6 +79,10 @@ use crate::error::PlannerError;
 use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate};
 use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward};
 use crate::sub_grid_refinement::{SubGridInfo, SubGridParams, SubGridStop, refine_force_field};
+
+/// How many of the improving moves a palm does not reach ([`LocalRule::Index`] at a local
+/// maximum for this palm) are tried with a palm placed for them, best first.
+const INDEX_FOLLOW_CANDIDATES: usize = 4;
 
 /// Parameters of the [`LocalPlanner`]; `Default` gives the thesis' values (k_Π = k_cm =
 /// k_e = k_a = 1, σ_f = 0.002 N, δ_f = 0.02 m).
@@ -558,6 +566,9 @@ impl<'h> LocalPlanner<'h> {
             // Force field stuck on the reach of this palm: the moves the field wants, for a
             // palm placed for them (below).
             let mut lookahead: Vec<(usize, usize)> = Vec::new();
+            // Index at a local maximum for this palm: single moves it would take from a
+            // palm placed for them, best first.
+            let mut index_wanted: Vec<(usize, usize)> = Vec::new();
             loop {
                 info.iterations += 1;
                 self.evaluate_contours(grid, &mut reach)?;
@@ -721,6 +732,10 @@ impl<'h> LocalPlanner<'h> {
                             }
                         }
                         if moves.is_empty() {
+                            // A local maximum for this palm: the improving single-finger
+                            // moves this palm does not reach, best first, for a palm placed
+                            // for them (below).
+                            index_wanted = self.wanted_index_moves(grid, com, index, value);
                             info.stop = SnapshotStop::AtRest;
                             break;
                         }
@@ -786,6 +801,18 @@ impl<'h> LocalPlanner<'h> {
             {
                 // The fingers moved with a palm placed for them; go on from there.
                 continue;
+            }
+            if info.stop == SnapshotStop::AtRest && self.targets == placed {
+                let mut followed = false;
+                for &m in &index_wanted {
+                    if self.follow_with_palm(grid, snapshot, &[m], &mut info)? {
+                        followed = true;
+                        break;
+                    }
+                }
+                if followed {
+                    continue;
+                }
             }
             // The force field at rest is the snapshot's optimum. An index at a local maximum
             // for this palm may climb further once the palm is re-placed for the new targets.
@@ -1000,6 +1027,42 @@ impl<'h> LocalPlanner<'h> {
             }
         }
         wanted
+    }
+
+    /// The single-finger moves that raise `index` above `value` (the current targets'),
+    /// reachability from the current palm ignored: `(finger, grid index)`, best first, at
+    /// most [`INDEX_FOLLOW_CANDIDATES`]. Moves whose evaluation fails are skipped.
+    fn wanted_index_moves(
+        &self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        index: &dyn GraspQualityIndex,
+        value: f64,
+    ) -> Vec<(usize, usize)> {
+        let mut trial = self.targets.clone();
+        let mut wanted: Vec<(f64, usize, usize)> = Vec::new();
+        for k in 0..self.fingers.len() {
+            for (c, &j) in self.contours[k].iter().enumerate() {
+                if self.candidates[k][c].reachable || trial.contains(&j) {
+                    continue;
+                }
+                let keep = trial[k];
+                trial[k] = j;
+                if let Ok(v) = self.index_value(grid, com, index, &trial)
+                    && v > value + 1e-12 * value.abs().max(1e-12)
+                {
+                    wanted.push((v, k, j));
+                }
+                trial[k] = keep;
+            }
+        }
+        // Best first; ties by finger and grid index, so the order is deterministic.
+        wanted.sort_by(|a, b| b.0.total_cmp(&a.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+        wanted
+            .into_iter()
+            .take(INDEX_FOLLOW_CANDIDATES)
+            .map(|(_, k, j)| (k, j))
+            .collect()
     }
 
     /// Places the palm for the targets after the `moves` (`(finger, grid index)`); if the

@@ -1,8 +1,12 @@
 //! The local planner on analytic surfaces: rest points, symmetry, reachability errors and a
 //! user-defined index through the trait.
 
-use grasp_core::{CoreError, GraspQualityIndex, GraspQuery, Point3, Vector3};
-use grasp_planner::{LocalPlanner, LocalPlannerParams, LocalRule, PlannerError, SnapshotStop};
+use grasp_core::{
+    Contact, ContactModel, CoreError, GraspQualityIndex, GraspQuery, Point3, Vector3,
+};
+use grasp_planner::{
+    LocalPlanner, LocalPlannerParams, LocalRule, PlannerError, SnapshotStop, TableIndex,
+};
 
 use crate::surfaces::{
     consecutive_angles, dexmart, ellipsoid_grid, fingers, on_equator, sphere_grid,
@@ -453,4 +457,51 @@ fn the_best_finger_subset_is_chosen_by_reach() {
             available: 5
         })
     ));
+}
+
+#[test]
+fn an_index_at_the_reach_of_its_palm_climbs_on_with_the_palm_following() {
+    // 3 fingers on an oval ellipsoid, Q2 (planar frictionless ellipsoid volume) driving the
+    // planner. From the palms placed for its current targets the climb stops at Q2 = 0.363:
+    // the moves that raise Q2 further are out of reach from there. With the palm placed for
+    // one of those moves (the palm following), the climb goes on to 0.674.
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.0, 0.0, 0.1);
+    let semi = Vector3::new(0.04, 0.03, 0.08);
+    let grid = ellipsoid_grid(c, semi, 40);
+    let start: Vec<Point3> = [0.0f64, 100.0, 220.0]
+        .iter()
+        .map(|a| {
+            c + Vector3::new(
+                semi.x * a.to_radians().cos(),
+                semi.y * a.to_radians().sin(),
+                0.0,
+            )
+        })
+        .collect();
+    let mut planner =
+        LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
+    let q2 = TableIndex::EllipsoidVolume;
+    let info = planner.optimise(&grid, LocalRule::Index(&q2)).unwrap();
+    assert_eq!(info.stop, SnapshotStop::AtRest, "{info:?}");
+    assert!(info.reachable, "{info:?}");
+    let g = planner.grasp();
+    let contacts: Vec<Contact> = g
+        .contacts
+        .iter()
+        .map(|&(position, normal)| Contact {
+            position,
+            normal,
+            model: ContactModel::HardFinger { friction: 0.5 },
+        })
+        .collect();
+    let value = q2
+        .evaluate(&GraspQuery {
+            contacts: &contacts,
+            center_of_mass: grid.centroid().unwrap(),
+        })
+        .unwrap();
+    assert!((value + info.residual).abs() < 1e-12, "{value} {info:?}");
+    assert!(value > 0.6, "Q2 {value}: the palm did not follow");
 }
