@@ -336,8 +336,10 @@ fn write_table_3_1(md: &mut String, k_index: usize, k_cm: f64, rows: &[TableRow]
     let _ = writeln!(
         md,
         "\n**k_cm = {k_cm}** — the local planner driven by each index itself (steepest ascent, \
-         {INDEX_DRIVEN_RINGS}-ring steps{}), parallel with the reconstruction, vs the global \
+         {INDEX_DRIVEN_RINGS}-ring steps, the palm following at a maximum for its palm, a final \
+         pass with {}-ring steps{}), parallel with the reconstruction, vs the global \
          search for that index\n",
+        2 * INDEX_DRIVEN_RINGS,
         if k_cm > 0.0 {
             ", centre of grip within 1 cm of the centre of mass as in the global search"
         } else {
@@ -527,7 +529,8 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     md.push_str("\n## App. A.3 — discretised Mirtich–Canny index (3 fingers)\n\n");
     md.push_str(
         "The local planner driven by the discretised Mirtich–Canny index (App. A.2, \
-         Φ_CEI = 15°, Φ_EEGI = 10°, steepest ascent on each snapshot); the final contacts' CEI \
+         Φ_CEI = 15°, Φ_EEGI = 10°, steepest ascent on each snapshot, a final pass with 4-ring \
+         steps on the last); the final contacts' CEI \
          and EEGI (`evaluate_mirtich_canny`). Objects built here: an egg 6 cm long lying on \
          the table, its +x end blunter; an equilateral triangular prism (6 cm sides, 6 cm tall, \
          standing) with lateral edges rounded at 8 mm.\n\n\

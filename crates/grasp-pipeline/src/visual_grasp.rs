@@ -512,13 +512,19 @@ fn parallel(
                             message: "no snapshot to plan on".into(),
                         }));
                 };
-                if matches!(rule, LocalRule::ForceField) {
-                    // Between the grid points of the final surface (beyond the thesis). It only
-                    // polishes a valid grasp: a failure keeps the grid contacts.
-                    if let Err(e) = p.refine_sub_grid(&last) {
-                        tracing::warn!(
-                            "sub-grid refinement failed, keeping the grid contacts: {e}"
-                        );
+                match rule {
+                    LocalRule::ForceField => {
+                        // Between the grid points of the final surface (beyond the thesis). It
+                        // only polishes a valid grasp: a failure keeps the grid contacts.
+                        if let Err(e) = p.refine_sub_grid(&last) {
+                            tracing::warn!(
+                                "sub-grid refinement failed, keeping the grid contacts: {e}"
+                            );
+                        }
+                    }
+                    LocalRule::Index(index) => {
+                        // Wider steps on the final surface (beyond the thesis).
+                        p.polish_index(&last, index, 2 * params.planner.contour_rings)?;
                     }
                 }
                 ctx.send(tx, (p.grasp(), last))

@@ -47,6 +47,10 @@
 //! first (at most four), each with the palm placed for the targets after it; the first the
 //! hand reaches from its palm is taken and the climb goes on.
 //!
+//! **Wider steps at the end** (beyond the thesis). After the last snapshot,
+//! [`LocalPlanner::polish_index`] runs the index's ascent once more with contours twice as
+//! wide, so the final grasp leaves the shallow maxima of the narrow contour.
+//!
 //! **Below the grid** (beyond the thesis). After the last snapshot,
 //! [`LocalPlanner::refine_sub_grid`] moves the force field's rest point between the grid
 //! points ([`refine_force_field`]: the contacts on local quadric patches of the surface,
@@ -1202,6 +1206,36 @@ impl<'h> LocalPlanner<'h> {
             }
         }
         Ok(())
+    }
+
+    /// One more pass of a scalar index over `grid` (normally the last snapshot, already
+    /// optimised) with contours `rings` wide instead of
+    /// [`LocalPlannerParams::contour_rings`]: the same steepest ascent as
+    /// [`optimise`](Self::optimise) (single and two-finger moves, palm re-placement and
+    /// following), across wider steps, so the final grasp leaves the shallow maxima of the
+    /// narrow contour. It starts from the current optimum and only takes improving moves (a
+    /// target the final palm does not reach is still repaired). It counts as one more pass
+    /// in [`LocalGrasp::snapshots`]. Errors: `rings` below the contour's
+    /// ([`PlannerError::InvalidParameter`]) and those of [`optimise`](Self::optimise). The
+    /// force field is meant for the thesis' 2-ring and has its own final step
+    /// ([`refine_sub_grid`](Self::refine_sub_grid)).
+    pub fn polish_index(
+        &mut self,
+        grid: &SurfaceGrid,
+        index: &dyn GraspQualityIndex,
+        rings: usize,
+    ) -> Result<SnapshotInfo, PlannerError> {
+        if rings < self.params.contour_rings {
+            return Err(PlannerError::InvalidParameter {
+                name: "rings",
+                value: rings as f64,
+                expected: "at least LocalPlannerParams::contour_rings",
+            });
+        }
+        let narrow = std::mem::replace(&mut self.params.contour_rings, rings);
+        let info = self.optimise(grid, LocalRule::Index(index));
+        self.params.contour_rings = narrow;
+        info
     }
 
     /// The current grasp (after the last [`optimise`](Self::optimise)).

@@ -504,4 +504,14 @@ fn an_index_at_the_reach_of_its_palm_climbs_on_with_the_palm_following() {
         .unwrap();
     assert!((value + info.residual).abs() < 1e-12, "{value} {info:?}");
     assert!(value > 0.6, "Q2 {value}: the palm did not follow");
+    // A final pass with contours twice as wide climbs on (0.674 -> 0.905).
+    let err = planner.polish_index(&grid, &q2, 1).unwrap_err();
+    assert!(
+        matches!(err, PlannerError::InvalidParameter { name: "rings", .. }),
+        "{err}"
+    );
+    let polished = planner.polish_index(&grid, &q2, 4).unwrap();
+    assert!(-polished.residual > 0.85, "{value} -> {polished:?}"); // 0.905 here
+    assert!(polished.reachable);
+    assert_eq!(planner.grasp().snapshots, 2);
 }
