@@ -183,6 +183,47 @@ impl SilhouetteHull {
     }
 }
 
+/// The cell of a point outside a view's bounding box (or behind the camera).
+const NO_CELL: u32 = u32::MAX;
+
+/// For each point, its bit in `view`'s bounding-box bitset (row `r`, column `c` of the box:
+/// bit `r · 64 · row_words + c`), or [`NO_CELL`] if it is behind the camera or projects
+/// outside the box (outside the box no pixel is set, so this also covers leaving the image).
+/// `projection` is the view's `K [R | t]`. Branch-free over the points.
+fn project_to_cells(
+    view: &HullView,
+    [a, b, c]: &[[f64; 4]; 3],
+    points: &[Point3],
+    cells: &mut [u32],
+) {
+    let (u0, v0) = (view.box_u as f64, view.box_v as f64);
+    let (w, h) = (view.box_w as f64, view.box_h as f64);
+    let row_bits = (view.box_w.div_ceil(64) * 64) as u32;
+    for (p, cell) in points.iter().zip(cells.iter_mut()) {
+        let z = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
+        let x = a[0] * p.x + a[1] * p.y + a[2] * p.z + a[3];
+        let y = b[0] * p.x + b[1] * p.y + b[2] * p.z + b[3];
+        let iz = 1.0 / z;
+        // Column and row inside the box (pixel = ⌊x / z⌋; subtracting the integer box
+        // origin is exact).
+        let (u, v) = (x * iz - u0, y * iz - v0);
+        let ok = z > 0.0 && u >= 0.0 && v >= 0.0 && u < w && v < h;
+        let bit = floor_small(v.max(0.0).min(h)) * row_bits + floor_small(u.max(0.0).min(w));
+        *cell = if ok { bit } else { NO_CELL };
+    }
+}
+
+/// `⌊x⌋` for `x ∈ [0, 2³¹)` by the 2⁵² trick: `x + 2⁵²` holds `x` rounded to the nearest
+/// integer in its low mantissa bits, and one compare turns rounding into flooring. Plain
+/// float arithmetic and bit casts, so a loop of it vectorises, unlike the saturating `as`.
+#[inline(always)]
+fn floor_small(x: f64) -> u32 {
+    const SHIFT: f64 = 4_503_599_627_370_496.0; // 2⁵²
+    let t = x + SHIFT;
+    let nearest = t.to_bits() as u32; // the low 32 bits: round(x)
+    nearest - u32::from(t - SHIFT > x)
+}
+
 /// Bit `k` of the result is set iff `bytes[k] != 0` (up to 64 bytes). Eight bytes at a time
 /// (SWAR): the high bit of each byte flags a non-zero byte, and one multiplication gathers
 /// the eight flags into the top byte.
@@ -238,45 +279,29 @@ impl VisualHull for SilhouetteHull {
     }
 
     fn contains_batch(&self, points: &[Point3], inside: &mut [bool]) {
-        for out in inside.iter_mut().take(points.len()) {
-            *out = true;
-        }
-        for v in &self.views {
-            match &v.projection {
-                // The hot path of the reconstruction: one 3×4 product per point and view.
-                Some([a, b, c]) => {
-                    let (w, h) = (
-                        f64::from(v.camera.pinhole.width),
-                        f64::from(v.camera.pinhole.height),
-                    );
-                    let stride = v.camera.pinhole.width as usize;
-                    let rows = v.camera.pinhole.height as usize;
-                    for (p, out) in points.iter().zip(inside.iter_mut()) {
-                        if !*out {
-                            continue;
+        // The hot path of the reconstruction. Points go in chunks; per view, one pass projects
+        // the whole chunk to a bit of the view's bounding-box bitset (branch-free, so the
+        // compiler vectorises it), a second looks the bits up.
+        const CHUNK: usize = 256;
+        let mut cell = [NO_CELL; CHUNK];
+        let n = points.len().min(inside.len());
+        for (pts, outs) in points[..n].chunks(CHUNK).zip(inside[..n].chunks_mut(CHUNK)) {
+            outs.fill(true);
+            for v in &self.views {
+                match &v.projection {
+                    Some(projection) => {
+                        project_to_cells(v, projection, pts, &mut cell[..pts.len()]);
+                        for (out, &b) in outs.iter_mut().zip(&cell[..pts.len()]) {
+                            *out &=
+                                b != NO_CELL && v.inside[(b / 64) as usize] >> (b % 64) & 1 == 1;
                         }
-                        let z = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
-                        let x = a[0] * p.x + a[1] * p.y + a[2] * p.z + a[3];
-                        let y = b[0] * p.x + b[1] * p.y + b[2] * p.z + b[3];
-                        // In front, and inside the image, tested without dividing.
-                        if !(z > 0.0 && x >= 0.0 && y >= 0.0 && x < w * z && y < h * z) {
-                            *out = false;
-                            continue;
-                        }
-                        let iz = 1.0 / z;
-                        // (rounding could land exactly on the far edge: clamp)
-                        let (u, vv) = (
-                            ((x * iz) as usize).min(stride - 1),
-                            ((y * iz) as usize).min(rows - 1),
-                        );
-                        *out = Self::is_set(v, u, vv);
                     }
-                }
-                None => {
-                    for (p, out) in points.iter().zip(inside.iter_mut()) {
-                        if *out {
-                            *out =
-                                Self::pixel(v, p).is_some_and(|(u, vv, _)| Self::is_set(v, u, vv));
+                    None => {
+                        for (p, out) in pts.iter().zip(outs.iter_mut()) {
+                            if *out {
+                                *out = Self::pixel(v, p)
+                                    .is_some_and(|(u, vv, _)| Self::is_set(v, u, vv));
+                            }
                         }
                     }
                 }
@@ -381,6 +406,25 @@ mod tests {
                 .enumerate()
                 .fold(0u64, |acc, (k, &b)| acc | (u64::from(b != 0) << k));
             prop_assert_eq!(pack_nonzero_bits(&bytes), expected);
+        }
+
+        #[test]
+        fn floors_like_the_cast(x in 0.0f64..2_147_483_647.0) {
+            prop_assert_eq!(floor_small(x), x as u32);
+        }
+    }
+
+    #[test]
+    fn floors_integers_and_their_neighbours() {
+        for k in [0u32, 1, 2, 3, 639, 640, 1 << 20, (1 << 31) - 1] {
+            let x = f64::from(k);
+            assert_eq!(floor_small(x), k);
+            assert_eq!(floor_small(x + 0.5), k);
+            assert_eq!(floor_small(x.next_up()), k);
+            if k > 0 {
+                assert_eq!(floor_small(x.next_down()), k - 1);
+                assert_eq!(floor_small(x - 0.5), k - 1);
+            }
         }
     }
 }
