@@ -2,7 +2,9 @@
 //!
 //! The *palm* is every link that belongs to no finger chain. Adjacent links (parent and
 //! child across one joint) are never tested against each other: they touch by
-//! construction, as in an SRDF's disabled adjacent pairs. Links shared by two fingers (a
+//! construction, as in an SRDF's disabled adjacent pairs. Nor are the pairs that touch at
+//! the mid-range configuration ([`Hand::rest_contact_pairs`], an SRDF's disabled
+//! "default" pairs). Links shared by two fingers (a
 //! common knuckle) count for neither in a finger–finger query. Distances are in metres and
 //! 0 for touching or interpenetrating shapes; `None` means one side has no collision shape.
 
@@ -18,6 +20,36 @@ impl Hand {
         let links = self.links();
         let parent_of = |l: usize| links[l].parent_joint.map(|j| self.joints()[j].parent);
         parent_of(a) == Some(b) || parent_of(b) == Some(a)
+    }
+
+    /// Whether the pair is skipped by the distance queries: adjacent, or touching at rest
+    /// ([`Hand::rest_contact_pairs`]).
+    fn skipped_pair(&self, a: usize, b: usize) -> bool {
+        self.adjacent(a, b)
+            || self
+                .rest_contact_pairs()
+                .binary_search(&(a.min(b), a.max(b)))
+                .is_ok()
+    }
+
+    /// The non-adjacent link pairs touching at configuration `q` (`a < b`, sorted).
+    pub(crate) fn touching_pairs(&self, q: &[f64]) -> Result<Vec<(usize, usize)>, HandError> {
+        let poses = self.link_poses(q)?;
+        let mut pairs = Vec::new();
+        for a in 0..self.links().len() {
+            for b in a + 1..self.links().len() {
+                if self.adjacent(a, b) {
+                    continue;
+                }
+                if self
+                    .min_distance(&poses, &[a], &[b], |_, _| true)
+                    .is_some_and(|d| d <= Self::REST_CONTACT_TOLERANCE)
+                {
+                    pairs.push((a, b));
+                }
+            }
+        }
+        Ok(pairs)
     }
 
     fn is_palm_link(&self, l: usize) -> bool {
@@ -87,7 +119,7 @@ impl Hand {
             .copied()
             .filter(|l| !fa.links.contains(l))
             .collect();
-        Ok(self.min_distance(poses, &only_a, &only_b, |x, y| !self.adjacent(x, y)))
+        Ok(self.min_distance(poses, &only_a, &only_b, |x, y| !self.skipped_pair(x, y)))
     }
 
     /// Distance between finger `f` and the palm links.
@@ -97,7 +129,7 @@ impl Hand {
         let palm: Vec<usize> = (0..self.links().len())
             .filter(|&l| self.is_palm_link(l))
             .collect();
-        Ok(self.min_distance(poses, &finger.links, &palm, |x, y| !self.adjacent(x, y)))
+        Ok(self.min_distance(poses, &finger.links, &palm, |x, y| !self.skipped_pair(x, y)))
     }
 
     /// Distance between finger `f` and an external parry `shape` whose frame is at

@@ -36,6 +36,9 @@ pub struct Hand {
     actuated: Vec<usize>,
     dof_source: Vec<(usize, f64, f64)>,
     max_chain: usize,
+    /// Non-adjacent link pairs `(a, b)`, `a < b`, whose collision shapes touch at the
+    /// mid-range configuration ([`Hand::rest_contact_pairs`]).
+    rest_contacts: Vec<(usize, usize)>,
 }
 
 impl Hand {
@@ -94,7 +97,7 @@ impl Hand {
             }
         }
         let max_chain = fingers.iter().map(|f| f.joints.len()).max().unwrap_or(0);
-        Ok(Hand {
+        let mut hand = Hand {
             name,
             links,
             joints,
@@ -107,8 +110,24 @@ impl Hand {
             actuated,
             dof_source,
             max_chain,
-        })
+            rest_contacts: Vec::new(),
+        };
+        hand.rest_contacts = hand.touching_pairs(&hand.mid_configuration())?;
+        Ok(hand)
     }
+
+    /// The non-adjacent link pairs `(a, b)` (link indices, `a < b`) whose collision shapes
+    /// touch or overlap (distance ≤ [`Hand::REST_CONTACT_TOLERANCE`]) at the mid-range
+    /// configuration. They touch by the model's construction — side-by-side knuckles, a
+    /// finger base sunk in the palm — so, like an SRDF's disabled "default" pairs (MoveIt's
+    /// setup assistant), the finger–finger and finger–palm queries skip them, as they skip
+    /// adjacent links. Computed once when the hand is built.
+    pub fn rest_contact_pairs(&self) -> &[(usize, usize)] {
+        &self.rest_contacts
+    }
+
+    /// Two links closer than this (m) at mid-range count as touching at rest.
+    pub const REST_CONTACT_TOLERANCE: f64 = 1e-6;
 
     /// The URDF robot name.
     pub fn name(&self) -> &str {

@@ -578,6 +578,57 @@ fn collision_distances_are_geometric() {
 }
 
 #[test]
+fn links_touching_at_rest_are_not_collisions() {
+    // The DEXMART-like thumb's proximal link is sunk in the palm box at mid-range: that one
+    // pair touches by construction and is skipped, so the thumb is clear of the palm there.
+    let hand = load("hands/dexmart_like.urdf");
+    let names: Vec<(&str, &str)> = hand
+        .rest_contact_pairs()
+        .iter()
+        .map(|&(a, b)| (hand.links()[a].name.as_str(), hand.links()[b].name.as_str()))
+        .collect();
+    assert_eq!(names, [("palm", "thumb_proximal")]);
+    let q = hand.mid_configuration();
+    let poses = hand.link_poses(&q).unwrap();
+    let thumb = hand.finger_index("thumb").unwrap();
+    let d = hand.finger_palm_distance(&poses, thumb).unwrap().unwrap();
+    assert!(d > 0.001, "{d}");
+    // Other links still collide with the palm: the thumb swung across it.
+    let mut across = q.clone();
+    let jn = hand.joint_names();
+    across[jn.iter().position(|n| *n == "thumb_abd").unwrap()] = 1.3;
+    across[jn.iter().position(|n| *n == "thumb_mcp").unwrap()] = 0.2;
+    let d = hand
+        .finger_palm_distance(&hand.link_poses(&across).unwrap(), thumb)
+        .unwrap()
+        .unwrap();
+    assert_eq!(d, 0.0);
+    // A finger whose second link overlaps the palm at rest: that pair only.
+    let urdf = r#"<robot name="r">
+      <link name="palm"><collision><geometry><box size="0.1 0.1 0.02"/></geometry></collision></link>
+      <link name="a"><collision><geometry><sphere radius="0.01"/></geometry></collision></link>
+      <link name="b"><collision><geometry><sphere radius="0.01"/></geometry></collision></link>
+      <link name="tip"><collision><geometry><sphere radius="0.005"/></geometry></collision></link>
+      <joint name="j1" type="revolute"><parent link="palm"/><child link="a"/>
+        <origin xyz="0 0.04 0"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="j2" type="revolute"><parent link="a"/><child link="b"/>
+        <origin xyz="0 0.01 0"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="j3" type="fixed"><parent link="b"/><child link="tip"/><origin xyz="0 0.05 0"/></joint>
+    </robot>"#;
+    let opts = HandOptions {
+        tip_links: Some(vec!["tip".into()]),
+        ..HandOptions::default()
+    };
+    let hand = Hand::from_urdf_str(urdf, &opts).unwrap();
+    let pairs: Vec<(&str, &str)> = hand
+        .rest_contact_pairs()
+        .iter()
+        .map(|&(a, b)| (hand.links()[a].name.as_str(), hand.links()[b].name.as_str()))
+        .collect();
+    assert_eq!(pairs, [("palm", "b")]);
+}
+
+#[test]
 fn configuration_maps_and_checks() {
     let hand = load("hands/dexmart_like_coupled.urdf");
     let mut map = HashMap::new();
