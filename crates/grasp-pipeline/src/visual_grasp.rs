@@ -116,7 +116,7 @@ impl Default for VisualGraspParams {
                 feed: FeedMode::FreeRunning,
             },
             trajectory: TrajectoryParams {
-                check_collisions: false,
+                check_collisions: true,
                 max_ik_residual: 1e-3,
                 tip_radius: 0.0085,
                 // The tip centre floats δ_f + r = 2 cm off the surface, as in the planner.
@@ -241,13 +241,17 @@ pub fn grasp_trajectory(
         .collect();
     match plan_trajectory(hand, palm_pose, &q_start, &requests, params) {
         Ok(t) => Ok(t),
-        Err(PlannerError::IkFailed { .. }) if history.iter().any(|h| h.len() > 1) => {
+        Err(e @ (PlannerError::IkFailed { .. } | PlannerError::Collision { .. }))
+            if history.iter().any(|h| h.len() > 1) =>
+        {
             // The fallback: each finger's final target only, from the planner's floating
             // configuration — the final approach along the normal, whose ends the planner
-            // checked reachable.
+            // checked reachable, from joints it checked collision-free. (The earlier targets
+            // were judged from earlier palms: seen from the final one, the path through
+            // them may leave the reach or bring two fingers' links together.)
             tracing::warn!(
-                "the smoothed path through the visited targets leaves the palm's reach; \
-                 planning the final approach alone"
+                "the smoothed path through the visited targets fails from the final palm \
+                 ({e}); planning the final approach alone"
             );
             let finals: Vec<FingerTargets> = requests
                 .into_iter()

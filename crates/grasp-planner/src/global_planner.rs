@@ -312,7 +312,7 @@ pub fn global_search(
         })
         .collect();
     let undefined = values.iter().flatten().filter(|v| v.is_none()).count();
-    let q0 = hand.mid_configuration();
+    let q0 = hand.grasp_start_configuration(fingers);
     let check = FirstReachable {
         hand,
         fingers,

@@ -14,9 +14,17 @@
 //!   used fingertips at their current joints, to the palm's collision shapes (parry; only
 //!   computed when the tip is within [`HandReachParams::collision_check_radius`] of the palm
 //!   plane) and, when a ground plane is set, to the ground. The barrier watches the
-//!   fingertips, the parts that planning moves: the proximal links of neighbouring fingers
-//!   of the DEXMART-like hand sit side by side (0.1 mm apart at mid-range) and the thumb's
-//!   base overlaps the palm box, so link-level distances would keep the barrier always on.
+//!   fingertips, the parts that planning moves: neighbouring fingers of a hand sit side by
+//!   side a few millimetres apart, so link-level distances would keep the barrier always
+//!   on.
+//! - **link contacts** are hard exclusions instead: a candidate whose finger, at either end
+//!   of its final approach (floating or touching), has a link on the palm or on a link of
+//!   any other finger — used, or idle and parked open
+//!   ([`Hand::grasp_start_configuration`]) — at its current joints is a collision
+//!   (`d_c = 0`), whatever the tips' clearance. Adjacent links and links touching at rest
+//!   ([`Hand::rest_contact_pairs`]) are skipped, as in hand-model's queries; swept-sphere
+//!   bounds screen the pairs before parry. The trajectories of Sec. 3.5 check the same
+//!   pairs at every sample.
 //!
 //! Each distance feeds grasp-quality's hyperbolic barrier `g (1/d − 1/d₀)` for `d < d₀` (zero beyond
 //! `d₀`, growing as `d → 0`), saturated at [`HandReachParams::unreachable_magnitude`];
@@ -41,7 +49,7 @@ use std::collections::HashMap;
 use grasp_core::parry_bridge::{parry, to_parry_pose};
 use grasp_core::{Isometry3, Matrix3, Point3, Unit, Vector3};
 use grasp_quality::hyperbolic_barrier;
-use hand_model::{FingertipKinematics, Hand, IkParams, IkWorkspace};
+use hand_model::{FingertipKinematics, Hand, IkParams, IkWorkspace, SweptSphereBound};
 
 use crate::error::PlannerError;
 
@@ -188,6 +196,10 @@ pub struct HandReach<'h> {
     palm_shapes: Vec<(parry::math::Pose, parry::shape::SharedShape)>,
     /// Palm-frame tip centres of the used fingers at `q` (for finger–finger clearances).
     tips: Vec<Vector3>,
+    /// Palm-frame poses of every link at `q` (for link contacts between fingers).
+    link_poses: Vec<Isometry3>,
+    /// Per link, its shapes' swept-sphere bounds placed at `link_poses`.
+    placed_bounds: Vec<Vec<SweptSphereBound>>,
     /// What does not depend on the other fingers, per evaluated (finger, point, normal).
     memo: HashMap<MemoKey, FingerReach>,
     /// Whether moving one used finger's joints moves another used fingertip (no memo then).
@@ -206,9 +218,22 @@ struct FingerReach {
     singularity: f64,
     /// Palm-frame tip centre at the solution.
     tip: Vector3,
-    /// Clearance to the palm's shapes and the ground (m; infinite when not checked).
+    /// Clearance to the palm's shapes and the ground (m; infinite when not checked); 0 when
+    /// a link of the finger touches the palm.
     static_clearance: f64,
     finger_q: Vec<f64>,
+    /// The finger's links at the two ends of its final approach, floating and touching
+    /// (empty when unreachable).
+    ends: Vec<ApproachEnd>,
+}
+
+/// A finger's links at one end of its final approach.
+#[derive(Debug, Clone)]
+struct ApproachEnd {
+    /// Palm-frame poses of every link.
+    link_poses: Vec<Isometry3>,
+    /// The finger's shapes: (link, shape index, placed swept-sphere bound).
+    finger_bounds: Vec<(usize, usize, SweptSphereBound)>,
 }
 
 impl<'h> HandReach<'h> {
@@ -269,6 +294,8 @@ impl<'h> HandReach<'h> {
         Ok(Self {
             palm_shapes,
             tips,
+            placed_bounds: placed_bounds(hand, &poses),
+            link_poses: poses,
             memo: HashMap::new(),
             coupled,
             hand,
@@ -363,6 +390,9 @@ impl<'h> HandReach<'h> {
                 d_c = d_c.min((other - reach.tip).norm() - r - self.tip_radius(g));
             }
         }
+        if d_c > 0.0 && self.links_touch_other_fingers(k, &reach) {
+            d_c = 0.0;
+        }
         // Saturated at the cap; a collision (d_c <= 0) stays infinite so the global planner
         // rejects it.
         let cap = p.unreachable_magnitude;
@@ -435,6 +465,7 @@ impl<'h> HandReach<'h> {
                 tip: local.coords,
                 static_clearance: f64::INFINITY,
                 finger_q,
+                ends: Vec::new(),
             });
         }
         let d_j = self.hand.finger_limit_distance(f, &self.scratch)?;
@@ -446,6 +477,35 @@ impl<'h> HandReach<'h> {
         let d_s = jjt.symmetric_eigenvalues().min().max(0.0).sqrt();
         let tip = self.kin.tip_position(f);
         let cap = p.unreachable_magnitude;
+        // A link of the finger on the palm (adjacent and rest-touching pairs skipped), at
+        // either end of the final approach, is a collision whatever the tip's clearance.
+        let mut ends = Vec::with_capacity(2);
+        let mut on_palm = false;
+        for q in [&self.scratch, &self.contact_scratch] {
+            let link_poses = self.hand.link_poses(q)?;
+            on_palm |= self
+                .hand
+                .finger_palm_distance_below(&link_poses, f, 0.0)?
+                .is_some();
+            let finger_bounds = self
+                .hand
+                .finger(f)?
+                .links
+                .iter()
+                .flat_map(|&l| {
+                    let pose = link_poses[l];
+                    self.hand
+                        .shape_bounds(l)
+                        .iter()
+                        .enumerate()
+                        .map(move |(i, b)| (l, i, b.placed(&pose)))
+                })
+                .collect();
+            ends.push(ApproachEnd {
+                link_poses,
+                finger_bounds,
+            });
+        }
         Ok(FingerReach {
             reachable: true,
             residual,
@@ -454,9 +514,73 @@ impl<'h> HandReach<'h> {
             singularity: hyperbolic_barrier(d_s, p.singularity_activation, p.singularity_gain)
                 .min(cap),
             tip: tip.coords,
-            static_clearance: self.static_clearance(f, &tip),
+            static_clearance: if on_palm {
+                0.0
+            } else {
+                self.static_clearance(f, &tip)
+            },
             finger_q,
+            ends,
         })
+    }
+
+    /// Whether a link of the planner's finger `k`, at either end of the candidate's final
+    /// approach (floating or touching), touches a link of another finger of the hand — used
+    /// or idle — at its current joints (on a coupled hand, at the candidate's configuration).
+    /// Links two fingers share and the pairs [`Hand::skipped_pair`] skips are not tested;
+    /// swept-sphere bounds ([`SweptSphereBound`]) screen the pairs before parry's distance
+    /// query.
+    fn links_touch_other_fingers(&self, k: usize, reach: &FingerReach) -> bool {
+        reach
+            .ends
+            .iter()
+            .any(|end| self.end_touches_other_fingers(k, end))
+    }
+
+    fn end_touches_other_fingers(&self, k: usize, end: &ApproachEnd) -> bool {
+        let fingers = self.hand.fingers();
+        let f = &fingers[self.fingers[k]];
+        let links = self.hand.links();
+        // On a coupled hand the other fingers move with the candidate: place them there.
+        let coupled_bounds;
+        let (other_poses, other_bounds) = if self.coupled {
+            coupled_bounds = placed_bounds(self.hand, &end.link_poses);
+            (&end.link_poses, &coupled_bounds)
+        } else {
+            (&self.link_poses, &self.placed_bounds)
+        };
+        for (g, other) in fingers.iter().enumerate() {
+            if g == self.fingers[k] {
+                continue;
+            }
+            for &(la, ia, ba) in &end.finger_bounds {
+                if other.links.contains(&la) {
+                    continue;
+                }
+                for &lb in other.links.iter().filter(|l| !f.links.contains(l)) {
+                    if self.hand.skipped_pair(la, lb) {
+                        continue;
+                    }
+                    for (ib, bb) in other_bounds[lb].iter().enumerate() {
+                        if ba.lower_bound_to(bb) > 0.0 {
+                            continue;
+                        }
+                        let (sa, sb) = (&links[la].collision[ia], &links[lb].collision[ib]);
+                        if parry::query::distance(
+                            &to_parry_pose(&(end.link_poses[la] * sa.origin)),
+                            sa.shape.as_ref(),
+                            &to_parry_pose(&(other_poses[lb] * sb.origin)),
+                            sb.shape.as_ref(),
+                        )
+                        .is_ok_and(|d| d.distance <= 0.0)
+                        {
+                            return true;
+                        }
+                    }
+                }
+            }
+        }
+        false
     }
 
     /// Smallest clearance of finger `f`'s tip sphere (centre `tip`, palm frame) to the ground
@@ -480,8 +604,10 @@ impl<'h> HandReach<'h> {
         d
     }
 
-    /// Recomputes the used fingertips' positions at `self.q`.
+    /// Recomputes the used fingertips' positions and the link poses at `self.q`.
     fn refresh_tips(&mut self) -> Result<(), PlannerError> {
+        self.link_poses = self.hand.link_poses(&self.q)?;
+        self.placed_bounds = placed_bounds(self.hand, &self.link_poses);
         self.hand.fingertip_kinematics(&self.q, &mut self.kin)?;
         for (t, &f) in self.tips.iter_mut().zip(&self.fingers) {
             *t = self.kin.tip_position(f).coords;
@@ -518,6 +644,20 @@ impl<'h> HandReach<'h> {
         self.memo.retain(|key, _| key.0 != k);
         self.refresh_tips()
     }
+}
+
+/// Every link's shape bounds placed at the link poses `poses` (palm frame).
+fn placed_bounds(hand: &Hand, poses: &[Isometry3]) -> Vec<Vec<SweptSphereBound>> {
+    poses
+        .iter()
+        .enumerate()
+        .map(|(l, pose)| {
+            hand.shape_bounds(l)
+                .iter()
+                .map(|b| b.placed(pose))
+                .collect()
+        })
+        .collect()
 }
 
 /// The radius (m) of finger `f`'s fingertip sphere (its tip link's ball collision shape; 0

@@ -379,7 +379,8 @@ impl<'h> LocalPlanner<'h> {
         idx.sort_by(|&a, &b| angle(&grid.points[a]).total_cmp(&angle(&grid.points[b])));
         let n = fingers.len();
         let mut best: Option<(f64, Vec<usize>, Isometry3, Vec<f64>)> = None;
-        let q0 = hand.mid_configuration();
+        // Idle fingers parked open, out of the grasping fingers' way.
+        let q0 = hand.grasp_start_configuration(fingers);
         for shift in 0..n {
             let assigned: Vec<usize> = (0..n).map(|k| idx[(k + shift) % n]).collect();
             let points = placement_points(hand, fingers, &params.reach, &assigned, grid);

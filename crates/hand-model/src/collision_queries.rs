@@ -14,6 +14,7 @@ use parry::shape::Shape;
 
 use crate::error::HandError;
 use crate::hand::Hand;
+use crate::swept_sphere_bound::SweptSphereBound;
 
 impl Hand {
     fn adjacent(&self, a: usize, b: usize) -> bool {
@@ -22,9 +23,9 @@ impl Hand {
         parent_of(a) == Some(b) || parent_of(b) == Some(a)
     }
 
-    /// Whether the pair is skipped by the distance queries: adjacent, or touching at rest
-    /// ([`Hand::rest_contact_pairs`]).
-    fn skipped_pair(&self, a: usize, b: usize) -> bool {
+    /// Whether the distance queries skip link pair `(a, b)` (link indices): adjacent links,
+    /// and the pairs touching at rest ([`Hand::rest_contact_pairs`]).
+    pub fn skipped_pair(&self, a: usize, b: usize) -> bool {
         self.adjacent(a, b)
             || self
                 .rest_contact_pairs()
@@ -42,7 +43,7 @@ impl Hand {
                     continue;
                 }
                 if self
-                    .min_distance(&poses, &[a], &[b], |_, _| true)
+                    .min_distance(&poses, &[a], &[b], f64::INFINITY, |_, _| true)
                     .is_some_and(|d| d <= Self::REST_CONTACT_TOLERANCE)
                 {
                     pairs.push((a, b));
@@ -67,31 +68,64 @@ impl Hand {
         Ok(())
     }
 
-    /// Smallest distance over link pairs `(a, b)` accepted by `pair_ok`.
+    /// Smallest distance over link pairs `(a, b)` accepted by `pair_ok`. A shape pair whose
+    /// swept-sphere bounds ([`SweptSphereBound`](crate::SweptSphereBound)) are already
+    /// farther apart than the best distance so far is skipped (its distance cannot be
+    /// smaller), so far pairs cost no parry query; the result is the same.
+    ///
+    /// Pairs whose bound exceeds `limit` are not queried either: a result above `limit` may
+    /// be reported as `None` (`limit = ∞` gives the plain minimum).
     fn min_distance(
         &self,
         poses: &[Pose],
         left: &[usize],
         right: &[usize],
+        limit: f64,
         pair_ok: impl Fn(usize, usize) -> bool,
     ) -> Option<f64> {
-        let mut best: Option<f64> = None;
-        for &a in left {
-            for sa in &self.links()[a].collision {
-                let pa = to_parry_pose(&(poses[a] * sa.origin));
-                for &b in right {
-                    if !pair_ok(a, b) {
-                        continue;
-                    }
-                    for sb in &self.links()[b].collision {
-                        let pb = to_parry_pose(&(poses[b] * sb.origin));
-                        if let Ok(d) =
-                            parry::query::distance(&pa, sa.shape.as_ref(), &pb, sb.shape.as_ref())
-                        {
-                            best = Some(best.map_or(d.distance, |x: f64| x.min(d.distance)));
-                        }
+        // Each side's bounds placed once; every shape pair's lower bound; nothing within
+        // `limit` means no parry query at all. Otherwise the pairs nearest first: the first
+        // queries set a small best distance that the bounds of the rest then beat.
+        let placed = |links: &[usize]| -> Vec<(usize, usize, SweptSphereBound)> {
+            links
+                .iter()
+                .flat_map(|&l| {
+                    self.shape_bounds(l)
+                        .iter()
+                        .enumerate()
+                        .map(move |(i, b)| (l, i, b.placed(&poses[l])))
+                })
+                .collect()
+        };
+        let (lefts, rights) = (placed(left), placed(right));
+        let mut pairs: Vec<(f64, usize, usize, usize, usize)> = Vec::new();
+        for &(a, ia, ba) in &lefts {
+            for &(b, ib, bb) in &rights {
+                if pair_ok(a, b) {
+                    let lower = ba.lower_bound_to(&bb);
+                    if lower <= limit {
+                        pairs.push((lower, a, ia, b, ib));
                     }
                 }
+            }
+        }
+        pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut best: Option<f64> = None;
+        for (lower, a, ia, b, ib) in pairs {
+            if lower > limit || best.is_some_and(|x| lower > x) {
+                break;
+            }
+            let (sa, sb) = (
+                &self.links()[a].collision[ia],
+                &self.links()[b].collision[ib],
+            );
+            if let Ok(d) = parry::query::distance(
+                &to_parry_pose(&(poses[a] * sa.origin)),
+                sa.shape.as_ref(),
+                &to_parry_pose(&(poses[b] * sb.origin)),
+                sb.shape.as_ref(),
+            ) {
+                best = Some(best.map_or(d.distance, |x: f64| x.min(d.distance)));
             }
         }
         best
@@ -104,6 +138,20 @@ impl Hand {
         poses: &[Pose],
         a: usize,
         b: usize,
+    ) -> Result<Option<f64>, HandError> {
+        self.finger_finger_distance_below(poses, a, b, f64::INFINITY)
+    }
+
+    /// [`finger_finger_distance`](Self::finger_finger_distance) when it is at most `limit`
+    /// (m); `None` when it is larger (or a side has no shape). Cheaper: shape pairs whose
+    /// swept-sphere bounds are farther apart than `limit` are never queried. For a
+    /// collision check with a running minimum, pass the larger of the two.
+    pub fn finger_finger_distance_below(
+        &self,
+        poses: &[Pose],
+        a: usize,
+        b: usize,
+        limit: f64,
     ) -> Result<Option<f64>, HandError> {
         self.check_poses(poses)?;
         let (fa, fb) = (self.finger(a)?, self.finger(b)?);
@@ -119,17 +167,37 @@ impl Hand {
             .copied()
             .filter(|l| !fa.links.contains(l))
             .collect();
-        Ok(self.min_distance(poses, &only_a, &only_b, |x, y| !self.skipped_pair(x, y)))
+        Ok(self
+            .min_distance(poses, &only_a, &only_b, limit, |x, y| {
+                !self.skipped_pair(x, y)
+            })
+            .filter(|d| *d <= limit))
     }
 
     /// Distance between finger `f` and the palm links.
     pub fn finger_palm_distance(&self, poses: &[Pose], f: usize) -> Result<Option<f64>, HandError> {
+        self.finger_palm_distance_below(poses, f, f64::INFINITY)
+    }
+
+    /// [`finger_palm_distance`](Self::finger_palm_distance) when it is at most `limit` (m);
+    /// `None` when it is larger (or a side has no shape), as
+    /// [`finger_finger_distance_below`](Self::finger_finger_distance_below).
+    pub fn finger_palm_distance_below(
+        &self,
+        poses: &[Pose],
+        f: usize,
+        limit: f64,
+    ) -> Result<Option<f64>, HandError> {
         self.check_poses(poses)?;
         let finger = self.finger(f)?;
         let palm: Vec<usize> = (0..self.links().len())
             .filter(|&l| self.is_palm_link(l))
             .collect();
-        Ok(self.min_distance(poses, &finger.links, &palm, |x, y| !self.skipped_pair(x, y)))
+        Ok(self
+            .min_distance(poses, &finger.links, &palm, limit, |x, y| {
+                !self.skipped_pair(x, y)
+            })
+            .filter(|d| *d <= limit))
     }
 
     /// Distance between finger `f` and an external parry `shape` whose frame is at

@@ -9,6 +9,7 @@ use crate::error::HandError;
 use crate::finger::{Finger, Frame};
 use crate::joint::Joint;
 use crate::link::Link;
+use crate::swept_sphere_bound::SweptSphereBound;
 
 /// A multi-fingered hand loaded from URDF.
 ///
@@ -39,6 +40,9 @@ pub struct Hand {
     /// Non-adjacent link pairs `(a, b)`, `a < b`, whose collision shapes touch at the
     /// mid-range configuration ([`Hand::rest_contact_pairs`]).
     rest_contacts: Vec<(usize, usize)>,
+    /// Per link, the swept-sphere bound of each collision shape: the lower bounds that let
+    /// the distance queries skip far pairs.
+    shape_bounds: Vec<Vec<SweptSphereBound>>,
 }
 
 impl Hand {
@@ -111,7 +115,13 @@ impl Hand {
             dof_source,
             max_chain,
             rest_contacts: Vec::new(),
+            shape_bounds: Vec::new(),
         };
+        hand.shape_bounds = hand
+            .links
+            .iter()
+            .map(|l| l.collision.iter().map(SweptSphereBound::of).collect())
+            .collect();
         hand.rest_contacts = hand.touching_pairs(&hand.mid_configuration())?;
         Ok(hand)
     }
@@ -124,6 +134,12 @@ impl Hand {
     /// adjacent links. Computed once when the hand is built.
     pub fn rest_contact_pairs(&self) -> &[(usize, usize)] {
         &self.rest_contacts
+    }
+
+    /// Per link, the swept-sphere bound of each of its collision shapes (link frame), in the
+    /// order of [`Link::collision`](crate::Link).
+    pub fn shape_bounds(&self, link: usize) -> &[SweptSphereBound] {
+        self.shape_bounds.get(link).map_or(&[], Vec::as_slice)
     }
 
     /// Two links closer than this (m) at mid-range count as touching at rest.
@@ -295,6 +311,32 @@ impl Hand {
     /// The actuated part of a full configuration.
     pub fn actuated_of(&self, q_full: &[f64]) -> Vec<f64> {
         self.actuated.iter().map(|&d| q_full[d]).collect()
+    }
+
+    /// The configuration with `fingers` (finger indices) at mid-range and every other
+    /// finger **parked open**: each of its joints at the admissible value closest to zero
+    /// (the URDF zero pose: straight fingers on the DEXMART-like hand), out of the way of
+    /// the fingers that grasp. Joints of no finger stay at mid-range; mimic joints follow.
+    pub fn grasp_start_configuration(&self, fingers: &[usize]) -> Vec<f64> {
+        let mut q = self.mid_configuration();
+        for (f, finger) in self.fingers.iter().enumerate() {
+            if fingers.contains(&f) {
+                continue;
+            }
+            for &j in &finger.joints {
+                // Joints shared with a used finger keep their mid-range value.
+                let shared = fingers
+                    .iter()
+                    .any(|&g| self.fingers.get(g).is_some_and(|u| u.joints.contains(&j)));
+                if let Some(d) = self.joints[j].dof
+                    && !shared
+                {
+                    q[d] = self.joints[j].limits.clamp(0.0);
+                }
+            }
+        }
+        self.apply_mimic(&mut q);
+        q
     }
 
     /// The configuration with every joint at the middle of its range (0 for unbounded

@@ -41,6 +41,7 @@ mod joint_limits;
 mod link;
 pub mod mesh_resolver;
 mod singularity;
+mod swept_sphere_bound;
 mod urdf_loader;
 
 pub use collision_geometry::{CollisionShape, LoadWarning, ShapeSource};
@@ -53,6 +54,7 @@ pub use joint::{Joint, JointKind, JointLimits, Mimic};
 pub use joint_limits::normalized_limit_distance;
 pub use link::Link;
 pub use singularity::{SingularityMeasures, singularity_measures};
+pub use swept_sphere_bound::{SweptSphereBound, segment_distance};
 pub use urdf_loader::HandOptions;
 
 /// The bundled DEXMART-like hand (`fixtures/hands/dexmart_like.urdf`): five fingers of one

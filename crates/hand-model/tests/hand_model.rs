@@ -629,6 +629,51 @@ fn links_touching_at_rest_are_not_collisions() {
 }
 
 #[test]
+fn grasp_start_parks_idle_fingers_open_and_bounded_queries_agree() {
+    let hand = load("hands/dexmart_like.urdf");
+    let index = hand.finger_index("index").unwrap();
+    let middle = hand.finger_index("middle").unwrap();
+    let q = hand.grasp_start_configuration(&[index]);
+    let mid = hand.mid_configuration();
+    let jn = hand.joint_names();
+    let at = |q: &[f64], n: &str| q[jn.iter().position(|x| *x == n).unwrap()];
+    assert_eq!(at(&q, "index_mcp"), at(&mid, "index_mcp"));
+    // Straight: every idle joint at the admissible value closest to 0.
+    for n in [
+        "middle_abd",
+        "middle_mcp",
+        "middle_pip",
+        "thumb_abd",
+        "little_dip",
+    ] {
+        assert_eq!(at(&q, n), 0.0, "{n}");
+    }
+    // The bounded queries: the distance when it is within the limit, `None` beyond it.
+    let poses = hand.link_poses(&q).unwrap();
+    let d = hand
+        .finger_finger_distance(&poses, index, middle)
+        .unwrap()
+        .unwrap();
+    assert!(d > 0.0);
+    let below = |limit| {
+        hand.finger_finger_distance_below(&poses, index, middle, limit)
+            .unwrap()
+    };
+    assert_eq!(below(2.0 * d), Some(d));
+    assert_eq!(below(0.5 * d), None);
+    let p = hand.finger_palm_distance(&poses, index).unwrap().unwrap();
+    assert_eq!(
+        hand.finger_palm_distance_below(&poses, index, p).unwrap(),
+        Some(p)
+    );
+    assert_eq!(
+        hand.finger_palm_distance_below(&poses, index, 0.5 * p)
+            .unwrap(),
+        None
+    );
+}
+
+#[test]
 fn configuration_maps_and_checks() {
     let hand = load("hands/dexmart_like_coupled.urdf");
     let mut map = HashMap::new();

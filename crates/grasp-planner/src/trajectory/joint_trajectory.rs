@@ -34,6 +34,7 @@
 
 use grasp_core::{Pose, Vector3};
 use hand_model::{Hand, IkWorkspace};
+use rayon::prelude::*;
 
 use super::fingertip_path::{FingertipPath, PhaseTiming, SurfaceTarget};
 use super::params::TrajectoryParams;
@@ -113,6 +114,86 @@ pub struct HandTrajectory {
     pub base_frame: String,
     /// Measurements.
     pub info: TrajectoryInfo,
+}
+
+/// What the collision check of the samples found: the earliest collision (sample index and
+/// error) and the smallest finger–palm and finger–finger distances.
+#[derive(Debug, Default)]
+struct SampleCollisions {
+    first: Option<(usize, PlannerError)>,
+    palm: Option<f64>,
+    fingers: Option<f64>,
+}
+
+impl SampleCollisions {
+    fn merge(self, other: Self) -> Self {
+        let first = match (self.first, other.first) {
+            (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+            (a, b) => a.or(b),
+        };
+        Self {
+            first,
+            palm: min_opt(self.palm, other.palm),
+            fingers: min_opt(self.fingers, other.fingers),
+        }
+    }
+}
+
+/// The finger–palm and finger–finger check of every sample (`positions[k]` at `times[k]`)
+/// for the `moving` fingers (hand index, name) against the palm and every other finger,
+/// each pair once. Data-parallel over the samples (rayon); each worker keeps its running
+/// minima and asks only for distances below them or the clearance
+/// ([`Hand::finger_palm_distance_below`]), so the minima and the earliest collision are
+/// exactly those of a sequential pass.
+fn sample_collisions(
+    hand: &Hand,
+    positions: &[Vec<f64>],
+    times: &[f64],
+    moving: &[(usize, &str)],
+    clearance: f64,
+) -> Result<SampleCollisions, PlannerError> {
+    positions
+        .par_iter()
+        .enumerate()
+        .try_fold(SampleCollisions::default, |mut acc, (k, q)| {
+            if acc.first.is_some() {
+                // A worker's samples come in order: later ones cannot be the earliest.
+                return Ok(acc);
+            }
+            let poses = hand.link_poses(q)?;
+            let collision = |finger: &str, other: String, distance: f64| PlannerError::Collision {
+                finger: finger.to_string(),
+                other,
+                time: times[k],
+                distance,
+                clearance,
+            };
+            for &(f, name) in moving {
+                let limit = acc.palm.unwrap_or(f64::INFINITY).max(clearance);
+                let d = hand.finger_palm_distance_below(&poses, f, limit)?;
+                if let Some(d) = d.filter(|d| *d <= clearance) {
+                    acc.first = Some((k, collision(name, "palm".into(), d)));
+                    return Ok(acc);
+                }
+                acc.palm = min_opt(acc.palm, d);
+                for (g, other) in hand.fingers().iter().enumerate() {
+                    // Each pair once: skip g < f when g also moves.
+                    if g == f || (moving.iter().any(|m| m.0 == g) && g < f) {
+                        continue;
+                    }
+                    let limit = acc.fingers.unwrap_or(f64::INFINITY).max(clearance);
+                    let d = hand.finger_finger_distance_below(&poses, f, g, limit)?;
+                    if let Some(d) = d.filter(|d| *d <= clearance) {
+                        let other = format!("finger `{}`", other.name);
+                        acc.first = Some((k, collision(name, other, d)));
+                        return Ok(acc);
+                    }
+                    acc.fingers = min_opt(acc.fingers, d);
+                }
+            }
+            Ok(acc)
+        })
+        .try_reduce(SampleCollisions::default, |a, b| Ok(a.merge(b)))
 }
 
 fn min_opt(a: Option<f64>, b: Option<f64>) -> Option<f64> {
@@ -244,73 +325,65 @@ pub fn plan_trajectory(
     let mut ws = IkWorkspace::new(hand);
     let mut q = q_start.to_vec();
     let mut positions = Vec::with_capacity(samples);
-    let moving: Vec<usize> = requests.iter().map(|r| r.finger).collect();
+    // The kinematics, sample by sample (the IK warm-starts from the previous sample); a
+    // failure stops the pass and is reported after the collision check of the samples before
+    // it, so the earliest problem is the one reported.
+    let mut failure: Option<PlannerError> = None;
     for &t in &times {
-        for ft in fingertips.iter_mut() {
-            let (p, v) = ft.path.sample(t, &timing);
-            info.max_tip_speed = info.max_tip_speed.max(v.norm());
-            let target = palm_world * p;
-            let ik =
-                hand.solve_fingertip_position(ft.finger, &target, &mut q, &params.ik, &mut ws)?;
-            info.ik_iterations += ik.iterations;
-            info.max_ik_residual = info.max_ik_residual.max(ik.residual);
-            if ik.residual > params.max_ik_residual {
-                return Err(PlannerError::IkFailed {
-                    finger: ft.name.clone(),
-                    time: t,
-                    residual: ik.residual,
-                    tolerance: params.max_ik_residual,
-                });
-            }
-            ft.positions.push(p);
-            ft.velocities.push(v);
-        }
-        hand.check_limits(&q)?;
-        for ft in &fingertips {
-            let tip =
-                world_palm * Point3::from(hand.fingertip_pose(ft.finger, &q)?.translation.vector);
-            let planned = ft.positions.last().expect("pushed above");
-            info.max_tracking_error = info.max_tracking_error.max((tip - planned).norm());
-            info.min_limit_distance = info
-                .min_limit_distance
-                .min(hand.finger_limit_distance(ft.finger, &q)?);
-        }
-        if params.check_collisions {
-            let poses = hand.link_poses(&q)?;
-            for ft in &fingertips {
-                let d = hand.finger_palm_distance(&poses, ft.finger)?;
-                if d.is_some_and(|d| d <= params.min_clearance) {
-                    let d = d.unwrap_or_default();
-                    return Err(PlannerError::Collision {
+        let step = (|| -> Result<(), PlannerError> {
+            for ft in fingertips.iter_mut() {
+                let (p, v) = ft.path.sample(t, &timing);
+                info.max_tip_speed = info.max_tip_speed.max(v.norm());
+                let target = palm_world * p;
+                let ik =
+                    hand.solve_fingertip_position(ft.finger, &target, &mut q, &params.ik, &mut ws)?;
+                info.ik_iterations += ik.iterations;
+                info.max_ik_residual = info.max_ik_residual.max(ik.residual);
+                if ik.residual > params.max_ik_residual {
+                    return Err(PlannerError::IkFailed {
                         finger: ft.name.clone(),
-                        other: "palm".into(),
                         time: t,
-                        distance: d,
-                        clearance: params.min_clearance,
+                        residual: ik.residual,
+                        tolerance: params.max_ik_residual,
                     });
                 }
-                info.min_finger_palm_distance = min_opt(info.min_finger_palm_distance, d);
-                for g in 0..hand.fingers().len() {
-                    // Each pair once: skip g < f when g also moves.
-                    if g == ft.finger || (moving.contains(&g) && g < ft.finger) {
-                        continue;
-                    }
-                    let d = hand.finger_finger_distance(&poses, ft.finger, g)?;
-                    if d.is_some_and(|d| d <= params.min_clearance) {
-                        let d = d.unwrap_or_default();
-                        return Err(PlannerError::Collision {
-                            finger: ft.name.clone(),
-                            other: format!("finger `{}`", hand.fingers()[g].name),
-                            time: t,
-                            distance: d,
-                            clearance: params.min_clearance,
-                        });
-                    }
-                    info.min_finger_finger_distance = min_opt(info.min_finger_finger_distance, d);
-                }
+                ft.positions.push(p);
+                ft.velocities.push(v);
+            }
+            hand.check_limits(&q)?;
+            for ft in &fingertips {
+                let tip = world_palm
+                    * Point3::from(hand.fingertip_pose(ft.finger, &q)?.translation.vector);
+                let planned = ft.positions.last().expect("pushed above");
+                info.max_tracking_error = info.max_tracking_error.max((tip - planned).norm());
+                info.min_limit_distance = info
+                    .min_limit_distance
+                    .min(hand.finger_limit_distance(ft.finger, &q)?);
+            }
+            Ok(())
+        })();
+        match step {
+            Ok(()) => positions.push(q.clone()),
+            Err(e) => {
+                failure = Some(e);
+                break;
             }
         }
-        positions.push(q.clone());
+    }
+    if params.check_collisions {
+        let moving: Vec<(usize, &str)> = fingertips
+            .iter()
+            .map(|ft| (ft.finger, ft.name.as_str()))
+            .collect();
+        let found = sample_collisions(hand, &positions, &times, &moving, params.min_clearance)?;
+        if let Some((_, e)) = found.first {
+            return Err(e);
+        }
+        info.min_finger_palm_distance = found.palm;
+        info.min_finger_finger_distance = found.fingers;
+    }
+    if let Some(e) = failure {
+        return Err(e);
     }
     if fingertips.is_empty() {
         info.min_limit_distance = 1.0_f64.min(

@@ -82,3 +82,55 @@ fn memoised_evaluations_match_fresh_ones_after_another_finger_moves() {
         assert_eq!(eval(&mut reach, 0, j), eval(&mut fresh, 0, j));
     }
 }
+
+#[test]
+fn a_target_that_puts_a_link_on_an_idle_finger_is_a_collision() {
+    use grasp_core::{Isometry3, Unit, Vector3};
+    let hand = dexmart();
+    let index = hand.finger_index("index").unwrap();
+    let middle = hand.finger_index("middle").unwrap();
+    // The index alone, the other fingers parked open (straight).
+    let q = hand.grasp_start_configuration(&[index]);
+    let jn = hand.joint_names();
+    let at = |q: &[f64], name: &str| q[jn.iter().position(|n| *n == name).unwrap()];
+    assert_eq!(at(&q, "middle_mcp"), 0.0);
+    // A floating point the index reaches only abducted onto the straight middle finger.
+    let mut onto = q.clone();
+    onto[jn.iter().position(|n| *n == "index_abd").unwrap()] = 0.2;
+    for j in ["index_mcp", "index_pip", "index_dip"] {
+        onto[jn.iter().position(|n| *n == j).unwrap()] = 0.1;
+    }
+    let poses = hand.link_poses(&onto).unwrap();
+    assert_eq!(
+        hand.finger_finger_distance(&poses, index, middle).unwrap(),
+        Some(0.0)
+    );
+    let tip = Point3::from(
+        hand.fingertip_pose(index, &onto)
+            .unwrap()
+            .translation
+            .vector,
+    );
+    // The floating and touching points 0.1 mm apart (δ_f just above the tip radius), so
+    // both are the abducted tip.
+    let params = HandReachParams {
+        delta_f: grasp_planner::tip_radius(&hand, index) + 1e-4,
+        ..HandReachParams::default()
+    };
+    let n = Unit::new_normalize(Vector3::new(0.0, 0.0, -1.0));
+    let target = tip - n.into_inner() * params.delta_f;
+    let mut reach =
+        HandReach::new(&hand, &[index], Isometry3::identity(), q.clone(), params).unwrap();
+    let c = reach.evaluate(0, &target, &n).unwrap();
+    assert!(c.reachable, "{c:?}");
+    assert!(c.collision.is_infinite(), "{c:?}");
+    // With the middle finger curled out of the way the same target is clear.
+    let mut curled = q.clone();
+    for j in ["middle_mcp", "middle_pip", "middle_dip"] {
+        let k = jn.iter().position(|n| *n == j).unwrap();
+        curled[k] = hand.joints()[hand.joint_index(j).unwrap()].limits.upper;
+    }
+    let mut reach = HandReach::new(&hand, &[index], Isometry3::identity(), curled, params).unwrap();
+    let c = reach.evaluate(0, &target, &n).unwrap();
+    assert!(c.reachable && c.collision.is_finite(), "{c:?}");
+}

@@ -1,0 +1,203 @@
+//! Conservative swept-sphere bounds of collision shapes: a cheap lower bound on the distance
+//! between two shapes, so distance queries can skip pairs that cannot touch (or cannot beat
+//! the best distance so far) without a parry query.
+
+use grasp_core::parry_bridge::from_parry_point;
+use grasp_core::{Point3, Pose, Vector3};
+
+use crate::collision_geometry::CollisionShape;
+
+/// The points within `radius` (m) of the segment `a`–`b` (link frame, m): a set that holds
+/// the shape it bounds. Exact for balls and capsules; for a cylinder, the capsule with the
+/// cylinder's axis and radius (it holds the cylinder; it exceeds it only by the end caps);
+/// for any other shape, its bounding sphere (`a = b`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweptSphereBound {
+    /// One end of the core segment (link frame, m).
+    pub a: Point3,
+    /// The other end (link frame, m).
+    pub b: Point3,
+    /// Radius around the segment (m).
+    pub radius: f64,
+}
+
+impl SweptSphereBound {
+    /// The bound of `shape` in its link's frame.
+    pub fn of(shape: &CollisionShape) -> Self {
+        let s = shape.shape.as_ref();
+        if let Some(c) = s.as_cylinder() {
+            // parry cylinders run along their local y axis.
+            let h = Vector3::new(0.0, c.half_height, 0.0);
+            return Self {
+                a: shape.origin * Point3::from(-h),
+                b: shape.origin * Point3::from(h),
+                radius: c.radius,
+            };
+        }
+        if let Some(c) = s.as_capsule() {
+            return Self {
+                a: shape.origin * from_parry_point(c.segment.a),
+                b: shape.origin * from_parry_point(c.segment.b),
+                radius: c.radius,
+            };
+        }
+        let sphere = s.compute_local_bounding_sphere();
+        let centre = shape.origin * from_parry_point(sphere.center);
+        Self {
+            a: centre,
+            b: centre,
+            radius: sphere.radius,
+        }
+    }
+
+    /// The bound moved by `pose` (e.g. from its link frame into the palm frame).
+    pub fn placed(&self, pose: &Pose) -> Self {
+        Self {
+            a: pose * self.a,
+            b: pose * self.b,
+            radius: self.radius,
+        }
+    }
+
+    /// A lower bound (m, ≥ 0) on the distance between the shapes two bounds in one frame
+    /// hold: the distance between the core segments minus both radii.
+    pub fn lower_bound_to(&self, other: &Self) -> f64 {
+        (segment_distance(&self.a, &self.b, &other.a, &other.b) - self.radius - other.radius)
+            .max(0.0)
+    }
+
+    /// A lower bound (m, ≥ 0) on the distance between the shape this bounds, on a link at
+    /// `pose`, and the shape `other` bounds, on a link at `other_pose` (both poses in one
+    /// frame): the distance between the core segments minus both radii.
+    pub fn distance_lower_bound(&self, pose: &Pose, other: &Self, other_pose: &Pose) -> f64 {
+        self.placed(pose).lower_bound_to(&other.placed(other_pose))
+    }
+}
+
+/// The distance (m) between segments `p1`–`q1` and `p2`–`q2` (degenerate segments are
+/// points), by the clamped closest-point parameters of Ericson, *Real-Time Collision
+/// Detection*, Sec. 5.1.9.
+pub fn segment_distance(p1: &Point3, q1: &Point3, p2: &Point3, q2: &Point3) -> f64 {
+    const EPS: f64 = 1e-18;
+    let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
+    let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
+    let (s, t) = if a <= EPS && e <= EPS {
+        (0.0, 0.0)
+    } else if a <= EPS {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(&r);
+        if e <= EPS {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(&d2);
+            let denom = a * e - b * b;
+            let mut s = if denom > 0.0 {
+                ((b * f - c * e) / denom).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let mut t = (b * s + f) / e;
+            if t < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            (s, t)
+        }
+    };
+    ((p1 + d1 * s) - (p2 + d2 * t)).norm()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use grasp_core::parry_bridge::{parry, to_parry_pose};
+    use grasp_core::{Translation3, UnitQuaternion};
+    use proptest::prelude::*;
+
+    fn point() -> impl Strategy<Value = Point3> {
+        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64).prop_map(|(x, y, z)| Point3::new(x, y, z))
+    }
+
+    fn pose() -> impl Strategy<Value = Pose> {
+        (point(), -3.0..3.0f64, -3.0..3.0f64, -3.0..3.0f64).prop_map(|(t, a, b, c)| {
+            Pose::from_parts(
+                Translation3::from(t.coords * 0.1),
+                UnitQuaternion::from_euler_angles(a, b, c),
+            )
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn segment_distance_is_the_sampled_minimum(p1 in point(), q1 in point(), p2 in point(), q2 in point()) {
+            let d = segment_distance(&p1, &q1, &p2, &q2);
+            let mut sampled = f64::INFINITY;
+            let n = 200;
+            for i in 0..=n {
+                let x = p1 + (q1 - p1) * (i as f64 / n as f64);
+                for j in 0..=n {
+                    let y = p2 + (q2 - p2) * (j as f64 / n as f64);
+                    sampled = sampled.min((x - y).norm());
+                }
+            }
+            // Never above a sampled pair; the sampling step bounds the gap.
+            prop_assert!(d <= sampled + 1e-12, "{} > {}", d, sampled);
+            prop_assert!(sampled - d <= 2.0 * 2.0 * 3f64.sqrt() / n as f64, "{} vs {}", d, sampled);
+            prop_assert!((d - segment_distance(&q2, &p2, &q1, &p1)).abs() < 1e-12);
+        }
+
+        #[test]
+        fn the_bound_never_exceeds_parrys_distance(
+            pa in pose(), pb in pose(),
+            ra in 0.001..0.02f64, ha in 0.001..0.03f64,
+            rb in 0.001..0.02f64, hb in 0.001..0.03f64,
+            kinds in 0usize..9,
+        ) {
+            let make = |kind: usize, r: f64, h: f64| -> CollisionShape {
+                let shape = match kind {
+                    0 => parry::shape::SharedShape::cylinder(h, r),
+                    1 => parry::shape::SharedShape::ball(r),
+                    _ => parry::shape::SharedShape::cuboid(r, h, 0.5 * r),
+                };
+                CollisionShape {
+                    link: 0,
+                    origin: Pose::translation(0.01, 0.0, 0.0),
+                    shape,
+                    source: crate::ShapeSource::Sphere { radius: 0.01 },
+                }
+            };
+            let (sa, sb) = (make(kinds / 3, ra, ha), make(kinds % 3, rb, hb));
+            let (ba, bb) = (SweptSphereBound::of(&sa), SweptSphereBound::of(&sb));
+            let lower = ba.distance_lower_bound(&pa, &bb, &pb);
+            let exact = parry::query::distance(
+                &to_parry_pose(&(pa * sa.origin)),
+                sa.shape.as_ref(),
+                &to_parry_pose(&(pb * sb.origin)),
+                sb.shape.as_ref(),
+            )
+            .unwrap()
+            .distance;
+            prop_assert!(lower <= exact + 1e-9, "bound {} > distance {}", lower, exact);
+        }
+    }
+
+    #[test]
+    fn parallel_cylinders_are_bounded_exactly_beside_each_other() {
+        let cyl = |x: f64| CollisionShape {
+            link: 0,
+            origin: Pose::translation(x, 0.0, 0.0),
+            shape: parry::shape::SharedShape::cylinder(0.02, 0.0085),
+            source: crate::ShapeSource::Sphere { radius: 0.01 },
+        };
+        let (a, b) = (
+            SweptSphereBound::of(&cyl(0.0)),
+            SweptSphereBound::of(&cyl(0.018)),
+        );
+        let d = a.distance_lower_bound(&Pose::identity(), &b, &Pose::identity());
+        assert!((d - 0.001).abs() < 1e-12, "{d}");
+    }
+}
