@@ -354,15 +354,17 @@ impl<'h> HandReach<'h> {
                 normal.z.to_bits(),
             ],
         );
-        let reach = match self.memo.get(&key) {
-            Some(r) => r.clone(),
-            None => {
+        // Borrowed from the memo, not cloned (it holds the link poses of both approach ends).
+        let unmemoised;
+        let reach: &FingerReach = if self.coupled {
+            unmemoised = self.finger_reach(f, point, normal)?;
+            &unmemoised
+        } else {
+            if !self.memo.contains_key(&key) {
                 let r = self.finger_reach(f, point, normal)?;
-                if !self.coupled {
-                    self.memo.insert(key, r.clone());
-                }
-                r
+                self.memo.insert(key, r);
             }
+            &self.memo[&key]
         };
         let p = self.params;
         if !reach.reachable {
@@ -373,7 +375,7 @@ impl<'h> HandReach<'h> {
                 joint_limit: m,
                 singularity: m,
                 collision: m,
-                finger_q: reach.finger_q,
+                finger_q: reach.finger_q.clone(),
             });
         }
         // The clearance to the other used fingertips, at their current joints (on a coupled
@@ -390,7 +392,7 @@ impl<'h> HandReach<'h> {
                 d_c = d_c.min((other - reach.tip).norm() - r - self.tip_radius(g));
             }
         }
-        if d_c > 0.0 && self.links_touch_other_fingers(k, &reach) {
+        if d_c > 0.0 && self.links_touch_other_fingers(k, reach) {
             d_c = 0.0;
         }
         // Saturated at the cap; a collision (d_c <= 0) stays infinite so the global planner
@@ -407,7 +409,7 @@ impl<'h> HandReach<'h> {
             } else {
                 collision
             },
-            finger_q: reach.finger_q,
+            finger_q: reach.finger_q.clone(),
         })
     }
 

@@ -19,6 +19,9 @@ pub struct SweptSphereBound {
     pub b: Point3,
     /// Radius around the segment (m).
     pub radius: f64,
+    /// For a box: its frame (in the bound's frame) and half extents (m), for the tighter
+    /// separating-axis bound of [`lower_bound_to`](Self::lower_bound_to).
+    pub cuboid: Option<(Pose, Vector3)>,
 }
 
 impl SweptSphereBound {
@@ -32,6 +35,7 @@ impl SweptSphereBound {
                 a: shape.origin * Point3::from(-h),
                 b: shape.origin * Point3::from(h),
                 radius: c.radius,
+                cuboid: None,
             };
         }
         if let Some(c) = s.as_capsule() {
@@ -39,14 +43,22 @@ impl SweptSphereBound {
                 a: shape.origin * from_parry_point(c.segment.a),
                 b: shape.origin * from_parry_point(c.segment.b),
                 radius: c.radius,
+                cuboid: None,
             };
         }
         let sphere = s.compute_local_bounding_sphere();
         let centre = shape.origin * from_parry_point(sphere.center);
+        let cuboid = s.as_cuboid().map(|c| {
+            (
+                shape.origin,
+                Vector3::new(c.half_extents.x, c.half_extents.y, c.half_extents.z),
+            )
+        });
         Self {
             a: centre,
             b: centre,
             radius: sphere.radius,
+            cuboid,
         }
     }
 
@@ -56,14 +68,43 @@ impl SweptSphereBound {
             a: pose * self.a,
             b: pose * self.b,
             radius: self.radius,
+            cuboid: self.cuboid.map(|(frame, half)| (pose * frame, half)),
         }
     }
 
     /// A lower bound (m, ≥ 0) on the distance between the shapes two bounds in one frame
-    /// hold: the distance between the core segments minus both radii.
+    /// hold: the distance between the core segments minus both radii; against a box, also
+    /// the largest gap along one of the box's axes between the box and the other's segment
+    /// (minus its radius) — a separating-axis bound, tight for a flat palm.
     pub fn lower_bound_to(&self, other: &Self) -> f64 {
-        (segment_distance(&self.a, &self.b, &other.a, &other.b) - self.radius - other.radius)
-            .max(0.0)
+        // The enclosing spheres first: if they are apart, their gap is a (weaker) bound and
+        // the segment distance is not needed.
+        let (ca, cb) = (
+            Point3::from((self.a.coords + self.b.coords) * 0.5),
+            Point3::from((other.a.coords + other.b.coords) * 0.5),
+        );
+        let reach = 0.5 * ((self.b - self.a).norm() + (other.b - other.a).norm())
+            + self.radius
+            + other.radius;
+        let gap = (ca - cb).norm() - reach;
+        if gap > 0.0 {
+            return gap;
+        }
+        let mut lower =
+            segment_distance(&self.a, &self.b, &other.a, &other.b) - self.radius - other.radius;
+        for (bx, seg) in [(self, other), (other, self)] {
+            if let Some((frame, half)) = bx.cuboid
+                && seg.cuboid.is_none()
+            {
+                let inv = frame.inverse();
+                let (a, b) = (inv * seg.a, inv * seg.b);
+                for i in 0..3 {
+                    let gap = (a[i].min(b[i]) - half[i]).max(-half[i] - a[i].max(b[i]));
+                    lower = lower.max(gap - seg.radius);
+                }
+            }
+        }
+        lower.max(0.0)
     }
 
     /// A lower bound (m, ≥ 0) on the distance between the shape this bounds, on a link at
@@ -158,6 +199,7 @@ mod tests {
             kinds in 0usize..9,
         ) {
             let make = |kind: usize, r: f64, h: f64| -> CollisionShape {
+                // kinds: 0 cylinder, 1 ball, 2 flat box
                 let shape = match kind {
                     0 => parry::shape::SharedShape::cylinder(h, r),
                     1 => parry::shape::SharedShape::ball(r),

@@ -375,9 +375,23 @@ pub fn plan_trajectory(
             .iter()
             .map(|ft| (ft.finger, ft.name.as_str()))
             .collect();
-        let found = sample_collisions(hand, &positions, &times, &moving, params.min_clearance)?;
-        if let Some((_, e)) = found.first {
-            return Err(e);
+        // In blocks, in time order, each block data-parallel: a path that collides early
+        // is rejected without checking the rest.
+        const BLOCK: usize = 32;
+        let mut found = SampleCollisions::default();
+        for (b, block) in positions.chunks(BLOCK).enumerate() {
+            let start = b * BLOCK;
+            let here = sample_collisions(
+                hand,
+                block,
+                &times[start..start + block.len()],
+                &moving,
+                params.min_clearance,
+            )?;
+            found = found.merge(here);
+            if let Some((_, e)) = found.first {
+                return Err(e);
+            }
         }
         info.min_finger_palm_distance = found.palm;
         info.min_finger_finger_distance = found.fingers;
