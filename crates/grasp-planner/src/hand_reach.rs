@@ -20,7 +20,9 @@
 //! - **link contacts** are hard exclusions instead: a candidate whose finger, at either end
 //!   of its final approach (floating or touching), has a link on the palm or on a link of
 //!   any other finger — used, or idle and parked open
-//!   ([`Hand::grasp_start_configuration`]) — at its current joints is a collision
+//!   ([`Hand::grasp_start_configuration`]) — is a collision: the floating end is checked
+//!   against the other fingers at their current (floating) joints, the touching end against
+//!   them at the touching ends of their committed targets (the trajectory's last sample)
 //!   (`d_c = 0`), whatever the tips' clearance. Adjacent links and links touching at rest
 //!   ([`Hand::rest_contact_pairs`]) are skipped, as in hand-model's queries; swept-sphere
 //!   bounds screen the pairs before parry. The trajectories of Sec. 3.5 check the same
@@ -170,6 +172,9 @@ pub struct ReachCandidate {
     pub collision: f64,
     /// The finger's joint values at the solution (chain order).
     pub finger_q: Vec<f64>,
+    /// The finger's joint values at the end of its final approach, touching (chain order;
+    /// the floating ones when unreachable).
+    pub touching_q: Vec<f64>,
 }
 
 impl ReachCandidate {
@@ -200,6 +205,12 @@ pub struct HandReach<'h> {
     link_poses: Vec<Isometry3>,
     /// Per link, its shapes' swept-sphere bounds placed at `link_poses`.
     placed_bounds: Vec<Vec<SweptSphereBound>>,
+    /// The configuration with every committed finger at the touching end of its final
+    /// approach (the other joints as in `q`), and its link poses and placed bounds: what a
+    /// candidate's touching end is checked against.
+    touching: Vec<f64>,
+    touching_link_poses: Vec<Isometry3>,
+    touching_bounds: Vec<Vec<SweptSphereBound>>,
     /// What does not depend on the other fingers, per evaluated (finger, point, normal).
     memo: HashMap<MemoKey, FingerReach>,
     /// Whether moving one used finger's joints moves another used fingertip (no memo then).
@@ -222,6 +233,8 @@ struct FingerReach {
     /// a link of the finger touches the palm.
     static_clearance: f64,
     finger_q: Vec<f64>,
+    /// The finger's joints at the touching end (chain order).
+    touching_q: Vec<f64>,
     /// The finger's links at the two ends of its final approach, floating and touching
     /// (empty when unreachable).
     ends: Vec<ApproachEnd>,
@@ -295,6 +308,9 @@ impl<'h> HandReach<'h> {
             palm_shapes,
             tips,
             placed_bounds: placed_bounds(hand, &poses),
+            touching_bounds: placed_bounds(hand, &poses),
+            touching_link_poses: poses.clone(),
+            touching: q.clone(),
             link_poses: poses,
             memo: HashMap::new(),
             coupled,
@@ -376,6 +392,7 @@ impl<'h> HandReach<'h> {
                 singularity: m,
                 collision: m,
                 finger_q: reach.finger_q.clone(),
+                touching_q: reach.touching_q.clone(),
             });
         }
         // The clearance to the other used fingertips, at their current joints (on a coupled
@@ -410,6 +427,7 @@ impl<'h> HandReach<'h> {
                 collision
             },
             finger_q: reach.finger_q.clone(),
+            touching_q: reach.touching_q.clone(),
         })
     }
 
@@ -466,10 +484,16 @@ impl<'h> HandReach<'h> {
                 singularity: p.unreachable_magnitude,
                 tip: local.coords,
                 static_clearance: f64::INFINITY,
+                touching_q: finger_q.clone(),
                 finger_q,
                 ends: Vec::new(),
             });
         }
+        let touching_q: Vec<f64> = finger
+            .joints
+            .iter()
+            .map(|&j| self.contact_scratch[self.hand.joints()[j].dof.unwrap_or(0)])
+            .collect();
         let d_j = self.hand.finger_limit_distance(f, &self.scratch)?;
         self.hand
             .fingertip_kinematics(&self.scratch, &mut self.kin)?;
@@ -522,6 +546,7 @@ impl<'h> HandReach<'h> {
                 self.static_clearance(f, &tip)
             },
             finger_q,
+            touching_q,
             ends,
         })
     }
@@ -533,13 +558,25 @@ impl<'h> HandReach<'h> {
     /// swept-sphere bounds ([`SweptSphereBound`]) screen the pairs before parry's distance
     /// query.
     fn links_touch_other_fingers(&self, k: usize, reach: &FingerReach) -> bool {
+        // The floating end against the other fingers floating, the touching end against them
+        // touching (the trajectory's last sample).
+        let others = [
+            (&self.link_poses, &self.placed_bounds),
+            (&self.touching_link_poses, &self.touching_bounds),
+        ];
         reach
             .ends
             .iter()
-            .any(|end| self.end_touches_other_fingers(k, end))
+            .zip(others)
+            .any(|(end, other)| self.end_touches_other_fingers(k, end, other))
     }
 
-    fn end_touches_other_fingers(&self, k: usize, end: &ApproachEnd) -> bool {
+    fn end_touches_other_fingers(
+        &self,
+        k: usize,
+        end: &ApproachEnd,
+        others: (&Vec<Isometry3>, &Vec<Vec<SweptSphereBound>>),
+    ) -> bool {
         let fingers = self.hand.fingers();
         let f = &fingers[self.fingers[k]];
         let links = self.hand.links();
@@ -549,7 +586,7 @@ impl<'h> HandReach<'h> {
             coupled_bounds = placed_bounds(self.hand, &end.link_poses);
             (&end.link_poses, &coupled_bounds)
         } else {
-            (&self.link_poses, &self.placed_bounds)
+            others
         };
         for (g, other) in fingers.iter().enumerate() {
             if g == self.fingers[k] {
@@ -610,6 +647,8 @@ impl<'h> HandReach<'h> {
     fn refresh_tips(&mut self) -> Result<(), PlannerError> {
         self.link_poses = self.hand.link_poses(&self.q)?;
         self.placed_bounds = placed_bounds(self.hand, &self.link_poses);
+        self.touching_link_poses = self.hand.link_poses(&self.touching)?;
+        self.touching_bounds = placed_bounds(self.hand, &self.touching_link_poses);
         self.hand.fingertip_kinematics(&self.q, &mut self.kin)?;
         for (t, &f) in self.tips.iter_mut().zip(&self.fingers) {
             *t = self.kin.tip_position(f).coords;
@@ -625,6 +664,9 @@ impl<'h> HandReach<'h> {
     pub fn set_configuration(&mut self, q: &[f64]) -> Result<(), PlannerError> {
         self.hand.check_configuration(q)?;
         self.q.copy_from_slice(q);
+        // The touching ends of this state are not known: taken as the floating ones until
+        // the fingers are committed again.
+        self.touching.copy_from_slice(q);
         self.memo.clear();
         self.refresh_tips()
     }
@@ -637,12 +679,19 @@ impl<'h> HandReach<'h> {
             available: self.fingers.len(),
         })?;
         let finger = self.hand.finger(f)?;
-        for (&j, v) in finger.joints.iter().zip(&candidate.finger_q) {
+        for ((&j, v), t) in finger
+            .joints
+            .iter()
+            .zip(&candidate.finger_q)
+            .zip(&candidate.touching_q)
+        {
             if let Some(dof) = self.hand.joints()[j].dof {
                 self.q[dof] = *v;
+                self.touching[dof] = *t;
             }
         }
         self.hand.apply_mimic(&mut self.q);
+        self.hand.apply_mimic(&mut self.touching);
         self.memo.retain(|key, _| key.0 != k);
         self.refresh_tips()
     }

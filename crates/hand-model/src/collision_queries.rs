@@ -16,6 +16,16 @@ use crate::error::HandError;
 use crate::hand::Hand;
 use crate::swept_sphere_bound::SweptSphereBound;
 
+/// A hand's link poses and collision-shape bounds placed at one configuration
+/// ([`Hand::placed_shapes`]), for many distance queries there (palm frame, m).
+#[derive(Debug, Clone)]
+pub struct PlacedShapes {
+    /// Every link's pose.
+    pub poses: Vec<Pose>,
+    /// Per link, its shapes' swept-sphere bounds placed at `poses`.
+    bounds: Vec<Vec<SweptSphereBound>>,
+}
+
 impl Hand {
     fn adjacent(&self, a: usize, b: usize) -> bool {
         let links = self.links();
@@ -43,7 +53,7 @@ impl Hand {
                     continue;
                 }
                 if self
-                    .min_distance(&poses, &[a], &[b], f64::INFINITY, |_, _| true)
+                    .min_distance(&poses, None, &[a], &[b], f64::INFINITY, |_, _| true)
                     .is_some_and(|d| d <= Self::REST_CONTACT_TOLERANCE)
                 {
                     pairs.push((a, b));
@@ -75,9 +85,13 @@ impl Hand {
     ///
     /// Pairs whose bound exceeds `limit` are not queried either: a result above `limit` may
     /// be reported as `None` (`limit = ∞` gives the plain minimum).
+    ///
+    /// `placed`: the bounds already placed at `poses`, per link ([`PlacedShapes`]); `None`
+    /// places those of `left` and `right` here.
     fn min_distance(
         &self,
         poses: &[Pose],
+        placed_bounds: Option<&[Vec<SweptSphereBound>]>,
         left: &[usize],
         right: &[usize],
         limit: f64,
@@ -90,10 +104,13 @@ impl Hand {
             links
                 .iter()
                 .flat_map(|&l| {
-                    self.shape_bounds(l)
-                        .iter()
-                        .enumerate()
-                        .map(move |(i, b)| (l, i, b.placed(&poses[l])))
+                    self.shape_bounds(l).iter().enumerate().map(move |(i, b)| {
+                        let b = match placed_bounds {
+                            Some(p) => p[l][i],
+                            None => b.placed(&poses[l]),
+                        };
+                        (l, i, b)
+                    })
                 })
                 .collect()
         };
@@ -153,6 +170,57 @@ impl Hand {
         b: usize,
         limit: f64,
     ) -> Result<Option<f64>, HandError> {
+        self.finger_finger_below(poses, None, a, b, limit)
+    }
+
+    /// [`finger_finger_distance_below`](Self::finger_finger_distance_below) at a
+    /// configuration placed once for many queries ([`Hand::placed_shapes`]).
+    pub fn placed_finger_finger_distance_below(
+        &self,
+        placed: &PlacedShapes,
+        a: usize,
+        b: usize,
+        limit: f64,
+    ) -> Result<Option<f64>, HandError> {
+        self.finger_finger_below(&placed.poses, Some(&placed.bounds), a, b, limit)
+    }
+
+    /// [`finger_palm_distance_below`](Self::finger_palm_distance_below) at a configuration
+    /// placed once for many queries ([`Hand::placed_shapes`]).
+    pub fn placed_finger_palm_distance_below(
+        &self,
+        placed: &PlacedShapes,
+        f: usize,
+        limit: f64,
+    ) -> Result<Option<f64>, HandError> {
+        self.finger_palm_below(&placed.poses, Some(&placed.bounds), f, limit)
+    }
+
+    /// The link poses and placed shape bounds at configuration `q`, for many distance
+    /// queries there.
+    pub fn placed_shapes(&self, q: &[f64]) -> Result<PlacedShapes, HandError> {
+        let poses = self.link_poses(q)?;
+        let bounds = poses
+            .iter()
+            .enumerate()
+            .map(|(l, pose)| {
+                self.shape_bounds(l)
+                    .iter()
+                    .map(|b| b.placed(pose))
+                    .collect()
+            })
+            .collect();
+        Ok(PlacedShapes { poses, bounds })
+    }
+
+    fn finger_finger_below(
+        &self,
+        poses: &[Pose],
+        placed: Option<&[Vec<SweptSphereBound>]>,
+        a: usize,
+        b: usize,
+        limit: f64,
+    ) -> Result<Option<f64>, HandError> {
         self.check_poses(poses)?;
         let (fa, fb) = (self.finger(a)?, self.finger(b)?);
         let only_a: Vec<usize> = fa
@@ -168,7 +236,7 @@ impl Hand {
             .filter(|l| !fa.links.contains(l))
             .collect();
         Ok(self
-            .min_distance(poses, &only_a, &only_b, limit, |x, y| {
+            .min_distance(poses, placed, &only_a, &only_b, limit, |x, y| {
                 !self.skipped_pair(x, y)
             })
             .filter(|d| *d <= limit))
@@ -188,13 +256,23 @@ impl Hand {
         f: usize,
         limit: f64,
     ) -> Result<Option<f64>, HandError> {
+        self.finger_palm_below(poses, None, f, limit)
+    }
+
+    fn finger_palm_below(
+        &self,
+        poses: &[Pose],
+        placed: Option<&[Vec<SweptSphereBound>]>,
+        f: usize,
+        limit: f64,
+    ) -> Result<Option<f64>, HandError> {
         self.check_poses(poses)?;
         let finger = self.finger(f)?;
         let palm: Vec<usize> = (0..self.links().len())
             .filter(|&l| self.is_palm_link(l))
             .collect();
         Ok(self
-            .min_distance(poses, &finger.links, &palm, limit, |x, y| {
+            .min_distance(poses, placed, &finger.links, &palm, limit, |x, y| {
                 !self.skipped_pair(x, y)
             })
             .filter(|d| *d <= limit))

@@ -45,6 +45,7 @@ mod swept_sphere_bound;
 mod urdf_loader;
 
 pub use collision_geometry::{CollisionShape, LoadWarning, ShapeSource};
+pub use collision_queries::PlacedShapes;
 pub use error::HandError;
 pub use finger::Finger;
 pub use fingertip_ik::{IkInfo, IkParams, IkWorkspace};

@@ -671,6 +671,18 @@ fn grasp_start_parks_idle_fingers_open_and_bounded_queries_agree() {
             .unwrap(),
         None
     );
+    // Placed once for many queries: the same answers.
+    let placed = hand.placed_shapes(&q).unwrap();
+    assert_eq!(
+        hand.placed_finger_finger_distance_below(&placed, index, middle, 2.0 * d)
+            .unwrap(),
+        Some(d)
+    );
+    assert_eq!(
+        hand.placed_finger_palm_distance_below(&placed, index, p)
+            .unwrap(),
+        Some(p)
+    );
 }
 
 #[test]

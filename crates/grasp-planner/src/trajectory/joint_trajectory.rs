@@ -160,7 +160,7 @@ fn sample_collisions(
                 // A worker's samples come in order: later ones cannot be the earliest.
                 return Ok(acc);
             }
-            let poses = hand.link_poses(q)?;
+            let placed = hand.placed_shapes(q)?;
             let collision = |finger: &str, other: String, distance: f64| PlannerError::Collision {
                 finger: finger.to_string(),
                 other,
@@ -170,7 +170,7 @@ fn sample_collisions(
             };
             for &(f, name) in moving {
                 let limit = acc.palm.unwrap_or(f64::INFINITY).max(clearance);
-                let d = hand.finger_palm_distance_below(&poses, f, limit)?;
+                let d = hand.placed_finger_palm_distance_below(&placed, f, limit)?;
                 if let Some(d) = d.filter(|d| *d <= clearance) {
                     acc.first = Some((k, collision(name, "palm".into(), d)));
                     return Ok(acc);
@@ -182,7 +182,7 @@ fn sample_collisions(
                         continue;
                     }
                     let limit = acc.fingers.unwrap_or(f64::INFINITY).max(clearance);
-                    let d = hand.finger_finger_distance_below(&poses, f, g, limit)?;
+                    let d = hand.placed_finger_finger_distance_below(&placed, f, g, limit)?;
                     if let Some(d) = d.filter(|d| *d <= clearance) {
                         let other = format!("finger `{}`", other.name);
                         acc.first = Some((k, collision(name, other, d)));
