@@ -307,8 +307,8 @@ impl<'h> HandReach<'h> {
         Ok(Self {
             palm_shapes,
             tips,
-            placed_bounds: placed_bounds(hand, &poses),
-            touching_bounds: placed_bounds(hand, &poses),
+            placed_bounds: hand.placed_bounds(&poses),
+            touching_bounds: hand.placed_bounds(&poses),
             touching_link_poses: poses.clone(),
             touching: q.clone(),
             link_poses: poses,
@@ -583,7 +583,7 @@ impl<'h> HandReach<'h> {
         // On a coupled hand the other fingers move with the candidate: place them there.
         let coupled_bounds;
         let (other_poses, other_bounds) = if self.coupled {
-            coupled_bounds = placed_bounds(self.hand, &end.link_poses);
+            coupled_bounds = self.hand.placed_bounds(&end.link_poses);
             (&end.link_poses, &coupled_bounds)
         } else {
             others
@@ -601,7 +601,7 @@ impl<'h> HandReach<'h> {
                         continue;
                     }
                     for (ib, bb) in other_bounds[lb].iter().enumerate() {
-                        if ba.lower_bound_to(bb) > 0.0 {
+                        if ba.lower_bound_to(bb) > SweptSphereBound::SLACK {
                             continue;
                         }
                         let (sa, sb) = (&links[la].collision[ia], &links[lb].collision[ib]);
@@ -646,9 +646,9 @@ impl<'h> HandReach<'h> {
     /// Recomputes the used fingertips' positions and the link poses at `self.q`.
     fn refresh_tips(&mut self) -> Result<(), PlannerError> {
         self.link_poses = self.hand.link_poses(&self.q)?;
-        self.placed_bounds = placed_bounds(self.hand, &self.link_poses);
+        self.placed_bounds = self.hand.placed_bounds(&self.link_poses);
         self.touching_link_poses = self.hand.link_poses(&self.touching)?;
-        self.touching_bounds = placed_bounds(self.hand, &self.touching_link_poses);
+        self.touching_bounds = self.hand.placed_bounds(&self.touching_link_poses);
         self.hand.fingertip_kinematics(&self.q, &mut self.kin)?;
         for (t, &f) in self.tips.iter_mut().zip(&self.fingers) {
             *t = self.kin.tip_position(f).coords;
@@ -695,20 +695,6 @@ impl<'h> HandReach<'h> {
         self.memo.retain(|key, _| key.0 != k);
         self.refresh_tips()
     }
-}
-
-/// Every link's shape bounds placed at the link poses `poses` (palm frame).
-fn placed_bounds(hand: &Hand, poses: &[Isometry3]) -> Vec<Vec<SweptSphereBound>> {
-    poses
-        .iter()
-        .enumerate()
-        .map(|(l, pose)| {
-            hand.shape_bounds(l)
-                .iter()
-                .map(|b| b.placed(pose))
-                .collect()
-        })
-        .collect()
 }
 
 /// The radius (m) of finger `f`'s fingertip sphere (its tip link's ball collision shape; 0

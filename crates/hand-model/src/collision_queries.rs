@@ -120,7 +120,7 @@ impl Hand {
             for &(b, ib, bb) in &rights {
                 if pair_ok(a, b) {
                     let lower = ba.lower_bound_to(&bb);
-                    if lower <= limit {
+                    if lower <= limit + SweptSphereBound::SLACK {
                         pairs.push((lower, a, ia, b, ib));
                     }
                 }
@@ -129,7 +129,8 @@ impl Hand {
         pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
         let mut best: Option<f64> = None;
         for (lower, a, ia, b, ib) in pairs {
-            if lower > limit || best.is_some_and(|x| lower > x) {
+            let slack = SweptSphereBound::SLACK;
+            if lower > limit + slack || best.is_some_and(|x| lower > x + slack) {
                 break;
             }
             let (sa, sb) = (
@@ -200,7 +201,14 @@ impl Hand {
     /// queries there.
     pub fn placed_shapes(&self, q: &[f64]) -> Result<PlacedShapes, HandError> {
         let poses = self.link_poses(q)?;
-        let bounds = poses
+        let bounds = self.placed_bounds(&poses);
+        Ok(PlacedShapes { poses, bounds })
+    }
+
+    /// Every link's shape bounds ([`Hand::shape_bounds`]) placed at the link poses `poses`
+    /// (one per link, as from [`Hand::link_poses`]).
+    pub fn placed_bounds(&self, poses: &[Pose]) -> Vec<Vec<SweptSphereBound>> {
+        poses
             .iter()
             .enumerate()
             .map(|(l, pose)| {
@@ -209,8 +217,7 @@ impl Hand {
                     .map(|b| b.placed(pose))
                     .collect()
             })
-            .collect();
-        Ok(PlacedShapes { poses, bounds })
+            .collect()
     }
 
     fn finger_finger_below(

@@ -25,6 +25,11 @@ pub struct SweptSphereBound {
 }
 
 impl SweptSphereBound {
+    /// How far (m) a computed bound may exceed the exact distance by rounding (about 1e-10
+    /// for near-parallel segments): screens that skip a pair whose bound is above a limit
+    /// allow this much, so shapes touching exactly are never screened out.
+    pub const SLACK: f64 = 1e-9;
+
     /// The bound of `shape` in its link's frame.
     pub fn of(shape: &CollisionShape) -> Self {
         let s = shape.shape.as_ref();
