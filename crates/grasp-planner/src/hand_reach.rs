@@ -571,6 +571,11 @@ impl<'h> HandReach<'h> {
             .any(|(end, other)| self.end_touches_other_fingers(k, end, other))
     }
 
+    /// The same pair rules as hand-model's `finger_finger_distance_below`, but across two
+    /// configurations: the candidate's own links (placed once and memoised) against the
+    /// other fingers' current placements. hand-model's queries take one configuration; a
+    /// combined one per evaluation would re-place every link of the hand on the planner's
+    /// hot path (measured: ~3 ms more planning on the default grasp).
     fn end_touches_other_fingers(
         &self,
         k: usize,

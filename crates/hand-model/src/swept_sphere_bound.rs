@@ -111,13 +111,6 @@ impl SweptSphereBound {
         }
         lower.max(0.0)
     }
-
-    /// A lower bound (m, ≥ 0) on the distance between the shape this bounds, on a link at
-    /// `pose`, and the shape `other` bounds, on a link at `other_pose` (both poses in one
-    /// frame): the distance between the core segments minus both radii.
-    pub fn distance_lower_bound(&self, pose: &Pose, other: &Self, other_pose: &Pose) -> f64 {
-        self.placed(pose).lower_bound_to(&other.placed(other_pose))
-    }
 }
 
 /// The distance (m) between segments `p1`–`q1` and `p2`–`q2` (degenerate segments are
@@ -219,7 +212,7 @@ mod tests {
             };
             let (sa, sb) = (make(kinds / 3, ra, ha), make(kinds % 3, rb, hb));
             let (ba, bb) = (SweptSphereBound::of(&sa), SweptSphereBound::of(&sb));
-            let lower = ba.distance_lower_bound(&pa, &bb, &pb);
+            let lower = ba.placed(&pa).lower_bound_to(&bb.placed(&pb));
             let exact = parry::query::distance(
                 &to_parry_pose(&(pa * sa.origin)),
                 sa.shape.as_ref(),
@@ -244,7 +237,7 @@ mod tests {
             SweptSphereBound::of(&cyl(0.0)),
             SweptSphereBound::of(&cyl(0.018)),
         );
-        let d = a.distance_lower_bound(&Pose::identity(), &b, &Pose::identity());
+        let d = a.lower_bound_to(&b);
         assert!((d - 0.001).abs() < 1e-12, "{d}");
     }
 }

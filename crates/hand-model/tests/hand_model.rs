@@ -582,12 +582,7 @@ fn links_touching_at_rest_are_not_collisions() {
     // The DEXMART-like thumb's proximal link is sunk in the palm box at mid-range: that one
     // pair touches by construction and is skipped, so the thumb is clear of the palm there.
     let hand = load("hands/dexmart_like.urdf");
-    let names: Vec<(&str, &str)> = hand
-        .rest_contact_pairs()
-        .iter()
-        .map(|&(a, b)| (hand.links()[a].name.as_str(), hand.links()[b].name.as_str()))
-        .collect();
-    assert_eq!(names, [("palm", "thumb_proximal")]);
+    assert_eq!(rest_pair_names(&hand), [("palm", "thumb_proximal")]);
     let q = hand.mid_configuration();
     let poses = hand.link_poses(&q).unwrap();
     let thumb = hand.finger_index("thumb").unwrap();
@@ -620,12 +615,15 @@ fn links_touching_at_rest_are_not_collisions() {
         ..HandOptions::default()
     };
     let hand = Hand::from_urdf_str(urdf, &opts).unwrap();
-    let pairs: Vec<(&str, &str)> = hand
-        .rest_contact_pairs()
+    assert_eq!(rest_pair_names(&hand), [("palm", "b")]);
+}
+
+/// The link names of `hand`'s rest-contact pairs.
+fn rest_pair_names(hand: &Hand) -> Vec<(&str, &str)> {
+    hand.rest_contact_pairs()
         .iter()
         .map(|&(a, b)| (hand.links()[a].name.as_str(), hand.links()[b].name.as_str()))
-        .collect();
-    assert_eq!(pairs, [("palm", "b")]);
+        .collect()
 }
 
 #[test]
