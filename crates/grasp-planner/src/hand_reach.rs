@@ -42,7 +42,9 @@
 //! so a memoised candidate is exactly what a fresh evaluation at the current configuration
 //! returns. The planner re-evaluates every contour after each move, so the fingers that did
 //! not move cost no IK. The finger–finger term is recomputed from the other fingertips'
-//! current positions. On a hand where a finger's joints drive another used finger's (a
+//! current positions; a candidate's link-contact result against each other finger is kept
+//! until that finger's joints are committed again, so after a move only the moved finger is
+//! tested anew. On a hand where a finger's joints drive another used finger's (a
 //! mimic across fingers, e.g. a shared spread joint) nothing is memoised and the other
 //! fingertips are taken at the candidate's configuration.
 
@@ -51,7 +53,7 @@ use std::collections::HashMap;
 use grasp_core::parry_bridge::{parry, to_parry_pose};
 use grasp_core::{Isometry3, Matrix3, Point3, Unit, Vector3};
 use grasp_quality::hyperbolic_barrier;
-use hand_model::{FingertipKinematics, Hand, IkParams, IkWorkspace, SweptSphereBound};
+use hand_model::{FingertipKinematics, Hand, IkGiveUp, IkParams, IkWorkspace, SweptSphereBound};
 
 use crate::error::PlannerError;
 
@@ -85,7 +87,9 @@ pub struct HandReachParams {
     /// unreachable points pushes with up to ~0.1 N, the equilateral term of a few degrees of
     /// error — the planner never moves onto unreachable points anyway).
     pub unreachable_magnitude: f64,
-    /// Fingertip IK parameters (default: 60 iterations, tolerance 1e-7 m).
+    /// Fingertip IK parameters (default: 60 iterations, tolerance 1e-7 m, giving up on a
+    /// target out of reach after 5 accepted steps in a row that each gain less than 1 % while
+    /// the residual is above 1 mm — ten times [`reach_tolerance`](Self::reach_tolerance)).
     pub ik: IkParams,
 }
 
@@ -105,6 +109,13 @@ impl Default for HandReachParams {
             unreachable_magnitude: 0.005,
             ik: IkParams {
                 max_iterations: 60,
+                // Out-of-reach candidates (about half of a contour near the reach's edge)
+                // stop after 5 stalled steps instead of creeping for ~30.
+                give_up: Some(IkGiveUp {
+                    residual: 1e-3,
+                    min_improvement: 0.01,
+                    stalled_steps: 5,
+                }),
                 ..IkParams::default()
             },
         }
@@ -193,10 +204,9 @@ pub struct HandReach<'h> {
     palm_pose: Isometry3,
     palm_inv: Isometry3,
     q: Vec<f64>,
-    scratch: Vec<f64>,
-    contact_scratch: Vec<f64>,
+    /// The workspace of sequential evaluations (taken out while one runs).
+    scratch: Option<ReachScratch>,
     params: HandReachParams,
-    ik_ws: IkWorkspace,
     kin: FingertipKinematics,
     palm_shapes: Vec<(parry::math::Pose, parry::shape::SharedShape)>,
     /// Palm-frame tip centres of the used fingers at `q` (for finger–finger clearances).
@@ -213,12 +223,51 @@ pub struct HandReach<'h> {
     touching_bounds: Vec<Vec<SweptSphereBound>>,
     /// What does not depend on the other fingers, per evaluated (finger, point, normal).
     memo: HashMap<MemoKey, FingerReach>,
+    /// Per hand finger, how many times its joints were committed: a memoised link-contact
+    /// result against that finger holds while its version is unchanged.
+    versions: Vec<u64>,
     /// Whether moving one used finger's joints moves another used fingertip (no memo then).
     coupled: bool,
 }
 
 /// A memo key: the planner finger index and the exact bits of the point and normal.
 type MemoKey = (usize, [u64; 6]);
+
+/// The memo key of planner finger `k`'s evaluation of `point` with `normal`.
+fn memo_key(k: usize, point: &Point3, normal: &Unit<Vector3>) -> MemoKey {
+    (
+        k,
+        [
+            point.x.to_bits(),
+            point.y.to_bits(),
+            point.z.to_bits(),
+            normal.x.to_bits(),
+            normal.y.to_bits(),
+            normal.z.to_bits(),
+        ],
+    )
+}
+
+/// The workspace of one finger-reach computation: the IK's configurations (floating and
+/// touching end), its workspace, and the kinematics at the floating end.
+#[derive(Debug, Clone)]
+struct ReachScratch {
+    q: Vec<f64>,
+    contact_q: Vec<f64>,
+    ik_ws: IkWorkspace,
+    kin: FingertipKinematics,
+}
+
+impl ReachScratch {
+    fn new(hand: &Hand, q: &[f64]) -> Self {
+        Self {
+            q: q.to_vec(),
+            contact_q: q.to_vec(),
+            ik_ws: IkWorkspace::new(hand),
+            kin: FingertipKinematics::new(hand),
+        }
+    }
+}
 
 /// The part of an evaluation that depends only on the finger, the target and the palm.
 #[derive(Debug, Clone)]
@@ -238,6 +287,9 @@ struct FingerReach {
     /// The finger's links at the two ends of its final approach, floating and touching
     /// (empty when unreachable).
     ends: Vec<ApproachEnd>,
+    /// Per hand finger `g`: `(version of g, whether a link touches g at either end)`, as
+    /// last computed (`u64::MAX`: never).
+    touches: Vec<(u64, bool)>,
 }
 
 /// A finger's links at one end of its final approach.
@@ -313,16 +365,15 @@ impl<'h> HandReach<'h> {
             touching: q.clone(),
             link_poses: poses,
             memo: HashMap::new(),
+            versions: vec![0; hand.fingers().len()],
             coupled,
             hand,
             fingers: fingers.to_vec(),
             palm_pose,
             palm_inv: palm_pose.inverse(),
-            scratch: q.clone(),
-            contact_scratch: q.clone(),
+            scratch: Some(ReachScratch::new(hand, &q)),
             q,
             params,
-            ik_ws: IkWorkspace::new(hand),
             kin,
         })
     }
@@ -359,33 +410,51 @@ impl<'h> HandReach<'h> {
             requested: k + 1,
             available: self.fingers.len(),
         })?;
-        let key: MemoKey = (
-            k,
-            [
-                point.x.to_bits(),
-                point.y.to_bits(),
-                point.z.to_bits(),
-                normal.x.to_bits(),
-                normal.y.to_bits(),
-                normal.z.to_bits(),
-            ],
-        );
-        // Borrowed from the memo, not cloned (it holds the link poses of both approach ends).
-        let unmemoised;
-        let reach: &FingerReach = if self.coupled {
-            unmemoised = self.finger_reach(f, point, normal)?;
-            &unmemoised
+        let key = memo_key(k, point, normal);
+        // Taken out of the memo and put back, not cloned (it holds the link poses of both
+        // approach ends and its link-contact results, which this evaluation may update).
+        let memoised = if self.coupled {
+            None
         } else {
-            if !self.memo.contains_key(&key) {
-                let r = self.finger_reach(f, point, normal)?;
-                self.memo.insert(key, r);
-            }
-            &self.memo[&key]
+            self.memo.remove(&key)
         };
+        let mut reach = match memoised {
+            Some(r) => r,
+            None => {
+                let mut ws = match self.scratch.take() {
+                    Some(ws) => ws,
+                    None => ReachScratch::new(self.hand, &self.q),
+                };
+                let r = self.finger_reach(&mut ws, f, point, normal);
+                self.scratch = Some(ws);
+                r?
+            }
+        };
+        if self.coupled {
+            // The other fingertips at the candidate's configuration (the scratch's
+            // kinematics hold it).
+            let kin = self.scratch.as_ref().map(|ws| &ws.kin);
+            return Ok(self.candidate(k, f, &mut reach, kin));
+        }
+        let candidate = self.candidate(k, f, &mut reach, None);
+        self.memo.insert(key, reach);
+        Ok(candidate)
+    }
+
+    /// The evaluation of planner finger `k` (hand finger `f`) from its memoised part `reach`
+    /// and the other fingers' current joints (on a coupled hand, their tips from `coupled`:
+    /// the kinematics at the candidate's configuration).
+    fn candidate(
+        &self,
+        k: usize,
+        f: usize,
+        reach: &mut FingerReach,
+        coupled: Option<&FingertipKinematics>,
+    ) -> ReachCandidate {
         let p = self.params;
         if !reach.reachable {
             let m = p.unreachable_magnitude;
-            return Ok(ReachCandidate {
+            return ReachCandidate {
                 reachable: false,
                 residual: reach.residual,
                 joint_limit: m,
@@ -393,7 +462,7 @@ impl<'h> HandReach<'h> {
                 collision: m,
                 finger_q: reach.finger_q.clone(),
                 touching_q: reach.touching_q.clone(),
-            });
+            };
         }
         // The clearance to the other used fingertips, at their current joints (on a coupled
         // hand, at the candidate's configuration: `self.kin` holds it).
@@ -401,10 +470,9 @@ impl<'h> HandReach<'h> {
         let mut d_c = reach.static_clearance;
         for (kk, &g) in self.fingers.iter().enumerate() {
             if kk != k {
-                let other = if self.coupled {
-                    self.kin.tip_position(g).coords
-                } else {
-                    self.tips[kk]
+                let other = match coupled {
+                    Some(kin) => kin.tip_position(g).coords,
+                    None => self.tips[kk],
                 };
                 d_c = d_c.min((other - reach.tip).norm() - r - self.tip_radius(g));
             }
@@ -416,7 +484,7 @@ impl<'h> HandReach<'h> {
         // rejects it.
         let cap = p.unreachable_magnitude;
         let collision = hyperbolic_barrier(d_c, p.collision_activation, p.collision_gain);
-        Ok(ReachCandidate {
+        ReachCandidate {
             reachable: true,
             residual: reach.residual,
             joint_limit: reach.joint_limit,
@@ -428,7 +496,7 @@ impl<'h> HandReach<'h> {
             },
             finger_q: reach.finger_q.clone(),
             touching_q: reach.touching_q.clone(),
-        })
+        }
     }
 
     /// The IK, joint-limit, singularity and static-clearance part of [`evaluate`]
@@ -436,35 +504,36 @@ impl<'h> HandReach<'h> {
     /// palm only, so it is memoised until the finger's joints change (the palm is fixed; the
     /// IK is warm-started from the finger's joints at the first evaluation).
     fn finger_reach(
-        &mut self,
+        &self,
+        ws: &mut ReachScratch,
         f: usize,
         point: &Point3,
         normal: &Unit<Vector3>,
     ) -> Result<FingerReach, PlannerError> {
         let floating = point + normal.into_inner() * self.params.delta_f;
         let local = self.palm_inv * floating;
-        self.scratch.copy_from_slice(&self.q);
+        ws.q.copy_from_slice(&self.q);
         let info = self.hand.solve_fingertip_position(
             f,
             &local,
-            &mut self.scratch,
+            &mut ws.q,
             &self.params.ik,
-            &mut self.ik_ws,
+            &mut ws.ik_ws,
         )?;
         // The final approach (Sec. 3.5) brings the tip down to the contact, its centre one
         // tip radius off the surface: that point must be reachable too.
         let mut contact_residual = 0.0;
         if info.residual <= self.params.reach_tolerance {
             let contact = self.palm_inv * (point + normal.into_inner() * self.tip_radius(f));
-            self.contact_scratch.copy_from_slice(&self.scratch);
+            ws.contact_q.copy_from_slice(&ws.q);
             contact_residual = self
                 .hand
                 .solve_fingertip_position(
                     f,
                     &contact,
-                    &mut self.contact_scratch,
+                    &mut ws.contact_q,
                     &self.params.ik,
-                    &mut self.ik_ws,
+                    &mut ws.ik_ws,
                 )?
                 .residual;
         }
@@ -473,7 +542,7 @@ impl<'h> HandReach<'h> {
         let finger_q: Vec<f64> = finger
             .joints
             .iter()
-            .map(|&j| self.scratch[self.hand.joints()[j].dof.unwrap_or(0)])
+            .map(|&j| ws.q[self.hand.joints()[j].dof.unwrap_or(0)])
             .collect();
         let p = self.params;
         if residual > p.reach_tolerance {
@@ -487,27 +556,27 @@ impl<'h> HandReach<'h> {
                 touching_q: finger_q.clone(),
                 finger_q,
                 ends: Vec::new(),
+                touches: Vec::new(),
             });
         }
         let touching_q: Vec<f64> = finger
             .joints
             .iter()
-            .map(|&j| self.contact_scratch[self.hand.joints()[j].dof.unwrap_or(0)])
+            .map(|&j| ws.contact_q[self.hand.joints()[j].dof.unwrap_or(0)])
             .collect();
-        let d_j = self.hand.finger_limit_distance(f, &self.scratch)?;
-        self.hand
-            .fingertip_kinematics(&self.scratch, &mut self.kin)?;
-        let jac = self.kin.jacobian(f);
+        let d_j = self.hand.finger_limit_distance(f, &ws.q)?;
+        self.hand.fingertip_kinematics(&ws.q, &mut ws.kin)?;
+        let jac = ws.kin.jacobian(f);
         let jp = jac.fixed_rows::<3>(0);
         let jjt: Matrix3 = jp * jp.transpose();
         let d_s = jjt.symmetric_eigenvalues().min().max(0.0).sqrt();
-        let tip = self.kin.tip_position(f);
+        let tip = ws.kin.tip_position(f);
         let cap = p.unreachable_magnitude;
         // A link of the finger on the palm (adjacent and rest-touching pairs skipped), at
         // either end of the final approach, is a collision whatever the tip's clearance.
         let mut ends = Vec::with_capacity(2);
         let mut on_palm = false;
-        for q in [&self.scratch, &self.contact_scratch] {
+        for q in [&ws.q, &ws.contact_q] {
             let link_poses = self.hand.link_poses(q)?;
             on_palm |= self
                 .hand
@@ -548,6 +617,7 @@ impl<'h> HandReach<'h> {
             finger_q,
             touching_q,
             ends,
+            touches: vec![(u64::MAX, false); self.hand.fingers().len()],
         })
     }
 
@@ -556,19 +626,40 @@ impl<'h> HandReach<'h> {
     /// or idle — at its current joints (on a coupled hand, at the candidate's configuration).
     /// Links two fingers share and the pairs [`Hand::skipped_pair`] skips are not tested;
     /// swept-sphere bounds ([`SweptSphereBound`]) screen the pairs before parry's distance
-    /// query.
-    fn links_touch_other_fingers(&self, k: usize, reach: &FingerReach) -> bool {
-        // The floating end against the other fingers floating, the touching end against them
-        // touching (the trajectory's last sample).
-        let others = [
-            (&self.link_poses, &self.placed_bounds),
-            (&self.touching_link_poses, &self.touching_bounds),
-        ];
-        reach
-            .ends
-            .iter()
-            .zip(others)
-            .any(|(end, other)| self.end_touches_other_fingers(k, end, other))
+    /// query. The result against each other finger is kept in `reach` until that finger's
+    /// joints are committed again (after a move only the moved finger is tested anew).
+    fn links_touch_other_fingers(&self, k: usize, reach: &mut FingerReach) -> bool {
+        let f = self.fingers[k];
+        for g in 0..self.hand.fingers().len() {
+            if g == f {
+                continue;
+            }
+            let version = self.versions[g];
+            let touches = match reach.touches.get(g) {
+                Some(&(v, t)) if v == version && !self.coupled => t,
+                _ => {
+                    // The floating end against finger g floating, the touching end against it
+                    // touching (the trajectory's last sample).
+                    let others = [
+                        (&self.link_poses, &self.placed_bounds),
+                        (&self.touching_link_poses, &self.touching_bounds),
+                    ];
+                    let t = reach
+                        .ends
+                        .iter()
+                        .zip(others)
+                        .any(|(end, other)| self.end_touches_finger(k, g, end, other));
+                    if let Some(slot) = reach.touches.get_mut(g) {
+                        *slot = (version, t);
+                    }
+                    t
+                }
+            };
+            if touches {
+                return true;
+            }
+        }
+        false
     }
 
     /// The same pair rules as hand-model's `finger_finger_distance_below`, but across two
@@ -576,9 +667,10 @@ impl<'h> HandReach<'h> {
     /// other fingers' current placements. hand-model's queries take one configuration; a
     /// combined one per evaluation would re-place every link of the hand on the planner's
     /// hot path (measured: ~3 ms more planning on the default grasp).
-    fn end_touches_other_fingers(
+    fn end_touches_finger(
         &self,
         k: usize,
+        g: usize,
         end: &ApproachEnd,
         others: (&Vec<Isometry3>, &Vec<Vec<SweptSphereBound>>),
     ) -> bool {
@@ -593,33 +685,29 @@ impl<'h> HandReach<'h> {
         } else {
             others
         };
-        for (g, other) in fingers.iter().enumerate() {
-            if g == self.fingers[k] {
+        let other = &fingers[g];
+        for &(la, ia, ba) in &end.finger_bounds {
+            if other.links.contains(&la) {
                 continue;
             }
-            for &(la, ia, ba) in &end.finger_bounds {
-                if other.links.contains(&la) {
+            for &lb in other.links.iter().filter(|l| !f.links.contains(l)) {
+                if self.hand.skipped_pair(la, lb) {
                     continue;
                 }
-                for &lb in other.links.iter().filter(|l| !f.links.contains(l)) {
-                    if self.hand.skipped_pair(la, lb) {
+                for (ib, bb) in other_bounds[lb].iter().enumerate() {
+                    if ba.lower_bound_to(bb) > SweptSphereBound::SLACK {
                         continue;
                     }
-                    for (ib, bb) in other_bounds[lb].iter().enumerate() {
-                        if ba.lower_bound_to(bb) > SweptSphereBound::SLACK {
-                            continue;
-                        }
-                        let (sa, sb) = (&links[la].collision[ia], &links[lb].collision[ib]);
-                        if parry::query::distance(
-                            &to_parry_pose(&(end.link_poses[la] * sa.origin)),
-                            sa.shape.as_ref(),
-                            &to_parry_pose(&(other_poses[lb] * sb.origin)),
-                            sb.shape.as_ref(),
-                        )
-                        .is_ok_and(|d| d.distance <= 0.0)
-                        {
-                            return true;
-                        }
+                    let (sa, sb) = (&links[la].collision[ia], &links[lb].collision[ib]);
+                    if parry::query::distance(
+                        &to_parry_pose(&(end.link_poses[la] * sa.origin)),
+                        sa.shape.as_ref(),
+                        &to_parry_pose(&(other_poses[lb] * sb.origin)),
+                        sb.shape.as_ref(),
+                    )
+                    .is_ok_and(|d| d.distance <= 0.0)
+                    {
+                        return true;
                     }
                 }
             }
@@ -684,6 +772,7 @@ impl<'h> HandReach<'h> {
             available: self.fingers.len(),
         })?;
         let finger = self.hand.finger(f)?;
+        let (old_q, old_touching) = (self.q.clone(), self.touching.clone());
         for ((&j, v), t) in finger
             .joints
             .iter()
@@ -698,6 +787,18 @@ impl<'h> HandReach<'h> {
         self.hand.apply_mimic(&mut self.q);
         self.hand.apply_mimic(&mut self.touching);
         self.memo.retain(|key, _| key.0 != k);
+        // Every finger whose joints changed (the committed one, and any a mimic joint moves
+        // with it) invalidates the link-contact results against it.
+        for (g, version) in self.versions.iter_mut().enumerate() {
+            let moved = self.hand.fingers()[g].joints.iter().any(|&j| {
+                self.hand.joints()[j]
+                    .dof
+                    .is_some_and(|d| self.q[d] != old_q[d] || self.touching[d] != old_touching[d])
+            });
+            if moved || g == f {
+                *version += 1;
+            }
+        }
         self.refresh_tips()
     }
 }

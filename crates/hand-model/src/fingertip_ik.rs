@@ -30,6 +30,29 @@ pub struct IkParams {
     pub initial_damping: f64,
     /// Largest change of one joint in one step (rad or m, default 0.3).
     pub max_step: f64,
+    /// Stop early on a target the finger cannot reach (default `None`: run to the budget or
+    /// until no descent direction is left).
+    pub give_up: Option<IkGiveUp>,
+}
+
+/// When [`Hand::solve_fingertip_position`] stops on a target out of the finger's reach: after
+/// [`IkGiveUp::stalled_steps`] accepted steps in a row that each lower the residual by less
+/// than [`IkGiveUp::min_improvement`] of itself while it stays above
+/// [`IkGiveUp::residual`]. Damped Gauss–Newton converges superlinearly on a reachable target
+/// (a few steps from a nearby start), while on an unreachable one it creeps along the
+/// workspace boundary for tens of steps toward a residual that stays large: the rule cuts
+/// those steps and keeps the best point found (the residual reported is then above
+/// `residual`, never a false "reached").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkGiveUp {
+    /// Residual (m) above which the solve may give up; set it above the caller's "reached"
+    /// tolerance (e.g. 10×), so a target that is reached is never given up on.
+    pub residual: f64,
+    /// Relative decrease of the residual per accepted step below which the step counts as
+    /// stalled (e.g. 0.02).
+    pub min_improvement: f64,
+    /// Stalled accepted steps in a row before giving up (≥ 1, e.g. 3).
+    pub stalled_steps: usize,
 }
 
 impl Default for IkParams {
@@ -39,6 +62,7 @@ impl Default for IkParams {
             tolerance: 1e-7,
             initial_damping: 1e-3,
             max_step: 0.3,
+            give_up: None,
         }
     }
 }
@@ -129,6 +153,36 @@ impl Hand {
                 });
             }
         }
+        if let Some(g) = params.give_up {
+            for (name, value, ok, expected) in [
+                (
+                    "give_up.residual",
+                    g.residual,
+                    g.residual > 0.0,
+                    "finite and > 0",
+                ),
+                (
+                    "give_up.min_improvement",
+                    g.min_improvement,
+                    g.min_improvement > 0.0 && g.min_improvement < 1.0,
+                    "in (0, 1)",
+                ),
+                (
+                    "give_up.stalled_steps",
+                    g.stalled_steps as f64,
+                    g.stalled_steps >= 1,
+                    ">= 1",
+                ),
+            ] {
+                if !(value.is_finite() && ok) {
+                    return Err(HandError::InvalidParameter {
+                        name,
+                        value,
+                        expected,
+                    });
+                }
+            }
+        }
         if ws.trial.len() != self.dof() || ws.axes.len() < self.max_chain_len() {
             *ws = IkWorkspace::new(self);
         }
@@ -151,6 +205,7 @@ impl Hand {
         let mut err = e.norm();
         let mut lambda = params.initial_damping;
         let mut iterations = 0;
+        let mut stalled = 0;
         while iterations < params.max_iterations && err > params.tolerance {
             iterations += 1;
             // Reduced position Jacobian at `best` (axes/origins are from the last FK of best).
@@ -227,10 +282,21 @@ impl Hand {
             let e_new = error_at(self, &ws.trial, &mut ws.axes, &mut ws.origins);
             let err_new = e_new.norm();
             if err_new < err {
+                let improvement = (err - err_new) / err;
                 ws.best.copy_from_slice(&ws.trial);
                 e = e_new;
                 err = err_new;
                 lambda = (lambda * 0.5).max(1e-9);
+                if let Some(g) = params.give_up {
+                    stalled = if err > g.residual && improvement < g.min_improvement {
+                        stalled + 1
+                    } else {
+                        0
+                    };
+                    if stalled >= g.stalled_steps {
+                        break; // creeping along the workspace boundary: out of reach
+                    }
+                }
             } else {
                 lambda *= 3.0;
                 // Restore axes/origins of `best` for the next Jacobian.

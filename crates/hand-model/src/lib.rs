@@ -48,7 +48,7 @@ pub use collision_geometry::{CollisionShape, LoadWarning, ShapeSource};
 pub use collision_queries::PlacedShapes;
 pub use error::HandError;
 pub use finger::Finger;
-pub use fingertip_ik::{IkInfo, IkParams, IkWorkspace};
+pub use fingertip_ik::{IkGiveUp, IkInfo, IkParams, IkWorkspace};
 pub use fingertip_kinematics::FingertipKinematics;
 pub use hand::Hand;
 pub use joint::{Joint, JointKind, JointLimits, Mimic};

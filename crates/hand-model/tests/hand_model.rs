@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use grasp_core::{Matrix3, Point3, Vector3};
 use hand_model::{
-    FingertipKinematics, Hand, HandError, HandOptions, IkParams, IkWorkspace, LoadWarning,
-    singularity_measures,
+    FingertipKinematics, Hand, HandError, HandOptions, IkGiveUp, IkParams, IkWorkspace,
+    LoadWarning, singularity_measures,
 };
 use nalgebra::Matrix6xX;
 use rand::{Rng, SeedableRng};
@@ -467,6 +467,122 @@ fn ik_reaches_random_reachable_targets() {
             reached as f64 >= 0.99 * total as f64,
             "{rel}: reached {reached}/{total}, mean iterations {}",
             iters / total
+        );
+    }
+}
+
+#[test]
+fn ik_gives_up_on_targets_out_of_reach_and_never_on_reachable_ones() {
+    const ROUNDS: usize = 10;
+    let give_up = IkParams {
+        give_up: Some(IkGiveUp {
+            residual: 1e-3,
+            min_improvement: 0.01,
+            stalled_steps: 8,
+        }),
+        ..IkParams::default()
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    for rel in ["hands/dexmart_like.urdf", "hands/dexmart_like_coupled.urdf"].repeat(ROUNDS) {
+        let hand = load(rel);
+        let mut ws = IkWorkspace::new(&hand);
+        let (mut out_of_reach, mut saved, mut total) = (0usize, 0usize, 0usize);
+        for i in 0..400 {
+            let f = i % hand.fingers().len();
+            let goal = random_q(&hand, &mut rng);
+            let tip: Point3 = hand
+                .fingertip_pose(f, &goal)
+                .unwrap()
+                .translation
+                .vector
+                .into();
+            // Every other target pushed 1–3 cm off the reachable one, mostly out of reach.
+            let target = if i % 2 == 0 {
+                tip
+            } else {
+                let d = Vector3::new(
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                );
+                tip + d.normalize() * rng.random_range(0.01..0.03)
+            };
+            let (mut q_full, mut q_quit) = (hand.mid_configuration(), hand.mid_configuration());
+            let full = hand
+                .solve_fingertip_position(f, &target, &mut q_full, &IkParams::default(), &mut ws)
+                .unwrap();
+            let quit = hand
+                .solve_fingertip_position(f, &target, &mut q_quit, &give_up, &mut ws)
+                .unwrap();
+            total += 1;
+            // Reached without giving up → reached with it, to the same joints.
+            if full.residual <= 1e-4 {
+                assert!(
+                    quit.residual <= 1e-4,
+                    "{rel} finger {f}: gave up on a reachable target at {:e} m",
+                    quit.residual
+                );
+                assert_eq!(q_full, q_quit, "{rel}: a reachable solve changed");
+            } else {
+                out_of_reach += 1;
+                // Never a false "reached", never below the full solve's best.
+                assert!(quit.residual >= full.residual - 1e-15);
+                assert!(quit.iterations <= full.iterations);
+                saved += full.iterations - quit.iterations;
+                let achieved = hand.fingertip_pose(f, &q_quit).unwrap().translation.vector;
+                assert!((quit.residual - (achieved - target.coords).norm()).abs() < 1e-12);
+            }
+        }
+        assert!(
+            out_of_reach >= 50,
+            "{rel}: only {out_of_reach}/{total} out of reach"
+        );
+        assert!(
+            saved >= 5 * out_of_reach,
+            "{rel}: {saved} iterations saved over {out_of_reach} targets out of reach"
+        );
+    }
+    // Bad give-up parameters are errors.
+    let hand = load("hands/dexmart_like.urdf");
+    let f = hand.finger_index("index").unwrap();
+    let mut q = hand.mid_configuration();
+    let mut ws = IkWorkspace::new(&hand);
+    for (bad, name) in [
+        (
+            IkGiveUp {
+                residual: 1e-3,
+                min_improvement: 1.5,
+                stalled_steps: 3,
+            },
+            "give_up.min_improvement",
+        ),
+        (
+            IkGiveUp {
+                residual: f64::NAN,
+                min_improvement: 0.02,
+                stalled_steps: 3,
+            },
+            "give_up.residual",
+        ),
+        (
+            IkGiveUp {
+                residual: 1e-3,
+                min_improvement: 0.02,
+                stalled_steps: 0,
+            },
+            "give_up.stalled_steps",
+        ),
+    ] {
+        let params = IkParams {
+            give_up: Some(bad),
+            ..IkParams::default()
+        };
+        let err = hand
+            .solve_fingertip_position(f, &Point3::new(0.0, 0.1, 0.0), &mut q, &params, &mut ws)
+            .unwrap_err();
+        assert!(
+            matches!(err, HandError::InvalidParameter { name: n, .. } if n == name),
+            "{err}"
         );
     }
 }

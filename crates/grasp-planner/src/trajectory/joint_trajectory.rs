@@ -141,21 +141,27 @@ impl SampleCollisions {
 
 /// The finger–palm and finger–finger check of every sample (`positions[k]` at `times[k]`)
 /// for the `moving` fingers (hand index, name) against the palm and every other finger,
-/// each pair once. Data-parallel over the samples (rayon); each worker keeps its running
-/// minima and asks only for distances below them or the clearance
-/// ([`Hand::finger_palm_distance_below`]), so the minima and the earliest collision are
-/// exactly those of a sequential pass.
+/// each pair once. Data-parallel over the samples (rayon); each worker starts from the
+/// minima `seed` found so far (at earlier samples), keeps its running minima and asks only
+/// for distances below them or the clearance ([`Hand::finger_palm_distance_below`]), so the
+/// minima and the earliest collision are exactly those of a sequential pass.
 fn sample_collisions(
     hand: &Hand,
     positions: &[Vec<f64>],
     times: &[f64],
     moving: &[(usize, &str)],
     clearance: f64,
+    seed: (Option<f64>, Option<f64>),
 ) -> Result<SampleCollisions, PlannerError> {
+    let start = || SampleCollisions {
+        first: None,
+        palm: seed.0,
+        fingers: seed.1,
+    };
     positions
         .par_iter()
         .enumerate()
-        .try_fold(SampleCollisions::default, |mut acc, (k, q)| {
+        .try_fold(start, |mut acc, (k, q)| {
             if acc.first.is_some() {
                 // A worker's samples come in order: later ones cannot be the earliest.
                 return Ok(acc);
@@ -193,7 +199,7 @@ fn sample_collisions(
             }
             Ok(acc)
         })
-        .try_reduce(SampleCollisions::default, |a, b| Ok(a.merge(b)))
+        .try_reduce(start, |a, b| Ok(a.merge(b)))
 }
 
 fn min_opt(a: Option<f64>, b: Option<f64>) -> Option<f64> {
@@ -375,19 +381,36 @@ pub fn plan_trajectory(
             .iter()
             .map(|ft| (ft.finger, ft.name.as_str()))
             .collect();
-        // In blocks, in time order, each block data-parallel: a path that collides early
-        // is rejected without checking the rest.
+        // The last sample first (the closed grasp: fingers nearest each other), for its
+        // minima only: every query of the pass below is bounded by them, so pairs farther
+        // apart cost no parry query. Then in blocks, in time order, each block
+        // data-parallel: a path that collides early is rejected without checking the rest.
         const BLOCK: usize = 32;
         let mut found = SampleCollisions::default();
-        for (b, block) in positions.chunks(BLOCK).enumerate() {
-            let start = b * BLOCK;
-            let here = sample_collisions(
+        if let Some(last) = positions.len().checked_sub(1) {
+            let last = sample_collisions(
                 hand,
-                block,
-                &times[start..start + block.len()],
+                &positions[last..],
+                &times[last..=last],
                 &moving,
                 params.min_clearance,
+                (None, None),
             )?;
+            found.palm = last.palm;
+            found.fingers = last.fingers;
+        }
+        let mut start = 0;
+        while start < positions.len() {
+            let end = (start + BLOCK).min(positions.len());
+            let here = sample_collisions(
+                hand,
+                &positions[start..end],
+                &times[start..end],
+                &moving,
+                params.min_clearance,
+                (found.palm, found.fingers),
+            )?;
+            start = end;
             found = found.merge(here);
             if let Some((_, e)) = found.first {
                 return Err(e);

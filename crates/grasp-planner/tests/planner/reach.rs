@@ -85,7 +85,7 @@ fn memoised_evaluations_match_fresh_ones_after_another_finger_moves() {
 
 #[test]
 fn a_target_that_puts_a_link_on_an_idle_finger_is_a_collision() {
-    use grasp_core::{Isometry3, Unit, Vector3};
+    use grasp_core::Isometry3;
     let hand = dexmart();
     let index = hand.finger_index("index").unwrap();
     let middle = hand.finger_index("middle").unwrap();
@@ -95,30 +95,12 @@ fn a_target_that_puts_a_link_on_an_idle_finger_is_a_collision() {
     let at = |q: &[f64], name: &str| q[jn.iter().position(|n| *n == name).unwrap()];
     assert_eq!(at(&q, "middle_mcp"), 0.0);
     // A floating point the index reaches only abducted onto the straight middle finger.
-    let mut onto = q.clone();
-    onto[jn.iter().position(|n| *n == "index_abd").unwrap()] = 0.2;
-    for j in ["index_mcp", "index_pip", "index_dip"] {
-        onto[jn.iter().position(|n| *n == j).unwrap()] = 0.1;
-    }
+    let (onto, target, n, params) = abducted_index_target(&hand, &q);
     let poses = hand.link_poses(&onto).unwrap();
     assert_eq!(
         hand.finger_finger_distance(&poses, index, middle).unwrap(),
         Some(0.0)
     );
-    let tip = Point3::from(
-        hand.fingertip_pose(index, &onto)
-            .unwrap()
-            .translation
-            .vector,
-    );
-    // The floating and touching points 0.1 mm apart (δ_f just above the tip radius), so
-    // both are the abducted tip.
-    let params = HandReachParams {
-        delta_f: grasp_planner::tip_radius(&hand, index) + 1e-4,
-        ..HandReachParams::default()
-    };
-    let n = Unit::new_normalize(Vector3::new(0.0, 0.0, -1.0));
-    let target = tip - n.into_inner() * params.delta_f;
     let mut reach =
         HandReach::new(&hand, &[index], Isometry3::identity(), q.clone(), params).unwrap();
     let c = reach.evaluate(0, &target, &n).unwrap();
@@ -133,4 +115,98 @@ fn a_target_that_puts_a_link_on_an_idle_finger_is_a_collision() {
     let mut reach = HandReach::new(&hand, &[index], Isometry3::identity(), curled, params).unwrap();
     let c = reach.evaluate(0, &target, &n).unwrap();
     assert!(c.reachable && c.collision.is_finite(), "{c:?}");
+}
+
+#[test]
+fn a_link_contact_follows_the_other_finger_when_it_moves_into_the_way_and_out() {
+    use grasp_core::Isometry3;
+    use grasp_planner::ReachCandidate;
+    let hand = dexmart();
+    let index = hand.finger_index("index").unwrap();
+    let middle = hand.finger_index("middle").unwrap();
+    // The index abducted onto where the straight middle finger would be.
+    let q = hand.grasp_start_configuration(&[index, middle]);
+    let (_, target, n, params) = abducted_index_target(&hand, &q);
+    // The middle finger's joints (chain order), curled to their upper limits or straight.
+    let middle_joints = &hand.fingers()[middle].joints;
+    let curled_q: Vec<f64> = middle_joints
+        .iter()
+        .map(|&j| {
+            let joint = &hand.joints()[j];
+            if joint.name.ends_with("_abd") {
+                0.0
+            } else {
+                joint.limits.upper
+            }
+        })
+        .collect();
+    let straight_q = vec![0.0; middle_joints.len()];
+    let middle_at = |finger_q: &[f64]| ReachCandidate {
+        reachable: true,
+        residual: 0.0,
+        joint_limit: 0.0,
+        singularity: 0.0,
+        collision: 0.0,
+        finger_q: finger_q.to_vec(),
+        touching_q: finger_q.to_vec(),
+    };
+    let mut start = q.clone();
+    for (&j, v) in middle_joints.iter().zip(&curled_q) {
+        start[hand.joints()[j].dof.unwrap()] = *v;
+    }
+    hand.apply_mimic(&mut start);
+    let mut reach = HandReach::new(
+        &hand,
+        &[index, middle],
+        Isometry3::identity(),
+        start,
+        params,
+    )
+    .unwrap();
+    let clear = reach.evaluate(0, &target, &n).unwrap();
+    assert!(clear.reachable && clear.collision.is_finite(), "{clear:?}");
+    // The middle finger straightens into the index's way: the same (memoised) candidate is
+    // now a link contact; curled again, it is clear again.
+    reach.commit(1, &middle_at(&straight_q)).unwrap();
+    let blocked = reach.evaluate(0, &target, &n).unwrap();
+    assert!(
+        blocked.reachable && blocked.collision.is_infinite(),
+        "{blocked:?}"
+    );
+    reach.commit(1, &middle_at(&curled_q)).unwrap();
+    assert_eq!(reach.evaluate(0, &target, &n).unwrap(), clear);
+}
+
+/// From configuration `q`: the index abducted by 0.2 rad and flexed by 0.1 rad per joint
+/// (`onto`, where it meets the straight middle finger), and a target (point, outward normal)
+/// whose floating and touching points are 0.1 mm apart (δ_f just above the tip radius), so
+/// both ends of the final approach are that abducted tip.
+fn abducted_index_target(
+    hand: &hand_model::Hand,
+    q: &[f64],
+) -> (
+    Vec<f64>,
+    Point3,
+    grasp_core::Unit<grasp_core::Vector3>,
+    HandReachParams,
+) {
+    let index = hand.finger_index("index").unwrap();
+    let jn = hand.joint_names();
+    let mut onto = q.to_vec();
+    onto[jn.iter().position(|n| *n == "index_abd").unwrap()] = 0.2;
+    for j in ["index_mcp", "index_pip", "index_dip"] {
+        onto[jn.iter().position(|n| *n == j).unwrap()] = 0.1;
+    }
+    let tip = Point3::from(
+        hand.fingertip_pose(index, &onto)
+            .unwrap()
+            .translation
+            .vector,
+    );
+    let params = HandReachParams {
+        delta_f: grasp_planner::tip_radius(hand, index) + 1e-4,
+        ..HandReachParams::default()
+    };
+    let n = grasp_core::Unit::new_normalize(grasp_core::Vector3::new(0.0, 0.0, -1.0));
+    (onto, tip - n.into_inner() * params.delta_f, n, params)
 }
