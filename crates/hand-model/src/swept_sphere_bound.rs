@@ -10,18 +10,23 @@ use crate::collision_geometry::CollisionShape;
 /// The points within `radius` (m) of the segment `a`–`b` (link frame, m): a set that holds
 /// the shape it bounds. Exact for balls and capsules; for a cylinder, the capsule with the
 /// cylinder's axis and radius (it holds the cylinder; it exceeds it only by the end caps);
-/// for any other shape, its bounding sphere (`a = b`).
+/// for any other shape, its bounding sphere (`a = b`). Built by [`of`](Self::of) or
+/// [`new`](Self::new) and moved by [`placed`](Self::placed); the fields are read through
+/// accessors, so the enclosing-sphere extent kept beside them stays consistent.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweptSphereBound {
     /// One end of the core segment (link frame, m).
-    pub a: Point3,
+    a: Point3,
     /// The other end (link frame, m).
-    pub b: Point3,
+    b: Point3,
     /// Radius around the segment (m).
-    pub radius: f64,
+    radius: f64,
     /// For a box: its frame (in the bound's frame) and half extents (m), for the tighter
     /// separating-axis bound of [`lower_bound_to`](Self::lower_bound_to).
-    pub cuboid: Option<(Pose, Vector3)>,
+    cuboid: Option<(Pose, Vector3)>,
+    /// Half the segment's length plus the radius: the radius of the enclosing sphere about
+    /// the segment's midpoint (m), kept so the screen's fast path needs one square root.
+    extent: f64,
 }
 
 impl SweptSphereBound {
@@ -36,20 +41,20 @@ impl SweptSphereBound {
         if let Some(c) = s.as_cylinder() {
             // parry cylinders run along their local y axis.
             let h = Vector3::new(0.0, c.half_height, 0.0);
-            return Self {
-                a: shape.origin * Point3::from(-h),
-                b: shape.origin * Point3::from(h),
-                radius: c.radius,
-                cuboid: None,
-            };
+            return Self::new(
+                shape.origin * Point3::from(-h),
+                shape.origin * Point3::from(h),
+                c.radius,
+                None,
+            );
         }
         if let Some(c) = s.as_capsule() {
-            return Self {
-                a: shape.origin * from_parry_point(c.segment.a),
-                b: shape.origin * from_parry_point(c.segment.b),
-                radius: c.radius,
-                cuboid: None,
-            };
+            return Self::new(
+                shape.origin * from_parry_point(c.segment.a),
+                shape.origin * from_parry_point(c.segment.b),
+                c.radius,
+                None,
+            );
         }
         let sphere = s.compute_local_bounding_sphere();
         let centre = shape.origin * from_parry_point(sphere.center);
@@ -59,12 +64,39 @@ impl SweptSphereBound {
                 Vector3::new(c.half_extents.x, c.half_extents.y, c.half_extents.z),
             )
         });
+        Self::new(centre, centre, sphere.radius, cuboid)
+    }
+
+    /// The bound of segment `a`–`b` swept by a sphere of `radius`, with the box `cuboid`
+    /// (frame, half extents) it holds, if any.
+    pub fn new(a: Point3, b: Point3, radius: f64, cuboid: Option<(Pose, Vector3)>) -> Self {
         Self {
-            a: centre,
-            b: centre,
-            radius: sphere.radius,
+            a,
+            b,
+            radius,
             cuboid,
+            extent: 0.5 * (b - a).norm() + radius,
         }
+    }
+
+    /// One end of the core segment (m, in the bound's frame).
+    pub fn a(&self) -> Point3 {
+        self.a
+    }
+
+    /// The other end of the core segment (m).
+    pub fn b(&self) -> Point3 {
+        self.b
+    }
+
+    /// The radius around the segment (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// For a box: its frame (in the bound's frame) and half extents (m).
+    pub fn cuboid(&self) -> Option<(Pose, Vector3)> {
+        self.cuboid
     }
 
     /// The bound moved by `pose` (e.g. from its link frame into the palm frame).
@@ -74,6 +106,8 @@ impl SweptSphereBound {
             b: pose * self.b,
             radius: self.radius,
             cuboid: self.cuboid.map(|(frame, half)| (pose * frame, half)),
+            // A rigid motion keeps the segment's length.
+            extent: self.extent,
         }
     }
 
@@ -88,10 +122,7 @@ impl SweptSphereBound {
             Point3::from((self.a.coords + self.b.coords) * 0.5),
             Point3::from((other.a.coords + other.b.coords) * 0.5),
         );
-        let reach = 0.5 * ((self.b - self.a).norm() + (other.b - other.a).norm())
-            + self.radius
-            + other.radius;
-        let gap = (ca - cb).norm() - reach;
+        let gap = (ca - cb).norm() - self.extent - other.extent;
         if gap > 0.0 {
             return gap;
         }
