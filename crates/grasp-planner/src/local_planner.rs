@@ -1348,16 +1348,12 @@ impl<'h> LocalPlanner<'h> {
                     continue;
                 }
                 // The polish must not cost the grasp its force closure.
-                let closure = |contacts: &[(Point3, Unit<Vector3>)]| {
-                    crate::table_quality::table_quality(contacts, com)
-                        .is_ok_and(|q| q.q3_epsilon > 0.0)
-                };
                 let grid_contacts: Vec<(Point3, Unit<Vector3>)> = self
                     .targets
                     .iter()
                     .map(|&t| (grid.points[t], grid.normals[t]))
                     .collect();
-                if closure(&grid_contacts) && !closure(&refined.contacts) {
+                if loses_force_closure(&grid_contacts, &refined.contacts, com) {
                     let info = SubGridInfo {
                         stop: SubGridStop::LostForceClosure,
                         residual: refined.info.residual_before,
@@ -1398,6 +1394,20 @@ impl<'h> LocalPlanner<'h> {
             }
         }
     }
+}
+
+/// Whether moving from contacts `before` to `after` (world points, outward normals) loses the
+/// planar force closure `before` had (Table 3.1's Q3 > 0 about the centre of mass `com`): the
+/// sub-grid refinement's guard. A layout whose quality cannot be computed has no closure.
+fn loses_force_closure(
+    before: &[(Point3, Unit<Vector3>)],
+    after: &[(Point3, Unit<Vector3>)],
+    com: Point3,
+) -> bool {
+    let closure = |contacts: &[(Point3, Unit<Vector3>)]| {
+        crate::table_quality::table_quality(contacts, com).is_ok_and(|q| q.q3_epsilon > 0.0)
+    };
+    closure(before) && !closure(after)
 }
 
 /// The positions in `contour` (grid indices) of the points that `allowed(position, index)`
@@ -1479,4 +1489,53 @@ pub fn plane_basis(n: &Unit<Vector3>) -> (Vector3, Vector3) {
     let u = (a - n.into_inner() * n.dot(&a)).normalize();
     let v = n.cross(&u);
     (u, v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Contacts on the circle of radius 3 cm about the origin in the z = 0 plane, at the
+    /// given angles (degrees), normals pointing outward.
+    fn on_circle(angles: &[f64]) -> Vec<(Point3, Unit<Vector3>)> {
+        angles
+            .iter()
+            .map(|a| {
+                let (s, c) = a.to_radians().sin_cos();
+                let n = Vector3::new(c, s, 0.0);
+                (Point3::from(n * 0.03), Unit::new_normalize(n))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_sub_grid_guard_flags_exactly_a_lost_force_closure() {
+        let com = Point3::origin();
+        // Three fingers 120° apart hold the disc (μ = 0.5); bunched within 40° they do not.
+        let spread = on_circle(&[0.0, 120.0, 240.0]);
+        let bunched = on_circle(&[0.0, 20.0, 40.0]);
+        let q = |c: &[(Point3, Unit<Vector3>)]| {
+            crate::table_quality::table_quality(c, com)
+                .unwrap()
+                .q3_epsilon
+        };
+        assert!(q(&spread) > 0.1, "{}", q(&spread));
+        assert_eq!(q(&bunched), 0.0);
+        assert!(loses_force_closure(&spread, &bunched, com));
+        // Kept, never had, or regained: not a loss.
+        assert!(!loses_force_closure(
+            &spread,
+            &on_circle(&[5.0, 125.0, 245.0]),
+            com
+        ));
+        assert!(!loses_force_closure(
+            &bunched,
+            &on_circle(&[0.0, 25.0, 40.0]),
+            com
+        ));
+        assert!(!loses_force_closure(&bunched, &spread, com));
+        // A layout whose quality is undefined (coincident contacts) counts as no closure.
+        let degenerate = on_circle(&[0.0, 0.0, 0.0]);
+        assert!(loses_force_closure(&spread, &degenerate, com));
+    }
 }

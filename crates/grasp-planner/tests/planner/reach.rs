@@ -118,7 +118,7 @@ fn a_target_that_puts_a_link_on_an_idle_finger_is_a_collision() {
 }
 
 #[test]
-fn a_link_contact_follows_the_other_finger_when_it_moves_into_the_way_and_out() {
+fn a_link_contact_follows_the_other_finger_when_it_moves_into_the_way_and_out_at_either_end() {
     use grasp_core::Isometry3;
     use grasp_planner::ReachCandidate;
     let hand = dexmart();
@@ -175,6 +175,16 @@ fn a_link_contact_follows_the_other_finger_when_it_moves_into_the_way_and_out() 
     );
     reach.commit(1, &middle_at(&curled_q)).unwrap();
     assert_eq!(reach.evaluate(0, &target, &n).unwrap(), clear);
+    // The touching end is checked against the other finger's touching end: the middle
+    // finger floating curled but touching straight still blocks the index, and floating
+    // straight but touching curled blocks it through the floating end.
+    for (floating, touching) in [(&curled_q, &straight_q), (&straight_q, &curled_q)] {
+        let mut middle = middle_at(floating);
+        middle.touching_q.clone_from(touching);
+        reach.commit(1, &middle).unwrap();
+        let c = reach.evaluate(0, &target, &n).unwrap();
+        assert!(c.reachable && c.collision.is_infinite(), "{c:?}");
+    }
 }
 
 /// From configuration `q`: the index abducted by 0.2 rad and flexed by 0.1 rad per joint
