@@ -39,7 +39,7 @@ use vision::{SilhouetteHull, TriangleMesh};
 use crate::error::PipelineError;
 use crate::visual_preshape::{acquire_views, preshape_from_silhouettes, segment_views};
 use crate::visual_reconstruction::{VisualReconstructionParams, wrapped_reconstruction};
-use crate::{FeedMode, Stage, StageRunner, StageTimings, snapshot_link, stage_channel};
+use crate::{FeedMode, FeedPoll, Stage, StageRunner, StageTimings, snapshot_link, stage_channel};
 
 /// How the grasp is planned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -492,11 +492,20 @@ fn parallel(
                     None => LocalRule::ForceField,
                 };
                 let mut last: Option<Arc<SurfaceGrid>> = None;
-                while let Some(grid) = feed.recv()? {
+                while let Some(mut grid) = feed.recv()? {
                     ctx.check()?;
                     ctx.start_work();
                     if planner.is_none() {
                         planner = start.try_start(hand, &grid, &pre.initial, params)?;
+                        // Free-running, the planner works on the newest snapshot: the start
+                        // takes a while, so the targets go on from there on the snapshot
+                        // published meanwhile, if any (carried over by reticulum index).
+                        if planner.is_some()
+                            && feed_mode == FeedMode::FreeRunning
+                            && let FeedPoll::Ready(newer) = feed.try_recv()?
+                        {
+                            grid = newer;
+                        }
                     }
                     if let Some(p) = planner.as_mut() {
                         p.optimise(&grid, rule)?;
