@@ -85,8 +85,11 @@ use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward
 use crate::sub_grid_refinement::{SubGridInfo, SubGridParams, SubGridStop, refine_force_field};
 
 /// How many of the improving moves a palm does not reach ([`LocalRule::Index`] at a local
-/// maximum for this palm) are tried with a palm placed for them, best first.
-const INDEX_FOLLOW_CANDIDATES: usize = 4;
+/// maximum for this palm) are tried with a palm placed for them, best first. Near the edge of
+/// the hand's reach most of a contour is out of reach and the best moves are often not the
+/// ones a re-placed palm can follow: with 4 the bottle's k_cm = 0 Q2 and Q3 searches stopped
+/// at 1.94 and 0.53, with 12 they reach 2.11 and 0.66 (Table 3.1, `cargo xtask bench`).
+const INDEX_FOLLOW_CANDIDATES: usize = 12;
 
 /// Parameters of the [`LocalPlanner`]; `Default` gives the thesis' values (k_Π = k_cm =
 /// k_e = k_a = 1, σ_f = 0.002 N, δ_f = 0.02 m).
@@ -815,6 +818,23 @@ impl<'h> LocalPlanner<'h> {
                         break;
                     }
                 }
+                // None of them with every other finger where it is: the same moves, the
+                // fingers the new palm misses stepping to their nearest reachable points.
+                if !followed && let LocalRule::Index(index) = rule {
+                    let value = self.index_value(grid, com, index, &self.targets)?;
+                    for &m in &index_wanted {
+                        if self.follow_index_with_palm(
+                            grid,
+                            snapshot,
+                            m,
+                            (index, com, value),
+                            &mut info,
+                        )? {
+                            followed = true;
+                            break;
+                        }
+                    }
+                }
                 if followed {
                     continue;
                 }
@@ -1097,6 +1117,135 @@ impl<'h> LocalPlanner<'h> {
             let c = reach.evaluate(k, &grid.points[j], &grid.normals[j])?;
             self.step_finger(&mut reach, grid, snapshot, (k, j, &c))?;
             info.moves += 1;
+        }
+        self.q = reach.configuration().to_vec();
+        Ok(true)
+    }
+
+    /// [`follow_with_palm`](Self::follow_with_palm) for an index at a maximum for its palm,
+    /// move `(finger, grid index)`: the palm is placed for the targets after the move — for
+    /// the middles of their final approaches, then (as the final verification does) for the
+    /// floating points, then for the touching points; from each placement, a finger other
+    /// than the moved one that the palm does not reach (or that collides) steps to the
+    /// nearest reachable, collision-free point of its contour. The first placement from
+    /// which the moved finger is reached and the index of the resulting targets beats
+    /// `value` is taken: palm, joints and targets move (recorded in the history) and `true`
+    /// is returned; otherwise nothing changes.
+    fn follow_index_with_palm(
+        &mut self,
+        grid: &SurfaceGrid,
+        snapshot: usize,
+        (moved, to): (usize, usize),
+        (index, com, value): (&dyn GraspQualityIndex, Point3, f64),
+        info: &mut SnapshotInfo,
+    ) -> Result<bool, PlannerError> {
+        let mut trial = self.targets.clone();
+        trial[moved] = to;
+        for attempt in 0..3 {
+            let fit = if attempt == 0 {
+                self.place_palm_for(grid, &trial)?
+            } else {
+                let points: Vec<Point3> = trial
+                    .iter()
+                    .zip(&self.fingers)
+                    .map(|(&i, &f)| {
+                        let d = if attempt == 1 {
+                            self.params.reach.delta_f
+                        } else {
+                            crate::hand_reach::tip_radius(self.hand, f)
+                        };
+                        grid.points[i] + grid.normals[i].into_inner() * d
+                    })
+                    .collect();
+                self.place_palm_at(&points)?
+            };
+            if self.follow_from_palm(
+                grid,
+                snapshot,
+                fit,
+                &trial,
+                moved,
+                (index, com, value),
+                info,
+            )? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
+    /// One placement of [`follow_index_with_palm`](Self::follow_index_with_palm): from palm
+    /// placement `fit`, targets `trial` (finger `moved` must be reached where it is).
+    #[allow(clippy::too_many_arguments)]
+    fn follow_from_palm(
+        &mut self,
+        grid: &SurfaceGrid,
+        snapshot: usize,
+        fit: crate::palm_placement::PalmPlacement,
+        trial: &[usize],
+        moved: usize,
+        (index, com, value): (&dyn GraspQualityIndex, Point3, f64),
+        info: &mut SnapshotInfo,
+    ) -> Result<bool, PlannerError> {
+        let mut trial = trial.to_vec();
+        let old = (self.palm_pose, std::mem::replace(&mut self.q, fit.q));
+        self.palm_pose = fit.palm_pose;
+        // The targets from the new palm, in finger order, each committed before the next.
+        let mut reach = self.hand_reach()?;
+        let mut steps: Vec<(usize, ReachCandidate)> = Vec::with_capacity(trial.len());
+        let mut contour = Vec::new();
+        for k in 0..trial.len() {
+            let here = trial[k];
+            let c = reach.evaluate(k, &grid.points[here], &grid.normals[here])?;
+            let chosen = if c.reachable && c.collision.is_finite() {
+                Some((here, c))
+            } else if k == moved {
+                None
+            } else {
+                rings_of(grid, here, self.params.contour_rings, &mut contour);
+                let mut nearest: Option<(f64, usize, ReachCandidate)> = None;
+                for &j in &contour {
+                    if trial.contains(&j) {
+                        continue;
+                    }
+                    let cj = reach.evaluate(k, &grid.points[j], &grid.normals[j])?;
+                    let d = (grid.points[j] - grid.points[here]).norm();
+                    if cj.reachable
+                        && cj.collision.is_finite()
+                        && nearest.as_ref().is_none_or(|b| d < b.0)
+                    {
+                        nearest = Some((d, j, cj));
+                    }
+                }
+                nearest.map(|(_, j, cj)| (j, cj))
+            };
+            let Some((j, c)) = chosen else {
+                (self.palm_pose, self.q) = old;
+                return Ok(false);
+            };
+            reach.commit(k, &c)?;
+            trial[k] = j;
+            steps.push((j, c));
+        }
+        if !self
+            .index_value(grid, com, index, &trial)
+            .is_ok_and(|v| v > value + 1e-12 * value.abs().max(1e-12))
+        {
+            (self.palm_pose, self.q) = old;
+            return Ok(false);
+        }
+        for (k, (j, c)) in steps.into_iter().enumerate() {
+            if self.targets[k] != j {
+                self.targets[k] = j;
+                self.history[k].push(TargetVisit {
+                    snapshot,
+                    index: j,
+                    position: grid.points[j],
+                    normal: grid.normals[j],
+                });
+                info.moves += 1;
+            }
+            let _ = c;
         }
         self.q = reach.configuration().to_vec();
         Ok(true)
