@@ -41,7 +41,9 @@ mod visual_grasp;
 mod visual_preshape;
 mod visual_reconstruction;
 
-pub use bench_report::{BenchOptions, bench_report, egg_mesh, rounded_prism_mesh};
+pub use bench_report::{
+    BenchOptions, INDEX_DRIVEN_RINGS, bench_report, egg_mesh, rounded_prism_mesh,
+};
 pub use cancellation::Cancellation;
 pub use default_scene::bottle_like_mesh;
 pub use error::PipelineError;

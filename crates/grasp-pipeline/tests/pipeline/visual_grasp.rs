@@ -215,3 +215,41 @@ fn bad_input_is_reported_with_the_stage() {
         "{text}"
     );
 }
+
+#[test]
+fn on_the_ycb_bottle_the_q3_driven_planner_comes_within_10_percent_of_the_global_search() {
+    use grasp_pipeline::grasp_planner::{GlobalPlannerParams, PlaneFamily, global_search};
+    // Table 3.1's k_cm = 0 bottle cell: the local planner driven by Q3 against the serial
+    // search for Q3 on the same final surface with the same fingers. Following only the
+    // moves the re-placed palm reaches with every other finger in place, it stopped at 0.88
+    // of the global optimum.
+    let hand = hand();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
+    let mesh = TriangleMesh::load(&root.join("third_party/ycb_006_mustard_bottle.obj")).unwrap();
+    let mut params = lock_step(4);
+    params.planner.force_field.k_cm = 0.0;
+    params.rule = PlannerRule::Table {
+        index: TableIndex::Epsilon,
+        grip_tolerance: None,
+    };
+    params.planner.contour_rings = grasp_pipeline::INDEX_DRIVEN_RINGS;
+    let local = visual_grasp(&mesh, mesh.bounds().0.z, &hand, &params).unwrap();
+    let search = global_search(
+        &hand,
+        &local.fingers,
+        &local.surface,
+        &[&TableIndex::Epsilon],
+        &GlobalPlannerParams {
+            planes: PlaneFamily::Offsets {
+                count: 5,
+                span: 0.5,
+            },
+            plane_directions: 24,
+            ..GlobalPlannerParams::default()
+        },
+        &|_, _| {},
+    )
+    .unwrap();
+    let (l, g) = (local.quality.q3_epsilon, search.best[0].value);
+    assert!(l >= 0.9 * g, "local {l:.3} global {g:.3}");
+}
