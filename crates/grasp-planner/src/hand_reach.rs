@@ -32,8 +32,9 @@
 //! `d₀`, growing as `d → 0`), saturated at [`HandReachParams::unreachable_magnitude`];
 //! unreachable points get that magnitude for every term so the field pushes away from them,
 //! and the planner never moves a finger there. A collision (`d_c ≤ 0`) is reported as an
-//! infinite collision magnitude (the planners exclude such points; the force field sees the
-//! saturated value).
+//! infinite collision magnitude: the global search and the local planner's final
+//! verification, palm following and sub-grid acceptance exclude such points; the local
+//! planner's moves within a snapshot see the saturated value, like the force field.
 //!
 //! **Memo.** Everything but the finger–finger clearance depends only on the finger's own
 //! joints (the IK's start), the target and the (fixed) palm, so [`HandReach`] memoises it
