@@ -37,15 +37,24 @@
 //!    configuration seen (smallest max ‖f'_i‖) is kept (**cycle**).
 //!
 //! With a scalar index ([`LocalRule::Index`], e.g. App. A's Mirtich–Canny index), each
-//! finger in turn moves to the reachable contour point that most increases the index
-//! (steepest ascent, Gauss–Seidel); when no single finger improves it, the best improving
+//! iteration takes the one single-finger move, over every finger's reachable contour
+//! points, that increases the index most (steepest ascent; ties go to the first finger,
+//! then the first contour point); when no single finger improves it, the best improving
 //! move of two fingers together is taken (coupled contacts: one finger alone may lose
 //! what two gain); the snapshot ends when neither improves anything, and the palm is
 //! re-placed for the new targets while the index still climbs. At a maximum for the
 //! palm placed for the current targets, the ideal arm follows the index as it follows the
 //! force field: the improving single-finger moves this palm does not reach are tried, best
-//! first (at most four), each with the palm placed for the targets after it; the first the
-//! hand reaches from its palm is taken and the climb goes on.
+//! first (at most [`INDEX_FOLLOW_CANDIDATES`]), each with the palm placed for the targets
+//! after it; the first the hand reaches from its palm is taken and the climb goes on.
+//! Failing that, each is tried again with the other fingers the new palm misses stepping to
+//! their nearest reachable contour points, from the placements for the approaches' middles,
+//! floating points and touching points, and taken if the index still improves.
+//!
+//! (Until 2026-12-13 each finger in turn took its best move, Gauss–Seidel. On Table 3.1's
+//! index-driven rows the single best move does better on the bottle with k_cm = 1 — Q2
+//! ratio 0.53 → 1.17, Q3 0.91 → 0.97 — and worse with k_cm = 0 — Q1 1.05 → 0.87, Q3
+//! 1.10 → 0.98; the koala's ratios stay ≥ 0.83. `cargo xtask bench`.)
 //!
 //! **Wider steps at the end** (beyond the thesis). After the last snapshot,
 //! [`LocalPlanner::polish_index`] runs the index's ascent once more with contours twice as
@@ -676,8 +685,11 @@ impl<'h> LocalPlanner<'h> {
                         let mut moves = Vec::new();
                         let mut trial = self.targets.clone();
                         let mut value = current;
+                        // Steepest ascent: over every finger's reachable contour points, the
+                        // one single move that raises the index most (ties: the first finger,
+                        // then the first contour point).
+                        let mut best: Option<(f64, usize, usize)> = None;
                         for k in 0..n {
-                            let mut best: Option<(f64, usize)> = None;
                             for (c, &j) in self.contours[k].iter().enumerate() {
                                 if !self.candidates[k][c].reachable || trial.contains(&j) {
                                     continue;
@@ -687,17 +699,16 @@ impl<'h> LocalPlanner<'h> {
                                 let v = self.index_value(grid, com, index, &trial);
                                 trial[k] = keep;
                                 if let Ok(v) = v
-                                    && v > value + 1e-12 * value.abs().max(1e-12)
+                                    && v > current + 1e-12 * current.abs().max(1e-12)
                                     && best.is_none_or(|b| v > b.0)
                                 {
-                                    best = Some((v, c));
+                                    best = Some((v, k, c));
                                 }
                             }
-                            if let Some((v, c)) = best {
-                                trial[k] = self.contours[k][c];
-                                value = v;
-                                moves.push((k, c));
-                            }
+                        }
+                        if let Some((v, k, c)) = best {
+                            value = v;
+                            moves.push((k, c));
                         }
                         if moves.is_empty() {
                             // No single finger improves the index: try two fingers moving

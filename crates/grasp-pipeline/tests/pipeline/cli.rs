@@ -189,10 +189,11 @@ fn plan_with_an_index_rule_writes_a_reachable_grasp_and_rejects_unknown_rules() 
     assert_eq!(written["contacts"].as_array().unwrap().len(), 4);
     // Only the force field's rest point is refined below the grid.
     assert!(written["sub_grid"].is_null(), "{}", written["sub_grid"]);
-    // Steepest ascent on the planar epsilon ends well inside force closure (0.5 is the
-    // equilateral optimum of the convention).
+    // Steepest ascent on the planar epsilon ends well inside force closure, and not above
+    // what the global search finds on this bottle with 4 fingers (0.616, Table 3.1 in
+    // docs/bench.md; 0.5 is the equilateral optimum of 3 fingers).
     let q3 = written["quality"]["q3_epsilon"].as_f64().unwrap();
-    assert!(q3 > 0.3 && q3 <= 0.6, "{q3}");
+    assert!(q3 > 0.3 && q3 <= 0.65, "{q3}");
     let (ok, _, stderr) = grasp(&["plan", "--object", &object, "--rule", "bogus", "--out", out]);
     assert!(!ok && stderr.contains("--rule bogus"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
