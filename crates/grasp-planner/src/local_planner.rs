@@ -874,20 +874,12 @@ impl<'h> LocalPlanner<'h> {
                     h.truncate(len);
                 }
                 info.moves = saved_moves;
-                let points: Vec<Point3> = self
-                    .targets
-                    .iter()
-                    .zip(&self.fingers)
-                    .map(|(&i, &f)| {
-                        let d = if attempt == 1 {
-                            self.params.reach.delta_f
-                        } else {
-                            crate::hand_reach::tip_radius(self.hand, f)
-                        };
-                        grid.points[i] + grid.normals[i].into_inner() * d
-                    })
-                    .collect();
-                let fit = self.place_palm_at(&points)?;
+                let end = if attempt == 1 {
+                    ApproachPoint::Floating
+                } else {
+                    ApproachPoint::Touching
+                };
+                let fit = self.place_palm_at_approach(grid, &self.targets, end)?;
                 self.palm_pose = fit.palm_pose;
                 self.q = fit.q;
             }
@@ -964,6 +956,34 @@ impl<'h> LocalPlanner<'h> {
         targets: &[usize],
     ) -> Result<crate::palm_placement::PalmPlacement, PlannerError> {
         let points = placement_points(self.hand, &self.fingers, &self.params.reach, targets, grid);
+        self.place_palm_at(&points)
+    }
+
+    /// The ideal arm's palm placement for grid points `targets` at point `end` of each
+    /// finger's final approach, from the current joints.
+    fn place_palm_at_approach(
+        &self,
+        grid: &SurfaceGrid,
+        targets: &[usize],
+        end: ApproachPoint,
+    ) -> Result<crate::palm_placement::PalmPlacement, PlannerError> {
+        let points: Vec<Point3> = match end {
+            ApproachPoint::Middle => {
+                placement_points(self.hand, &self.fingers, &self.params.reach, targets, grid)
+            }
+            ApproachPoint::Floating | ApproachPoint::Touching => targets
+                .iter()
+                .zip(&self.fingers)
+                .map(|(&i, &f)| {
+                    let d = if end == ApproachPoint::Floating {
+                        self.params.reach.delta_f
+                    } else {
+                        crate::hand_reach::tip_radius(self.hand, f)
+                    };
+                    grid.points[i] + grid.normals[i].into_inner() * d
+                })
+                .collect(),
+        };
         self.place_palm_at(&points)
     }
 
@@ -1152,24 +1172,12 @@ impl<'h> LocalPlanner<'h> {
     ) -> Result<bool, PlannerError> {
         let mut trial = self.targets.clone();
         trial[moved] = to;
-        for attempt in 0..3 {
-            let fit = if attempt == 0 {
-                self.place_palm_for(grid, &trial)?
-            } else {
-                let points: Vec<Point3> = trial
-                    .iter()
-                    .zip(&self.fingers)
-                    .map(|(&i, &f)| {
-                        let d = if attempt == 1 {
-                            self.params.reach.delta_f
-                        } else {
-                            crate::hand_reach::tip_radius(self.hand, f)
-                        };
-                        grid.points[i] + grid.normals[i].into_inner() * d
-                    })
-                    .collect();
-                self.place_palm_at(&points)?
-            };
+        for end in [
+            ApproachPoint::Middle,
+            ApproachPoint::Floating,
+            ApproachPoint::Touching,
+        ] {
+            let fit = self.place_palm_at_approach(grid, &trial, end)?;
             if self.follow_from_palm(
                 grid,
                 snapshot,
@@ -1613,6 +1621,17 @@ fn trial_force(
     evaluate_force_field(field, &input, &grasp_quality::NoBarrier, out)
         .ok()
         .map(|_| out.forces[k])
+}
+
+/// Where on a finger's final approach (Sec. 3.5) the palm is placed for its target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ApproachPoint {
+    /// Between the floating and the touching point ([`placement_points`]).
+    Middle,
+    /// The floating point, δ_f off the surface.
+    Floating,
+    /// The touching point, one tip radius off the surface.
+    Touching,
 }
 
 /// One final-verification attempt: fingers left unreachable, palm, joints, targets, the
