@@ -1222,21 +1222,7 @@ impl<'h> LocalPlanner<'h> {
                 None
             } else {
                 rings_of(grid, here, self.params.contour_rings, &mut contour);
-                let mut nearest: Option<(f64, usize, ReachCandidate)> = None;
-                for &j in &contour {
-                    if trial.contains(&j) {
-                        continue;
-                    }
-                    let cj = reach.evaluate(k, &grid.points[j], &grid.normals[j])?;
-                    let d = (grid.points[j] - grid.points[here]).norm();
-                    if cj.reachable
-                        && cj.collision.is_finite()
-                        && nearest.as_ref().is_none_or(|b| d < b.0)
-                    {
-                        nearest = Some((d, j, cj));
-                    }
-                }
-                nearest.map(|(_, j, cj)| (j, cj))
+                nearest_reachable(&mut reach, grid, (k, here), &contour, &trial)?
             };
             let Some((j, c)) = chosen else {
                 (self.palm_pose, self.q) = old;
@@ -1291,7 +1277,7 @@ impl<'h> LocalPlanner<'h> {
             }
             // The nearest reachable, collision-free point, in the contour or, failing that, in
             // rings twice and four times as wide.
-            let mut nearest: Option<(f64, usize, ReachCandidate)> = None;
+            let mut nearest: Option<(usize, ReachCandidate)> = None;
             for widen in [1usize, 2, 4] {
                 rings_of(
                     grid,
@@ -1299,25 +1285,14 @@ impl<'h> LocalPlanner<'h> {
                     widen.saturating_mul(self.params.contour_rings),
                     &mut self.contours[k],
                 );
-                for &j in &self.contours[k] {
-                    if self.targets.contains(&j) {
-                        continue;
-                    }
-                    let cj = reach.evaluate(k, &grid.points[j], &grid.normals[j])?;
-                    let d = (grid.points[j] - grid.points[i]).norm();
-                    if cj.reachable
-                        && cj.collision.is_finite()
-                        && nearest.as_ref().is_none_or(|b| d < b.0)
-                    {
-                        nearest = Some((d, j, cj));
-                    }
-                }
+                nearest =
+                    nearest_reachable(&mut reach, grid, (k, i), &self.contours[k], &self.targets)?;
                 if nearest.is_some() {
                     break;
                 }
             }
             match nearest {
-                Some((_, j, cj)) => {
+                Some((j, cj)) => {
                     self.step_finger(&mut reach, grid, snapshot, (k, j, &cj))?;
                     info.moves += 1;
                 }
@@ -1621,6 +1596,29 @@ fn trial_force(
     evaluate_force_field(field, &input, &grasp_quality::NoBarrier, out)
         .ok()
         .map(|_| out.forces[k])
+}
+
+/// The point of `contour` (grid indices, none of `taken`) nearest to grid point `from` that
+/// planner finger `k` reaches without a collision, with its evaluation.
+fn nearest_reachable(
+    reach: &mut HandReach<'_>,
+    grid: &SurfaceGrid,
+    (k, from): (usize, usize),
+    contour: &[usize],
+    taken: &[usize],
+) -> Result<Option<(usize, ReachCandidate)>, PlannerError> {
+    let mut nearest: Option<(f64, usize, ReachCandidate)> = None;
+    for &j in contour {
+        if taken.contains(&j) {
+            continue;
+        }
+        let cj = reach.evaluate(k, &grid.points[j], &grid.normals[j])?;
+        let d = (grid.points[j] - grid.points[from]).norm();
+        if cj.reachable && cj.collision.is_finite() && nearest.as_ref().is_none_or(|b| d < b.0) {
+            nearest = Some((d, j, cj));
+        }
+    }
+    Ok(nearest.map(|(_, j, cj)| (j, cj)))
 }
 
 /// Where on a finger's final approach (Sec. 3.5) the palm is placed for its target.
