@@ -938,6 +938,13 @@ impl<'h> LocalPlanner<'h> {
         (k, j, candidate): (usize, usize, &ReachCandidate),
     ) -> Result<(), PlannerError> {
         reach.commit(k, candidate)?;
+        self.visit(grid, snapshot, k, j);
+        Ok(())
+    }
+
+    /// Finger `k`'s target becomes grid point `j` of snapshot `snapshot`, recorded in its
+    /// history.
+    fn visit(&mut self, grid: &SurfaceGrid, snapshot: usize, k: usize, j: usize) {
         self.targets[k] = j;
         self.history[k].push(TargetVisit {
             snapshot,
@@ -945,7 +952,6 @@ impl<'h> LocalPlanner<'h> {
             position: grid.points[j],
             normal: grid.normals[j],
         });
-        Ok(())
     }
 
     /// The ideal arm's palm placement for grid points `targets` (the middle of each final
@@ -1211,7 +1217,6 @@ impl<'h> LocalPlanner<'h> {
         self.palm_pose = fit.palm_pose;
         // The targets from the new palm, in finger order, each committed before the next.
         let mut reach = self.hand_reach()?;
-        let mut steps: Vec<(usize, ReachCandidate)> = Vec::with_capacity(trial.len());
         let mut contour = Vec::new();
         for k in 0..trial.len() {
             let here = trial[k];
@@ -1230,7 +1235,6 @@ impl<'h> LocalPlanner<'h> {
             };
             reach.commit(k, &c)?;
             trial[k] = j;
-            steps.push((j, c));
         }
         if !self
             .index_value(grid, com, index, &trial)
@@ -1239,18 +1243,11 @@ impl<'h> LocalPlanner<'h> {
             (self.palm_pose, self.q) = old;
             return Ok(false);
         }
-        for (k, (j, c)) in steps.into_iter().enumerate() {
+        for (k, j) in trial.into_iter().enumerate() {
             if self.targets[k] != j {
-                self.targets[k] = j;
-                self.history[k].push(TargetVisit {
-                    snapshot,
-                    index: j,
-                    position: grid.points[j],
-                    normal: grid.normals[j],
-                });
+                self.visit(grid, snapshot, k, j);
                 info.moves += 1;
             }
-            let _ = c;
         }
         self.q = reach.configuration().to_vec();
         Ok(true)
