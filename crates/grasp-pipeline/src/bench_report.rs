@@ -165,6 +165,16 @@ fn lock_step() -> GraspApproach {
 /// table): the same for every object and k_cm.
 pub const INDEX_DRIVEN_RINGS: usize = 2;
 
+/// The issue's target for every Table 3.1 local/global ratio on the bottle.
+const BOTTLE_RATIO_TARGET: f64 = 0.9;
+
+/// The same on the teddy-bear analogue.
+const TEDDY_RATIO_TARGET: f64 = 0.8;
+
+/// Step sizes (reticulum rings) of the step-size sensitivity table: the index-driven rows
+/// again with each, the final pass twice as wide as the steps.
+const SENSITIVITY_RINGS: [usize; 4] = [1, 2, 3, 4];
+
 /// Largest centre-of-grip to centre-of-mass distance (m) for k_cm = 1, in the global search
 /// and in the index-driven local planner alike.
 const GRIP_TOLERANCE: f64 = 0.01;
@@ -175,6 +185,7 @@ fn local_grasp(
     fingers: usize,
     k_cm: f64,
     rule: PlannerRule,
+    index_rings: usize,
 ) -> Result<VisualGrasp, PipelineError> {
     let mut params = VisualGraspParams {
         fingers,
@@ -184,7 +195,7 @@ fn local_grasp(
     };
     params.planner.force_field.k_cm = k_cm;
     if matches!(rule, PlannerRule::Table { .. }) {
-        params.planner.contour_rings = INDEX_DRIVEN_RINGS;
+        params.planner.contour_rings = index_rings;
     }
     visual_grasp(mesh, mesh.bounds().0.z, hand, &params)
 }
@@ -199,11 +210,15 @@ struct TableNumbers {
     balanced: Option<f64>,
     /// Q_k of the local planner driven by Q_k itself (or why it failed).
     index_driven: [Result<f64, String>; 3],
+    /// The same for each step size of [`SENSITIVITY_RINGS`] (empty in a quick run).
+    sensitivity: Vec<(usize, [Result<f64, String>; 3])>,
 }
 
 /// One Table 3.1 row: ours or the reason it is missing.
 struct TableRow {
     object: String,
+    /// The issue's target for every local/global ratio of this object.
+    ratio_target: f64,
     result: Result<TableNumbers, String>,
 }
 
@@ -215,7 +230,14 @@ fn table_row(
     k_cm: f64,
     quick: bool,
 ) -> Result<TableNumbers, PipelineError> {
-    let local = local_grasp(mesh, hand, fingers, k_cm, PlannerRule::ForceField)?;
+    let local = local_grasp(
+        mesh,
+        hand,
+        fingers,
+        k_cm,
+        PlannerRule::ForceField,
+        INDEX_DRIVEN_RINGS,
+    )?;
     let planes = if k_cm > 0.0 {
         PlaneFamily::ThroughCenterOfMass {
             grip_tolerance: GRIP_TOLERANCE,
@@ -255,24 +277,43 @@ fn table_row(
     for (g, best) in global.iter_mut().zip(&search.best) {
         *g = Some(best.value);
     }
-    let index_driven = TableIndex::ALL.map(|index| {
-        let rule = PlannerRule::Table {
-            index,
-            grip_tolerance: (k_cm > 0.0).then_some(GRIP_TOLERANCE),
-        };
-        local_grasp(mesh, hand, fingers, k_cm, rule)
-            .map(|g| match index {
-                TableIndex::MinSingularValue => g.quality.q1_min_singular_value,
-                TableIndex::EllipsoidVolume => g.quality.q2_ellipsoid_volume,
-                TableIndex::Epsilon => g.quality.q3_epsilon,
+    let index_driven_with = |rings: usize| {
+        TableIndex::ALL.map(|index| {
+            let rule = PlannerRule::Table {
+                index,
+                grip_tolerance: (k_cm > 0.0).then_some(GRIP_TOLERANCE),
+            };
+            local_grasp(mesh, hand, fingers, k_cm, rule, rings)
+                .map(|g| match index {
+                    TableIndex::MinSingularValue => g.quality.q1_min_singular_value,
+                    TableIndex::EllipsoidVolume => g.quality.q2_ellipsoid_volume,
+                    TableIndex::Epsilon => g.quality.q3_epsilon,
+                })
+                .map_err(|e| e.to_string())
+        })
+    };
+    let index_driven = index_driven_with(INDEX_DRIVEN_RINGS);
+    let sensitivity = if quick {
+        Vec::new()
+    } else {
+        SENSITIVITY_RINGS
+            .iter()
+            .map(|&rings| {
+                let values = if rings == INDEX_DRIVEN_RINGS {
+                    index_driven.clone()
+                } else {
+                    index_driven_with(rings)
+                };
+                (rings, values)
             })
-            .map_err(|e| e.to_string())
-    });
+            .collect()
+    };
     Ok(TableNumbers {
         force_field: [q.q1_min_singular_value, q.q2_ellipsoid_volume, q.q3_epsilon],
         global,
         balanced: search.balanced.map(|b| b.value),
         index_driven,
+        sensitivity,
     })
 }
 
@@ -374,6 +415,100 @@ fn write_table_3_1(md: &mut String, k_index: usize, k_cm: f64, rows: &[TableRow]
     }
 }
 
+/// The step-size sensitivity table: the index-driven local/global ratios of every object
+/// and k_cm (`tables`: k_cm and its rows) for each step size of [`SENSITIVITY_RINGS`], and
+/// how many of the ratios meet their object's target per step size.
+fn write_sensitivity(md: &mut String, tables: &[(f64, Vec<TableRow>)]) {
+    let rows: Vec<(f64, &TableRow, &TableNumbers)> = tables
+        .iter()
+        .flat_map(|(k, rows)| rows.iter().map(move |r| (*k, r)))
+        .filter_map(|(k, r)| r.result.as_ref().ok().map(|t| (k, r, t)))
+        .filter(|(_, _, t)| !t.sensitivity.is_empty())
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    md.push_str(
+        "
+**Step-size sensitivity** — the index-driven rows again with steps of 1 to 4 \
+         reticulum rings (the final pass twice as wide), local/global for Q1 / Q2 / Q3; the \
+         tables above use 2. A local search ends on a different local maximum when its \
+         steps change, so this spread, not one column, is what the planner can be trusted to \
+         deliver.\n\n| object | k_cm |",
+    );
+    for &rings in &SENSITIVITY_RINGS {
+        let _ = write!(md, " {rings}-ring steps |");
+    }
+    md.push_str("\n|---|---|");
+    md.push_str(&"---|".repeat(SENSITIVITY_RINGS.len()));
+    md.push('\n');
+    let mut on_target = [0usize; SENSITIVITY_RINGS.len()];
+    let mut cells = 0usize;
+    for (k_cm, row, t) in &rows {
+        let _ = write!(md, "| {} | {k_cm} |", row.object);
+        cells += 3;
+        for (s, (_, values)) in t.sensitivity.iter().enumerate() {
+            let mut parts = Vec::with_capacity(3);
+            for (i, v) in values.iter().enumerate() {
+                match (v, t.global[i]) {
+                    (Ok(v), Some(g)) if g > 0.0 => {
+                        if v / g >= row.ratio_target {
+                            on_target[s] += 1;
+                        }
+                        parts.push(format!("{:.2}", v / g));
+                    }
+                    _ => parts.push("—".into()),
+                }
+            }
+            let _ = write!(md, " {} |", parts.join(" / "));
+        }
+        md.push('\n');
+    }
+    let _ = write!(
+        md,
+        "| on target (≥ {BOTTLE_RATIO_TARGET} bottle, ≥ {TEDDY_RATIO_TARGET} teddy) | |"
+    );
+    for n in on_target {
+        let _ = write!(md, " {n} of {cells} |");
+    }
+    md.push('\n');
+}
+
+/// Parallel vs serial totals compared pair by pair (run `i` of each approach ran back to
+/// back, so a pair shares the machine's speed of that moment).
+#[derive(Debug, Clone, PartialEq)]
+struct PairedSpeedup {
+    /// Pairs compared.
+    pairs: usize,
+    /// Pairs in which the parallel total is below the serial one.
+    parallel_faster: usize,
+    /// Median over the pairs of serial total / parallel total.
+    median_ratio: f64,
+    /// The smallest total of each approach (ms): parallel, serial.
+    fastest: [f64; 2],
+}
+
+/// [`PairedSpeedup`] of the runs (`None` without a complete pair).
+fn paired_speedup(parallel: &[StageTimings], serial: &[StageTimings]) -> Option<PairedSpeedup> {
+    let pairs: Vec<(f64, f64)> = parallel
+        .iter()
+        .zip(serial)
+        .map(|(p, s)| (p.total, s.total))
+        .filter(|(p, s)| p.is_finite() && s.is_finite() && *p > 0.0)
+        .collect();
+    let median_ratio = median(pairs.iter().map(|(p, s)| s / p).collect())?;
+    let fastest = |v: &mut dyn Iterator<Item = f64>| v.fold(f64::INFINITY, f64::min);
+    Some(PairedSpeedup {
+        pairs: pairs.len(),
+        parallel_faster: pairs.iter().filter(|(p, s)| p < s).count(),
+        median_ratio,
+        fastest: [
+            fastest(&mut pairs.iter().map(|x| x.0)),
+            fastest(&mut pairs.iter().map(|x| x.1)),
+        ],
+    })
+}
+
 fn median(mut v: Vec<f64>) -> Option<f64> {
     if v.is_empty() {
         return None;
@@ -470,11 +605,12 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     let ks: &[f64] = if opts.quick { &[1.0] } else { &[1.0, 0.0] };
     let mut koala_notes: Vec<String> = Vec::new();
     let mut koala_size: Option<f64> = None;
-    for (ki, &k_cm) in ks.iter().enumerate() {
+    let mut tables: Vec<(f64, Vec<TableRow>)> = Vec::new();
+    for &k_cm in ks {
         let k_index = if k_cm > 0.0 { 0 } else { 1 };
-        let _ = ki;
         let bottle_row = TableRow {
             object: "bottle (YCB 006, 19 cm, 4 fingers)".into(),
+            ratio_target: BOTTLE_RATIO_TARGET,
             result: table_row("bottle", &bottle, &hand, 4, k_cm, opts.quick)
                 .map_err(|e| e.to_string()),
         };
@@ -496,6 +632,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
                             "teddy analogue (koala, {:.0} cm, 3 fingers)",
                             size * 100.0
                         ),
+                        ratio_target: TEDDY_RATIO_TARGET,
                         result: Ok(r),
                     });
                     break;
@@ -510,6 +647,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
                             "teddy analogue (koala, {:.0} cm, 3 fingers)",
                             size * 100.0
                         ),
+                        ratio_target: TEDDY_RATIO_TARGET,
                         result: Err(e.to_string()),
                     });
                 }
@@ -517,7 +655,9 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
         }
         let rows: Vec<TableRow> = std::iter::once(bottle_row).chain(koala_row).collect();
         write_table_3_1(&mut md, k_index, k_cm, &rows);
+        tables.push((k_cm, rows));
     }
+    write_sensitivity(&mut md, &tables);
     if !koala_notes.is_empty() {
         md.push_str("\nKoala sizes that failed (the next smaller size was tried):\n\n");
         for n in &koala_notes {
@@ -675,6 +815,21 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
             );
         }
         _ => md.push_str("Serial / parallel total: — (a run failed).\n"),
+    }
+    if let Some(p) = paired_speedup(&runs[0], &runs[1]) {
+        let _ = writeln!(
+            md,
+            "Run by run (the approaches alternate, so each pair shares the machine's minute): \
+             the parallel approach is faster in {} of {} pairs, the median pair's serial / \
+             parallel ratio is **{:.2}×**; the fastest runs: {:.1} ms parallel vs {:.1} ms \
+             serial ({:.2}×).",
+            p.parallel_faster,
+            p.pairs,
+            p.median_ratio,
+            p.fastest[0],
+            p.fastest[1],
+            p.fastest[1] / p.fastest[0]
+        );
     }
     let _ = writeln!(
         md,
@@ -837,5 +992,109 @@ mod tests {
         assert_eq!(ratio(0.5, Some(1.0)), "0.50");
         assert_eq!(ratio(0.5, Some(0.0)), "—");
         assert_eq!(ratio(0.5, None), "—");
+    }
+
+    fn numbers(global: [Option<f64>; 3], by_rings: &[[Result<f64, String>; 3]]) -> TableNumbers {
+        TableNumbers {
+            force_field: [0.1; 3],
+            global,
+            balanced: None,
+            index_driven: by_rings[1].clone(),
+            sensitivity: SENSITIVITY_RINGS
+                .iter()
+                .copied()
+                .zip(by_rings.iter().cloned())
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn the_sensitivity_table_counts_ratios_on_their_objects_target() {
+        let ok = |a: f64, b: f64, c: f64| [Ok(a), Ok(b), Ok(c)];
+        // The bottle (target 0.9): 0.85 misses, 0.9 meets; a failed run and a missing
+        // global optimum count as misses.
+        let bottle = numbers(
+            [Some(1.0), Some(2.0), None],
+            &[
+                ok(0.85, 1.8, 0.5),
+                ok(0.9, 2.0, 0.5),
+                [Ok(1.0), Err("no grasp".into()), Ok(0.5)],
+                ok(0.95, 1.9, 0.5),
+            ],
+        );
+        // The teddy (target 0.8): the same ratios as the bottle's first column, all on target.
+        let teddy = numbers(
+            [Some(1.0), Some(1.0), Some(1.0)],
+            &[
+                ok(0.85, 0.9, 0.8),
+                ok(0.79, 0.9, 0.8),
+                ok(0.8, 0.8, 0.8),
+                ok(1.0, 1.0, 1.0),
+            ],
+        );
+        let rows = vec![
+            TableRow {
+                object: "bottle".into(),
+                ratio_target: BOTTLE_RATIO_TARGET,
+                result: Ok(bottle),
+            },
+            TableRow {
+                object: "teddy".into(),
+                ratio_target: TEDDY_RATIO_TARGET,
+                result: Ok(teddy),
+            },
+            TableRow {
+                object: "failed".into(),
+                ratio_target: TEDDY_RATIO_TARGET,
+                result: Err("unreachable".into()),
+            },
+        ];
+        let mut md = String::new();
+        write_sensitivity(&mut md, &[(0.0, rows)]);
+        assert!(md.contains("| bottle | 0 | 0.85 / 0.90 / — | 0.90 / 1.00 / — | 1.00 / — / — | 0.95 / 0.95 / — |"), "{md}");
+        assert!(
+            md.contains("| teddy | 0 | 0.85 / 0.90 / 0.80 | 0.79 / 0.90 / 0.80 |"),
+            "{md}"
+        );
+        assert!(!md.contains("| failed |"), "{md}");
+        assert!(md.contains("| 4 of 6 | 4 of 6 | 4 of 6 | 5 of 6 |"), "{md}");
+    }
+
+    #[test]
+    fn the_sensitivity_table_is_left_out_without_sensitivity_runs() {
+        let mut quick = numbers([Some(1.0); 3], &[ok3(), ok3(), ok3(), ok3()]);
+        quick.sensitivity.clear();
+        let rows = vec![TableRow {
+            object: "bottle".into(),
+            ratio_target: BOTTLE_RATIO_TARGET,
+            result: Ok(quick),
+        }];
+        let mut md = String::new();
+        write_sensitivity(&mut md, &[(1.0, rows)]);
+        assert!(md.is_empty());
+    }
+
+    fn timings(total: f64) -> StageTimings {
+        StageTimings {
+            total,
+            ..StageTimings::default()
+        }
+    }
+
+    #[test]
+    fn paired_speedup_compares_run_by_run() {
+        let parallel: Vec<StageTimings> = [10.0, 30.0, 12.0].map(timings).to_vec();
+        let serial: Vec<StageTimings> = [20.0, 27.0, 18.0, 5.0].map(timings).to_vec();
+        let p = paired_speedup(&parallel, &serial).unwrap();
+        assert_eq!(p.pairs, 3, "the unpaired fourth serial run is left out");
+        assert_eq!(p.parallel_faster, 2);
+        // Ratios 2.0, 0.9, 1.5: the median is 1.5.
+        assert!((p.median_ratio - 1.5).abs() < 1e-12);
+        assert_eq!(p.fastest, [10.0, 18.0]);
+        assert_eq!(paired_speedup(&[], &serial), None);
+    }
+
+    fn ok3() -> [Result<f64, String>; 3] {
+        [Ok(1.0), Ok(1.0), Ok(1.0)]
     }
 }
