@@ -248,6 +248,17 @@ pub fn place_palm(
     // all `max_rounds`.
     const STALL: usize = 8;
     let mut history: Vec<f64> = Vec::with_capacity(params.max_rounds.max(1));
+    // The step's buffers: J with locked columns, its transpose, J Jᵀ + λ²I (its storage
+    // goes through the Cholesky factor and back), the step, the secondary task, and two
+    // solves' right-hand sides.
+    let mut locked = vec![false; dofs.len()];
+    let mut ja = DMatrix::<f64>::zeros(rows, m);
+    let mut jat = DMatrix::<f64>::zeros(m, rows);
+    let mut jjt = DMatrix::<f64>::zeros(rows, rows);
+    let mut dx = DVector::<f64>::zeros(m);
+    let mut z = DVector::<f64>::zeros(m);
+    let mut back = DVector::<f64>::zeros(m);
+    let mut sol = DVector::<f64>::zeros(rows);
     for _ in 0..params.max_rounds.max(1) {
         rounds += 1;
         hand.fingertip_kinematics(&q, &mut kin)?;
@@ -291,31 +302,44 @@ pub fn place_palm(
         // Damped least squares with a joint-centring secondary task in the null space:
         // Δx = Jᵀ(JJᵀ + λ²I)⁻¹ r + (I − J⁺J) z, z = −k ∂/∂q Σ((q − q_mid)/range)².
         // Joints at a limit whose step points outward are locked (their columns removed)
-        // and the step is solved again: a small active set.
-        let mut locked = vec![false; dofs.len()];
-        let mut dx = DVector::<f64>::zeros(m);
+        // and the step is solved again: a small active set. The buffers are the solve's
+        // (allocated once per placement); the products are nalgebra's, as with temporaries.
+        locked.fill(false);
         for _ in 0..=dofs.len() {
-            let mut ja = jm.clone();
+            ja.copy_from(&jm);
             for (c, l) in locked.iter().enumerate() {
                 if *l {
                     ja.column_mut(6 + c).fill(0.0);
                 }
             }
-            let jjt = &ja * ja.transpose() + DMatrix::<f64>::identity(rows, rows) * 1e-6;
-            let Some(chol) = jjt.cholesky() else {
+            ja.transpose_to(&mut jat);
+            ja.mul_to(&jat, &mut jjt);
+            for i in 0..rows {
+                jjt[(i, i)] += 1e-6;
+            }
+            let Some(chol) =
+                nalgebra::Cholesky::new(std::mem::replace(&mut jjt, DMatrix::zeros(0, 0)))
+            else {
                 return Err(PlannerError::NonFinite {
                     what: "palm placement Jacobian",
                 });
             };
-            dx = ja.transpose() * chol.solve(&r);
-            let mut z = DVector::<f64>::zeros(m);
+            sol.copy_from(&r);
+            chol.solve_mut(&mut sol);
+            jat.mul_to(&sol, &mut dx);
+            z.fill(0.0);
             for (c, &d) in dofs.iter().enumerate() {
                 if !locked[c] {
                     z[6 + c] = -(q[d] - mid[c]) / (range[c] * range[c]) * 0.5;
                 }
             }
-            let jz = chol.solve(&(&ja * &z));
-            dx += &z - ja.transpose() * jz;
+            ja.mul_to(&z, &mut sol);
+            chol.solve_mut(&mut sol);
+            jat.mul_to(&sol, &mut back);
+            for i in 0..m {
+                dx[i] += z[i] - back[i];
+            }
+            jjt = chol.unpack_dirty();
             let mut changed = false;
             for (c, &d) in dofs.iter().enumerate() {
                 let l = hand.dof_joint(d).limits;
@@ -347,7 +371,7 @@ pub fn place_palm(
             .min(0.02 / tn.max(1e-300))
             .min(0.2 / wn.max(1e-300))
             .min(0.2 / qn.max(1e-300));
-        let dx = dx * scale;
+        dx *= scale;
         let v = Vector3::new(dx[0], dx[1], dx[2]);
         let w = Vector3::new(dx[3], dx[4], dx[5]);
         let dr = UnitQuaternion::from_scaled_axis(w);
