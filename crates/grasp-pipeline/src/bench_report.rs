@@ -488,6 +488,42 @@ struct PairedSpeedup {
     fastest: [f64; 2],
 }
 
+/// The parallel runs that made the same number of planner moves.
+#[derive(Debug, Clone, PartialEq)]
+struct MovesGroup {
+    /// Planner moves.
+    moves: usize,
+    /// Runs with that many moves.
+    runs: usize,
+    /// Their median total (ms).
+    median_total: f64,
+}
+
+/// The runs grouped by planner moves (`moves[i]` belongs to `timings[i]`), fewest moves
+/// first.
+fn runs_by_moves(moves: &[usize], timings: &[StageTimings]) -> Vec<MovesGroup> {
+    let mut distinct: Vec<usize> = moves.to_vec();
+    distinct.sort_unstable();
+    distinct.dedup();
+    distinct
+        .into_iter()
+        .filter_map(|m| {
+            let totals: Vec<f64> = moves
+                .iter()
+                .zip(timings)
+                .filter(|(k, _)| **k == m)
+                .map(|(_, t)| t.total)
+                .collect();
+            let runs = totals.len();
+            median(totals).map(|median_total| MovesGroup {
+                moves: m,
+                runs,
+                median_total,
+            })
+        })
+        .collect()
+}
+
 /// [`PairedSpeedup`] of the runs (`None` without a complete pair).
 fn paired_speedup(parallel: &[StageTimings], serial: &[StageTimings]) -> Option<PairedSpeedup> {
     let pairs: Vec<(f64, f64)> = parallel
@@ -719,7 +755,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     }
 
     // ---- Timing ----------------------------------------------------------------------
-    let reps = if opts.quick { 1 } else { 11 };
+    let reps = if opts.quick { 1 } else { 21 };
     let _ = writeln!(
         md,
         "\n## Timing — parallel vs serial (bottle, 4 fingers, median of {reps})\n"
@@ -750,6 +786,8 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
         ),
     ];
     let mut runs: [Vec<StageTimings>; 2] = [Vec::new(), Vec::new()];
+    // Planner moves of each recorded parallel run (the free-running path varies).
+    let mut parallel_moves: Vec<usize> = Vec::new();
     let mut failures: [Option<String>; 2] = [None, None];
     for rep in 0..=reps {
         for (a, (_, approach)) in approaches.iter().enumerate() {
@@ -762,7 +800,12 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
                 ..VisualGraspParams::default()
             };
             match visual_grasp(&bottle, bottle.bounds().0.z, &hand, &params) {
-                Ok(g) if rep > 0 => runs[a].push(g.timing_ms),
+                Ok(g) if rep > 0 => {
+                    if a == 0 {
+                        parallel_moves.push(g.iterations.moves);
+                    }
+                    runs[a].push(g.timing_ms);
+                }
                 Ok(_) => {}
                 Err(e) => failures[a] = Some(e.to_string()),
             }
@@ -816,10 +859,31 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
         }
         _ => md.push_str("Serial / parallel total: — (a run failed).\n"),
     }
+    let groups = runs_by_moves(&parallel_moves, &runs[0]);
+    if groups.len() > 1 {
+        let parts: Vec<String> = groups
+            .iter()
+            .map(|g| {
+                format!(
+                    "{} moves in {} run{} (median total {:.1} ms)",
+                    g.moves,
+                    g.runs,
+                    if g.runs == 1 { "" } else { "s" },
+                    g.median_total
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            md,
+            "\nThe free-running planner's path depends on which snapshot is newest when its start \
+             ends, so the parallel runs fall into groups by the planner's moves: {}.",
+            parts.join("; ")
+        );
+    }
     if let Some(p) = paired_speedup(&runs[0], &runs[1]) {
         let _ = writeln!(
             md,
-            "Run by run (the approaches alternate, so each pair shares the machine's minute): \
+            "\nRun by run (the approaches alternate, so each pair shares the machine's minute): \
              the parallel approach is faster in {} of {} pairs, the median pair's serial / \
              parallel ratio is **{:.2}×**; the fastest runs: {:.1} ms parallel vs {:.1} ms \
              serial ({:.2}×).",
@@ -1092,6 +1156,28 @@ mod tests {
         assert!((p.median_ratio - 1.5).abs() < 1e-12);
         assert_eq!(p.fastest, [10.0, 18.0]);
         assert_eq!(paired_speedup(&[], &serial), None);
+    }
+
+    #[test]
+    fn runs_group_by_planner_moves_fewest_first() {
+        let timings: Vec<StageTimings> = [15.0, 24.0, 16.0, 26.0, 14.0].map(timings).to_vec();
+        let groups = runs_by_moves(&[5, 45, 5, 45, 5], &timings);
+        assert_eq!(
+            groups,
+            vec![
+                MovesGroup {
+                    moves: 5,
+                    runs: 3,
+                    median_total: 15.0
+                },
+                MovesGroup {
+                    moves: 45,
+                    runs: 2,
+                    median_total: 25.0
+                },
+            ]
+        );
+        assert!(runs_by_moves(&[], &[]).is_empty());
     }
 
     fn ok3() -> [Result<f64, String>; 3] {
