@@ -210,8 +210,9 @@ struct TableNumbers {
     balanced: Option<f64>,
     /// Q_k of the local planner driven by Q_k itself (or why it failed).
     index_driven: [Result<f64, String>; 3],
-    /// The same for each step size of [`SENSITIVITY_RINGS`] (empty in a quick run).
-    sensitivity: Vec<(usize, [Result<f64, String>; 3])>,
+    /// The same for each step size of [`SENSITIVITY_RINGS`], in its order (empty in a quick
+    /// run).
+    sensitivity: Vec<[Result<f64, String>; 3]>,
 }
 
 /// One Table 3.1 row: ours or the reason it is missing.
@@ -299,12 +300,11 @@ fn table_row(
         SENSITIVITY_RINGS
             .iter()
             .map(|&rings| {
-                let values = if rings == INDEX_DRIVEN_RINGS {
+                if rings == INDEX_DRIVEN_RINGS {
                     index_driven.clone()
                 } else {
                     index_driven_with(rings)
-                };
-                (rings, values)
+                }
             })
             .collect()
     };
@@ -428,13 +428,14 @@ fn write_sensitivity(md: &mut String, tables: &[(f64, Vec<TableRow>)]) {
     if rows.is_empty() {
         return;
     }
-    md.push_str(
-        "
-**Step-size sensitivity** — the index-driven rows again with steps of 1 to 4 \
-         reticulum rings (the final pass twice as wide), local/global for Q1 / Q2 / Q3; the \
-         tables above use 2. A local search ends on a different local maximum when its \
+    let _ = write!(
+        md,
+        "\n**Step-size sensitivity** — the index-driven rows again with steps of {} reticulum \
+         rings (the final pass twice as wide), local/global for Q1 / Q2 / Q3; the tables above \
+         use {INDEX_DRIVEN_RINGS}. A local search ends on a different local maximum when its \
          steps change, so this spread, not one column, is what the planner can be trusted to \
          deliver.\n\n| object | k_cm |",
+        SENSITIVITY_RINGS.map(|r| r.to_string()).join(", ")
     );
     for &rings in &SENSITIVITY_RINGS {
         let _ = write!(md, " {rings}-ring steps |");
@@ -447,7 +448,7 @@ fn write_sensitivity(md: &mut String, tables: &[(f64, Vec<TableRow>)]) {
     for (k_cm, row, t) in &rows {
         let _ = write!(md, "| {} | {k_cm} |", row.object);
         cells += 3;
-        for (s, (_, values)) in t.sensitivity.iter().enumerate() {
+        for (s, values) in t.sensitivity.iter().enumerate() {
             let mut parts = Vec::with_capacity(3);
             for (i, v) in values.iter().enumerate() {
                 match (v, t.global[i]) {
@@ -533,15 +534,14 @@ fn paired_speedup(parallel: &[StageTimings], serial: &[StageTimings]) -> Option<
         .filter(|(p, s)| p.is_finite() && s.is_finite() && *p > 0.0)
         .collect();
     let median_ratio = median(pairs.iter().map(|(p, s)| s / p).collect())?;
-    let fastest = |v: &mut dyn Iterator<Item = f64>| v.fold(f64::INFINITY, f64::min);
+    let fastest = pairs.iter().fold([f64::INFINITY; 2], |[fp, fs], (p, s)| {
+        [fp.min(*p), fs.min(*s)]
+    });
     Some(PairedSpeedup {
         pairs: pairs.len(),
         parallel_faster: pairs.iter().filter(|(p, s)| p < s).count(),
         median_ratio,
-        fastest: [
-            fastest(&mut pairs.iter().map(|x| x.0)),
-            fastest(&mut pairs.iter().map(|x| x.1)),
-        ],
+        fastest,
     })
 }
 
@@ -1064,11 +1064,7 @@ mod tests {
             global,
             balanced: None,
             index_driven: by_rings[1].clone(),
-            sensitivity: SENSITIVITY_RINGS
-                .iter()
-                .copied()
-                .zip(by_rings.iter().cloned())
-                .collect(),
+            sensitivity: by_rings.to_vec(),
         }
     }
 

@@ -699,7 +699,7 @@ impl<'h> LocalPlanner<'h> {
                                 let v = self.index_value(grid, com, index, &trial);
                                 trial[k] = keep;
                                 if let Ok(v) = v
-                                    && v > current + 1e-12 * current.abs().max(1e-12)
+                                    && raises(v, current)
                                     && best.is_none_or(|b| v > b.0)
                                 {
                                     best = Some((v, k, c));
@@ -735,7 +735,7 @@ impl<'h> LocalPlanner<'h> {
                                             trial[a] = ka;
                                             trial[b] = kb;
                                             if let Ok(v) = v
-                                                && v > value + 1e-12 * value.abs().max(1e-12)
+                                                && raises(v, value)
                                                 && best.is_none_or(|x| v > x.0)
                                             {
                                                 best = Some((v, a, ca, b, cb));
@@ -1111,7 +1111,7 @@ impl<'h> LocalPlanner<'h> {
                 let keep = trial[k];
                 trial[k] = j;
                 if let Ok(v) = self.index_value(grid, com, index, &trial)
-                    && v > value + 1e-12 * value.abs().max(1e-12)
+                    && raises(v, value)
                 {
                     wanted.push((v, k, j));
                 }
@@ -1238,7 +1238,7 @@ impl<'h> LocalPlanner<'h> {
         }
         if !self
             .index_value(grid, com, index, &trial)
-            .is_ok_and(|v| v > value + 1e-12 * value.abs().max(1e-12))
+            .is_ok_and(|v| raises(v, value))
         {
             (self.palm_pose, self.q) = old;
             return Ok(false);
@@ -1539,6 +1539,12 @@ impl<'h> LocalPlanner<'h> {
 /// Whether moving from contacts `before` to `after` (world points, outward normals) loses the
 /// planar force closure `before` had (Table 3.1's Q3 > 0 about the centre of mass `com`): the
 /// sub-grid refinement's guard. A layout whose quality cannot be computed has no closure.
+/// Whether index value `v` raises `value` by more than round-off (a relative 1e-12): the
+/// rule every index move and palm following takes a change by.
+fn raises(v: f64, value: f64) -> bool {
+    v > value + 1e-12 * value.abs().max(1e-12)
+}
+
 fn loses_force_closure(
     before: &[(Point3, Unit<Vector3>)],
     after: &[(Point3, Unit<Vector3>)],

@@ -37,6 +37,17 @@ fn all_hands() -> Vec<(&'static str, Hand)> {
 }
 
 /// A random actuated configuration within limits, expanded through the mimic couplings.
+/// The tip position of finger `f` at a random configuration ([`random_q`]): a target the
+/// finger reaches.
+fn random_tip(hand: &Hand, f: usize, rng: &mut ChaCha8Rng) -> Point3 {
+    let goal = random_q(hand, rng);
+    hand.fingertip_pose(f, &goal)
+        .unwrap()
+        .translation
+        .vector
+        .into()
+}
+
 fn random_q(hand: &Hand, rng: &mut ChaCha8Rng) -> Vec<f64> {
     let act: Vec<f64> = hand
         .actuated_joints()
@@ -440,13 +451,7 @@ fn ik_reaches_random_reachable_targets() {
         let (mut reached, mut total, mut iters) = (0, 0, 0);
         for i in 0..1000 {
             let f = i % hand.fingers().len();
-            let goal = random_q(&hand, &mut rng);
-            let target: Point3 = hand
-                .fingertip_pose(f, &goal)
-                .unwrap()
-                .translation
-                .vector
-                .into();
+            let target = random_tip(&hand, f, &mut rng);
             let mut q = hand.mid_configuration();
             let info = hand
                 .solve_fingertip_position(f, &target, &mut q, &params, &mut ws)
@@ -489,13 +494,7 @@ fn ik_gives_up_on_targets_out_of_reach_and_never_on_reachable_ones() {
         let (mut out_of_reach, mut saved, mut total) = (0usize, 0usize, 0usize);
         for i in 0..400 {
             let f = i % hand.fingers().len();
-            let goal = random_q(&hand, &mut rng);
-            let tip: Point3 = hand
-                .fingertip_pose(f, &goal)
-                .unwrap()
-                .translation
-                .vector
-                .into();
+            let tip = random_tip(&hand, f, &mut rng);
             // Every other target pushed 1–3 cm off the reachable one, mostly out of reach.
             let target = if i % 2 == 0 {
                 tip
