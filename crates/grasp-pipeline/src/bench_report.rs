@@ -34,7 +34,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use grasp_core::{GraspQualityIndex, Point3, Unit, Vector3};
-use grasp_planner::{GlobalPlannerParams, PlaneFamily, TableIndex, TableQuality, global_search};
+use grasp_planner::{
+    GlobalPlannerParams, LocalPlannerParams, PlaneFamily, TableIndex, TableQuality, global_search,
+};
 use grasp_quality::{MirtichCannyParams, evaluate_mirtich_canny};
 use hand_model::{Hand, HandOptions};
 use vision::TriangleMesh;
@@ -172,7 +174,8 @@ const BOTTLE_RATIO_TARGET: f64 = 0.9;
 const TEDDY_RATIO_TARGET: f64 = 0.8;
 
 /// Step sizes (reticulum rings) of the step-size sensitivity table: the index-driven rows
-/// again with each, the final pass twice as wide as the steps.
+/// again with each, the final pass twice as wide as the steps and the iterated local
+/// search's kicks up to `kick_reach` times as far.
 const SENSITIVITY_RINGS: [usize; 4] = [1, 2, 3, 4];
 
 /// Largest centre-of-grip to centre-of-mass distance (m) for k_cm = 1, in the global search
@@ -328,6 +331,23 @@ fn ratio(local: f64, global: Option<f64>) -> String {
     }
 }
 
+/// The index-driven planner's iterated local search (the pipeline's default
+/// [`IteratedSearchParams`]) in words, for `rings`-ring steps.
+fn iterated_search_text(rings: usize) -> String {
+    match LocalPlannerParams::default().iterated_search {
+        Some(p) => format!(
+            "then the iterated local search (kicks of one finger {}–{} rings away, the {} \
+             best-scoring re-climbed, the best re-climbed grasp the hand reaches taken if it \
+             raises the index, at most {} rounds)",
+            2 * rings + 1,
+            p.kick_reach * rings,
+            p.kicks_per_round,
+            p.max_rounds
+        ),
+        None => "no iterated local search".into(),
+    }
+}
+
 fn write_table_3_1(md: &mut String, k_index: usize, k_cm: f64, rows: &[TableRow]) {
     let _ = writeln!(
         md,
@@ -378,9 +398,10 @@ fn write_table_3_1(md: &mut String, k_index: usize, k_cm: f64, rows: &[TableRow]
         md,
         "\n**k_cm = {k_cm}** — the local planner driven by each index itself (steepest ascent, \
          {INDEX_DRIVEN_RINGS}-ring steps, the palm following at a maximum for its palm, a final \
-         pass with {}-ring steps{}), parallel with the reconstruction, vs the global \
+         pass with {}-ring steps, {}{}), parallel with the reconstruction, vs the global \
          search for that index\n",
         2 * INDEX_DRIVEN_RINGS,
+        iterated_search_text(INDEX_DRIVEN_RINGS),
         if k_cm > 0.0 {
             ", centre of grip within 1 cm of the centre of mass as in the global search"
         } else {
@@ -431,11 +452,15 @@ fn write_sensitivity(md: &mut String, tables: &[(f64, Vec<TableRow>)]) {
     let _ = write!(
         md,
         "\n**Step-size sensitivity** — the index-driven rows again with steps of {} reticulum \
-         rings (the final pass twice as wide), local/global for Q1 / Q2 / Q3; the tables above \
+         rings (the final pass twice as wide, the kicks up to {} times as far), local/global \
+         for Q1 / Q2 / Q3; the tables above \
          use {INDEX_DRIVEN_RINGS}. A local search ends on a different local maximum when its \
          steps change, so this spread, not one column, is what the planner can be trusted to \
          deliver.\n\n| object | k_cm |",
-        SENSITIVITY_RINGS.map(|r| r.to_string()).join(", ")
+        SENSITIVITY_RINGS.map(|r| r.to_string()).join(", "),
+        LocalPlannerParams::default()
+            .iterated_search
+            .map_or(0, |p| p.kick_reach)
     );
     for &rings in &SENSITIVITY_RINGS {
         let _ = write!(md, " {rings}-ring steps |");
@@ -706,7 +731,8 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     md.push_str(
         "The local planner driven by the discretised Mirtich–Canny index (App. A.2, \
          Φ_CEI = 15°, Φ_EEGI = 10°, steepest ascent on each snapshot, a final pass with 4-ring \
-         steps on the last); the final contacts' CEI \
+         steps on the last, then the iterated local search of the Table 3.1 rows); the final \
+         contacts' CEI \
          and EEGI (`evaluate_mirtich_canny`). Objects built here: an egg 6 cm long lying on \
          the table, its +x end blunter; an equilateral triangular prism (6 cm sides, 6 cm tall, \
          standing) with lateral edges rounded at 8 mm.\n\n\

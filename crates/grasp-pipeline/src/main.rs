@@ -614,6 +614,7 @@ fn write_grasp(
         "iterations": g.iterations,
         "reachable": g.reachable,
         "sub_grid": g.sub_grid,
+        "iterated_search": g.iterated_search,
         "recon": {"points": g.recon_info.points, "iterations": g.recon_info.iterations, "converged": g.recon_info.converged},
         "trajectory": match &g.trajectory {
             Ok(t) => serde_json::json!({

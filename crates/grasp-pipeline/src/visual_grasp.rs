@@ -25,9 +25,10 @@ use std::time::Instant;
 
 use grasp_core::{GraspQualityIndex, Isometry3, Point3, SurfaceGrid, Unit, Vector3};
 use grasp_planner::{
-    FingerTargets, GlobalPlannerParams, GripCentredIndex, HandTrajectory, LocalGrasp, LocalPlanner,
-    LocalPlannerParams, LocalRule, PlannerError, SubGridInfo, SurfaceTarget, TableIndex,
-    TableQuality, TargetVisit, TrajectoryParams, global_search, plan_trajectory, table_quality,
+    FingerTargets, GlobalPlannerParams, GripCentredIndex, HandTrajectory, IteratedSearchInfo,
+    LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, PlannerError, SubGridInfo,
+    SurfaceTarget, TableIndex, TableQuality, TargetVisit, TrajectoryParams, global_search,
+    plan_trajectory, table_quality,
 };
 use hand_model::Hand;
 use hand_model::{IkParams, IkWorkspace};
@@ -93,10 +94,8 @@ pub struct VisualGraspParams {
     pub global: GlobalPlannerParams,
     /// Parallel or serial.
     pub approach: GraspApproach,
-    /// Fingertip trajectories (Sec. 3.5). Their collision check is off by default: the
-    /// DEXMART-like model's thumb base overlaps the palm box and neighbouring knuckles touch
-    /// at mid-range, so link-level checks fail from the first sample; the planner's
-    /// fingertip-clearance barrier keeps the tips apart. The IK tolerance along the way is
+    /// Fingertip trajectories (Sec. 3.5), their link-level collision check on (the pairs
+    /// the hand touches at rest skipped, `Hand::rest_contact_pairs`). The IK tolerance along the way is
     /// 1 mm (the via points are approximate by design, Sec. 3.5; the final contact is a
     /// point the planner's IK reached, and the achieved error is reported in
     /// `HandTrajectory::info`). The approach ends with the fingertip's skin on the contact
@@ -179,6 +178,9 @@ pub struct VisualGrasp {
     /// The sub-grid refinement of the force field's final rest point (parallel approach
     /// with the force field and `planner.sub_grid` set; `None` otherwise).
     pub sub_grid: Option<SubGridInfo>,
+    /// The iterated local search that ended an index-driven plan (parallel approach with an
+    /// index rule and `planner.iterated_search` set; `None` otherwise).
+    pub iterated_search: Option<IteratedSearchInfo>,
 }
 
 /// The trajectories of Sec. 3.5 for a planned grasp: each finger's visited targets (the
@@ -538,6 +540,10 @@ fn parallel(
                     LocalRule::Index(index) => {
                         // Wider steps on the final surface (beyond the thesis).
                         p.polish_index(&last, index, 2 * params.planner.contour_rings)?;
+                        // Kicks and re-climbs from that maximum (beyond the thesis).
+                        if let Some(search) = &params.planner.iterated_search {
+                            p.iterate_index(&last, index, search)?;
+                        }
                     }
                 }
                 ctx.send(tx, (p.grasp(), last))
@@ -598,6 +604,7 @@ fn parallel(
         },
         reachable: grasp.reachable,
         sub_grid: grasp.sub_grid,
+        iterated_search: grasp.iterated_search,
         surface: recon.surface,
     })
 }
@@ -712,6 +719,7 @@ fn serial(
         },
         reachable: true,
         sub_grid: None,
+        iterated_search: None,
         recon_info,
         surface,
         triangles,

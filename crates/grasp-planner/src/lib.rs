@@ -41,8 +41,8 @@ pub use global_planner::{
 pub use grip_centred_index::GripCentredIndex;
 pub use hand_reach::{HandReach, HandReachParams, ReachCandidate, tip_radius, touching_point};
 pub use local_planner::{
-    LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, SnapshotInfo, SnapshotStop,
-    TargetVisit, plane_basis,
+    IteratedSearchInfo, IteratedSearchParams, LocalGrasp, LocalPlanner, LocalPlannerParams,
+    LocalRule, SnapshotInfo, SnapshotStop, TargetVisit, plane_basis,
 };
 pub use palm_placement::{
     PalmPlacement, PalmPlacementParams, place_palm, plane_normal_toward, polygon_order, rigid_fit,

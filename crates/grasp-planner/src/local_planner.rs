@@ -60,6 +60,13 @@
 //! [`LocalPlanner::polish_index`] runs the index's ascent once more with contours twice as
 //! wide, so the final grasp leaves the shallow maxima of the narrow contour.
 //!
+//! **Kicks and re-climbs at the end** (beyond the thesis). Then
+//! [`LocalPlanner::iterate_index`] runs an iterated local search: single-finger jumps beyond the final pass's reach, ranked by the
+//! kicked grasp's index, each re-climbed by [`optimise`](LocalPlanner::optimise); the best
+//! re-climbed grasp the hand reaches replaces the current one if it raises the index. On
+//! Table 3.1's index-driven rows this lifts the smallest ratio from 0.83 to 0.86 and the
+//! bottle's k_cm = 0 Q1 from 0.87 to 1.05 of the global search (`cargo xtask bench`).
+//!
 //! **Below the grid** (beyond the thesis). After the last snapshot,
 //! [`LocalPlanner::refine_sub_grid`] moves the force field's rest point between the grid
 //! points ([`refine_force_field`]: the contacts on local quadric patches of the surface,
@@ -74,6 +81,8 @@
 //!
 //! The centre of mass c_m is the mean of the snapshot's points (the reticulum samples the
 //! surface nearly uniformly in area, so this is its area centroid).
+
+mod iterated_search;
 
 use std::collections::HashSet;
 
@@ -92,6 +101,8 @@ use crate::error::PlannerError;
 use crate::hand_reach::{HandReach, HandReachParams, ReachCandidate};
 use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward};
 use crate::sub_grid_refinement::{SubGridInfo, SubGridParams, SubGridStop, refine_force_field};
+
+pub use iterated_search::{IteratedSearchInfo, IteratedSearchParams};
 
 /// How many of the improving moves a palm does not reach ([`LocalRule::Index`] at a local
 /// maximum for this palm) are tried with a palm placed for them, best first. Near the edge of
@@ -137,6 +148,11 @@ pub struct LocalPlannerParams {
     /// ([`LocalPlanner::refine_sub_grid`], module [`refine_force_field`]); `None` keeps the
     /// contacts on grid points as in the thesis. Default: on, with its default parameters.
     pub sub_grid: Option<SubGridParams>,
+    /// The iterated local search that ends an index-driven plan after the wider final pass
+    /// ([`LocalPlanner::iterate_index`]; the pipeline runs it
+    /// for [`LocalRule::Index`] rules only). `None` ends the plan with the final pass.
+    /// Default: on, with its default parameters.
+    pub iterated_search: Option<IteratedSearchParams>,
 }
 
 impl Default for LocalPlannerParams {
@@ -152,6 +168,7 @@ impl Default for LocalPlannerParams {
             length_unit: 1e-3,
             contour_rings: 2,
             sub_grid: Some(SubGridParams::default()),
+            iterated_search: Some(IteratedSearchParams::default()),
         }
     }
 }
@@ -253,10 +270,12 @@ pub struct LocalGrasp {
     pub reachable: bool,
     /// The sub-grid refinement, if one ran after the last snapshot.
     pub sub_grid: Option<SubGridInfo>,
+    /// The iterated local search, if one ran after the last snapshot.
+    pub iterated_search: Option<IteratedSearchInfo>,
 }
 
 /// The local planner's state (module doc).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct LocalPlanner<'h> {
     hand: &'h Hand,
     fingers: Vec<usize>,
@@ -272,6 +291,7 @@ pub struct LocalPlanner<'h> {
     grid_len: usize,
     last_contacts: Vec<(Point3, Unit<Vector3>)>,
     sub_grid: Option<SubGridInfo>,
+    iterated_search: Option<IteratedSearchInfo>,
     // Scratch, reused across iterations.
     contours: Vec<Vec<usize>>,
     contour_points: Vec<Vec<(Point3, Unit<Vector3>)>>,
@@ -325,6 +345,9 @@ impl<'h> LocalPlanner<'h> {
         params.reach.validate()?;
         if let Some(sub_grid) = &params.sub_grid {
             sub_grid.validate()?;
+        }
+        if let Some(search) = &params.iterated_search {
+            search.validate()?;
         }
         if params.contour_rings == 0 {
             return Err(PlannerError::InvalidParameter {
@@ -440,6 +463,7 @@ impl<'h> LocalPlanner<'h> {
             grid_len: grid.points.len(),
             last_contacts: Vec::new(),
             sub_grid: None,
+            iterated_search: None,
             contours: vec![Vec::new(); n],
             contour_points: vec![Vec::new(); n],
             candidates: vec![Vec::new(); n],
@@ -524,12 +548,9 @@ impl<'h> LocalPlanner<'h> {
         &self.targets
     }
 
-    /// Optimises the targets on snapshot `grid` to a local optimum (module doc).
-    pub fn optimise(
-        &mut self,
-        grid: &SurfaceGrid,
-        rule: LocalRule<'_>,
-    ) -> Result<SnapshotInfo, PlannerError> {
+    /// The centre of mass of snapshot `grid` (module doc), checking that it is a snapshot of
+    /// the planner's reticulum ([`PlannerError::Surface`] otherwise, or if it is empty).
+    fn snapshot_center_of_mass(&self, grid: &SurfaceGrid) -> Result<Point3, PlannerError> {
         if grid.points.len() != self.grid_len {
             return Err(PlannerError::Surface {
                 reason: format!(
@@ -539,10 +560,19 @@ impl<'h> LocalPlanner<'h> {
                 ),
             });
         }
-        let n = self.fingers.len();
-        let com = grid.centroid().ok_or(PlannerError::Surface {
+        grid.centroid().ok_or(PlannerError::Surface {
             reason: "empty snapshot".into(),
-        })?;
+        })
+    }
+
+    /// Optimises the targets on snapshot `grid` to a local optimum (module doc).
+    pub fn optimise(
+        &mut self,
+        grid: &SurfaceGrid,
+        rule: LocalRule<'_>,
+    ) -> Result<SnapshotInfo, PlannerError> {
+        let n = self.fingers.len();
+        let com = self.snapshot_center_of_mass(grid)?;
         let mut info = SnapshotInfo {
             iterations: 0,
             moves: 0,
@@ -1393,6 +1423,7 @@ impl<'h> LocalPlanner<'h> {
             iterations: self.iterations,
             reachable: self.reachable,
             sub_grid: self.sub_grid,
+            iterated_search: self.iterated_search,
         }
     }
 

@@ -189,11 +189,22 @@ fn plan_with_an_index_rule_writes_a_reachable_grasp_and_rejects_unknown_rules() 
     assert_eq!(written["contacts"].as_array().unwrap().len(), 4);
     // Only the force field's rest point is refined below the grid.
     assert!(written["sub_grid"].is_null(), "{}", written["sub_grid"]);
-    // Steepest ascent on the planar epsilon ends well inside force closure, and not above
-    // what the global search finds on this bottle with 4 fingers (0.616, Table 3.1 in
-    // docs/bench.md; 0.5 is the equilateral optimum of 3 fingers).
+    // Steepest ascent on the planar epsilon, its wider final pass and the iterated local
+    // search end well inside force closure, within 10 % of what the global search finds on
+    // this bottle with 4 fingers or above it (0.616, Table 3.1 in docs/bench.md: the global
+    // search only sees planes through the centre of mass at 24 directions; measured 0.698),
+    // and below √(1 + μ²) ≈ 1.118, the largest force of a primitive wrench (ε is the
+    // distance to the hull of those wrenches).
     let q3 = written["quality"]["q3_epsilon"].as_f64().unwrap();
-    assert!(q3 > 0.3 && q3 <= 0.65, "{q3}");
+    assert!(q3 > 0.9 * 0.616 && q3 < 1.118, "{q3}");
+    // The iterated local search ran and its report is in grasp.json.
+    let search = &written["iterated_search"];
+    assert!(search["rounds"].as_u64().unwrap() >= 1, "{search}");
+    let (from, to) = (
+        search["initial_value"].as_f64().unwrap(),
+        search["value"].as_f64().unwrap(),
+    );
+    assert!(to >= from, "{search}");
     let (ok, _, stderr) = grasp(&["plan", "--object", &object, "--rule", "bogus", "--out", out]);
     assert!(!ok && stderr.contains("--rule bogus"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();

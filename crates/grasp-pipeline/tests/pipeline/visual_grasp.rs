@@ -273,6 +273,16 @@ fn on_the_ycb_bottle_the_q3_driven_planner_comes_within_10_percent_of_the_global
 }
 
 #[test]
+fn on_the_ycb_bottle_the_q1_driven_planner_comes_within_10_percent_of_the_global_search() {
+    // k_cm = 0. The steepest ascent and its wider final pass stopped at 0.87 of the global
+    // optimum (a maximum whose improving moves the hand does not reach); the iterated local
+    // search's kicks and re-climbs take it past the optimum of the global search's
+    // subsampled candidates (1.05 of it).
+    let (l, g) = bottle_local_and_global(0.0, TableIndex::MinSingularValue);
+    assert!(l >= 0.9 * g, "local {l:.3} global {g:.3}");
+}
+
+#[test]
 fn on_the_ycb_bottle_the_grip_centred_q2_ascent_reaches_the_global_search() {
     // k_cm = 1 (centre of grip within 1 cm of the centre of mass). Each finger taking its
     // best move in turn (Gauss–Seidel) stopped at 0.53 of the global optimum; the one best

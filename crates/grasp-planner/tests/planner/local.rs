@@ -3,7 +3,8 @@
 
 use grasp_core::{CoreError, GraspQualityIndex, GraspQuery, Point3, Vector3};
 use grasp_planner::{
-    LocalPlanner, LocalPlannerParams, LocalRule, PlannerError, SnapshotStop, TableIndex,
+    IteratedSearchParams, LocalPlanner, LocalPlannerParams, LocalRule, PlannerError, SnapshotStop,
+    TableIndex,
 };
 
 use crate::surfaces::{
@@ -457,18 +458,13 @@ fn the_best_finger_subset_is_chosen_by_reach() {
     ));
 }
 
-#[test]
-fn an_index_at_the_reach_of_its_palm_climbs_on_with_the_palm_following() {
-    // 3 fingers on an oval ellipsoid, Q3 (planar epsilon, μ = 0.5) driving the planner. From
-    // the palms placed for its current targets the climb stops at Q3 = 0.4709: the moves
-    // that raise Q3 further are out of reach from there. With the palm placed for one of
-    // those moves (the palm following), the climb goes on to 0.4739.
-    let hand = dexmart();
-    let f = fingers(&hand, &["thumb", "index", "middle"]);
+/// The oval ellipsoid of the index-driven tests (semi-axes 4, 3 and 8 cm about
+/// (0, 0, 0.1) m, 40 parallels) and a lopsided 3-finger start on its equator (0°, 100°,
+/// 220°).
+fn oval_ellipsoid_and_start() -> (grasp_core::SurfaceGrid, Vec<Point3>) {
     let c = Point3::new(0.0, 0.0, 0.1);
     let semi = Vector3::new(0.04, 0.03, 0.08);
-    let grid = ellipsoid_grid(c, semi, 40);
-    let start: Vec<Point3> = [0.0f64, 100.0, 220.0]
+    let start = [0.0f64, 100.0, 220.0]
         .iter()
         .map(|a| {
             c + Vector3::new(
@@ -478,6 +474,18 @@ fn an_index_at_the_reach_of_its_palm_climbs_on_with_the_palm_following() {
             )
         })
         .collect();
+    (ellipsoid_grid(c, semi, 40), start)
+}
+
+#[test]
+fn an_index_at_the_reach_of_its_palm_climbs_on_with_the_palm_following() {
+    // 3 fingers on an oval ellipsoid, Q3 (planar epsilon, μ = 0.5) driving the planner. From
+    // the palms placed for its current targets the climb stops at Q3 = 0.4709: the moves
+    // that raise Q3 further are out of reach from there. With the palm placed for one of
+    // those moves (the palm following), the climb goes on to 0.4739.
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "middle"]);
+    let (grid, start) = oval_ellipsoid_and_start();
     let mut planner =
         LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
     let q3 = TableIndex::Epsilon;
@@ -496,4 +504,122 @@ fn an_index_at_the_reach_of_its_palm_climbs_on_with_the_palm_following() {
     assert!(-polished.residual >= value, "{value} -> {polished:?}");
     assert!(polished.reachable);
     assert_eq!(planner.grasp().snapshots, 2);
+}
+
+#[test]
+fn kicks_and_re_climbs_raise_an_index_the_hand_still_reaches() {
+    // The ellipsoid of the palm-following test, Q1 (planar frictionless smallest singular
+    // value) driving the planner: the steepest ascent and its wider final pass stop on a
+    // maximum; the iterated local search (kicks 5–6 rings away, re-climbs) leaves it.
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "middle"]);
+    let (grid, start) = oval_ellipsoid_and_start();
+    let q1 = TableIndex::MinSingularValue;
+    let climbed = || {
+        let mut planner =
+            LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
+        planner.optimise(&grid, LocalRule::Index(&q1)).unwrap();
+        let polished = planner.polish_index(&grid, &q1, 4).unwrap();
+        assert!(polished.reachable);
+        (planner, -polished.residual)
+    };
+    let (mut planner, polished) = climbed();
+    let before = planner.grasp();
+    let params = IteratedSearchParams::default();
+    let info = planner.iterate_index(&grid, &q1, &params).unwrap();
+    assert!((info.initial_value - polished).abs() < 1e-12, "{info:?}");
+    // Measured: 0.880 → 0.934 in the first of two rounds (16 re-climbs).
+    assert!(info.improvements >= 1 && info.value > 0.93, "{info:?}");
+    assert!(info.climbs >= params.kicks_per_round, "{info:?}");
+    assert!(info.rounds <= params.max_rounds);
+    let after = planner.grasp();
+    // The reported value is the final grasp's, the hand reaches it, and the search counts
+    // as one more pass; every finger's history ends on its target.
+    let value = q1
+        .evaluate(&GraspQuery {
+            contacts: &after
+                .targets
+                .iter()
+                .map(|&i| grasp_core::Contact {
+                    position: grid.points[i],
+                    normal: grid.normals[i],
+                    model: LocalPlannerParams::default().contact_model,
+                })
+                .collect::<Vec<_>>(),
+            center_of_mass: grid.centroid().unwrap(),
+        })
+        .unwrap();
+    assert!((value - info.value).abs() < 1e-12, "{value} vs {info:?}");
+    assert!(after.reachable);
+    assert_eq!(after.snapshots, before.snapshots + 1);
+    assert!(after.iterations > before.iterations);
+    assert_eq!(after.iterated_search, Some(info));
+    for (k, h) in after.history.iter().enumerate() {
+        assert_eq!(h.last().unwrap().index, after.targets[k]);
+    }
+    // Deterministic: the same search from the same state ends on the same grasp.
+    let (mut again, _) = climbed();
+    assert_eq!(again.iterate_index(&grid, &q1, &params).unwrap(), info);
+    assert_eq!(again.grasp(), after);
+    // Bad parameters and a foreign grid are errors.
+    for (bad, name) in [
+        (
+            IteratedSearchParams {
+                kick_reach: 2,
+                ..params
+            },
+            "kick_reach",
+        ),
+        (
+            IteratedSearchParams {
+                kicks_per_round: 0,
+                ..params
+            },
+            "kicks_per_round",
+        ),
+        (
+            IteratedSearchParams {
+                max_rounds: 0,
+                ..params
+            },
+            "max_rounds",
+        ),
+    ] {
+        let err = planner.iterate_index(&grid, &q1, &bad).unwrap_err();
+        assert!(
+            matches!(err, PlannerError::InvalidParameter { name: n, .. } if n == name),
+            "{err}"
+        );
+        let err = LocalPlanner::new(
+            &hand,
+            &f,
+            &grid,
+            &start,
+            LocalPlannerParams {
+                iterated_search: Some(bad),
+                ..LocalPlannerParams::default()
+            },
+        )
+        .unwrap_err();
+        assert!(
+            matches!(err, PlannerError::InvalidParameter { name: n, .. } if n == name),
+            "{err}"
+        );
+    }
+    // A grasp not (yet) reached is left alone.
+    let mut fresh =
+        LocalPlanner::new(&hand, &f, &grid, &start, LocalPlannerParams::default()).unwrap();
+    let targets = fresh.targets().to_vec();
+    let idle = fresh.iterate_index(&grid, &q1, &params).unwrap();
+    assert_eq!((idle.rounds, idle.climbs), (0, 0), "{idle:?}");
+    assert_eq!(fresh.targets(), targets.as_slice());
+    let other = ellipsoid_grid(
+        Point3::new(0.0, 0.0, 0.1),
+        Vector3::new(0.04, 0.03, 0.08),
+        30,
+    );
+    assert!(matches!(
+        planner.iterate_index(&other, &q1, &params),
+        Err(PlannerError::Surface { .. })
+    ));
 }
