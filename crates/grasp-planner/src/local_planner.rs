@@ -503,10 +503,13 @@ impl<'h> LocalPlanner<'h> {
             let set: Vec<usize> = (0..total).filter(|f| mask & (1 << f) != 0).collect();
             match Self::new(hand, &set, grid, initial, params) {
                 Ok(planner) => {
-                    let score = planner.reach_score(grid)?;
-                    if best
-                        .as_ref()
-                        .is_none_or(|(b, _)| score.0 < b.0 || (score.0 == b.0 && score.1 < b.1))
+                    // A subset with more unreachable points than the best so far cannot win:
+                    // its evaluation stops there.
+                    let limit = best.as_ref().map(|(b, _)| b.0);
+                    if let Some(score) = planner.reach_score(grid, limit)?
+                        && best
+                            .as_ref()
+                            .is_none_or(|(b, _)| score.0 < b.0 || (score.0 == b.0 && score.1 < b.1))
                     {
                         best = Some((score, planner));
                     }
@@ -524,8 +527,13 @@ impl<'h> LocalPlanner<'h> {
         }
     }
 
-    /// (unreachable contour points, barrier sum) of the current targets.
-    fn reach_score(&self, grid: &SurfaceGrid) -> Result<(usize, f64), PlannerError> {
+    /// (unreachable contour points, barrier sum) of the current targets; `None` as soon as
+    /// more than `limit` points are unreachable.
+    fn reach_score(
+        &self,
+        grid: &SurfaceGrid,
+        limit: Option<usize>,
+    ) -> Result<Option<(usize, f64)>, PlannerError> {
         let mut reach = self.hand_reach()?;
         let mut contour = Vec::new();
         let (mut bad, mut sum) = (0, 0.0);
@@ -537,10 +545,13 @@ impl<'h> LocalPlanner<'h> {
                     sum += c.total().min(self.params.reach.unreachable_magnitude * 3.0);
                 } else {
                     bad += 1;
+                    if limit.is_some_and(|l| bad > l) {
+                        return Ok(None);
+                    }
                 }
             }
         }
-        Ok((bad, sum))
+        Ok(Some((bad, sum)))
     }
 
     /// The current targets (reticulum indices, one per finger).
