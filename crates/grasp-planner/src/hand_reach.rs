@@ -36,13 +36,19 @@
 //! verification, palm following and sub-grid acceptance exclude such points; the local
 //! planner's moves within a snapshot see the saturated value, like the force field.
 //!
-//! **Memo.** Everything but the finger–finger clearance depends only on the finger's own
-//! joints (the IK's start), the target and the (fixed) palm, so [`HandReach`] memoises it
-//! per (finger, point, normal) until that finger's joints change: [`HandReach::commit`]
-//! forgets the committed finger's entries and [`HandReach::set_configuration`] all of them,
-//! so a memoised candidate is exactly what a fresh evaluation at the current configuration
-//! returns. The planner re-evaluates every contour after each move, so the fingers that did
-//! not move cost no IK. The finger–finger term is recomputed from the other fingertips'
+//! **Memo.** Everything but the finger–finger clearance depends only on the target, the
+//! (fixed) palm and where the finger's IK starts (its joints at the first evaluation), so
+//! [`HandReach`] memoises it per (finger, point, normal) for its palm:
+//! [`HandReach::set_configuration`] forgets every entry, [`HandReach::commit`] none. A
+//! memoised candidate is an evaluation of the same target from the same palm; a fresh one
+//! from the finger's new joints reaches the same tip position, on another IK solution where
+//! the finger has more joints than the position's 3 coordinates (on the DEXMART-like hand:
+//! joints within 6 mrad, barriers within 4e-6, `tests/planner/reach.rs`). The planner
+//! re-evaluates every contour after each move, so only the points new to a contour cost IK.
+//! (Until 2026-12-13 a commit forgot the moved finger's entries, so its whole contour was
+//! solved again after every move: the same grasps on Table 3.1, two of the 36 step-size
+//! cells moved by ≤ 0.14, and free-running plans about 2 ms, 8–10 %, faster in same-path
+//! runs, 25 alternated runs each.) The finger–finger term is recomputed from the other fingertips'
 //! current positions; a candidate's link-contact result against each other finger is kept
 //! until that finger's joints are committed again, so after a move only the moved finger is
 //! tested anew. On a hand where a finger's joints drive another used finger's (a
@@ -502,8 +508,8 @@ impl<'h> HandReach<'h> {
 
     /// The IK, joint-limit, singularity and static-clearance part of [`evaluate`]
     /// (Self::evaluate) for hand finger `f`: it depends on the finger, the target and the
-    /// palm only, so it is memoised until the finger's joints change (the palm is fixed; the
-    /// IK is warm-started from the finger's joints at the first evaluation).
+    /// palm only (and on the IK's start, the finger's joints at the first evaluation), so it
+    /// is memoised for the palm (module doc).
     fn finger_reach(
         &self,
         ws: &mut ReachScratch,
@@ -766,7 +772,8 @@ impl<'h> HandReach<'h> {
     }
 
     /// Makes `candidate` (from [`evaluate`](Self::evaluate) for finger `k`) the finger's
-    /// current joints.
+    /// current joints. The memo stays (module doc); the other fingers' link-contact results
+    /// against this finger are tested anew.
     pub fn commit(&mut self, k: usize, candidate: &ReachCandidate) -> Result<(), PlannerError> {
         let f = *self.fingers.get(k).ok_or(PlannerError::FingerCount {
             requested: k + 1,
@@ -787,7 +794,6 @@ impl<'h> HandReach<'h> {
         }
         self.hand.apply_mimic(&mut self.q);
         self.hand.apply_mimic(&mut self.touching);
-        self.memo.retain(|key, _| key.0 != k);
         // Every finger whose joints changed (the committed one, and any a mimic joint moves
         // with it) invalidates the link-contact results against it.
         for (g, version) in self.versions.iter_mut().enumerate() {

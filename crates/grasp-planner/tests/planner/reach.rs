@@ -1,6 +1,7 @@
 //! `HandReach`: its memo of finger evaluations agrees with a fresh evaluation, after another
 //! finger moved (only the finger–finger clearance depends on the others) and after the
-//! finger itself moved (its memo is forgotten).
+//! finger itself moved (its memo stays for the palm: the same candidates, and a fresh
+//! evaluation from the new joints agrees to the IK's tolerance).
 
 use grasp_core::Point3;
 use grasp_planner::{
@@ -57,8 +58,9 @@ fn memoised_evaluations_match_fresh_ones_after_another_finger_moves() {
         .expect("a reachable neighbour for finger 1");
     reach.commit(1, &moved).unwrap();
     let mut fresh = fresh_at(&reach);
-    for &j in &ring0 {
-        let (a, b) = (eval(&mut reach, 0, j), eval(&mut fresh, 0, j));
+    let after_other: Vec<_> = ring0.iter().map(|&j| eval(&mut reach, 0, j)).collect();
+    for (&j, a) in ring0.iter().zip(&after_other) {
+        let b = eval(&mut fresh, 0, j);
         assert_eq!(a.reachable, b.reachable);
         for (x, y) in [
             (a.joint_limit, b.joint_limit),
@@ -69,17 +71,35 @@ fn memoised_evaluations_match_fresh_ones_after_another_finger_moves() {
             assert!((x - y).abs() <= 1e-12 * (1.0 + x.abs()), "{a:?} vs {b:?}");
         }
     }
-    // Finger 0 itself moves: its memo is forgotten, so its candidates are again those of a
-    // fresh HandReach at the new joints (the IK starts from them), joints included.
+    // Finger 0 itself moves: its memo stays for this palm (the IK started where the finger
+    // was at the first evaluation), so its candidates are unchanged, bit for bit...
     let own = ring0
         .iter()
         .map(|&j| eval(&mut reach, 0, j))
         .find(|c| c.reachable)
         .expect("a reachable neighbour for finger 0");
     reach.commit(0, &own).unwrap();
+    for (&j, c) in ring0.iter().zip(&after_other) {
+        assert_eq!(&eval(&mut reach, 0, j), c);
+    }
+    // ...and a fresh HandReach at the new joints (the IK starting from them) reaches the
+    // same points, with barriers equal to 1e-4 and joints to 0.01 rad: a finger with more
+    // joints than the tip position's 3 coordinates ends on another solution from another
+    // start (measured: barriers within 4e-6, joints within 6.2 mrad).
     let mut fresh = fresh_at(&reach);
     for &j in &ring0 {
-        assert_eq!(eval(&mut reach, 0, j), eval(&mut fresh, 0, j));
+        let (a, b) = (eval(&mut reach, 0, j), eval(&mut fresh, 0, j));
+        assert_eq!(a.reachable, b.reachable, "{a:?} vs {b:?}");
+        for (x, y) in [
+            (a.joint_limit, b.joint_limit),
+            (a.singularity, b.singularity),
+            (a.collision, b.collision),
+        ] {
+            assert!((x - y).abs() <= 1e-4 * (1.0 + x.abs()), "{a:?} vs {b:?}");
+        }
+        for (x, y) in a.finger_q.iter().zip(&b.finger_q) {
+            assert!((x - y).abs() < 0.01, "{a:?} vs {b:?}");
+        }
     }
 }
 
