@@ -100,26 +100,40 @@ impl Hand {
         // Each side's bounds placed once; every shape pair's lower bound; nothing within
         // `limit` means no parry query at all. Otherwise the pairs nearest first: the first
         // queries set a small best distance that the bounds of the rest then beat.
-        let placed = |links: &[usize]| -> Vec<(usize, usize, SweptSphereBound)> {
+        // The bounds are read in place (a bound is ~150 bytes: copying them per query took a
+        // seventh of a trajectory's collision check); without `placed`, only the two sides'
+        // links are placed.
+        let local: Vec<Vec<SweptSphereBound>>;
+        let bounds: &[Vec<SweptSphereBound>] = match placed_bounds {
+            Some(p) => p,
+            None => {
+                local = (0..self.links().len())
+                    .map(|l| {
+                        if left.contains(&l) || right.contains(&l) {
+                            self.shape_bounds(l)
+                                .iter()
+                                .map(|b| b.placed(&poses[l]))
+                                .collect()
+                        } else {
+                            Vec::new()
+                        }
+                    })
+                    .collect();
+                &local
+            }
+        };
+        let side = |links: &[usize]| -> Vec<(usize, usize, &SweptSphereBound)> {
             links
                 .iter()
-                .flat_map(|&l| {
-                    self.shape_bounds(l).iter().enumerate().map(move |(i, b)| {
-                        let b = match placed_bounds {
-                            Some(p) => p[l][i],
-                            None => b.placed(&poses[l]),
-                        };
-                        (l, i, b)
-                    })
-                })
+                .flat_map(|&l| bounds[l].iter().enumerate().map(move |(i, b)| (l, i, b)))
                 .collect()
         };
-        let (lefts, rights) = (placed(left), placed(right));
+        let (lefts, rights) = (side(left), side(right));
         let mut pairs: Vec<(f64, usize, usize, usize, usize)> = Vec::new();
         for &(a, ia, ba) in &lefts {
             for &(b, ib, bb) in &rights {
                 if pair_ok(a, b) {
-                    let lower = ba.lower_bound_to(&bb);
+                    let lower = ba.lower_bound_to(bb);
                     if lower <= limit + SweptSphereBound::SLACK {
                         pairs.push((lower, a, ia, b, ib));
                     }
