@@ -332,7 +332,7 @@ fn ratio(local: f64, global: Option<f64>) -> String {
 }
 
 /// The index-driven planner's iterated local search (the pipeline's default
-/// [`IteratedSearchParams`]) in words, for `rings`-ring steps.
+/// [`IteratedSearchParams`](grasp_planner::IteratedSearchParams)) in words, for `rings`-ring steps.
 fn iterated_search_text(rings: usize) -> String {
     match LocalPlannerParams::default().iterated_search {
         Some(p) => format!(

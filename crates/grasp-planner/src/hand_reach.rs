@@ -41,9 +41,12 @@
 //! [`HandReach`] memoises it per (finger, point, normal) for its palm:
 //! [`HandReach::set_configuration`] forgets every entry, [`HandReach::commit`] none. A
 //! memoised candidate is an evaluation of the same target from the same palm; a fresh one
-//! from the finger's new joints reaches the same tip position, on another IK solution where
-//! the finger has more joints than the position's 3 coordinates (on the DEXMART-like hand:
-//! joints within 6 mrad, barriers within 4e-6, `tests/planner/reach.rs`). The planner
+//! from the finger's new joints may end on another IK solution of the same tip position
+//! where the finger has more joints than the position's 3 coordinates (on the DEXMART-like
+//! hand: joints within 6.2 mrad, barriers within 4e-6, `tests/planner/reach.rs`), and near
+//! the edge of the reach the two starts can even disagree on whether a point is reached (the
+//! IK's give-up rule depends on its start) or touches another finger (the links sit
+//! elsewhere). Either is a valid evaluation; the planner stays deterministic. The planner
 //! re-evaluates every contour after each move, so only the points new to a contour cost IK.
 //! (Until 2026-12-13 a commit forgot the moved finger's entries, so its whole contour was
 //! solved again after every move: the same grasps on Table 3.1, two of the 36 step-size

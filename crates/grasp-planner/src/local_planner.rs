@@ -62,10 +62,11 @@
 //!
 //! **Kicks and re-climbs at the end** (beyond the thesis). Then
 //! [`LocalPlanner::iterate_index`] runs an iterated local search: single-finger jumps beyond the final pass's reach, ranked by the
-//! kicked grasp's index, each re-climbed by [`optimise`](LocalPlanner::optimise); the best
-//! re-climbed grasp the hand reaches replaces the current one if it raises the index. On
-//! Table 3.1's index-driven rows this lifts the smallest ratio from 0.83 to 0.86 and the
-//! bottle's k_cm = 0 Q1 from 0.87 to 1.05 of the global search (`cargo xtask bench`).
+//! kicked grasp's index, each re-climbed by [`optimise`](LocalPlanner::optimise) and the
+//! wider final pass; the best re-climbed grasp the hand reaches replaces the current one if
+//! it raises the index. On Table 3.1's index-driven rows this lifts the smallest ratio from
+//! 0.83 to 0.99 and the bottle's k_cm = 0 Q1 from 0.87 to 1.11 of the global search
+//! (`cargo xtask bench`).
 //!
 //! **Below the grid** (beyond the thesis). After the last snapshot,
 //! [`LocalPlanner::refine_sub_grid`] moves the force field's rest point between the grid

@@ -277,7 +277,7 @@ fn on_the_ycb_bottle_the_q1_driven_planner_comes_within_10_percent_of_the_global
     // k_cm = 0. The steepest ascent and its wider final pass stopped at 0.87 of the global
     // optimum (a maximum whose improving moves the hand does not reach); the iterated local
     // search's kicks and re-climbs take it past the optimum of the global search's
-    // subsampled candidates (1.05 of it).
+    // subsampled candidates (1.11 of it).
     let (l, g) = bottle_local_and_global(0.0, TableIndex::MinSingularValue);
     assert!(l >= 0.9 * g, "local {l:.3} global {g:.3}");
 }

@@ -83,28 +83,34 @@ pub struct IteratedSearchInfo {
 
 impl<'h> LocalPlanner<'h> {
     /// Leaves the current maximum of `index` on `grid` (normally the last snapshot, already
-    /// optimised and polished) by kicks and climbs again, an iterated local search
-    /// (Lourenço, Martin and Stützle 2003). Each round:
+    /// optimised and polished with [`polish_index`](Self::polish_index) at `2 ×
+    /// contour_rings`, as the pipeline does) by kicks and climbs again, an iterated local
+    /// search (Lourenço, Martin and Stützle 2003). Each round:
     ///
     /// 1. **kick**: every single-finger jump to a reticulum point more than `2 ×
-    ///    contour_rings` rings from the finger's target (beyond what the final pass already
-    ///    saw) and at most `kick_reach × contour_rings` rings from it, ranked by the index
-    ///    of the kicked grasp (the hand's reach ignored; ties: the first finger, then the
-    ///    lower point index);
-    /// 2. **re-climb** from each of the best `kicks_per_round`: the planner's own
-    ///    [`optimise`](Self::optimise) on the same surface — the palm placed for the kicked
-    ///    targets, out-of-reach targets repaired to their nearest reachable points, the
-    ///    steepest ascent with the palm following, the final verification;
+    ///    contour_rings` rings from the finger's target (beyond what the wider final pass
+    ///    already searched) and at most `kick_reach × contour_rings` rings from it, ranked by
+    ///    the index of the kicked grasp (the hand's reach ignored; non-finite values
+    ///    dropped; ties: the first finger, then the lower point index);
+    /// 2. **re-climb** from each of the best `kicks_per_round`, as the starting grasp was
+    ///    climbed: the planner's own [`optimise`](Self::optimise) on the same surface — the
+    ///    palm placed for the kicked targets, out-of-reach targets repaired to their nearest
+    ///    reachable points, the steepest ascent with the palm following, the final
+    ///    verification — then the final pass with steps `2 × contour_rings` wide
+    ///    ([`polish_index`](Self::polish_index)), so each round's kicks again land beyond
+    ///    what was searched;
     /// 3. **accept** the best re-climbed grasp if the hand reaches it (floating and
     ///    touching points, no link contact) and it raises the index beyond round-off;
     ///    otherwise the search ends. At most `max_rounds` rounds.
     ///
     /// Only improvements are accepted, so the grasp never gets worse than the one the
     /// search started from, and the search is deterministic. A grasp the hand does not
-    /// reach is left as it is (`rounds` 0). The
-    /// re-climbs' moves of the accepted grasp count in [`LocalGrasp::moves`](super::LocalGrasp),
-    /// the evaluations of every re-climb in its `iterations`, and the search as one more
-    /// pass in its `snapshots`.
+    /// reach is left as it is (`rounds` 0; the report is still recorded, no pass counted).
+    /// The kick itself is a step of the search, not a move: the accepted grasp's re-climb
+    /// moves count in [`LocalGrasp::moves`](super::LocalGrasp) and its visits in the
+    /// history (a kicked finger the re-climb did not move again gets its target appended),
+    /// the evaluations of every re-climb pass that completed (accepted or not) count in
+    /// `iterations`, and the search as one more pass in `snapshots`.
     ///
     /// Errors: invalid `params` ([`PlannerError::InvalidParameter`]), a grid of another
     /// size than the planner's or an empty one ([`PlannerError::Surface`]), and the index's
@@ -127,10 +133,11 @@ impl<'h> LocalPlanner<'h> {
             value: initial_value,
         };
         if !self.reachable {
+            self.iterated_search = Some(info);
             return Ok(info);
         }
         let inner_rings = 2 * self.params.contour_rings;
-        let outer_rings = params.kick_reach * self.params.contour_rings;
+        let outer_rings = params.kick_reach.saturating_mul(self.params.contour_rings);
         let start = (self.snapshots, self.iterations);
         let mut extra_iterations = 0;
         let mut ring = Vec::new();
@@ -148,7 +155,9 @@ impl<'h> LocalPlanner<'h> {
                         continue;
                     }
                     trial[k] = j;
-                    if let Ok(v) = self.index_value(grid, com, index, &trial) {
+                    if let Ok(v) = self.index_value(grid, com, index, &trial)
+                        && v.is_finite()
+                    {
                         kicks.push((v, k, j));
                     }
                 }
@@ -163,7 +172,12 @@ impl<'h> LocalPlanner<'h> {
                 // The kick is a step of the search, not a finger motion: the history
                 // records only the points the re-climb visits.
                 climb.targets[k] = j;
-                let climbed = climb.optimise(grid, LocalRule::Index(index));
+                // Climbed as the starting grasp was: the steps, then the final pass with
+                // steps twice as wide, so the next round's kicks again land beyond it.
+                let climbed = climb.optimise(grid, LocalRule::Index(index)).and_then(|_| {
+                    climb.snapshots = start.0;
+                    climb.polish_index(grid, index, inner_rings)
+                });
                 extra_iterations += climb.iterations - self.iterations;
                 if climbed.is_err() {
                     info.failed_climbs += 1;

@@ -528,7 +528,7 @@ fn kicks_and_re_climbs_raise_an_index_the_hand_still_reaches() {
     let params = IteratedSearchParams::default();
     let info = planner.iterate_index(&grid, &q1, &params).unwrap();
     assert!((info.initial_value - polished).abs() < 1e-12, "{info:?}");
-    // Measured: 0.880 → 0.934 in the first of two rounds (16 re-climbs).
+    // Measured: 0.880 → 0.935 in the first of two rounds (16 re-climbs).
     assert!(info.improvements >= 1 && info.value > 0.93, "{info:?}");
     assert!(info.climbs >= params.kicks_per_round, "{info:?}");
     assert!(info.rounds <= params.max_rounds);
@@ -613,6 +613,9 @@ fn kicks_and_re_climbs_raise_an_index_the_hand_still_reaches() {
     let idle = fresh.iterate_index(&grid, &q1, &params).unwrap();
     assert_eq!((idle.rounds, idle.climbs), (0, 0), "{idle:?}");
     assert_eq!(fresh.targets(), targets.as_slice());
+    // Its report is kept, and no pass is counted.
+    assert_eq!(fresh.grasp().iterated_search, Some(idle));
+    assert_eq!(fresh.grasp().snapshots, 0);
     let other = ellipsoid_grid(
         Point3::new(0.0, 0.0, 0.1),
         Vector3::new(0.04, 0.03, 0.08),

@@ -1,7 +1,8 @@
 //! `HandReach`: its memo of finger evaluations agrees with a fresh evaluation, after another
 //! finger moved (only the finger–finger clearance depends on the others) and after the
 //! finger itself moved (its memo stays for the palm: the same candidates, and a fresh
-//! evaluation from the new joints agrees to the IK's tolerance).
+//! evaluation from the new joints agrees on reachability, on the barriers within 1e-4 and
+//! on the joints within 0.01 rad).
 
 use grasp_core::Point3;
 use grasp_planner::{
