@@ -843,17 +843,7 @@ impl<'h> LocalPlanner<'h> {
                 info.residual = residual;
                 self.targets = targets;
                 reach.set_configuration(&q)?;
-                for (k, h) in self.history.iter_mut().enumerate() {
-                    let j = self.targets[k];
-                    if h.last().is_none_or(|v| v.index != j) {
-                        h.push(TargetVisit {
-                            snapshot,
-                            index: j,
-                            position: grid.points[j],
-                            normal: grid.normals[j],
-                        });
-                    }
-                }
+                self.end_histories_on_targets(grid, snapshot);
             }
             self.q = reach.configuration().to_vec();
             if info.stop == SnapshotStop::Stuck
@@ -982,6 +972,22 @@ impl<'h> LocalPlanner<'h> {
         reach.commit(k, candidate)?;
         self.visit(grid, snapshot, k, j);
         Ok(())
+    }
+
+    /// Appends each finger's target (on `grid`, stamped `snapshot`) to its history where the
+    /// history does not already end there, so every history ends on its target.
+    fn end_histories_on_targets(&mut self, grid: &SurfaceGrid, snapshot: usize) {
+        for (k, h) in self.history.iter_mut().enumerate() {
+            let j = self.targets[k];
+            if h.last().is_none_or(|v| v.index != j) {
+                h.push(TargetVisit {
+                    snapshot,
+                    index: j,
+                    position: grid.points[j],
+                    normal: grid.normals[j],
+                });
+            }
+        }
     }
 
     /// Finger `k`'s target becomes grid point `j` of snapshot `snapshot`, recorded in its

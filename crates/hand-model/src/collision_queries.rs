@@ -100,46 +100,34 @@ impl Hand {
         // Each side's bounds placed once; every shape pair's lower bound; nothing within
         // `limit` means no parry query at all. Otherwise the pairs nearest first: the first
         // queries set a small best distance that the bounds of the rest then beat.
-        // The bounds are read in place (a bound is ~150 bytes: copying them per query took a
-        // seventh of a trajectory's collision check); without `placed`, only the two sides'
-        // links are placed.
-        let local: Vec<Vec<SweptSphereBound>>;
-        let bounds: &[Vec<SweptSphereBound>] = match placed_bounds {
-            Some(p) => p,
+        // Given `placed`, the bounds are read in place (a bound is ~150 bytes: copying them
+        // per query took a seventh of a trajectory's collision check); otherwise only the
+        // two sides' bounds are placed here.
+        let mut pairs = match placed_bounds {
+            Some(p) => {
+                let side = |links: &[usize]| -> Vec<(usize, usize, &SweptSphereBound)> {
+                    links
+                        .iter()
+                        .flat_map(|&l| p[l].iter().enumerate().map(move |(i, b)| (l, i, b)))
+                        .collect()
+                };
+                screened_pairs(&side(left), &side(right), limit, &pair_ok)
+            }
             None => {
-                local = (0..self.links().len())
-                    .map(|l| {
-                        if left.contains(&l) || right.contains(&l) {
+                let side = |links: &[usize]| -> Vec<(usize, usize, SweptSphereBound)> {
+                    links
+                        .iter()
+                        .flat_map(|&l| {
                             self.shape_bounds(l)
                                 .iter()
-                                .map(|b| b.placed(&poses[l]))
-                                .collect()
-                        } else {
-                            Vec::new()
-                        }
-                    })
-                    .collect();
-                &local
+                                .enumerate()
+                                .map(move |(i, b)| (l, i, b.placed(&poses[l])))
+                        })
+                        .collect()
+                };
+                screened_pairs(&side(left), &side(right), limit, &pair_ok)
             }
         };
-        let side = |links: &[usize]| -> Vec<(usize, usize, &SweptSphereBound)> {
-            links
-                .iter()
-                .flat_map(|&l| bounds[l].iter().enumerate().map(move |(i, b)| (l, i, b)))
-                .collect()
-        };
-        let (lefts, rights) = (side(left), side(right));
-        let mut pairs: Vec<(f64, usize, usize, usize, usize)> = Vec::new();
-        for &(a, ia, ba) in &lefts {
-            for &(b, ib, bb) in &rights {
-                if pair_ok(a, b) {
-                    let lower = ba.lower_bound_to(bb);
-                    if lower <= limit + SweptSphereBound::SLACK {
-                        pairs.push((lower, a, ia, b, ib));
-                    }
-                }
-            }
-        }
         pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
         let mut best: Option<f64> = None;
         for (lower, a, ia, b, ib) in pairs {
@@ -322,4 +310,27 @@ impl Hand {
         }
         Ok(best)
     }
+}
+
+/// The shape pairs (left link, shape, right link, shape) whose placed swept-sphere bounds
+/// are within `limit` (plus [`SweptSphereBound::SLACK`]) and that `pair_ok` admits, each
+/// with its lower bound, in the order of `lefts` × `rights`.
+fn screened_pairs<B: std::borrow::Borrow<SweptSphereBound>>(
+    lefts: &[(usize, usize, B)],
+    rights: &[(usize, usize, B)],
+    limit: f64,
+    pair_ok: &impl Fn(usize, usize) -> bool,
+) -> Vec<(f64, usize, usize, usize, usize)> {
+    let mut pairs = Vec::new();
+    for (a, ia, ba) in lefts {
+        for (b, ib, bb) in rights {
+            if pair_ok(*a, *b) {
+                let lower = ba.borrow().lower_bound_to(bb.borrow());
+                if lower <= limit + SweptSphereBound::SLACK {
+                    pairs.push((lower, *a, *ia, *b, *ib));
+                }
+            }
+        }
+    }
+    pairs
 }

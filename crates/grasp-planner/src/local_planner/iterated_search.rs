@@ -10,7 +10,7 @@
 
 use grasp_core::{GraspQualityIndex, SurfaceGrid};
 
-use super::{LocalPlanner, LocalRule, TargetVisit, raises};
+use super::{LocalPlanner, LocalRule, raises};
 use crate::contour::rings_of;
 use crate::error::PlannerError;
 
@@ -200,19 +200,8 @@ impl<'h> LocalPlanner<'h> {
             info.value = v;
             info.improvements += 1;
         }
-        // Each finger's history ends on its target (a kicked finger the re-climb did not
-        // move again has not recorded it yet).
-        for (k, h) in self.history.iter_mut().enumerate() {
-            let j = self.targets[k];
-            if h.last().is_none_or(|v| v.index != j) {
-                h.push(TargetVisit {
-                    snapshot: start.0,
-                    index: j,
-                    position: grid.points[j],
-                    normal: grid.normals[j],
-                });
-            }
-        }
+        // A kicked finger the re-climb did not move again has not recorded its target yet.
+        self.end_histories_on_targets(grid, start.0);
         self.snapshots = start.0 + 1;
         self.iterations = start.1 + extra_iterations;
         self.iterated_search = Some(info);
