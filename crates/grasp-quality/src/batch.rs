@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::QualityError;
-use crate::request::QualityRequest;
+use crate::request::{QualityReport, QualityRequest};
 use crate::workspace::QualityWorkspace;
 
 /// Lines read and evaluated together (the unit of parallel work and of output flushing).
@@ -79,6 +79,16 @@ pub fn evaluate_batch(
     }
     output.flush()?;
     Ok(summary)
+}
+
+/// Evaluates a slice of requests in parallel (rayon, one [`QualityWorkspace`] per worker)
+/// and returns one result per request, in input order — the library form of
+/// [`evaluate_batch`] (same reports, an `Err` where a line would get a [`BatchError`]).
+pub fn evaluate_requests(requests: &[QualityRequest]) -> Vec<Result<QualityReport, QualityError>> {
+    requests
+        .par_iter()
+        .map_init(QualityWorkspace::new, |ws, r| r.evaluate(ws))
+        .collect()
 }
 
 fn evaluate_line(line: usize, text: &str, ws: &mut QualityWorkspace) -> (bool, String) {

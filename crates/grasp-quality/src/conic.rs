@@ -44,6 +44,11 @@ impl ConicProblem {
     }
 
     pub fn solve(&self, tolerance: f64) -> Result<ConicSolution, QualityError> {
+        self.solve_with(tolerance, 200)
+    }
+
+    /// As [`Self::solve`] with an explicit iteration cap.
+    pub fn solve_with(&self, tolerance: f64, max_iter: u32) -> Result<ConicSolution, QualityError> {
         let m = self.rows.len();
         let mut colptr = vec![0usize];
         let mut rowval = Vec::new();
@@ -71,7 +76,7 @@ impl ConicProblem {
         let p = CscMatrix::new(self.n, self.n, pcol, prow, pval);
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
-            .max_iter(200)
+            .max_iter(max_iter)
             .tol_gap_abs(tolerance)
             .tol_gap_rel(tolerance)
             .tol_feas(tolerance)

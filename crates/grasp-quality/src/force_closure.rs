@@ -1,5 +1,6 @@
-//! Force closure by a linear program (clarabel), independent of the convex hull, and the
-//! LP ray distance to the grasp wrench space used to cross-check Q3.
+//! Force closure by a linear program (clarabel), independent of the convex hull, its
+//! agreement with the exact hull test (Q3 > 0), and the LP ray distance to the grasp wrench
+//! space used to cross-check Q3.
 //!
 //! A grasp is force closure iff its primitive wrenches `wⱼ` positively span the wrench space
 //! (Mishra, Schwartz & Sharir 1987; Murray, Li & Sastry Sec. 5.3): `rank W = dim` **and** the
@@ -10,14 +11,41 @@ use clarabel::solver::SupportedConeT::{NonnegativeConeT, ZeroConeT};
 use grasp_core::{Contact, ContactModel};
 
 use crate::conic::{ConicProblem, infeasible, solved};
-use crate::convex_hull::MAX_DIM;
+use crate::convex_hull::{ConvexHull, HullStatus, MAX_DIM};
 use crate::error::QualityError;
+use crate::ferrari_canny::{WrenchSpaceNorm, ferrari_canny};
 use crate::grasp_matrix::{GraspGeometry, primitive_wrenches};
 use crate::li_sastry::measures_from_columns;
+use crate::request::ValidatedRequest;
 use crate::workspace::QualityWorkspace;
 
 /// Margin `t*` above which the LP declares force closure (`t*` ≤ 1/k for k wrenches).
 pub const FORCE_CLOSURE_MARGIN: f64 = 1e-7;
+
+/// Absolute slack of the solver in the bounds of [`closure_agreement`] (the LP is solved
+/// to a gap and feasibility tolerance of 1e-9, its optimum `t*` is at most 1/k).
+pub const CLOSURE_AGREEMENT_SLACK: f64 = 1e-6;
+
+/// How a [`ForceClosure`] verdict was reached, cheapest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ClosureDecision {
+    /// Decided by counting: k ≤ dim primitive wrenches cannot positively span ℝ^dim (it
+    /// needs at least dim + 1, e.g. 7 frictionless contacts in 3-D, 4 in the plane).
+    TooFewWrenches,
+    /// Decided by rank: the wrenches do not span the wrench space
+    /// ([`crate::RANK_THRESHOLD`] on the Gram matrix).
+    RankDeficient,
+    /// Decided by the LP, solved (or certified infeasible) at the first attempt.
+    LinearProgram,
+    /// Decided by the LP at its second attempt (more iterations, looser tolerance), after
+    /// the first stopped without converging.
+    LinearProgramRetried,
+    /// Decided by the exact hull test (Q3 > 0, [`crate::ConvexHull::nearest_facet`]): the
+    /// LP did not converge twice, or its margin is within [`CLOSURE_AGREEMENT_SLACK`] of 0
+    /// (the boundary, where the solver's accuracy cannot decide).
+    Hull,
+}
 
 /// Result of [`force_closure`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,15 +53,25 @@ pub struct ForceClosure {
     /// Whether the grasp is force closure.
     pub force_closure: bool,
     /// The LP optimum `t*` (the smallest weight of a convex combination of the primitive
-    /// wrenches that equals zero, maximised); `None` when the origin is not in their hull.
+    /// wrenches that equals zero, maximised); `None` when the origin is not in their hull
+    /// or the LP was not needed or did not converge (see `decided_by`).
     pub margin: Option<f64>,
     /// Whether the primitive wrenches span the wrench space (rank test on `W Wᵀ`).
     pub spans: bool,
-    /// Interior-point iterations.
+    /// Interior-point iterations (summed over attempts; 0 when decided without the LP).
     pub iterations: u32,
+    /// Which test decided.
+    pub decided_by: ClosureDecision,
 }
 
 /// Force closure of the grasp with the primitive wrenches of [`primitive_wrenches`].
+///
+/// Never fails for lack of convergence: counting and rank decide the degenerate cases
+/// before any solver; the LP is retried once with more iterations and a looser tolerance;
+/// if it still stops, or its margin is within [`CLOSURE_AGREEMENT_SLACK`] of zero, the
+/// exact hull test decides ([`ClosureDecision::Hull`]). The verdict therefore equals the
+/// hull's `Q3 > 0` (the `force_closure` of [`crate::QualityReport`]) wherever the bounds of
+/// [`closure_agreement`] hold. Errors only on invalid input.
 pub fn force_closure(
     contacts: &[Contact],
     geometry: &GraspGeometry,
@@ -57,12 +95,69 @@ pub fn force_closure(
     force_closure_of_wrenches(geometry.dim(), &ws.wrenches)
 }
 
-/// Force closure of an explicit set of wrenches (first `dim` entries of each).
+/// Force closure of an explicit set of wrenches (first `dim` entries of each), decided as
+/// [`force_closure`] says.
 pub fn force_closure_of_wrenches(
     dim: usize,
     wrenches: &[[f64; MAX_DIM]],
 ) -> Result<ForceClosure, QualityError> {
-    let spans = measures_from_columns(dim, wrenches).q1_min_singular_value > 0.0;
+    let mut out = ForceClosure {
+        force_closure: false,
+        margin: None,
+        spans: false,
+        iterations: 0,
+        decided_by: ClosureDecision::TooFewWrenches,
+    };
+    out.spans = wrenches_span(dim, wrenches);
+    if wrenches.len() <= dim {
+        return Ok(out);
+    }
+    if !out.spans {
+        out.decided_by = ClosureDecision::RankDeficient;
+        return Ok(out);
+    }
+    let lp = closure_lp(dim, wrenches);
+    for (attempt, (tolerance, max_iter)) in [(1e-9, 200), (1e-7, 1000)].into_iter().enumerate() {
+        let sol = lp.solve_with(tolerance, max_iter)?;
+        out.iterations += sol.iterations;
+        let margin = if solved(sol.status) {
+            Some(sol.x[wrenches.len()])
+        } else if infeasible(sol.status) {
+            None
+        } else {
+            continue;
+        };
+        out.margin = margin;
+        if margin.is_some_and(|t| t.abs() <= CLOSURE_AGREEMENT_SLACK) {
+            // On the boundary within the solver's accuracy: the exact test decides.
+            break;
+        }
+        out.force_closure = margin.is_some_and(|t| t > FORCE_CLOSURE_MARGIN);
+        out.decided_by = if attempt == 0 {
+            ClosureDecision::LinearProgram
+        } else {
+            ClosureDecision::LinearProgramRetried
+        };
+        return Ok(out);
+    }
+    let mut hull = ConvexHull::new();
+    let nf = hull.nearest_facet(dim, wrenches)?;
+    out.force_closure = nf.status == HullStatus::FullDimensional && nf.distance > hull.tolerance();
+    out.decided_by = ClosureDecision::Hull;
+    Ok(out)
+}
+
+/// Whether the wrenches span ℝ^dim: the smallest eigenvalue of `W Wᵀ` above
+/// [`crate::RANK_THRESHOLD`] `· trace` (σ_min ≳ 3e-7 ‖W‖_F). The one rank rule of force
+/// closure: [`force_closure`] and the report's `force_closure` both apply it, so a
+/// numerically rank-deficient grasp (whose ε ≤ σ_min is then at most ~3e-7 ‖W‖_F) is not
+/// force closure in either.
+pub(crate) fn wrenches_span(dim: usize, wrenches: &[[f64; MAX_DIM]]) -> bool {
+    measures_from_columns(dim, wrenches).q1_min_singular_value > 0.0
+}
+
+/// The LP `max t  s.t.  Σ λⱼ wⱼ = 0, Σ λⱼ = 1, λⱼ ≥ t` over `x = (λ, t)`.
+fn closure_lp(dim: usize, wrenches: &[[f64; MAX_DIM]]) -> ConicProblem {
     let k = wrenches.len();
     let mut lp = ConicProblem::new(k + 1);
     lp.q[k] = -1.0;
@@ -81,21 +176,91 @@ pub fn force_closure_of_wrenches(
         lp.row(a, 0.0);
     }
     lp.cones = vec![ZeroConeT(dim + 1), NonnegativeConeT(k)];
-    let sol = lp.solve(1e-9)?;
-    let margin = if solved(sol.status) {
-        Some(sol.x[k])
-    } else if infeasible(sol.status) {
-        None
+    lp
+}
+
+/// The LP margin and the hull's ε of one grasp side by side, with the bounds that tie
+/// them ([`closure_agreement`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosureAgreement {
+    /// Q3 (L1 Ferrari–Canny ε) from the exact hull; 0 when not force closure (also when
+    /// the wrenches do not span, [`ForceClosure::spans`]).
+    pub epsilon: f64,
+    /// The LP optimum `t*` when the verdict came from a solved LP.
+    pub margin: Option<f64>,
+    /// `ε / (k (ε + |w̄|))`, `w̄` the mean primitive wrench: `t*` is at least this
+    /// (−∞ when ε = 0).
+    pub margin_lower_bound: f64,
+    /// `ε / (ε + D)`, `D = max_j −u·wⱼ` over the nearest facet's normal `u`: `t*` is at
+    /// most this (0 when ε = 0).
+    pub margin_upper_bound: f64,
+    /// The verdict of the hull test: ε > 0 and the wrenches span.
+    pub hull_force_closure: bool,
+    /// Whether the LP verdict agrees with the hull: the same verdict, or a margin within
+    /// [`CLOSURE_AGREEMENT_SLACK`] of the bounds (both tests at the boundary).
+    pub agrees: bool,
+}
+
+/// Compares a [`ForceClosure`] verdict of `request` with the exact hull.
+///
+/// With ε the inscribed radius of the L1 grasp wrench space (k primitive wrenches `wⱼ`,
+/// mean `w̄`) and `t*` the LP optimum, the two are tied by
+/// `ε / (k (ε + |w̄|)) ≤ t* ≤ ε / (ε + D)` — lower: the origin is the combination
+/// `(1 − θ) q + θ w̄` with `q = −θ/(1 − θ) w̄` inside the ε-ball for `θ = ε/(ε + |w̄|)`, so
+/// every weight is at least θ/k; upper: along the nearest facet's normal `u` (offset ε),
+/// `Σ λⱼ (ε − u·wⱼ) = ε` with every term ≥ 0, so `t* (ε + D) ≤ ε`. Hence `t* > 0 ⇔ ε > 0`,
+/// and in floating point the verdicts can differ only where `t*` is within
+/// [`CLOSURE_AGREEMENT_SLACK`] of zero or of the bounds. `agrees` checks exactly that.
+pub fn closure_agreement(
+    request: &ValidatedRequest,
+    verdict: &ForceClosure,
+    ws: &mut QualityWorkspace,
+) -> Result<ClosureAgreement, QualityError> {
+    let q = ferrari_canny(
+        &request.contacts,
+        &request.geometry,
+        None,
+        request.cone_edges,
+        WrenchSpaceNorm::L1,
+        ws,
+    )?;
+    let dim = request.geometry.dim();
+    let hull_fc = q.epsilon > 0.0 && wrenches_span(dim, &ws.wrenches);
+    let eps = if hull_fc { q.epsilon } else { 0.0 };
+    let k = ws.wrenches.len() as f64;
+    let mut mean = [0.0; MAX_DIM];
+    let mut depth = 0.0f64;
+    for w in &ws.wrenches {
+        let mut s = 0.0;
+        for r in 0..dim {
+            mean[r] += w[r] / k;
+            s -= q.nearest_facet_normal[r] * w[r];
+        }
+        depth = depth.max(s);
+    }
+    let mean_norm = mean[..dim].iter().map(|x| x * x).sum::<f64>().sqrt();
+    let (lower, upper) = if eps > 0.0 {
+        (eps / (k * (eps + mean_norm)), eps / (eps + depth))
     } else {
-        return Err(QualityError::Solver {
-            status: format!("force-closure LP: {:?}", sol.status),
-        });
+        // Not force closure: t* ≤ 0 (it is negative when the origin needs a negative
+        // weight), no lower bound.
+        (f64::NEG_INFINITY, 0.0)
     };
-    Ok(ForceClosure {
-        force_closure: spans && margin.is_some_and(|t| t > FORCE_CLOSURE_MARGIN),
-        margin,
-        spans,
-        iterations: sol.iterations,
+    let agrees = match verdict.margin {
+        Some(t) => {
+            t >= lower - CLOSURE_AGREEMENT_SLACK
+                && t <= upper + CLOSURE_AGREEMENT_SLACK
+                && (verdict.force_closure == hull_fc || t.abs() <= CLOSURE_AGREEMENT_SLACK)
+        }
+        None => verdict.force_closure == hull_fc || (hull_fc && lower <= CLOSURE_AGREEMENT_SLACK),
+    };
+    Ok(ClosureAgreement {
+        epsilon: eps,
+        margin: verdict.margin,
+        margin_lower_bound: lower,
+        margin_upper_bound: upper,
+        hull_force_closure: hull_fc,
+        agrees,
     })
 }
 

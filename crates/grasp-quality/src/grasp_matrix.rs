@@ -67,7 +67,8 @@ pub struct GraspGeometry {
 impl GraspGeometry {
     /// The geometry of design.md §4: `torque_scale` if given, else 1/ρ with ρ =
     /// `object_radius` if given, else the largest distance from `center` to a contact
-    /// (GraspIt!'s convention). Errors on non-finite or non-positive values and when ρ = 0.
+    /// (GraspIt!'s convention; 1 when every contact sits at the centre, where every torque
+    /// vanishes whatever the scale). Errors on non-finite or non-positive values.
     pub fn new(
         contacts: &[Contact],
         center: Point3,
@@ -104,9 +105,9 @@ impl GraspGeometry {
             if rho.is_finite() && rho > 0.0 {
                 1.0 / rho
             } else {
-                return Err(QualityError::Degenerate {
-                    reason: "every contact is at the centre: torque scale 1/ρ undefined".into(),
-                });
+                // Every contact at the centre: every torque is zero, any scale gives the
+                // same wrenches; take 1.
+                1.0
             }
         };
         Ok(Self {

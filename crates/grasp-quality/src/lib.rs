@@ -12,13 +12,18 @@
 //!   ([`ConvexHull::nearest_facet`]); [`ferrari_canny_full_hull`] (every facet, the
 //!   reference) and [`gws_volume`] build the whole hull, the crate's own Quickhull in
 //!   ℝ³/ℝ⁶ ([`ConvexHull`]).
-//! * Force closure by a clarabel LP, independent of the hull: [`force_closure`].
+//! * Force closure, decided exactly: by counting (k ≤ dim primitive wrenches never
+//!   positively span) and rank first, then a clarabel LP (retried once; the exact hull test
+//!   decides if it still does not converge): [`force_closure`]. Its margin and the hull's ε
+//!   are tied by proven bounds ([`closure_agreement`]); the report's `force_closure` is
+//!   spanning wrenches with `Q3 > 0` from the hull, so the two fields always agree.
 //! * Grasp-force optimisation, minimum-norm forces in the exact friction cones (SOCP):
 //!   [`optimal_grasp_forces`].
 //! * The swappable [`grasp_core::GraspQualityIndex`] implementations [`MinSingularValue`],
 //!   [`EllipsoidVolume`], [`FerrariCannyEpsilon`].
 //! * The JSON contract of `grasp quality` ([`QualityRequest`] → [`QualityReport`]) and the
-//!   JSON Lines batch evaluator [`evaluate_batch`].
+//!   batch evaluators: JSON Lines [`evaluate_batch`], a slice of requests
+//!   [`evaluate_requests`].
 //!
 //! Conventions: contacts, normals and the centre are in one frame (usually `object`);
 //! normals point **out of** the object and fingers push along −normal; wrench rows are
@@ -73,7 +78,7 @@ mod mirtich_canny;
 mod request;
 mod workspace;
 
-pub use batch::{BATCH_CHUNK_LINES, BatchError, BatchSummary, evaluate_batch};
+pub use batch::{BATCH_CHUNK_LINES, BatchError, BatchSummary, evaluate_batch, evaluate_requests};
 pub use convex_hull::{ConvexHull, HullFacet, HullStatus, MAX_DIM, NearestFacet};
 pub use error::QualityError;
 pub use ferrari_canny::{
@@ -81,7 +86,8 @@ pub use ferrari_canny::{
     ferrari_canny_full_hull, gws_volume,
 };
 pub use force_closure::{
-    FORCE_CLOSURE_MARGIN, ForceClosure, force_closure, force_closure_of_wrenches, ray_exit_distance,
+    CLOSURE_AGREEMENT_SLACK, ClosureAgreement, ClosureDecision, FORCE_CLOSURE_MARGIN, ForceClosure,
+    closure_agreement, force_closure, force_closure_of_wrenches, ray_exit_distance,
 };
 pub use force_field::{
     ContourPoint, ForceComponents, ForceFieldIndex, ForceFieldInfo, ForceFieldInput,

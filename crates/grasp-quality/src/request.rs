@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::QualityError;
 use crate::ferrari_canny::{WrenchSpaceNorm, ferrari_canny, gws_volume};
-use crate::force_closure::force_closure;
+use crate::force_closure::wrenches_span;
 use crate::grasp_matrix::{DEFAULT_CONE_EDGES, GraspGeometry, PlanarFrame};
 use crate::li_sastry::li_sastry_measures;
 use crate::mirtich_canny::{MirtichCannyParams, evaluate_mirtich_canny};
@@ -92,14 +92,19 @@ pub struct QualityReport {
     pub q1_min_singular_value: f64,
     /// Q2, [`crate::SingularValueMeasures::q2_ellipsoid_volume`].
     pub q2_ellipsoid_volume: f64,
-    /// Q3, the L1 Ferrari–Canny epsilon ([`crate::ferrari_canny`]).
+    /// Q3, the L1 Ferrari–Canny epsilon ([`crate::ferrari_canny`]); 0 when not
+    /// `force_closure`.
     pub q3_epsilon: f64,
     /// The L∞ epsilon, when the request asked for it (`linf`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub q3_linf_epsilon: Option<f64>,
     /// Volume of the L1 grasp wrench space (GraspIt!'s "volume" quality).
     pub gws_volume: f64,
-    /// Force closure by the LP of [`crate::force_closure`] (independent of the hull).
+    /// Force closure, decided exactly: the primitive wrenches span the wrench space (the
+    /// rank rule of [`crate::force_closure`]) and the origin is strictly inside their hull
+    /// (ε > the hull's tolerance). `q3_epsilon` is 0 whenever this is false, so the two
+    /// always agree; the LP of [`crate::force_closure`] gives the same verdict (its margin
+    /// and ε are tied by the bounds of [`crate::closure_agreement`]).
     pub force_closure: bool,
     /// Mirtich–Canny CEI (deg), three contacts only ([`mirtich_canny_hook`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -230,7 +235,9 @@ impl QualityRequest {
 }
 
 impl ValidatedRequest {
-    /// Q1, Q2, Q3 (+ L∞), the GWS volume and force closure.
+    /// Q1, Q2, Q3 (+ L∞), the GWS volume and force closure. Never fails on a validated
+    /// request: no step needs a solver to converge (force closure is decided by rank and
+    /// the hull).
     pub fn evaluate(&self, ws: &mut QualityWorkspace) -> Result<QualityReport, QualityError> {
         let g = &self.geometry;
         let c = &self.contacts;
@@ -241,15 +248,17 @@ impl ValidatedRequest {
         } else {
             None
         };
-        let closure = force_closure(c, g, None, self.cone_edges, ws)?;
+        // The one force-closure rule (module `force_closure`): spanning wrenches and the
+        // origin strictly inside their hull; Q3 is 0 otherwise, so the fields agree.
+        let closure = fc.epsilon > 0.0 && wrenches_span(g.dim(), &ws.wrenches);
         let (cei_deg, eegi_deg) = mirtich_canny_hook(self);
         Ok(QualityReport {
             q1_min_singular_value: sv.q1_min_singular_value,
             q2_ellipsoid_volume: sv.q2_ellipsoid_volume,
-            q3_epsilon: fc.epsilon,
+            q3_epsilon: if closure { fc.epsilon } else { 0.0 },
             q3_linf_epsilon,
             gws_volume: gws_volume(c, g, None, self.cone_edges, ws)?,
-            force_closure: closure.force_closure,
+            force_closure: closure,
             cei_deg,
             eegi_deg,
         })

@@ -209,3 +209,42 @@ fn plan_with_an_index_rule_writes_a_reachable_grasp_and_rejects_unknown_rules() 
     assert!(!ok && stderr.contains("--rule bogus"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Four frictionless contacts on a box in 3-D can never be force closure (it needs seven):
+/// `grasp quality` answers with the full report, `force_closure: false` and Q3 = 0 — alone
+/// and as a `--batch` line beside the planar equilateral grasp, in input order.
+#[test]
+fn quality_reports_a_grasp_that_is_not_force_closure() {
+    let boxed = fixture("quality/box_four_frictionless.json");
+    let (ok, stdout, stderr) = grasp(&["quality", "--input", &boxed]);
+    assert!(ok, "{stderr}");
+    let report: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(report["force_closure"], Value::Bool(false));
+    assert_eq!(report["q3_epsilon"].as_f64(), Some(0.0));
+    assert!(report["q1_min_singular_value"].as_f64().unwrap() == 0.0);
+
+    let dir = std::env::temp_dir().join(format!("grasp_cli_quality_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let lines = dir.join("batch.jsonl");
+    let one_line = |p: &str| {
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+        v.to_string()
+    };
+    let equilateral = fixture("quality/planar_equilateral.json");
+    std::fs::write(
+        &lines,
+        format!("{}\n{}\n", one_line(&boxed), one_line(&equilateral)),
+    )
+    .unwrap();
+    let (ok, stdout, stderr) = grasp(&["quality", "--batch", "--input", lines.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    let rows: Vec<Value> = stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0]["force_closure"], Value::Bool(false));
+    assert_eq!(rows[1]["force_closure"], Value::Bool(true));
+    assert!((rows[1]["q3_epsilon"].as_f64().unwrap() - 0.5).abs() < 1e-9);
+    std::fs::remove_dir_all(&dir).ok();
+}

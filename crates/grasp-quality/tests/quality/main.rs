@@ -5,6 +5,7 @@
 mod closed_forms;
 mod closure;
 mod force_field;
+mod full_report;
 mod grasp_force;
 mod hull_check;
 mod invariance;
