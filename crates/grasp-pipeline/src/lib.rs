@@ -25,6 +25,7 @@ mod bench_report;
 mod cancellation;
 mod default_scene;
 mod error;
+mod grasp_acceptance;
 mod grasp_picture;
 mod hand_report;
 mod hull_carving;
@@ -66,13 +67,17 @@ pub use stage_timings::{StageSpan, StageTimings};
 pub use surface_accuracy::{
     SurfaceAccuracy, point_to_mesh_distances, sample_surface, surface_accuracy,
 };
+pub use grasp_acceptance::{
+    AcceptanceChecks, AcceptanceParams, GraspAcceptance, GraspStatus, ReasonCode, RejectReason,
+    accept_grasp,
+};
 pub use visual_grasp::{
-    GraspApproach, GraspIterations, PlannerRule, VisualGrasp, VisualGraspParams, grasp_trajectory,
-    visual_grasp,
+    GraspApproach, GraspIterations, IndexRefinement, PlannerRule, VisualGrasp, VisualGraspParams,
+    grasp_trajectory, visual_grasp,
 };
 pub use visual_preshape::{
     Acquisition, CameraIntrinsics, PreshapeTimings, ViewSummary, VisualPreshape,
-    VisualPreshapeParams, acquire_views, fraction_inside, preshape_from_silhouettes, segment_views,
+    VisualPreshapeParams, MIN_OBJECT_SIZE, acquire_views, check_object_fits, fraction_inside, preshape_from_silhouettes, segment_views,
     visual_preshape,
 };
 pub use visual_reconstruction::{

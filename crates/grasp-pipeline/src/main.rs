@@ -22,7 +22,15 @@ use grasp_pipeline::{
 
 /// floatgrasp: visual grasp planning and manipulation with a multi-fingered hand.
 #[derive(Debug, Parser)]
-#[command(name = "grasp", version, about)]
+#[command(
+    name = "grasp",
+    version,
+    about,
+    after_help = "Exit codes: 0 = success (for `plan` and `run`: every grasp accepted); \
+                  2 = usage or input error (the message names the fix); 3 = the run found \
+                  no accepted grasp (`grasp.json` has \"status\": \"failed\" and its \
+                  \"reasons\"; one line on stderr says why)."
+)]
 struct Cli {
     /// Without a subcommand, `grasp` runs the main job (`grasp run`).
     #[command(subcommand)]
@@ -72,7 +80,7 @@ struct PlanArgs {
     /// Hand URDF (default: the bundled DEXMART-like hand).
     #[arg(long)]
     hand: Option<PathBuf>,
-    /// Number of fingers (2 ..= the hand's).
+    /// Number of fingers (3 ..= the hand's; exactly 3 with `--rule mirtich-canny`).
     #[arg(long, default_value_t = 3)]
     fingers: usize,
     /// Gain k_cm of the centre-of-mass term of eq. (3.2) (1: the grasp plane through the
@@ -92,6 +100,11 @@ struct PlanArgs {
     /// centre of grip stays within 1 cm of the centre of mass).
     #[arg(long, default_value = "force-field")]
     rule: String,
+    /// With the force field: the index that refines its rest point on the final surface
+    /// (`q1`, `q2`, `q3`; steepest ascent with 4-ring steps), or `none` for the thesis'
+    /// planner alone (then the rest point is refined between grid points instead).
+    #[arg(long, default_value = "q3")]
+    refine: String,
     /// Reticulum points n_s.
     #[arg(long, default_value_t = 1500)]
     points: usize,
@@ -534,6 +547,28 @@ fn parse_rule(rule: &str, k_cm: f64) -> Result<PlannerRule, PipelineError> {
     }
 }
 
+fn parse_refinement(
+    refine: &str,
+    k_cm: f64,
+) -> Result<Option<grasp_pipeline::IndexRefinement>, PipelineError> {
+    let index = match refine {
+        "none" => return Ok(None),
+        "q1" => TableIndex::MinSingularValue,
+        "q2" => TableIndex::EllipsoidVolume,
+        "q3" => TableIndex::Epsilon,
+        other => {
+            return Err(PipelineError::Usage {
+                message: format!("--refine {other}: expected q1, q2, q3 or none"),
+            });
+        }
+    };
+    Ok(Some(grasp_pipeline::IndexRefinement {
+        index,
+        grip_tolerance: (k_cm > 0.0).then_some(0.01),
+        ..grasp_pipeline::IndexRefinement::default()
+    }))
+}
+
 fn parse_approach(approach: &str, feed: &str) -> Result<GraspApproach, PipelineError> {
     let feed = match feed {
         "free-running" => FeedMode::FreeRunning,
@@ -555,16 +590,58 @@ fn parse_approach(approach: &str, feed: &str) -> Result<GraspApproach, PipelineE
     }
 }
 
-/// Plans and writes one grasp into `out`; returns its JSON.
+/// One planned (or failed) grasp: its `grasp.json` content and whether it was accepted.
+struct WrittenGrasp {
+    report: serde_json::Value,
+    accepted: bool,
+    /// Why not, in one line (empty when accepted).
+    why: String,
+}
+
+/// Whether a pipeline error means "the run found no grasp" (exit 3) rather than bad input.
+fn is_planning_failure(e: &PipelineError) -> bool {
+    match e {
+        PipelineError::Planner(_) => true,
+        PipelineError::Stage { stage, source } => {
+            matches!(stage, grasp_pipeline::Stage::Plan | grasp_pipeline::Stage::Trajectories)
+                || is_planning_failure(source)
+        }
+        _ => false,
+    }
+}
+
+/// Plans and writes one grasp into `out`: `grasp.json` with `status` and `reasons` (also
+/// when planning itself found no grasp), and the trajectory, surface and picture files of a
+/// planned grasp. Input errors are returned as errors.
 fn write_grasp(
     mesh: &vision::TriangleMesh,
     hand: &Hand,
     params: &VisualGraspParams,
     out: &Path,
     label: &str,
-) -> Result<serde_json::Value, PipelineError> {
+) -> Result<WrittenGrasp, PipelineError> {
     let (lo, hi) = mesh.bounds();
-    let g = visual_grasp(mesh, lo.z, hand, params)?;
+    let g = match visual_grasp(mesh, lo.z, hand, params) {
+        Ok(g) => g,
+        Err(e) if is_planning_failure(&e) => {
+            let why = e.to_string();
+            let report = serde_json::json!({
+                "label": label,
+                "approach": params.approach,
+                "status": grasp_pipeline::GraspStatus::Failed,
+                "reasons": [{"code": "no_grasp_planned", "message": why}],
+            });
+            let path = out.join("grasp.json");
+            std::fs::write(&path, serde_json::to_string_pretty(&report).expect("serialisable"))
+                .map_err(io_err(&path))?;
+            return Ok(WrittenGrasp {
+                report,
+                accepted: false,
+                why: format!("no_grasp_planned: {why}"),
+            });
+        }
+        Err(e) => return Err(e),
+    };
     std::fs::create_dir_all(out).map_err(io_err(out))?;
     let com = g.surface.centroid().unwrap_or(g.preshape.ellipsoid.center);
     let contacts: Vec<serde_json::Value> = g
@@ -598,6 +675,9 @@ fn write_grasp(
     let report = serde_json::json!({
         "label": label,
         "approach": params.approach,
+        "status": g.acceptance.status,
+        "reasons": g.acceptance.reasons,
+        "acceptance": g.acceptance.checks,
         "fingers": g.fingers.iter().map(|&f| hand.fingers()[f].name.clone()).collect::<Vec<_>>(),
         "contacts": contacts,
         "center_of_mass": [com.x, com.y, com.z],
@@ -668,19 +748,80 @@ fn write_grasp(
         ),
         &out.join("grasp.png"),
     )?;
-    Ok(report)
+    Ok(WrittenGrasp {
+        report,
+        accepted: g.acceptance.is_ok(),
+        why: g.acceptance.summary(),
+    })
 }
 
-fn plan_command(args: &PlanArgs) -> Result<String, PipelineError> {
-    let mut mesh = vision::TriangleMesh::load(&args.object)?;
-    if let Some(s) = args.fit_size {
-        mesh.fit_size(s)?;
+/// What a command produced: its stdout text, and — for a run that found no accepted
+/// grasp — the one line saying why (exit code 3).
+struct Outcome {
+    stdout: String,
+    rejected: Option<String>,
+}
+
+impl Outcome {
+    fn done(stdout: String) -> Self {
+        Self {
+            stdout,
+            rejected: None,
+        }
     }
+}
+
+/// The fixes a user can make before anything runs: `--fingers` against the hand and the
+/// rule, and a writable `--out`.
+fn check_fingers(fingers: usize, hand: &Hand, rule: &str) -> Result<(), PipelineError> {
+    let available = hand.fingers().len();
+    if rule == "mirtich-canny" && fingers != 3 {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "--fingers {fingers} with --rule mirtich-canny: the Mirtich-Canny index is \
+                 defined for exactly 3 fingers; use --fingers 3 or another --rule"
+            ),
+        });
+    }
+    if !(3..=available).contains(&fingers) {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "--fingers {fingers}: expected 3 ..= {available} (this hand has {available} \
+                 fingers; fewer than 3 hard-finger contacts are never force closure in 3-D)"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Creates `out` and writes and removes a probe file in it, so an unwritable folder is
+/// reported before any computation.
+fn check_writable(out: &Path) -> Result<(), PipelineError> {
+    let fix = |source: std::io::Error| PipelineError::Usage {
+        message: format!(
+            "--out {}: cannot write there ({source}); choose a writable folder",
+            out.display()
+        ),
+    };
+    std::fs::create_dir_all(out).map_err(fix)?;
+    let probe = out.join(".grasp-write-probe");
+    std::fs::write(&probe, b"").map_err(fix)?;
+    std::fs::remove_file(&probe).map_err(fix)?;
+    Ok(())
+}
+
+fn plan_command(args: &PlanArgs) -> Result<Outcome, PipelineError> {
     let hand = load_hand(args.hand.as_deref())?;
+    check_fingers(args.fingers, &hand, &args.rule)?;
     if !(args.kcm.is_finite() && args.kcm >= 0.0) {
         return Err(PipelineError::Usage {
             message: format!("--kcm {}: expected a finite value >= 0", args.kcm),
         });
+    }
+    check_writable(&args.out)?;
+    let mut mesh = vision::TriangleMesh::load(&args.object)?;
+    if let Some(s) = args.fit_size {
+        mesh.fit_size(s)?;
     }
     let mut params = VisualGraspParams {
         fingers: args.fingers,
@@ -690,43 +831,95 @@ fn plan_command(args: &PlanArgs) -> Result<String, PipelineError> {
     params.planner.force_field.k_cm = args.kcm;
     params.rule = parse_rule(&args.rule, args.kcm)?;
     params.reconstruction.recon.n_points = args.points;
-    let report = write_grasp(
+    params.refinement = parse_refinement(&args.refine, args.kcm)?;
+    let written = write_grasp(
         &mesh,
         &hand,
         &params,
         &args.out,
         &args.object.display().to_string(),
     )?;
-    Ok(serde_json::to_string_pretty(&report).expect("serialisable"))
+    Ok(Outcome {
+        stdout: serde_json::to_string_pretty(&written.report).expect("serialisable"),
+        rejected: (!written.accepted).then(|| {
+            format!(
+                "no accepted grasp ({}/grasp.json): {}",
+                args.out.display(),
+                written.why
+            )
+        }),
+    })
 }
 
-fn run_command(args: &RunArgs) -> Result<String, PipelineError> {
+fn run_command(args: &RunArgs) -> Result<Outcome, PipelineError> {
+    check_writable(&args.out)?;
     let mesh = bottle_like_mesh(64, 64)?;
     let hand = load_hand(None)?;
     let mut grasps = Vec::new();
+    let mut failed = Vec::new();
     for fingers in [3, 4] {
         let params = VisualGraspParams {
             fingers,
             ..VisualGraspParams::default()
         };
         let out = args.out.join(format!("grasp_{fingers}_fingers"));
-        grasps.push(write_grasp(
+        check_writable(&out)?;
+        let written = write_grasp(
             &mesh,
             &hand,
             &params,
             &out,
             &format!("bottle-like, {fingers} fingers"),
-        )?);
+        )?;
+        if !written.accepted {
+            failed.push(format!("{fingers} fingers: {}", written.why));
+        }
+        grasps.push(written.report);
     }
     let report = serde_json::json!({
         "scene": "embedded bottle-like object (12 cm, body radius 3 cm) on a table at z = 0; DEXMART-like hand; 13 views",
         "grasps": grasps,
     });
     let text = serde_json::to_string_pretty(&report).expect("serialisable");
-    std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
     let path = args.out.join("report.json");
     std::fs::write(&path, &text).map_err(io_err(&path))?;
-    Ok(text)
+    Ok(Outcome {
+        stdout: run_summary(&report, &path),
+        rejected: (!failed.is_empty()).then(|| failed.join("; ")),
+    })
+}
+
+/// The human summary of `grasp run`: one table row per grasp.
+fn run_summary(report: &serde_json::Value, path: &Path) -> String {
+    let mut text = String::from(
+        "grasp  fingers                        Q1       Q2       Q3     status  total ms\n",
+    );
+    let num = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.4}"));
+    for g in report["grasps"].as_array().into_iter().flatten() {
+        let names: Vec<&str> = g["fingers"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|f| f.as_str())
+            .collect();
+        let q = &g["quality"];
+        text.push_str(&format!(
+            "{:<6} {:<30} {:<8} {:<8} {:<6} {:<7} {}\n",
+            format!("{}f", names.len()),
+            names.join(","),
+            num(&q["q1_min_singular_value"]),
+            num(&q["q2_ellipsoid_volume"]),
+            g["quality"]["q3_epsilon"]
+                .as_f64()
+                .map_or("-".to_string(), |x| format!("{x:.3}")),
+            g["status"].as_str().unwrap_or("-"),
+            g["timing_ms"]["total"]
+                .as_f64()
+                .map_or("-".to_string(), |x| format!("{x:.1}")),
+        ));
+    }
+    text.push_str(&format!("full report: {}", path.display()));
+    text
 }
 
 fn quality_command(args: &QualityArgs) -> Result<String, PipelineError> {
@@ -752,24 +945,36 @@ fn main() -> ExitCode {
     let default = Command::Run(RunArgs {
         out: PathBuf::from("grasp-report"),
     });
+    let done = |r: Result<String, PipelineError>| r.map(Outcome::done).map_err(|e| e.to_string());
     let result = match cli.command.as_ref().unwrap_or(&default) {
-        Command::Hand(args) => hand_command(args),
-        Command::Views(args) => views_command(args).map_err(|e| e.to_string()),
-        Command::Reconstruct(args) => reconstruct_command(args).map_err(|e| e.to_string()),
+        Command::Hand(args) => hand_command(args).map(Outcome::done),
+        Command::Views(args) => done(views_command(args)),
+        Command::Reconstruct(args) => done(reconstruct_command(args)),
         Command::Plan(args) => plan_command(args).map_err(|e| e.to_string()),
         Command::Run(args) => run_command(args).map_err(|e| e.to_string()),
-        Command::Quality(args) => quality_command(args).map_err(|e| e.to_string()),
-        Command::Bench(args) => bench_command(args).map_err(|e| e.to_string()),
-        Command::Manipulate(args) => manipulate_command(args).map_err(|e| e.to_string()),
+        Command::Quality(args) => done(quality_command(args)),
+        Command::Bench(args) => done(bench_command(args)),
+        Command::Manipulate(args) => done(manipulate_command(args)),
     };
     match result {
-        Ok(json) => {
-            println!("{json}");
-            ExitCode::SUCCESS
+        Ok(outcome) => {
+            println!("{}", outcome.stdout);
+            match outcome.rejected {
+                None => ExitCode::SUCCESS,
+                Some(why) => {
+                    eprintln!("failed: {why}");
+                    ExitCode::from(EXIT_NO_GRASP)
+                }
+            }
         }
         Err(message) => {
             eprintln!("error: {message}");
-            ExitCode::FAILURE
+            ExitCode::from(EXIT_INPUT_ERROR)
         }
     }
 }
+
+/// Exit code of a usage or input error (as clap's own usage errors).
+const EXIT_INPUT_ERROR: u8 = 2;
+/// Exit code of a run that found no accepted grasp (`status: failed` in `grasp.json`).
+const EXIT_NO_GRASP: u8 = 3;

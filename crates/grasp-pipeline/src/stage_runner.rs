@@ -361,7 +361,8 @@ impl RunState {
                 });
             }
             Ok(Err(source)) => {
-                tracing::warn!(%stage, error = %source, "stage failed");
+                // The error is returned to the caller, which reports it; a debug trace only.
+                tracing::debug!(%stage, error = %source, "stage failed");
                 self.fail(PipelineError::Stage {
                     stage,
                     source: Box::new(source),

@@ -26,7 +26,7 @@ use std::time::Instant;
 use grasp_core::{GraspQualityIndex, Isometry3, Point3, SurfaceGrid, Unit, Vector3};
 use grasp_planner::{
     FingerTargets, GlobalPlannerParams, GripCentredIndex, HandTrajectory, IteratedSearchInfo,
-    LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, PlannerError, SubGridInfo,
+    LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, PairMoves, PlannerError, SubGridInfo,
     SurfaceTarget, TableIndex, TableQuality, TargetVisit, TrajectoryParams, global_search,
     plan_trajectory, table_quality,
 };
@@ -38,6 +38,7 @@ use serde::Serialize;
 use vision::{SilhouetteHull, TriangleMesh};
 
 use crate::error::PipelineError;
+use crate::grasp_acceptance::{AcceptanceParams, GraspAcceptance, accept_grasp};
 use crate::visual_preshape::{acquire_views, preshape_from_silhouettes, segment_views};
 use crate::visual_reconstruction::{VisualReconstructionParams, wrapped_reconstruction};
 use crate::{FeedMode, FeedPoll, Stage, StageRunner, StageTimings, snapshot_link, stage_channel};
@@ -101,6 +102,47 @@ pub struct VisualGraspParams {
     /// `HandTrajectory::info`). The approach ends with the fingertip's skin on the contact
     /// (tip radius 8.5 mm, the DEXMART-like index; the planner checked that end point).
     pub trajectory: TrajectoryParams,
+    /// The force field's rest point refined by an index on the final surface (parallel
+    /// approach with the force field; `None`: the thesis' planner alone, with the sub-grid
+    /// step). See [`IndexRefinement`].
+    pub refinement: Option<IndexRefinement>,
+    /// The acceptance test of the result ([`accept_grasp`]).
+    pub acceptance: AcceptanceParams,
+}
+
+/// A short index-driven refinement of the force field's rest point on the final surface
+/// (beyond the thesis): the force field moves the fingertips while the reticulum shrinks —
+/// the parallel approach — and, once the last snapshot has been optimised, the planner's own
+/// steepest ascent of a Table 3.1 index ([`LocalPlanner::polish_index`]) climbs from that
+/// rest point, with `rings`-wide contours. The force field's rest point is a good
+/// *starting* grasp (coplanar, near-equilateral, centred), not a maximum of Q3: on unseen
+/// objects its planar Q3 was a median 0.64 of the serial search's; the climb takes every
+/// run to a nearby maximum, which also makes free-running runs agree. The climb only takes
+/// improving moves, so the refined grasp is never worse by the index than the rest point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IndexRefinement {
+    /// The index climbed (default Q3, the one the acceptance test and the serial approach use).
+    pub index: TableIndex,
+    /// Largest centre-of-grip to centre-of-mass distance (m) kept during the climb (the
+    /// k_cm = 1 constraint of the global search, [`GripCentredIndex`]); `None` = free.
+    pub grip_tolerance: Option<f64>,
+    /// Contour width of the climb's steps (rings; default 4, twice the force field's).
+    pub rings: usize,
+    /// Two-finger moves in the climb (default [`PairMoves::BestSingleMoves`]`(8)`: the full
+    /// pair scan took most of the climb's time on the default scene; without pairs the
+    /// climb stops short on 3-finger grasps).
+    pub pair_moves: PairMoves,
+}
+
+impl Default for IndexRefinement {
+    fn default() -> Self {
+        Self {
+            index: TableIndex::Epsilon,
+            grip_tolerance: Some(0.01),
+            rings: 4,
+            pair_moves: PairMoves::BestSingleMoves(8),
+        }
+    }
 }
 
 impl Default for VisualGraspParams {
@@ -122,6 +164,8 @@ impl Default for VisualGraspParams {
                 delta_f: 0.02 - 0.0085,
                 ..TrajectoryParams::default()
             },
+            refinement: Some(IndexRefinement::default()),
+            acceptance: AcceptanceParams::default(),
         }
     }
 }
@@ -181,6 +225,8 @@ pub struct VisualGrasp {
     /// The iterated local search that ended an index-driven plan (parallel approach with an
     /// index rule and `planner.iterated_search` set; `None` otherwise).
     pub iterated_search: Option<IteratedSearchInfo>,
+    /// Whether the grasp is accepted, and why not ([`accept_grasp`]).
+    pub acceptance: GraspAcceptance,
 }
 
 /// The trajectories of Sec. 3.5 for a planned grasp: each finger's visited targets (the
@@ -346,11 +392,37 @@ pub fn visual_grasp(
         }
         .into());
     }
+    // The table is known: the planner's ground-plane barrier keeps the fingertips above it
+    // (unless the caller set another ground).
+    let mut with_ground = params.clone();
+    with_ground
+        .planner
+        .reach
+        .ground_height
+        .get_or_insert(table_height);
+    let params = &with_ground;
     let pre_params = &params.reconstruction.preshape;
     let acq = acquire_views(mesh, table_height, pre_params)?;
-    match params.approach {
+    let mut grasp = match params.approach {
         GraspApproach::Parallel { feed } => parallel(&acq, hand, params, feed),
         GraspApproach::Serial { index } => serial(&acq, hand, params, index),
+    }?;
+    grasp.acceptance = accept_grasp(&grasp, hand, table_height, &params.acceptance)?;
+    Ok(grasp)
+}
+
+/// A placeholder verdict, replaced by [`accept_grasp`] before [`visual_grasp`] returns.
+fn pending_acceptance() -> GraspAcceptance {
+    GraspAcceptance {
+        status: crate::GraspStatus::Failed,
+        reasons: Vec::new(),
+        checks: crate::AcceptanceChecks {
+            q3_epsilon: 0.0,
+            force_closure_3d: false,
+            max_contact_surface_distance_m: f64::INFINITY,
+            min_contact_height_m: f64::NEG_INFINITY,
+            min_link_height_m: f64::NEG_INFINITY,
+        },
     }
 }
 
@@ -528,6 +600,18 @@ fn parallel(
                         }));
                 };
                 match rule {
+                    LocalRule::ForceField if params.refinement.is_some() => {
+                        if let Some(r) = &params.refinement {
+                            let refine: Box<dyn GraspQualityIndex> = match r.grip_tolerance {
+                                None => Box::new(r.index),
+                                Some(tolerance) => Box::new(GripCentredIndex {
+                                    inner: r.index,
+                                    tolerance,
+                                }),
+                            };
+                            p.polish_index_with(&last, refine.as_ref(), r.rings, r.pair_moves)?;
+                        }
+                    }
                     LocalRule::ForceField => {
                         // Between the grid points of the final surface (beyond the thesis). It
                         // only polishes a valid grasp: a failure keeps the grid contacts.
@@ -606,6 +690,7 @@ fn parallel(
         sub_grid: grasp.sub_grid,
         iterated_search: grasp.iterated_search,
         surface: recon.surface,
+        acceptance: pending_acceptance(),
     })
 }
 
@@ -723,6 +808,7 @@ fn serial(
         recon_info,
         surface,
         triangles,
+        acceptance: pending_acceptance(),
     })
 }
 

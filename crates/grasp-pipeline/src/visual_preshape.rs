@@ -153,6 +153,84 @@ pub struct Acquisition {
     pub render_ms: f64,
 }
 
+/// Smallest largest-side (m) of an object the camera stations and the hand can work with.
+pub const MIN_OBJECT_SIZE: f64 = 0.02;
+
+/// Checks, before anything is rendered, that an object with bounding box `lo`–`hi`
+/// (`world`, m) on a table at `table_height` can be seen by the camera stations of
+/// `params`: the top view sees its whole footprint, and from every acquisition station the
+/// camera lies outside the object's bounding sphere and the sphere fits in the image. The
+/// error names the measured size, the largest that fits and the fix (`--fit-size`; a mesh
+/// in millimetres is a thousand times too big). Objects smaller than [`MIN_OBJECT_SIZE`]
+/// are refused too.
+pub fn check_object_fits(
+    lo: &Point3,
+    hi: &Point3,
+    table_height: f64,
+    params: &VisualPreshapeParams,
+) -> Result<(), PipelineError> {
+    let extent = hi - lo;
+    let largest = extent.max();
+    if !largest.is_finite() {
+        return Err(PipelineError::Usage {
+            message: "the object's bounding box is not finite".into(),
+        });
+    }
+    let half_fov = (f64::from(params.camera.width.min(params.camera.height)) / 2.0
+        / params.camera.focal)
+        .atan();
+    // The largest bounding sphere every station sees whole, with a 10 % margin.
+    let centre = nalgebra::center(lo, hi);
+    let aim = Point3::new(centre.x, centre.y, table_height + params.aim_height);
+    let stations = vision::acquisition_stations(&aim, &params.stations)?;
+    let mut fits = f64::INFINITY;
+    for s in &stations {
+        let d = (s.camera_pose.translation.vector - centre.coords).norm();
+        fits = fits.min(d * half_fov.sin());
+    }
+    let radius = 0.5 * extent.norm();
+    let hint = |what: &str| {
+        format!(
+            "the object's largest side is {largest:.3} m ({:.3} x {:.3} x {:.3} m, diagonal \
+             {:.3} m): {what}; the camera stations see objects whose bounding-box diagonal \
+             is at most {:.2} m, and the hand grasps objects from {MIN_OBJECT_SIZE} m. Is the \
+             mesh in millimetres or another unit? Scale it with --fit-size 0.15 (metres)",
+            extent.x,
+            extent.y,
+            extent.z,
+            extent.norm(),
+            2.0 * fits
+        )
+    };
+    if radius > fits {
+        return Err(PipelineError::Usage {
+            message: hint("too big for the camera stations"),
+        });
+    }
+    if largest < MIN_OBJECT_SIZE {
+        return Err(PipelineError::Usage {
+            message: hint("too small to see and grasp"),
+        });
+    }
+    // The top view, straight down from `detection_height` above the origin, must see the
+    // whole footprint.
+    let reach = params.detection_height * half_fov.tan() * 0.95;
+    let far = [lo.x, hi.x, lo.y, hi.y]
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    if far > reach {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "the object spans x {:.3}..{:.3}, y {:.3}..{:.3} m but the top view that finds \
+                 it sees only |x|, |y| <= {reach:.2} m around the world origin: place the \
+                 mesh near the origin (its own frame is the world frame)",
+                lo.x, hi.x, lo.y, hi.y
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Detection and acquisition on a synthetic scene: `mesh` in `world` on a table at `z =
 /// table_height`, seen by the eye-in-hand camera. A top view from `detection_height` above
 /// the world origin finds the object (blob analysis); the camera is centred over the blob
@@ -163,6 +241,8 @@ pub fn acquire_views(
     table_height: f64,
     params: &VisualPreshapeParams,
 ) -> Result<Acquisition, PipelineError> {
+    let (lo, hi) = mesh.bounds();
+    check_object_fits(&lo, &hi, table_height, params)?;
     let mut scene = params.scene;
     if let Shadow::OnPlane { darkening, .. } = scene.shadow {
         scene.shadow = Shadow::OnPlane {

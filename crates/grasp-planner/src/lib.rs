@@ -42,7 +42,7 @@ pub use grip_centred_index::GripCentredIndex;
 pub use hand_reach::{HandReach, HandReachParams, ReachCandidate, tip_radius, touching_point};
 pub use local_planner::{
     IteratedSearchInfo, IteratedSearchParams, LocalGrasp, LocalPlanner, LocalPlannerParams,
-    LocalRule, SnapshotInfo, SnapshotStop, TargetVisit, plane_basis,
+    LocalRule, PairMoves, SnapshotInfo, SnapshotStop, TargetVisit, plane_basis,
 };
 pub use palm_placement::{
     PalmPlacement, PalmPlacementParams, place_palm, plane_normal_toward, polygon_order, rigid_fit,

@@ -154,6 +154,27 @@ pub struct LocalPlannerParams {
     /// for [`LocalRule::Index`] rules only). `None` ends the plan with the final pass.
     /// Default: on, with its default parameters.
     pub iterated_search: Option<IteratedSearchParams>,
+    /// Whether an index-driven step tries two fingers moving together when no single
+    /// finger raises the index (default [`PairMoves::WhenSingleMovesStop`]). The pair scan
+    /// costs O(n² C²) index evaluations for n fingers and C contour points — most of an
+    /// index pass on 4-ring contours.
+    pub pair_moves: PairMoves,
+}
+
+/// Two-finger moves of an index-driven step ([`LocalPlannerParams::pair_moves`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PairMoves {
+    /// When no single-finger move raises the index, the best improving pair of reachable
+    /// contour points is taken (coupled contacts: one finger alone may lose force closure
+    /// where two together gain).
+    #[default]
+    WhenSingleMovesStop,
+    /// As [`WhenSingleMovesStop`](Self::WhenSingleMovesStop), over the pairs of each
+    /// finger's `m` best single-move candidates only (by the index after the single move):
+    /// `n² m²` evaluations instead of `n² C²`.
+    BestSingleMoves(usize),
+    /// Single-finger moves only.
+    Never,
 }
 
 impl Default for LocalPlannerParams {
@@ -170,6 +191,7 @@ impl Default for LocalPlannerParams {
             contour_rings: 2,
             sub_grid: Some(SubGridParams::default()),
             iterated_search: Some(IteratedSearchParams::default()),
+            pair_moves: PairMoves::default(),
         }
     }
 }
@@ -731,6 +753,9 @@ impl<'h> LocalPlanner<'h> {
                         // one single move that raises the index most (ties: the first finger,
                         // then the first contour point).
                         let mut best: Option<(f64, usize, usize)> = None;
+                        // Per finger, the single-move values of its candidates (for a
+                        // pair scan restricted to the best of them).
+                        let mut single: Vec<Vec<(f64, usize)>> = vec![Vec::new(); n];
                         for k in 0..n {
                             for (c, &j) in self.contours[k].iter().enumerate() {
                                 if !self.candidates[k][c].reachable || trial.contains(&j) {
@@ -740,30 +765,54 @@ impl<'h> LocalPlanner<'h> {
                                 trial[k] = j;
                                 let v = self.index_value(grid, com, index, &trial);
                                 trial[k] = keep;
-                                if let Ok(v) = v
-                                    && raises(v, current)
-                                    && best.is_none_or(|b| v > b.0)
-                                {
-                                    best = Some((v, k, c));
+                                if let Ok(v) = v {
+                                    single[k].push((v, c));
+                                    if raises(v, current) && best.is_none_or(|b| v > b.0) {
+                                        best = Some((v, k, c));
+                                    }
                                 }
                             }
                         }
+                        let pair_candidates: Option<Vec<Vec<usize>>> = match self.params.pair_moves
+                        {
+                            PairMoves::WhenSingleMovesStop => Some(
+                                (0..n).map(|k| (0..self.contours[k].len()).collect()).collect(),
+                            ),
+                            PairMoves::BestSingleMoves(m) => Some(
+                                single
+                                    .iter_mut()
+                                    .map(|v| {
+                                        // Best first; ties by contour order (deterministic).
+                                        v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+                                        let mut c: Vec<usize> =
+                                            v.iter().take(m).map(|x| x.1).collect();
+                                        c.sort_unstable();
+                                        c
+                                    })
+                                    .collect(),
+                            ),
+                            PairMoves::Never => None,
+                        };
                         if let Some((v, k, c)) = best {
                             value = v;
                             moves.push((k, c));
                         }
-                        if moves.is_empty() {
+                        if moves.is_empty()
+                            && let Some(pair_candidates) = &pair_candidates
+                        {
                             // No single finger improves the index: try two fingers moving
                             // together (the best improving pair of reachable contour points).
                             let mut best: Option<(f64, usize, usize, usize, usize)> = None;
                             for a in 0..n {
                                 for b in a + 1..n {
-                                    for (ca, &ja) in self.contours[a].iter().enumerate() {
+                                    for &ca in &pair_candidates[a] {
+                                        let ja = self.contours[a][ca];
                                         if !self.candidates[a][ca].reachable || trial.contains(&ja)
                                         {
                                             continue;
                                         }
-                                        for (cb, &jb) in self.contours[b].iter().enumerate() {
+                                        for &cb in &pair_candidates[b] {
+                                            let jb = self.contours[b][cb];
                                             if !self.candidates[b][cb].reachable
                                                 || jb == ja
                                                 || trial.contains(&jb)
@@ -1409,6 +1458,30 @@ impl<'h> LocalPlanner<'h> {
     /// force field is meant for the thesis' 2-ring and has its own final step
     /// ([`refine_sub_grid`](Self::refine_sub_grid)).
     pub fn polish_index(
+        &mut self,
+        grid: &SurfaceGrid,
+        index: &dyn GraspQualityIndex,
+        rings: usize,
+    ) -> Result<SnapshotInfo, PlannerError> {
+        self.polish_index_with(grid, index, rings, self.params.pair_moves)
+    }
+
+    /// [`polish_index`](Self::polish_index) with the two-finger moves set for this pass
+    /// only (e.g. [`PairMoves::Never`] for a cheaper climb).
+    pub fn polish_index_with(
+        &mut self,
+        grid: &SurfaceGrid,
+        index: &dyn GraspQualityIndex,
+        rings: usize,
+        pair_moves: PairMoves,
+    ) -> Result<SnapshotInfo, PlannerError> {
+        let pairs = std::mem::replace(&mut self.params.pair_moves, pair_moves);
+        let info = self.polish_rings(grid, index, rings);
+        self.params.pair_moves = pairs;
+        info
+    }
+
+    fn polish_rings(
         &mut self,
         grid: &SurfaceGrid,
         index: &dyn GraspQualityIndex,
