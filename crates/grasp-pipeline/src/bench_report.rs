@@ -50,6 +50,7 @@ use crate::visual_grasp::{
     GraspApproach, PlannerRule, VisualGrasp, VisualGraspParams, visual_grasp,
 };
 use crate::{FeedMode, StageTimings};
+use crate::{GraspStatus, UnseenRun, unseen_object_set, unseen_objects_benchmark};
 
 /// Options of [`bench_report`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -190,10 +191,12 @@ fn local_grasp(
     rule: PlannerRule,
     index_rings: usize,
 ) -> Result<VisualGrasp, PipelineError> {
+    // The thesis' planner: the force field's rest point as it is (no Q3 climb).
     let mut params = VisualGraspParams {
         fingers,
         approach: lock_step(),
         rule,
+        refinement: None,
         ..VisualGraspParams::default()
     };
     params.planner.force_field.k_cm = k_cm;
@@ -318,6 +321,155 @@ fn table_row(
         index_driven,
         sensitivity,
     })
+}
+
+/// Runs per object of the unseen-objects section (quick mode: 2 on 3 objects).
+const UNSEEN_RUNS: usize = 5;
+
+fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
+    if sorted.is_empty() {
+        return None;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    Some(sorted[i.min(sorted.len() - 1)])
+}
+
+/// The "unseen objects" section: [`unseen_objects_benchmark`] over [`unseen_object_set`].
+fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(), PipelineError> {
+    let mut set = unseen_object_set(&fixture(""))?;
+    let runs = if quick {
+        set.retain(|(n, _)| ["sphere", "tall box", "torus"].contains(&n.as_str()));
+        2
+    } else {
+        UNSEEN_RUNS
+    };
+    let results = unseen_objects_benchmark(&set, hand, runs)?;
+    let _ = writeln!(
+        md,
+        "\n## Unseen objects — {} objects, {runs} free-running runs each against the serial search\n",
+        results.len()
+    );
+    md.push_str(
+        "Objects nothing was tuned on, each scaled to a 14 cm largest side and set on the table \
+         in its file's pose: the real meshes of `fixtures/third_party` and procedural shapes \
+         (`unseen_object_set`). DEXMART-like hand, 3 fingers, k_cm = 1, the defaults of \
+         `grasp plan` (free-running parallel approach; the force field's rest point climbed by \
+         Q3 on the final surface) against `--approach serial` (the global search for Q3). \
+         **Status** is the acceptance test of `grasp.json` (reachable, collision-free \
+         trajectory, contacts on the surface, planar Q3 ≥ 0.1, 3-D hard-finger force closure, \
+         nothing below the table): `ok` runs exit 0, every other run exits 3 with its reasons. \
+         A **false success** is an `ok` run whose contacts an independent `grasp quality` \
+         request finds not force closure in 3-D. Q3 ratio = parallel Q3 / serial Q3 of the \
+         same object, over every parallel run of the objects whose serial grasp was accepted; \
+         spread = (max − min Q3 of the runs) / serial Q3.\n\n\
+         | object | serial Q3 (status) | parallel Q3 per run | parallel ok | Q3 ratio median | spread | parallel / serial ms (median) | reasons of the failed runs |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    let mut ratios = Vec::new();
+    let (mut ok, mut total, mut false_successes) = (0, 0, 0);
+    let (mut ok_graspable, mut total_graspable) = (0, 0);
+    let mut spreads = Vec::new();
+    let mut time_pairs = Vec::new();
+    let status = |r: &UnseenRun| match r.status {
+        Some(GraspStatus::Ok) => "ok",
+        Some(GraspStatus::Failed) => "failed",
+        None => "no grasp",
+    };
+    for o in &results {
+        let r = o.ratios();
+        ratios.extend(&r);
+        let n_ok = o
+            .parallel
+            .iter()
+            .filter(|r| r.status == Some(GraspStatus::Ok))
+            .count();
+        ok += n_ok;
+        total += o.parallel.len();
+        false_successes += o.parallel.iter().filter(|r| r.false_success).count();
+        if o.serial_q3().is_some() {
+            ok_graspable += n_ok;
+            total_graspable += o.parallel.len();
+        }
+        if let Some(s) = o.spread() {
+            spreads.push(s);
+        }
+        let mut pt: Vec<f64> = o
+            .parallel
+            .iter()
+            .map(|r| r.total_ms)
+            .filter(|t| t.is_finite())
+            .collect();
+        pt.sort_by(f64::total_cmp);
+        let par_ms = median(pt);
+        if let Some(p) = par_ms
+            && o.serial.total_ms.is_finite()
+        {
+            time_pairs.push(p / o.serial.total_ms);
+        }
+        let mut rs = r.clone();
+        rs.sort_by(f64::total_cmp);
+        let mut reasons: Vec<String> = o
+            .parallel
+            .iter()
+            .filter(|r| r.status != Some(GraspStatus::Ok))
+            .map(|r| {
+                r.reason
+                    .chars()
+                    .take(90)
+                    .collect::<String>()
+                    .replace('|', "/")
+            })
+            .collect();
+        reasons.dedup();
+        let _ = writeln!(
+            md,
+            "| {} | {:.3} ({}) | {} | {n_ok} of {} | {} | {} | {} / {} | {} |",
+            o.name,
+            o.serial.q3,
+            status(&o.serial),
+            o.parallel
+                .iter()
+                .map(|r| format!("{:.3}", r.q3))
+                .collect::<Vec<_>>()
+                .join(", "),
+            o.parallel.len(),
+            median(rs).map_or("—".into(), |m| format!("{m:.2}")),
+            o.spread().map_or("—".into(), |s| format!("{s:.2}")),
+            par_ms.map_or("—".into(), |m| format!("{m:.0}")),
+            if o.serial.total_ms.is_finite() {
+                format!("{:.0}", o.serial.total_ms)
+            } else {
+                "—".into()
+            },
+            if reasons.is_empty() {
+                "—".into()
+            } else {
+                reasons.join("; ")
+            },
+        );
+    }
+    ratios.sort_by(f64::total_cmp);
+    spreads.sort_by(f64::total_cmp);
+    time_pairs.sort_by(f64::total_cmp);
+    let f2 = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.2}"));
+    let _ = writeln!(
+        md,
+        "\n**Summary.** Accepted runs: {ok} of {total} ({:.0} %); on the {} objects whose serial \
+         grasp was accepted: {ok_graspable} of {total_graspable}. False successes: \
+         {false_successes}. Q3 ratio over {} runs: median {}, 10th percentile {}, min {} \
+         (targets ≥ 0.9, ≥ 0.7). Spread: median {}, largest {} (target ≤ 0.10). Parallel over \
+         serial time per object (median run): median {} (target < 1).",
+        100.0 * ok as f64 / total.max(1) as f64,
+        results.iter().filter(|o| o.serial_q3().is_some()).count(),
+        ratios.len(),
+        f2(percentile(&ratios, 0.5)),
+        f2(percentile(&ratios, 0.1)),
+        f2(ratios.first().copied()),
+        f2(percentile(&spreads, 0.5)),
+        f2(spreads.last().copied()),
+        f2(percentile(&time_pairs, 0.5)),
+    );
+    Ok(())
 }
 
 fn fmt_opt(v: Option<f64>) -> String {
@@ -779,6 +931,9 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
             }
         }
     }
+
+    // ---- Unseen objects -----------------------------------------------------------------
+    write_unseen_objects(&mut md, &hand, opts.quick)?;
 
     // ---- Timing ----------------------------------------------------------------------
     let reps = if opts.quick { 1 } else { 21 };

@@ -199,7 +199,7 @@ pub fn accept_grasp(
     } else {
         point_to_mesh_distances(&points, &grasp.surface.points, &triangles)?.1
     };
-    if !(off_surface <= params.surface_tolerance) {
+    if off_surface.is_nan() || off_surface > params.surface_tolerance {
         fail(
             ReasonCode::ContactOffSurface,
             format!(
@@ -211,7 +211,7 @@ pub fn accept_grasp(
     }
 
     let q3 = grasp.quality.q3_epsilon;
-    if !(q3 >= params.min_q3) {
+    if q3.is_nan() || q3 < params.min_q3 {
         fail(
             ReasonCode::WeakClosure,
             format!(

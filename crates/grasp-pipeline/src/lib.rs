@@ -38,6 +38,7 @@ mod stage;
 mod stage_runner;
 mod stage_timings;
 mod surface_accuracy;
+mod unseen_objects;
 mod visual_grasp;
 mod visual_preshape;
 mod visual_reconstruction;
@@ -48,6 +49,10 @@ pub use bench_report::{
 pub use cancellation::Cancellation;
 pub use default_scene::bottle_like_mesh;
 pub use error::PipelineError;
+pub use grasp_acceptance::{
+    AcceptanceChecks, AcceptanceParams, GraspAcceptance, GraspStatus, ReasonCode, RejectReason,
+    accept_grasp,
+};
 pub use grasp_picture::grasp_picture;
 pub use hand_report::{FingerReport, HandReport};
 pub use hull_carving::{CarvedHull, carve_hull, nearest_point_distances};
@@ -67,18 +72,18 @@ pub use stage_timings::{StageSpan, StageTimings};
 pub use surface_accuracy::{
     SurfaceAccuracy, point_to_mesh_distances, sample_surface, surface_accuracy,
 };
-pub use grasp_acceptance::{
-    AcceptanceChecks, AcceptanceParams, GraspAcceptance, GraspStatus, ReasonCode, RejectReason,
-    accept_grasp,
+pub use unseen_objects::{
+    UNSEEN_SIZE, UnseenObject, UnseenRun, procedural_shapes, unseen_object_set,
+    unseen_objects_benchmark,
 };
 pub use visual_grasp::{
     GraspApproach, GraspIterations, IndexRefinement, PlannerRule, VisualGrasp, VisualGraspParams,
     grasp_trajectory, visual_grasp,
 };
 pub use visual_preshape::{
-    Acquisition, CameraIntrinsics, PreshapeTimings, ViewSummary, VisualPreshape,
-    VisualPreshapeParams, MIN_OBJECT_SIZE, acquire_views, check_object_fits, fraction_inside, preshape_from_silhouettes, segment_views,
-    visual_preshape,
+    Acquisition, CameraIntrinsics, MIN_OBJECT_SIZE, PreshapeTimings, ViewSummary, VisualPreshape,
+    VisualPreshapeParams, acquire_views, check_object_fits, fraction_inside,
+    preshape_from_silhouettes, segment_views, visual_preshape,
 };
 pub use visual_reconstruction::{
     ReconstructionTimings, VisualReconstruction, VisualReconstructionParams, visual_reconstruction,

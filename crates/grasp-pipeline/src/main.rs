@@ -603,8 +603,10 @@ fn is_planning_failure(e: &PipelineError) -> bool {
     match e {
         PipelineError::Planner(_) => true,
         PipelineError::Stage { stage, source } => {
-            matches!(stage, grasp_pipeline::Stage::Plan | grasp_pipeline::Stage::Trajectories)
-                || is_planning_failure(source)
+            matches!(
+                stage,
+                grasp_pipeline::Stage::Plan | grasp_pipeline::Stage::Trajectories
+            ) || is_planning_failure(source)
         }
         _ => false,
     }
@@ -632,8 +634,11 @@ fn write_grasp(
                 "reasons": [{"code": "no_grasp_planned", "message": why}],
             });
             let path = out.join("grasp.json");
-            std::fs::write(&path, serde_json::to_string_pretty(&report).expect("serialisable"))
-                .map_err(io_err(&path))?;
+            std::fs::write(
+                &path,
+                serde_json::to_string_pretty(&report).expect("serialisable"),
+            )
+            .map_err(io_err(&path))?;
             return Ok(WrittenGrasp {
                 report,
                 accepted: false,

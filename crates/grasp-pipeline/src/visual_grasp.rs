@@ -25,10 +25,10 @@ use std::time::Instant;
 
 use grasp_core::{GraspQualityIndex, Isometry3, Point3, SurfaceGrid, Unit, Vector3};
 use grasp_planner::{
-    FingerTargets, GlobalPlannerParams, GripCentredIndex, HandTrajectory, IteratedSearchInfo,
-    LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, PairMoves, PlannerError, SubGridInfo,
-    SurfaceTarget, TableIndex, TableQuality, TargetVisit, TrajectoryParams, global_search,
-    plan_trajectory, table_quality,
+    ExecutableGraspIndex, FingerTargets, GlobalPlannerParams, GripCentredIndex, HandTrajectory,
+    IteratedSearchInfo, LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, PairMoves,
+    PlannerError, SubGridInfo, SurfaceTarget, TableIndex, TableQuality, TargetVisit,
+    TrajectoryParams, global_search, plan_trajectory, table_quality,
 };
 use hand_model::Hand;
 use hand_model::{IkParams, IkWorkspace};
@@ -132,6 +132,14 @@ pub struct IndexRefinement {
     /// pair scan took most of the climb's time on the default scene; without pairs the
     /// climb stops short on 3-finger grasps).
     pub pair_moves: PairMoves,
+    /// Largest angle (rad) of a contact normal out of the contact plane kept during the
+    /// climb (default 0.8 · atan 0.5 ≈ 21°: the μ = 0.5 friction cones reach the plane, so
+    /// the planar grasp is also force closure in 3-D; [`ExecutableGraspIndex`]).
+    pub max_normal_tilt: f64,
+    /// Largest angle (rad) between the contact plane's normal and the approach direction
+    /// kept during the climb (default 50°: the palm, standing off along that normal, stays
+    /// above the object instead of beside it and through the table).
+    pub max_plane_tilt: f64,
 }
 
 impl Default for IndexRefinement {
@@ -141,6 +149,8 @@ impl Default for IndexRefinement {
             grip_tolerance: Some(0.01),
             rings: 4,
             pair_moves: PairMoves::BestSingleMoves(8),
+            max_normal_tilt: 0.8 * 0.5f64.atan(),
+            max_plane_tilt: 50f64.to_radians(),
         }
     }
 }
@@ -602,10 +612,16 @@ fn parallel(
                 match rule {
                     LocalRule::ForceField if params.refinement.is_some() => {
                         if let Some(r) = &params.refinement {
+                            let executable = ExecutableGraspIndex {
+                                inner: r.index,
+                                max_normal_tilt: r.max_normal_tilt,
+                                max_plane_tilt: r.max_plane_tilt,
+                                approach: params.planner.approach,
+                            };
                             let refine: Box<dyn GraspQualityIndex> = match r.grip_tolerance {
-                                None => Box::new(r.index),
+                                None => Box::new(executable),
                                 Some(tolerance) => Box::new(GripCentredIndex {
-                                    inner: r.index,
+                                    inner: executable,
                                     tolerance,
                                 }),
                             };

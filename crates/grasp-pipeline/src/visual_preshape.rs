@@ -154,21 +154,21 @@ pub struct Acquisition {
 }
 
 /// Smallest largest-side (m) of an object the camera stations and the hand can work with.
-pub const MIN_OBJECT_SIZE: f64 = 0.02;
+pub const MIN_OBJECT_SIZE: f64 = 0.015;
 
-/// Checks, before anything is rendered, that an object with bounding box `lo`–`hi`
-/// (`world`, m) on a table at `table_height` can be seen by the camera stations of
-/// `params`: the top view sees its whole footprint, and from every acquisition station the
-/// camera lies outside the object's bounding sphere and the sphere fits in the image. The
+/// Checks, before anything is rendered, that `mesh` (`world`, m) on a table at
+/// `table_height` can be seen by the camera stations of `params`: the top view sees its
+/// whole footprint, and from every acquisition station the object's bounding sphere (about
+/// its bounding box's centre, through its farthest vertex) fits in the image. The
 /// error names the measured size, the largest that fits and the fix (`--fit-size`; a mesh
 /// in millimetres is a thousand times too big). Objects smaller than [`MIN_OBJECT_SIZE`]
 /// are refused too.
 pub fn check_object_fits(
-    lo: &Point3,
-    hi: &Point3,
+    mesh: &TriangleMesh,
     table_height: f64,
     params: &VisualPreshapeParams,
 ) -> Result<(), PipelineError> {
+    let (lo, hi) = mesh.bounds();
     let extent = hi - lo;
     let largest = extent.max();
     if !largest.is_finite() {
@@ -176,11 +176,11 @@ pub fn check_object_fits(
             message: "the object's bounding box is not finite".into(),
         });
     }
-    let half_fov = (f64::from(params.camera.width.min(params.camera.height)) / 2.0
-        / params.camera.focal)
-        .atan();
+    let half_fov =
+        (f64::from(params.camera.width.min(params.camera.height)) / 2.0 / params.camera.focal)
+            .atan();
     // The largest bounding sphere every station sees whole, with a 10 % margin.
-    let centre = nalgebra::center(lo, hi);
+    let centre = nalgebra::center(&lo, &hi);
     let aim = Point3::new(centre.x, centre.y, table_height + params.aim_height);
     let stations = vision::acquisition_stations(&aim, &params.stations)?;
     let mut fits = f64::INFINITY;
@@ -188,12 +188,16 @@ pub fn check_object_fits(
         let d = (s.camera_pose.translation.vector - centre.coords).norm();
         fits = fits.min(d * half_fov.sin());
     }
-    let radius = 0.5 * extent.norm();
+    let radius = mesh
+        .vertices
+        .iter()
+        .map(|v| (v - centre).norm())
+        .fold(0.0, f64::max);
     let hint = |what: &str| {
         format!(
             "the object's largest side is {largest:.3} m ({:.3} x {:.3} x {:.3} m, diagonal \
-             {:.3} m): {what}; the camera stations see objects whose bounding-box diagonal \
-             is at most {:.2} m, and the hand grasps objects from {MIN_OBJECT_SIZE} m. Is the \
+             {:.3} m): {what}; the camera stations see objects within a sphere of about \
+             {:.2} m diameter, and the hand grasps objects from {MIN_OBJECT_SIZE} m. Is the \
              mesh in millimetres or another unit? Scale it with --fit-size 0.15 (metres)",
             extent.x,
             extent.y,
@@ -241,8 +245,7 @@ pub fn acquire_views(
     table_height: f64,
     params: &VisualPreshapeParams,
 ) -> Result<Acquisition, PipelineError> {
-    let (lo, hi) = mesh.bounds();
-    check_object_fits(&lo, &hi, table_height, params)?;
+    check_object_fits(mesh, table_height, params)?;
     let mut scene = params.scene;
     if let Shadow::OnPlane { darkening, .. } = scene.shadow {
         scene.shadow = Shadow::OnPlane {

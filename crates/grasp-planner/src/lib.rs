@@ -23,6 +23,7 @@
 
 mod contour;
 mod error;
+mod executable_grasp_index;
 mod global_planner;
 mod grip_centred_index;
 mod hand_reach;
@@ -34,6 +35,7 @@ pub mod trajectory;
 
 pub use contour::{contour_of, rings_of};
 pub use error::PlannerError;
+pub use executable_grasp_index::ExecutableGraspIndex;
 pub use global_planner::{
     GlobalGrasp, GlobalPlannerParams, GlobalSearchInfo, PlaneFamily, global_search,
     hemisphere_directions, planar_candidates,

@@ -776,7 +776,9 @@ impl<'h> LocalPlanner<'h> {
                         let pair_candidates: Option<Vec<Vec<usize>>> = match self.params.pair_moves
                         {
                             PairMoves::WhenSingleMovesStop => Some(
-                                (0..n).map(|k| (0..self.contours[k].len()).collect()).collect(),
+                                (0..n)
+                                    .map(|k| (0..self.contours[k].len()).collect())
+                                    .collect(),
                             ),
                             PairMoves::BestSingleMoves(m) => Some(
                                 single

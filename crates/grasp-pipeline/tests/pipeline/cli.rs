@@ -248,3 +248,134 @@ fn quality_reports_a_grasp_that_is_not_force_closure() {
     assert!((rows[1]["q3_epsilon"].as_f64().unwrap() - 0.5).abs() < 1e-9);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// An object the hand cannot grasp (a 14 cm cube: no palm placement reaches it with 3
+/// fingers): exit 3, one line on stderr, `grasp.json` with `status: failed` and its reason.
+#[test]
+fn plan_on_an_ungraspable_object_exits_3_with_a_failed_status() {
+    let dir = std::env::temp_dir().join(format!("grasp_cli_fail_{}", std::process::id()));
+    let cube = fixture("third_party/cube.obj");
+    let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
+        .args(["plan", "--object", &cube, "--fit-size", "0.14", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("failed: no accepted grasp"), "{stderr}");
+    let written: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("grasp.json")).unwrap()).unwrap();
+    assert_eq!(written["status"], "failed");
+    assert_eq!(written["reasons"][0]["code"], "no_grasp_planned");
+    assert!(
+        written["reasons"][0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("no reachable configuration")
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The checks before the work: each fails at once (exit 2, nothing rendered or written)
+/// with a message that names the fix.
+#[test]
+fn plan_checks_its_input_before_the_work() {
+    let dir = std::env::temp_dir().join(format!("grasp_cli_checks_{}", std::process::id()));
+    let bottle = fixture("third_party/ycb_006_mustard_bottle.obj");
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let d = dir.to_str().unwrap();
+    let (code, err) = run(&["plan", "--object", &bottle, "--fit-size", "1.9", "--out", d]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("millimetres") && err.contains("--fit-size 0.15"),
+        "{err}"
+    );
+    assert!(!dir.join("grasp.json").exists() && !dir.join("grasp.png").exists());
+    let (code, err) = run(&["plan", "--object", &bottle, "--fingers", "2", "--out", d]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("--fingers 2: expected 3 ..= 5"), "{err}");
+    let (code, err) = run(&[
+        "plan",
+        "--object",
+        &bottle,
+        "--fingers",
+        "4",
+        "--rule",
+        "mirtich-canny",
+        "--out",
+        d,
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("exactly 3 fingers") && err.lines().count() == 1,
+        "{err}"
+    );
+    // An output folder under a regular file cannot be created.
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let under = file.join("out");
+    let (code, err) = run(&[
+        "plan",
+        "--object",
+        &bottle,
+        "--out",
+        under.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("cannot write there") && err.contains("writable folder"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `grasp run`: both grasps accepted (exit 0), a human summary table on stdout, the whole
+/// JSON in `report.json` with a `status` per grasp.
+#[test]
+fn run_prints_a_summary_and_exits_0_when_every_grasp_is_accepted() {
+    let dir = std::env::temp_dir().join(format!("grasp_cli_run_{}", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
+        .args(["run", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert!(
+        lines[0].contains("Q3") && lines[0].contains("status"),
+        "{stdout}"
+    );
+    assert!(
+        lines[1].starts_with("3f") && lines[1].contains(" ok "),
+        "{stdout}"
+    );
+    assert!(
+        lines[2].starts_with("4f") && lines[2].contains(" ok "),
+        "{stdout}"
+    );
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    for g in report["grasps"].as_array().unwrap() {
+        assert_eq!(g["status"], "ok");
+        assert!(g["reasons"].as_array().unwrap().is_empty());
+        assert_eq!(g["acceptance"]["force_closure_3d"], true);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

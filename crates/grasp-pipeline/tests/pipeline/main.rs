@@ -1,6 +1,7 @@
 //! The grasp-pipeline integration tests (one binary): the `grasp` CLI end to end, and the
 //! visual preshape through the real vision path, and the threaded stage machinery.
 
+mod acceptance;
 mod bench_report;
 mod cli;
 mod reconstruction;

@@ -45,7 +45,15 @@ fn plane_offset(
 fn a_sphere_is_grasped_through_its_centre_with_spread_contacts() {
     let hand = hand();
     let mesh = sphere(0.025);
-    let g = visual_grasp(&mesh, 0.0, &hand, &lock_step(3)).unwrap();
+    // The thesis' planner with the sub-grid step: no Q3 climb of the rest point, and no
+    // table barrier (a ground far below; with the table's barrier the tips keep 8.5 mm
+    // above it and this 5 cm sphere's equator grasp is out of reach).
+    let mut params = VisualGraspParams {
+        refinement: None,
+        ..lock_step(3)
+    };
+    params.planner.reach.ground_height = Some(-1.0);
+    let g = visual_grasp(&mesh, 0.0, &hand, &params).unwrap();
     assert_eq!(g.contacts.len(), 3);
     let c = Point3::new(0.0, 0.0, 0.025);
     // k_cm = 1: the grasp plane passes within 5 mm of the centre of mass.
@@ -187,16 +195,14 @@ fn bad_input_is_reported_with_the_stage() {
     let err = visual_grasp(&sphere(0.025), 0.0, &hand, &lock_step(6)).unwrap_err();
     assert!(matches!(err, PipelineError::Planner(_)), "{err}");
     assert!(err.to_string().contains("6 fingers requested"), "{err}");
-    // Far too small for the cameras (4 mm across: a few pixels, lost in the table's
-    // lighting gradient): the detection says why, instead of a wrong silhouette and a
-    // visual-hull error later.
+    // Far too small for the cameras and the hand (4 mm across): refused before anything is
+    // rendered, with the measured size and the fix.
     let err = visual_grasp(&sphere(0.002), 0.0, &hand, &lock_step(3)).unwrap_err();
     let text = err.to_string();
     assert!(
-        matches!(
-            err,
-            PipelineError::Vision(grasp_pipeline::vision::VisionError::BackgroundSplit { .. })
-        ) && text.contains("object too small in the image"),
+        matches!(err, PipelineError::Usage { .. })
+            && text.contains("too small to see and grasp")
+            && text.contains("--fit-size"),
         "{text}"
     );
     // Small but visible (2 cm across, ~0.1 % of each image, less than the lighting
