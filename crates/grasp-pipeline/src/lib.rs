@@ -77,8 +77,8 @@ pub use unseen_objects::{
     unseen_objects_benchmark,
 };
 pub use visual_grasp::{
-    GraspApproach, GraspIterations, IndexRefinement, PlannerRule, VisualGrasp, VisualGraspParams,
-    grasp_trajectory, visual_grasp,
+    GraspApproach, GraspIterations, IndexRefinement, PlannerRule, SecondClimb, VisualGrasp,
+    VisualGraspParams, grasp_trajectory, visual_grasp,
 };
 pub use visual_preshape::{
     Acquisition, CameraIntrinsics, MIN_OBJECT_SIZE, PreshapeTimings, ViewSummary, VisualPreshape,

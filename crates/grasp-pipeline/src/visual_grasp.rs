@@ -140,6 +140,64 @@ pub struct IndexRefinement {
     /// kept during the climb (default 50°: the palm, standing off along that normal, stays
     /// above the object instead of beside it and through the table).
     pub max_plane_tilt: f64,
+    /// A second climb, on its own thread beside the first, from a level grasp: the surface
+    /// points farthest from the centre of mass in `n` directions 360°/n apart, at its height,
+    /// in the plane normal to the approach. The better reachable end (by the climbed index)
+    /// is kept. Default [`SecondClimb::FromLevelStart`]: the force field's rest point
+    /// depends on which snapshots the free-running planner saw and may sit in a steep plane
+    /// the climb cannot leave; the level start does not depend on the run.
+    pub second_climb: SecondClimb,
+}
+
+/// The second climb of an [`IndexRefinement`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SecondClimb {
+    /// One climb, from the force field's rest point.
+    None,
+    /// Also a climb from the level start ([`IndexRefinement::second_climb`]), on its own
+    /// thread.
+    FromLevelStart,
+}
+
+/// The index an [`IndexRefinement`] climbs: the Table 3.1 index restricted to executable
+/// grasps ([`ExecutableGraspIndex`]), with the grip centred when asked.
+enum RefinementIndex {
+    Free(ExecutableGraspIndex<TableIndex>),
+    Centred(GripCentredIndex<ExecutableGraspIndex<TableIndex>>),
+}
+
+impl RefinementIndex {
+    fn new(r: &IndexRefinement, approach: Unit<Vector3>) -> Self {
+        let executable = ExecutableGraspIndex {
+            inner: r.index,
+            max_normal_tilt: r.max_normal_tilt,
+            max_plane_tilt: r.max_plane_tilt,
+            approach,
+        };
+        match r.grip_tolerance {
+            None => Self::Free(executable),
+            Some(tolerance) => Self::Centred(GripCentredIndex {
+                inner: executable,
+                tolerance,
+            }),
+        }
+    }
+}
+
+impl GraspQualityIndex for RefinementIndex {
+    fn name(&self) -> &str {
+        match self {
+            Self::Free(i) => i.name(),
+            Self::Centred(i) => i.name(),
+        }
+    }
+
+    fn evaluate(&self, query: &grasp_core::GraspQuery<'_>) -> Result<f64, grasp_core::CoreError> {
+        match self {
+            Self::Free(i) => i.evaluate(query),
+            Self::Centred(i) => i.evaluate(query),
+        }
+    }
 }
 
 impl Default for IndexRefinement {
@@ -151,6 +209,7 @@ impl Default for IndexRefinement {
             pair_moves: PairMoves::BestSingleMoves(8),
             max_normal_tilt: 0.8 * 0.5f64.atan(),
             max_plane_tilt: 50f64.to_radians(),
+            second_climb: SecondClimb::FromLevelStart,
         }
     }
 }
@@ -387,6 +446,45 @@ impl PlannerStart {
     }
 }
 
+/// A planner started on `grid` from a level grasp ([`IndexRefinement::restart_below`]):
+/// per finger, the grid point farthest from the surface's centroid along a direction of the
+/// plane normal to `approach`, among the points within 5 mm of that plane through the
+/// centroid (10, 20 mm when none is). `None` when the grid has no centroid, no such points,
+/// or the hand reaches no placement for them.
+fn level_start<'h>(
+    hand: &'h Hand,
+    grid: &SurfaceGrid,
+    params: &VisualGraspParams,
+    approach: Unit<Vector3>,
+) -> Result<Option<LocalPlanner<'h>>, PipelineError> {
+    let Some(com) = grid.centroid() else {
+        return Ok(None);
+    };
+    let (e1, e2) = grasp_planner::plane_basis(&approach);
+    let n = params.fingers;
+    let mut points = Vec::with_capacity(n);
+    for k in 0..n {
+        let a = std::f64::consts::TAU * k as f64 / n as f64;
+        let dir = e1 * a.cos() + e2 * a.sin();
+        let pick = [0.005, 0.01, 0.02].iter().find_map(|&band| {
+            grid.points
+                .iter()
+                .filter(|p| (*p - com).dot(&approach).abs() <= band)
+                .max_by(|a, b| (*a - com).dot(&dir).total_cmp(&(*b - com).dot(&dir)))
+                .copied()
+        });
+        match pick {
+            Some(p) if !points.contains(&p) => points.push(p),
+            _ => return Ok(None),
+        }
+    }
+    match LocalPlanner::with_best_fingers(hand, n, grid, &points, params.planner) {
+        Ok(p) => Ok(Some(p)),
+        Err(PlannerError::Unreachable { .. }) => Ok(None),
+        Err(e) => Err(e.into()),
+    }
+}
+
 /// Runs the visual grasp of `mesh` (table at `z = table_height`) with `hand`, parallel or
 /// serial (module doc).
 pub fn visual_grasp(
@@ -403,12 +501,28 @@ pub fn visual_grasp(
         .into());
     }
     // The table is known: the planner's ground-plane barrier keeps the fingertips above it
-    // (unless the caller set another ground).
+    // and the palm placements (local and global) keep the palm above it, unless the caller
+    // set another ground.
     let mut with_ground = params.clone();
     with_ground
         .planner
         .reach
         .ground_height
+        .get_or_insert(table_height);
+    with_ground
+        .planner
+        .palm
+        .table_height
+        .get_or_insert(table_height);
+    with_ground
+        .global
+        .reach
+        .ground_height
+        .get_or_insert(table_height);
+    with_ground
+        .global
+        .palm
+        .table_height
         .get_or_insert(table_height);
     let params = &with_ground;
     let pre_params = &params.reconstruction.preshape;
@@ -612,20 +726,55 @@ fn parallel(
                 match rule {
                     LocalRule::ForceField if params.refinement.is_some() => {
                         if let Some(r) = &params.refinement {
-                            let executable = ExecutableGraspIndex {
-                                inner: r.index,
-                                max_normal_tilt: r.max_normal_tilt,
-                                max_plane_tilt: r.max_plane_tilt,
-                                approach: params.planner.approach,
-                            };
-                            let refine: Box<dyn GraspQualityIndex> = match r.grip_tolerance {
-                                None => Box::new(executable),
-                                Some(tolerance) => Box::new(GripCentredIndex {
-                                    inner: executable,
-                                    tolerance,
-                                }),
-                            };
-                            p.polish_index_with(&last, refine.as_ref(), r.rings, r.pair_moves)?;
+                            let approach = params.planner.approach;
+                            // The climb from the force field's rest point and, side by side
+                            // on the core the finished reconstruction left idle, the climb
+                            // from a level start; the better reachable end is kept.
+                            let (main, level) = std::thread::scope(|scope| {
+                                let level = (r.second_climb == SecondClimb::FromLevelStart).then(|| {
+                                    scope.spawn(|| -> Result<_, PipelineError> {
+                                        let Some(mut level) =
+                                            level_start(hand, &last, params, approach)?
+                                        else {
+                                            return Ok(None);
+                                        };
+                                        let index = RefinementIndex::new(r, approach);
+                                        let info = level.polish_index_with(
+                                            &last,
+                                            &index,
+                                            r.rings,
+                                            r.pair_moves,
+                                        )?;
+                                        Ok(Some((level, info)))
+                                    })
+                                });
+                                let index = RefinementIndex::new(r, approach);
+                                let main =
+                                    p.polish_index_with(&last, &index, r.rings, r.pair_moves);
+                                let level = level.map(|h| {
+                                    h.join().unwrap_or_else(|_| {
+                                        Err(PipelineError::Usage {
+                                            message: "the level-start climb panicked".into(),
+                                        })
+                                    })
+                                });
+                                (main, level)
+                            });
+                            let main = main?;
+                            let level = level.transpose()?;
+                            tracing::debug!(
+                                main_value = -main.residual,
+                                main_reachable = main.reachable,
+                                level_value = ?level.as_ref().and_then(|l| l.as_ref()).map(|(_, i)| -i.residual),
+                                level_reachable = ?level.as_ref().and_then(|l| l.as_ref()).map(|(_, i)| i.reachable),
+                                "refinement climbs"
+                            );
+                            if let Some(Some((level, alt))) = level
+                                && alt.reachable
+                                && (!main.reachable || -alt.residual > -main.residual)
+                            {
+                                p = level;
+                            }
                         }
                     }
                     LocalRule::ForceField => {

@@ -47,7 +47,8 @@ pub use local_planner::{
     LocalRule, PairMoves, SnapshotInfo, SnapshotStop, TargetVisit, plane_basis,
 };
 pub use palm_placement::{
-    PalmPlacement, PalmPlacementParams, place_palm, plane_normal_toward, polygon_order, rigid_fit,
+    PalmPlacement, PalmPlacementParams, TABLE_CLEARANCE, place_palm, plane_normal_toward,
+    polygon_order, rigid_fit,
 };
 pub use sub_grid_refinement::{
     SubGridGrasp, SubGridInfo, SubGridParams, SubGridStop, refine_force_field,

@@ -34,6 +34,39 @@ pub struct PalmPlacementParams {
     /// Weight of the virtual palm-origin pair in the initial fit, relative to one fingertip
     /// (default 0.5).
     pub stand_off_weight: f64,
+    /// A table plane `z = h` in `world` (m) the palm must stay above, with
+    /// [`TABLE_CLEARANCE`]: while the lowest point of the palm link's collision bounds is
+    /// below it, one more least-squares row lifts that point (weighted like a fingertip), so
+    /// the palm tilts or rises instead of standing beside a low object through the table.
+    /// `None` (the default): no table. The planner sets it from its ground height.
+    pub table_height: Option<f64>,
+}
+
+/// Clearance (m) the palm keeps above [`PalmPlacementParams::table_height`].
+pub const TABLE_CLEARANCE: f64 = 0.002;
+
+/// The palm link's bound points in its own frame whose lowest one is kept above the table:
+/// the corners of its boxes, the segment ends of its other bounds with their radius.
+fn palm_bound_points(hand: &Hand) -> Vec<(Point3, f64)> {
+    let mut out = Vec::new();
+    for b in hand.shape_bounds(hand.palm_link()) {
+        match b.cuboid() {
+            Some((frame, half)) => {
+                for corner in 0..8 {
+                    let s = |bit: usize| if corner >> bit & 1 == 1 { 1.0 } else { -1.0 };
+                    out.push((
+                        frame * Point3::new(s(0) * half.x, s(1) * half.y, s(2) * half.z),
+                        0.0,
+                    ));
+                }
+            }
+            None => {
+                out.push((b.a(), b.radius()));
+                out.push((b.b(), b.radius()));
+            }
+        }
+    }
+    out
 }
 
 impl Default for PalmPlacementParams {
@@ -42,6 +75,7 @@ impl Default for PalmPlacementParams {
             max_rounds: 60,
             reach_tolerance: 1e-4,
             stand_off_weight: 0.5,
+            table_height: None,
         }
     }
 }
@@ -225,7 +259,12 @@ pub fn place_palm(
         }
     }
     let m = 6 + dofs.len();
-    let rows = 3 * n;
+    // Fingertip rows, plus the palm's table row (all zero while it is inactive).
+    let rows = 3 * n + 1;
+    let palm_points = match params.table_height {
+        Some(_) => palm_bound_points(hand),
+        None => Vec::new(),
+    };
     let mut kin = FingertipKinematics::new(hand);
     let mut jac_a = nalgebra::Matrix6xX::<f64>::zeros(0);
     let mut jm = DMatrix::<f64>::zeros(rows, m);
@@ -290,7 +329,23 @@ pub fn place_palm(
                 }
             }
         }
-        let reached = residuals.iter().all(|x| *x <= params.reach_tolerance);
+        r[3 * n] = 0.0;
+        if let Some(h) = params.table_height
+            && let Some((p, radius)) = palm_points
+                .iter()
+                .map(|(p, radius)| (pose * p, *radius))
+                .min_by(|a, b| (a.0.z - a.1).total_cmp(&(b.0.z - b.1)))
+        {
+            let lift = h + TABLE_CLEARANCE - (p.z - radius);
+            if lift > 0.0 {
+                // d(p_z) = v_z + (ω × p)_z = v_z + ω_x p_y − ω_y p_x.
+                r[3 * n] = lift;
+                jm[(3 * n, 2)] = 1.0;
+                jm[(3 * n, 3)] = p.y;
+                jm[(3 * n, 4)] = -p.x;
+            }
+        }
+        let reached = residuals.iter().all(|x| *x <= params.reach_tolerance) && r[3 * n] <= 0.0;
         let worst = residuals.iter().copied().fold(0.0, f64::max);
         if !reached && history.len() >= STALL {
             let before = history[history.len() - STALL];
@@ -472,5 +527,70 @@ mod tests {
         )
         .unwrap();
         assert!(!bad.reachable);
+    }
+
+    /// The lowest point of the palm link's bounds (world z) at `pose`.
+    fn palm_bottom(hand: &Hand, pose: &Isometry3) -> f64 {
+        palm_bound_points(hand)
+            .iter()
+            .map(|(p, r)| (pose * p).z - r)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// A steep grasp low on a 9 cm sphere resting on the table (the layout that put the palm
+    /// through the table): with the table set, the palm's lowest point stays above it and
+    /// the fingertips still reach the targets.
+    #[test]
+    fn the_table_keeps_the_palm_above_it() {
+        let hand =
+            Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default()).unwrap();
+        let fingers: Vec<usize> = ["thumb", "index", "little"]
+            .iter()
+            .map(|n| hand.finger_index(n).unwrap())
+            .collect();
+        let centre = Point3::new(0.0, 0.0, 0.045);
+        let targets: Vec<Point3> = [(0.0f64, -0.35f64), (2.1, 0.9), (4.2, -0.5)]
+            .iter()
+            .map(|&(az, el)| {
+                centre + Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin()) * 0.045
+            })
+            .collect();
+        let run = |table: Option<f64>| {
+            place_palm(
+                &hand,
+                &fingers,
+                &targets,
+                &Vector3::z_axis(),
+                &hand.mid_configuration(),
+                &PalmPlacementParams {
+                    table_height: table,
+                    ..PalmPlacementParams::default()
+                },
+            )
+            .unwrap()
+        };
+        let free = run(None);
+        let tabled = run(Some(0.0));
+        let (low_free, low_tabled) = (
+            palm_bottom(&hand, &free.palm_pose),
+            palm_bottom(&hand, &tabled.palm_pose),
+        );
+        assert!(
+            low_free < 0.0,
+            "this layout puts the free palm below z = 0: {low_free}"
+        );
+        assert!(low_tabled >= -1e-4, "{low_tabled}");
+        assert!(tabled.reachable, "residuals {:?}", tabled.residuals);
+        // No table: nothing changes from the default.
+        let default = place_palm(
+            &hand,
+            &fingers,
+            &targets,
+            &Vector3::z_axis(),
+            &hand.mid_configuration(),
+            &PalmPlacementParams::default(),
+        )
+        .unwrap();
+        assert_eq!(default.palm_pose, free.palm_pose);
     }
 }

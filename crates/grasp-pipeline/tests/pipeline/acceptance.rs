@@ -26,15 +26,16 @@ fn shape(name: &str) -> grasp_pipeline::vision::TriangleMesh {
         .1
 }
 
-/// Free-running (the default feed), three runs each with 3 and with 4 fingers on the
-/// default scene's object: every run is accepted, with Q3 within 10 % of the run-to-run
-/// best. (The other objects of the unseen set are measured, not asserted, in
-/// `docs/bench.md`: on several of them runs still fail the acceptance test.)
+/// Free-running (the default feed), three runs each on the default scene's object with 3
+/// and with 4 fingers and on a sphere resting on the table (whose grasps used to put the
+/// palm through it) with 3: every run is accepted, with Q3 within 10 % of the run-to-run
+/// best. (The whole unseen set is measured, not asserted, in `docs/bench.md`: on some
+/// objects runs still fail the acceptance test.)
 #[test]
 fn repeated_free_running_runs_are_accepted() {
     let hand = hand();
-    let mesh = shape("bottle-like");
-    for fingers in [3, 4] {
+    for (name, fingers) in [("bottle-like", 3), ("bottle-like", 4), ("sphere", 3)] {
+        let mesh = shape(name);
         let params = VisualGraspParams {
             fingers,
             ..VisualGraspParams::default()
@@ -45,7 +46,7 @@ fn repeated_free_running_runs_are_accepted() {
             assert_eq!(
                 g.acceptance.status,
                 GraspStatus::Ok,
-                "{fingers} fingers, run {run}: {}",
+                "{name}, {fingers} fingers, run {run}: {}",
                 g.acceptance.summary()
             );
             assert!(g.acceptance.reasons.is_empty());
@@ -56,7 +57,10 @@ fn repeated_free_running_runs_are_accepted() {
         }
         let best = q3.iter().copied().fold(0.0, f64::max);
         let worst = q3.iter().copied().fold(f64::INFINITY, f64::min);
-        assert!(best - worst <= 0.1 * best, "{fingers} fingers: Q3 {q3:?}");
+        assert!(
+            best - worst <= 0.1 * best,
+            "{name}, {fingers} fingers: Q3 {q3:?}"
+        );
     }
 }
 
