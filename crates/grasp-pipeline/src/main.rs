@@ -101,7 +101,7 @@ struct PlanArgs {
     #[arg(long, default_value = "force-field")]
     rule: String,
     /// With the force field: the index that refines its rest point on the final surface
-    /// (`q1`, `q2`, `q3`; steepest ascent with 4-ring steps), or `none` for the thesis'
+    /// (`q1`, `q2`, `q3`; steepest ascent with 2-ring steps), or `none` for the thesis'
     /// planner alone (then the rest point is refined between grid points instead).
     #[arg(long, default_value = "q3")]
     refine: String,

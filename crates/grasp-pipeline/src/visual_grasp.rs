@@ -126,7 +126,8 @@ pub struct IndexRefinement {
     /// Largest centre-of-grip to centre-of-mass distance (m) kept during the climb (the
     /// k_cm = 1 constraint of the global search, [`GripCentredIndex`]); `None` = free.
     pub grip_tolerance: Option<f64>,
-    /// Contour width of the climb's steps (rings; default 4, twice the force field's).
+    /// Contour width of the climb's steps (rings; default 2, the force field's: on the
+    /// unseen objects 4 rings accepted as many runs, spread wider and took ~60 % longer).
     pub rings: usize,
     /// Two-finger moves in the climb (default [`PairMoves::BestSingleMoves`]`(8)`: the full
     /// pair scan took most of the climb's time on the default scene; without pairs the
@@ -205,7 +206,7 @@ impl Default for IndexRefinement {
         Self {
             index: TableIndex::Epsilon,
             grip_tolerance: Some(0.01),
-            rings: 4,
+            rings: 2,
             pair_moves: PairMoves::BestSingleMoves(8),
             max_normal_tilt: 0.8 * 0.5f64.atan(),
             max_plane_tilt: 50f64.to_radians(),
