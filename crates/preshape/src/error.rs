@@ -70,7 +70,8 @@ pub enum PreshapeError {
     /// The halfspaces `A x ≤ d` have an empty (or flat) intersection.
     #[error(
         "the bounding planes have no common interior (Chebyshev radius {inscribed_radius:e} m): \
-         the views' bounding boxes are inconsistent"
+         the views' bounding boxes are inconsistent (more than one object in view, or an \
+         object whose silhouette falls apart into pieces: each view keeps its largest blob)"
     )]
     EmptyPolyhedron {
         /// The best (signed) inscribed-ball radius the LP found (m); ≤ 0 means empty.

@@ -35,7 +35,11 @@ pub enum ReconError {
     },
     /// The estimated centroid (world frame, m) is not inside the visual hull, while the hull
     /// contains something: the attraction force would pull the surface out of the object.
-    #[error("centroid ({x}, {y}, {z}) m is outside the visual hull")]
+    #[error(
+        "centroid ({x}, {y}, {z}) m is outside the visual hull: the reticulum shrinks toward \
+         the object's centre, so an object with a hole through its middle (a ring, a torus) \
+         or made of separate pieces cannot be reconstructed as one closed surface"
+    )]
     CentroidOutsideHull {
         /// World x (m).
         x: f64,
