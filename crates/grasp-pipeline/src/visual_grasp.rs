@@ -124,7 +124,9 @@ pub struct IndexRefinement {
     /// The index climbed (default Q3, the one the acceptance test and the serial approach use).
     pub index: TableIndex,
     /// Largest centre-of-grip to centre-of-mass distance (m) kept during the climb (the
-    /// k_cm = 1 constraint of the global search, [`GripCentredIndex`]); `None` = free.
+    /// k_cm = 1 constraint of the global search, [`GripCentredIndex`]); `None` = free. When
+    /// every climb ends outside it, one more climb without it runs, and its grasp is kept if
+    /// it is executable ([`ExecutableGraspIndex`] value > 0).
     pub grip_tolerance: Option<f64>,
     /// Contour width of the climb's steps (rings; default 2, the force field's: on the
     /// unseen objects 4 rings accepted as many runs, spread wider and took ~60 % longer).
@@ -144,10 +146,11 @@ pub struct IndexRefinement {
     /// A second climb, on its own thread beside the first, from a level grasp: the surface
     /// points farthest from the centre of mass in `n` directions 360°/n apart, at its height,
     /// in the plane normal to the approach. The better reachable end (by the climbed index)
-    /// is kept. Default [`SecondClimb::FromLevelStart`] below 0.3: the force field's rest
-    /// point depends on which snapshots the free-running planner saw and may sit in a steep
-    /// plane the climb cannot leave; the level start does not depend on the run. A rest point
-    /// that already scores well needs no second climb (and the run is faster for it).
+    /// is kept. Default [`SecondClimb::FromLevelStart`] always (`when_below` = +∞): the force
+    /// field's rest point depends on which snapshots the free-running planner saw and may sit
+    /// in a steep plane the climb cannot leave; the level start does not depend on the run.
+    /// Running it only below 0.3 was measured: the default scene's 4-finger Q3 then spread
+    /// over 0.52–0.61 in three free-running runs (15 %), against 0.59 every time.
     pub second_climb: SecondClimb,
 }
 
@@ -215,7 +218,9 @@ impl Default for IndexRefinement {
             pair_moves: PairMoves::BestSingleMoves(8),
             max_normal_tilt: 0.8 * 0.5f64.atan(),
             max_plane_tilt: 50f64.to_radians(),
-            second_climb: SecondClimb::FromLevelStart { when_below: 0.3 },
+            second_climb: SecondClimb::FromLevelStart {
+                when_below: f64::INFINITY,
+            },
         }
     }
 }
@@ -798,11 +803,32 @@ fn parallel(
                                 level_reachable = ?level.as_ref().and_then(|l| l.as_ref()).map(|(_, i)| i.reachable),
                                 "refinement climbs"
                             );
+                            let mut best = -main.residual;
                             if let Some(Some((level, alt))) = level
                                 && alt.reachable
                                 && (!main.reachable || -alt.residual > -main.residual)
                             {
                                 p = level;
+                                best = -alt.residual;
+                            }
+                            // Both ends outside the centre-of-grip tolerance (negative): one
+                            // more climb without it, kept if it reaches a positive value — an
+                            // executable grasp off the centre of mass beats none.
+                            if best < 0.0 && r.grip_tolerance.is_some() {
+                                let free = IndexRefinement {
+                                    grip_tolerance: None,
+                                    ..*r
+                                };
+                                let mut trial = p.clone();
+                                let info = trial.polish_index_with(
+                                    &last,
+                                    &RefinementIndex::new(&free, approach),
+                                    r.rings,
+                                    r.pair_moves,
+                                )?;
+                                if info.reachable && -info.residual > 0.0 {
+                                    p = trial;
+                                }
                             }
                         }
                     }
