@@ -34,11 +34,10 @@ pub struct PalmPlacementParams {
     /// Weight of the virtual palm-origin pair in the initial fit, relative to one fingertip
     /// (default 0.5).
     pub stand_off_weight: f64,
-    /// A table plane `z = h` in `world` (m) the hand must stay above, with
-    /// [`TABLE_CLEARANCE`]: while the lowest point of the collision bounds of the palm and of
-    /// the idle fingers (at their start joints, which the placement keeps) is below it, one
-    /// more least-squares row lifts that point (weighted like a fingertip), so the palm tilts
-    /// or rises instead of standing beside a low object through the table.
+    /// A table plane `z = h` in `world` (m) the palm must stay above, with
+    /// [`TABLE_CLEARANCE`]: while the lowest point of the palm link's collision bounds is
+    /// below it, one more least-squares row lifts that point (weighted like a fingertip), so
+    /// the palm tilts or rises instead of standing beside a low object through the table.
     /// `None` (the default): no table. The planner sets it from its ground height.
     pub table_height: Option<f64>,
 }
@@ -46,47 +45,28 @@ pub struct PalmPlacementParams {
 /// Clearance (m) the palm keeps above [`PalmPlacementParams::table_height`].
 pub const TABLE_CLEARANCE: f64 = 0.002;
 
-/// The bound points the table row keeps above the table, in the palm frame, each with its
-/// radius: the corners of box bounds, the segment ends of the others — of the palm link and
-/// of the links of the fingers not in `used` at `q` (idle fingers keep their joints during
-/// the placement, so their points move rigidly with the palm; the used fingers' tips have
-/// the planner's ground barrier).
-fn rigid_bound_points(
-    hand: &Hand,
-    used: &[usize],
-    q: &[f64],
-) -> Result<Vec<(Point3, f64)>, PlannerError> {
-    let poses = hand.link_poses(q)?;
-    let root_to_palm = poses[hand.palm_link()].inverse();
-    let mut links = vec![hand.palm_link()];
-    for (f, finger) in hand.fingers().iter().enumerate() {
-        if !used.contains(&f) {
-            links.extend(finger.links.iter().copied());
-        }
-    }
+/// The palm link's bound points in its own frame whose lowest one is kept above the table:
+/// the corners of its boxes, the segment ends of its other bounds with their radius.
+fn palm_bound_points(hand: &Hand) -> Vec<(Point3, f64)> {
     let mut out = Vec::new();
-    for l in links {
-        let in_palm = root_to_palm * poses[l];
-        for b in hand.shape_bounds(l) {
-            let b = b.placed(&in_palm);
-            match b.cuboid() {
-                Some((frame, half)) => {
-                    for corner in 0..8 {
-                        let s = |bit: usize| if corner >> bit & 1 == 1 { 1.0 } else { -1.0 };
-                        out.push((
-                            frame * Point3::new(s(0) * half.x, s(1) * half.y, s(2) * half.z),
-                            0.0,
-                        ));
-                    }
+    for b in hand.shape_bounds(hand.palm_link()) {
+        match b.cuboid() {
+            Some((frame, half)) => {
+                for corner in 0..8 {
+                    let s = |bit: usize| if corner >> bit & 1 == 1 { 1.0 } else { -1.0 };
+                    out.push((
+                        frame * Point3::new(s(0) * half.x, s(1) * half.y, s(2) * half.z),
+                        0.0,
+                    ));
                 }
-                None => {
-                    out.push((b.a(), b.radius()));
-                    out.push((b.b(), b.radius()));
-                }
+            }
+            None => {
+                out.push((b.a(), b.radius()));
+                out.push((b.b(), b.radius()));
             }
         }
     }
-    Ok(out)
+    out
 }
 
 impl Default for PalmPlacementParams {
@@ -282,7 +262,7 @@ pub fn place_palm(
     // Fingertip rows, plus the palm's table row (all zero while it is inactive).
     let rows = 3 * n + 1;
     let palm_points = match params.table_height {
-        Some(_) => rigid_bound_points(hand, fingers, q_start)?,
+        Some(_) => palm_bound_points(hand),
         None => Vec::new(),
     };
     let mut kin = FingertipKinematics::new(hand);
@@ -551,9 +531,7 @@ mod tests {
 
     /// The lowest point of the palm link's bounds (world z) at `pose`.
     fn palm_bottom(hand: &Hand, pose: &Isometry3) -> f64 {
-        let all: Vec<usize> = (0..hand.fingers().len()).collect();
-        rigid_bound_points(hand, &all, &hand.mid_configuration())
-            .unwrap()
+        palm_bound_points(hand)
             .iter()
             .map(|(p, r)| (pose * p).z - r)
             .fold(f64::INFINITY, f64::min)

@@ -46,15 +46,13 @@ fn a_sphere_is_grasped_through_its_centre_with_spread_contacts() {
     let hand = hand();
     let mesh = sphere(0.025);
     // The thesis' planner with the sub-grid step: no Q3 climb of the rest point, and no
-    // table (a ground far below, for the tips' barrier and the palm placement; with the
-    // table the tips keep 8.5 mm above it and this 5 cm sphere's equator grasp is out of
-    // reach).
+    // table barrier (a ground far below; with the table's barrier the tips keep 8.5 mm
+    // above it and this 5 cm sphere's equator grasp is out of reach).
     let mut params = VisualGraspParams {
         refinement: None,
         ..lock_step(3)
     };
     params.planner.reach.ground_height = Some(-1.0);
-    params.planner.palm.table_height = Some(-1.0);
     let g = visual_grasp(&mesh, 0.0, &hand, &params).unwrap();
     assert_eq!(g.contacts.len(), 3);
     let c = Point3::new(0.0, 0.0, 0.025);
