@@ -1,5 +1,5 @@
 //! `cargo xtask bench [--quick]`: regenerates `docs/bench.md` and `docs/bench/*.png`
-//! (design.md §5) by running the CLI's hidden `bench` subcommand in release mode,
+//! (docs/conventions.md, Performance targets) by running the CLI's hidden `bench` subcommand in release mode,
 //! `cargo run --release -p grasp-pipeline --bin grasp -- bench --out docs [--quick]`, from
 //! the workspace root with the terminal's stdio. xtask does not link grasp-pipeline: the
 //! report is computed by the optimised binary, not by this debug-built tool.

@@ -1,4 +1,4 @@
-//! Architecture invariants (design.md §2, `docs/architecture.md`), checked from
+//! Architecture invariants (`docs/architecture.md`), checked from
 //! `cargo metadata` and the source tree:
 //!
 //! 1. Workspace dependencies follow the allowed directions ([`ALLOWED`]): everything may use

@@ -22,7 +22,7 @@ fn the_workspace_keeps_its_architecture_invariants() {
 #[test]
 fn every_crate_of_the_design_exists() {
     let root = workspace_root();
-    // Every crate of the architecture's map (design.md §2) but xtask lives under crates/.
+    // Every crate of the architecture's map (docs/architecture.md) but xtask lives under crates/.
     for name in ALLOWED.iter().map(|(k, _)| *k).filter(|k| *k != "xtask") {
         assert!(
             root.join("crates").join(name).join("Cargo.toml").is_file(),

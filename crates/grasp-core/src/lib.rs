@@ -7,7 +7,7 @@
 //! lets a user swap the planner's quality index (thesis Sec. 3.4: "any index that works on a
 //! discretised surface can replace the proposed one").
 //!
-//! Conventions (design.md §3): SI units; frames are named in every doc comment (`base` =
+//! Conventions (docs/conventions.md, Conventions): SI units; frames are named in every doc comment (`base` =
 //! hand palm, `object`, `camera`, `world`); twists and wrenches are `[linear; angular]`;
 //! surface normals point **out of** the object and a finger pushes along **−normal**.
 //!

@@ -2,7 +2,7 @@
 //!
 //! parry 0.2x/0.3x moved from nalgebra to glam (`glamx`). floatgrasp keeps nalgebra for all
 //! its geometry and depends on the current `parry3d-f64` (f64, glam-based); every
-//! conversion goes through this module so the choice is made once (design.md §3).
+//! conversion goes through this module so the choice is made once (docs/conventions.md, Conventions).
 
 use crate::math::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 pub use parry3d_f64 as parry;

@@ -1,4 +1,4 @@
-//! The benchmark report behind `cargo xtask bench` (design.md §5): one run computes the
+//! The benchmark report behind `cargo xtask bench` (docs/conventions.md, Performance targets): one run computes the
 //! thesis' comparisons and returns `docs/bench.md` as Markdown, writing its figures into
 //! `out_dir/bench/`.
 //!
@@ -20,7 +20,7 @@
 //!   CEI and EEGI ([`evaluate_mirtich_canny`]) beside the thesis' 13° / 2.2° and 9.9° / 1.04°.
 //! - **Timing**: the bottle, 4 fingers, parallel (free-running feed) versus serial (global
 //!   search for Q3) in the same run, the median of 3 repetitions per stage, beside the
-//!   thesis' 1.5 s (whole grasp) and 80 ms (reconstruction) and the design.md §5 targets.
+//!   thesis' 1.5 s (whole grasp) and 80 ms (reconstruction) and the targets of docs/conventions.md.
 //! - **Chapter 4**: the planar bimanual case study (Sec. 4.5) with and without the secondary
 //!   tasks: the summary numbers and the plots of Figs. 4.5–4.7; outside quick mode also the
 //!   hand scenarios (sphere, ellipsoid) with their tracking and limit figures.
@@ -1078,7 +1078,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     }
     let _ = writeln!(
         md,
-        "\nTargets (design.md §5): whole parallel grasp ≤ 25 ms — {}; reconstruction ≤ 10 ms \
+        "\nTargets (docs/conventions.md, Performance targets): whole parallel grasp ≤ 25 ms — {}; reconstruction ≤ 10 ms \
          (alone, as in the serial approach; in the parallel approach it shares the two cores \
          with the planner) — {}. Thesis beside ours: whole grasp {:.0} ms vs {}, \
          reconstruction {:.0} ms vs {}.",

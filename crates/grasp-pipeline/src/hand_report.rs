@@ -1,4 +1,4 @@
-//! The `grasp hand` JSON report (design.md §4 field names).
+//! The `grasp hand` JSON report (field names of docs/conventions.md, File contracts).
 
 use std::collections::BTreeMap;
 

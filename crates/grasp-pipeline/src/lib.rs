@@ -3,10 +3,10 @@
 //! The thin facade of floatgrasp: it wires the stages (vision → preshape → recon ⇒ planner →
 //! trajectories → CLIK) together and backs the `grasp` command-line tool. It is the only
 //! crate that spawns long-lived stage threads or knows crossbeam channels, and the only one
-//! whose binary prints to stdout (design.md §2).
+//! whose binary prints to stdout (docs/architecture.md).
 //!
 //! Today it serves `grasp hand` (the JSON report of a hand's fingers, joints, limits,
-//! fingertip poses and Jacobians, design.md §4) and `grasp views` (the visual preshape of
+//! fingertip poses and Jacobians; docs/conventions.md, File contracts) and `grasp views` (the visual preshape of
 //! Sec. 3.2 on a rendered mesh: [`visual_preshape`]). The threaded machinery of the parallel
 //! approach (Sec. 3.1) is in place: a [`StageRunner`] puts each [`Stage`] on its own thread
 //! over bounded channels, with a shared [`Cancellation`], first-failure reporting by stage

@@ -1,7 +1,7 @@
 //! The `grasp` command-line tool.
 //!
 //! `grasp hand [--urdf FILE] [--q FILE | --zero | --mid]` prints the hand's JSON report
-//! (design.md §4); without `--urdf` it reports the bundled DEXMART-like hand.
+//! (docs/conventions.md, File contracts); without `--urdf` it reports the bundled DEXMART-like hand.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -57,7 +57,7 @@ enum Command {
     /// hand, 13 views): the parallel visual grasp with 3 and 4 fingers; writes a report
     /// folder (`report.json` and one sub-folder per grasp).
     Run(RunArgs),
-    /// Classic and thesis quality indices of given contacts (JSON of design.md §4); with
+    /// Classic and thesis quality indices of given contacts (the JSON of docs/conventions.md, File contracts); with
     /// `--batch`, JSON Lines in, JSON Lines out.
     Quality(QualityArgs),
     /// CLIK manipulation scenarios (thesis Ch. 4): `planar-bimanual` (the case study of

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// `Display` (and serde) give the lower-case names used in reports and logs: `vision`,
 /// `preshape`, `recon`, `plan`, `trajectories`, `clik` — the keys of `timing_ms` in
-/// `grasp.json` (design.md §4).
+/// `grasp.json` (docs/conventions.md, File contracts).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Stage {

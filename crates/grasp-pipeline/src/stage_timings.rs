@@ -1,5 +1,5 @@
 //! Wall-clock timings of a threaded run, per [`Stage`] and in total, in the shape of the
-//! report's `timing_ms.{vision, preshape, recon, plan, total}` (design.md §4).
+//! report's `timing_ms.{vision, preshape, recon, plan, total}` (docs/conventions.md, File contracts).
 
 use serde::{Deserialize, Serialize};
 

@@ -1,4 +1,4 @@
-//! Accuracy of a reconstructed surface against a reference mesh (design.md §4:
+//! Accuracy of a reconstructed surface against a reference mesh (docs/conventions.md, File contracts:
 //! `chamfer_mm`, `hausdorff_mm`).
 //!
 //! Sampling (documented contract): the *reconstruction → reference* direction uses every

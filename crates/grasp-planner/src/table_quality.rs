@@ -7,7 +7,7 @@
 //! grasp matrix (columns (f_x, f_y, τ_z) of the in-plane push −n, Li & Sastry), and **Q3**
 //! the planar Ferrari–Canny epsilon with hard-finger contacts, **μ = 0.5** (cone edges −n ± μ t
 //! in the plane). Torques are scaled by 1/ρ, ρ the largest distance from the centre of mass
-//! to a contact (GraspIt!'s convention, design.md §4). The computations are grasp-quality's.
+//! to a contact (GraspIt!'s convention, docs/conventions.md, File contracts). The computations are grasp-quality's.
 
 use std::cell::RefCell;
 

@@ -1,4 +1,4 @@
-//! Force-field and Mirtich–Canny benchmarks (issue 5): one evaluation of eq. (3.2) for four
+//! Force-field and Mirtich–Canny benchmarks: one evaluation of eq. (3.2) for four
 //! fingers into a reused buffer (target ≤ 2 µs), with and without a 4-point contour per
 //! finger, and one discretised Mirtich–Canny evaluation of three contacts.
 

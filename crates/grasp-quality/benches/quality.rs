@@ -1,4 +1,4 @@
-//! grasp-quality benchmarks (design.md §5): Q1/Q2 for 4 contacts (target ≤ 1 µs), Q3 for
+//! grasp-quality benchmarks (docs/conventions.md, Performance targets): Q1/Q2 for 4 contacts (target ≤ 1 µs), Q3 for
 //! 4 contacts × 8 cone edges in 6-D (target ≤ 50 µs; pruned nearest-facet search, and the
 //! full hull for reference), force closure LP, and batch JSON Lines
 //! throughput (grasps/s).

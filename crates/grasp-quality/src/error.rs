@@ -46,7 +46,7 @@ pub enum QualityError {
     /// Reading or writing a batch stream failed.
     #[error("batch i/o: {0}")]
     Io(#[from] std::io::Error),
-    /// A request was not valid JSON for the contract of design.md §4.
+    /// A request was not valid JSON for the contract of docs/conventions.md, File contracts.
     #[error("json: {0}")]
     Json(#[from] serde_json::Error),
     /// Mirtich–Canny index exactly 3).

@@ -65,7 +65,7 @@ pub struct GraspGeometry {
 }
 
 impl GraspGeometry {
-    /// The geometry of design.md §4: `torque_scale` if given, else 1/ρ with ρ =
+    /// The geometry of docs/conventions.md, File contracts: `torque_scale` if given, else 1/ρ with ρ =
     /// `object_radius` if given, else the largest distance from `center` to a contact
     /// (GraspIt!'s convention; 1 when every contact sits at the centre, where every torque
     /// vanishes whatever the scale). Errors on non-finite or non-positive values.

@@ -4,7 +4,7 @@
 //! against (Sec. 3.6, Table 3.1), plus force closure and grasp-force optimisation:
 //!
 //! * [`grasp_matrix`] / [`basis_columns`]: G in 3-D (6 × k) or planar (3 × k), frictionless,
-//!   hard-finger and soft-finger contacts, torques scaled by 1/ρ (design.md §4).
+//!   hard-finger and soft-finger contacts, torques scaled by 1/ρ (docs/conventions.md, File contracts).
 //! * Q1 = σ_min(G) and Q2 = √det(G Gᵀ) (Li & Sastry 1988): [`li_sastry_measures`].
 //! * Q3 = Ferrari–Canny epsilon (1992), the exact distance from the origin to the nearest
 //!   facet of the grasp wrench space, L1 and L∞: [`ferrari_canny`] by a best-first pruned

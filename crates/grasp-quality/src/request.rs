@@ -1,4 +1,4 @@
-//! The JSON contract of `grasp quality` (design.md §4): [`QualityRequest`] in,
+//! The JSON contract of `grasp quality` (docs/conventions.md, File contracts): [`QualityRequest`] in,
 //! [`QualityReport`] out.
 //!
 //! ```json
@@ -31,7 +31,7 @@ pub struct ContactSpec {
     pub normal: [f64; 3],
 }
 
-/// A quality request (design.md §4). Unknown fields are rejected.
+/// A quality request (docs/conventions.md, File contracts). Unknown fields are rejected.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QualityRequest {
@@ -84,7 +84,7 @@ fn default_plane() -> [f64; 3] {
     [0.0, 0.0, 1.0]
 }
 
-/// The answer to a [`QualityRequest`] (design.md §4 field names).
+/// The answer to a [`QualityRequest`] (field names of docs/conventions.md, File contracts).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QualityReport {

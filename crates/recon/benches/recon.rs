@@ -1,4 +1,4 @@
-//! Reconstruction benchmarks (design.md §5): n_s = 1500 on an analytic sphere hull to
+//! Reconstruction benchmarks (docs/conventions.md, Performance targets): n_s = 1500 on an analytic sphere hull to
 //! equilibrium next to the per-point ray-bisection reference, and the cost of 20
 //! iterations for n_s = n² + 2, n ∈ {20, 40, 80, 160, 320}, to show linear scaling.
 

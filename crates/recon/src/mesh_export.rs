@@ -1,4 +1,4 @@
-//! Writing the triangulated reticulum as ASCII PLY or Wavefront OBJ (design.md §3: PLY/OBJ
+//! Writing the triangulated reticulum as ASCII PLY or Wavefront OBJ (docs/conventions.md, Conventions: PLY/OBJ
 //! for surfaces), with per-vertex outward normals. Coordinates are written as stored
 //! (world frame, metres).
 

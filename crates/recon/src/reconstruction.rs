@@ -26,7 +26,7 @@ pub enum StopReason {
     TimeCap,
 }
 
-/// What a run did (results carry an info struct, design.md §3).
+/// What a run did (results carry an info struct, docs/conventions.md, Conventions).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ReconInfo {
     /// The `n_s` asked for.
@@ -60,7 +60,7 @@ pub struct ReconInfo {
     pub snapshots: usize,
 }
 
-/// The serialisable summary for `report.json` (design.md §4).
+/// The serialisable summary for `report.json` (docs/conventions.md, File contracts).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ReconReport {
     /// Real number of points.

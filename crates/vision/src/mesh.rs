@@ -1,7 +1,7 @@
 //! Triangle meshes of objects: loading (OBJ, STL), the `--fit-size` scaling, and an exact
 //! point-in-mesh test.
 //!
-//! Placement contract (design.md §4): the `world` frame **is** the mesh's own frame; the only
+//! Placement contract (docs/conventions.md, File contracts): the `world` frame **is** the mesh's own frame; the only
 //! transformation ever applied is [`TriangleMesh::fit_size`], a uniform scale about the mesh
 //! origin, so every output can be compared with the file directly.
 

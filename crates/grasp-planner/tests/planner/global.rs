@@ -13,7 +13,7 @@ use crate::surfaces::{
 #[test]
 fn table_quality_of_an_equilateral_grasp_on_a_circle() {
     // Three contacts at 120° on the unit circle, radial normals: planar frictionless contacts
-    // resist no torque (Q1 = Q2 = 0); with μ = 0.5 the planar epsilon is 0.5 (issue 5's
+    // resist no torque (Q1 = Q2 = 0); with μ = 0.5 the planar epsilon is 0.5 (the
     // closed form), in any plane orientation.
     for axis in [Vector3::z(), Vector3::new(1.0, 2.0, -0.5).normalize()] {
         let rot =

@@ -1,4 +1,4 @@
-//! The JSON contract (design.md §4): round trip, every validation error, the batch.
+//! The JSON contract (docs/conventions.md, File contracts): round trip, every validation error, the batch.
 
 use grasp_quality::{
     BatchError, QualityError, QualityReport, QualityRequest, QualityWorkspace, evaluate_batch,
