@@ -22,7 +22,7 @@
 //!
 //! Frames: everything is in `world` (z up, the table at `table_height`), lengths in metres.
 
-use grasp_core::{Contact, ContactModel, Point3};
+use grasp_core::{Contact, ContactModel, Point3, Vector3};
 use grasp_quality::{GraspGeometry, QualityWorkspace, force_closure};
 use hand_model::Hand;
 use serde::Serialize;
@@ -88,6 +88,20 @@ pub enum ReasonCode {
     BelowTable,
 }
 
+impl ReasonCode {
+    /// The code as written in `grasp.json` (`below_table`, …).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Unreachable => "unreachable",
+            Self::NoTrajectory => "no_trajectory",
+            Self::ContactOffSurface => "contact_off_surface",
+            Self::WeakClosure => "weak_closure",
+            Self::NotForceClosure3d => "not_force_closure3d",
+            Self::BelowTable => "below_table",
+        }
+    }
+}
+
 /// One failed check: its code and a sentence with the numbers.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RejectReason {
@@ -133,16 +147,7 @@ impl GraspAcceptance {
     pub fn summary(&self) -> String {
         self.reasons
             .iter()
-            .map(|r| {
-                format!(
-                    "{}: {}",
-                    serde_json::to_value(r.code)
-                        .ok()
-                        .and_then(|v| v.as_str().map(str::to_owned))
-                        .unwrap_or_default(),
-                    r.message
-                )
-            })
+            .map(|r| format!("{}: {}", r.code.as_str(), r.message))
             .collect::<Vec<_>>()
             .join("; ")
     }
@@ -302,21 +307,30 @@ fn lowest_link_point(grasp: &VisualGrasp, hand: &Hand) -> Result<f64, PipelineEr
         }
         for bounds in hand.placed_bounds(&poses) {
             for b in bounds {
-                let z = match b.cuboid() {
-                    Some((frame, half)) => {
-                        let mut z = f64::INFINITY;
-                        for corner in 0..8 {
-                            let s = |bit: usize| if corner >> bit & 1 == 1 { 1.0 } else { -1.0 };
-                            let local = Point3::new(s(0) * half.x, s(1) * half.y, s(2) * half.z);
-                            z = z.min((frame * local).z);
-                        }
-                        z
-                    }
-                    None => b.a().z.min(b.b().z) - b.radius(),
-                };
+                let (p, radius) = b.lowest_along(&Vector3::z());
+                let z = p.z - radius;
                 lowest = lowest.min(z);
             }
         }
     }
     Ok(lowest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ReasonCode;
+
+    #[test]
+    fn reason_codes_read_as_they_serialise() {
+        for code in [
+            ReasonCode::Unreachable,
+            ReasonCode::NoTrajectory,
+            ReasonCode::ContactOffSurface,
+            ReasonCode::WeakClosure,
+            ReasonCode::NotForceClosure3d,
+            ReasonCode::BelowTable,
+        ] {
+            assert_eq!(serde_json::to_value(code).unwrap(), code.as_str());
+        }
+    }
 }

@@ -281,12 +281,7 @@ fn run_once(
                 .acceptance
                 .reasons
                 .iter()
-                .map(|r| {
-                    serde_json::to_value(r.code)
-                        .ok()
-                        .and_then(|v| v.as_str().map(str::to_owned))
-                        .unwrap_or_default()
-                })
+                .map(|r| r.code.as_str())
                 .collect::<Vec<_>>()
                 .join(","),
         },

@@ -146,26 +146,22 @@ pub struct IndexRefinement {
     /// A second climb, on its own thread beside the first, from a level grasp: the surface
     /// points farthest from the centre of mass in `n` directions 360°/n apart, at its height,
     /// in the plane normal to the approach. The better reachable end (by the climbed index)
-    /// is kept. Default [`SecondClimb::FromLevelStart`] always (`when_below` = +∞): the force
-    /// field's rest point depends on which snapshots the free-running planner saw and may sit
-    /// in a steep plane the climb cannot leave; the level start does not depend on the run.
-    /// Running it only below 0.3 was measured: the default scene's 4-finger Q3 then spread
+    /// is kept. Default [`SecondClimb::FromLevelStart`]: the force field's rest point depends
+    /// on which snapshots the free-running planner saw and may sit in a steep plane the climb
+    /// cannot leave; the level start does not depend on the run. Running it only when the
+    /// rest point scored below 0.3 was measured: the default scene's 4-finger Q3 then spread
     /// over 0.52–0.61 in three free-running runs (15 %), against 0.59 every time.
     pub second_climb: SecondClimb,
 }
 
 /// The second climb of an [`IndexRefinement`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SecondClimb {
     /// One climb, from the force field's rest point.
     None,
     /// Also a climb from the level start ([`IndexRefinement::second_climb`]), on its own
-    /// thread, when the climbed index at the force field's rest point is below `when_below`
-    /// (infeasible grasps are negative, [`ExecutableGraspIndex`]).
-    FromLevelStart {
-        /// The rest point's value below which the second climb runs.
-        when_below: f64,
-    },
+    /// thread.
+    FromLevelStart,
 }
 
 /// The index an [`IndexRefinement`] climbs: the Table 3.1 index restricted to executable
@@ -218,9 +214,7 @@ impl Default for IndexRefinement {
             pair_moves: PairMoves::BestSingleMoves(8),
             max_normal_tilt: 0.8 * 0.5f64.atan(),
             max_plane_tilt: 50f64.to_radians(),
-            second_climb: SecondClimb::FromLevelStart {
-                when_below: f64::INFINITY,
-            },
+            second_climb: SecondClimb::FromLevelStart,
         }
     }
 }
@@ -738,29 +732,7 @@ fn parallel(
                     LocalRule::ForceField if params.refinement.is_some() => {
                         if let Some(r) = &params.refinement {
                             let approach = params.planner.approach;
-                            let rest_value = {
-                                let model = params.planner.contact_model;
-                                let contacts = p
-                                    .grasp()
-                                    .contacts
-                                    .iter()
-                                    .map(|(q, n)| grasp_core::Contact::new(*q, n.into_inner(), model))
-                                    .collect::<Result<Vec<_>, _>>()
-                                    .map_err(PlannerError::from)?;
-                                let com = last.centroid().unwrap_or(pre.centroid);
-                                RefinementIndex::new(r, approach)
-                                    .evaluate(&grasp_core::GraspQuery {
-                                        contacts: &contacts,
-                                        center_of_mass: com,
-                                    })
-                                    .unwrap_or(f64::NEG_INFINITY)
-                            };
-                            let second = match r.second_climb {
-                                SecondClimb::FromLevelStart { when_below } => {
-                                    rest_value < when_below
-                                }
-                                SecondClimb::None => false,
-                            };
+                            let second = r.second_climb == SecondClimb::FromLevelStart;
                             // The climb from the force field's rest point and, side by side
                             // on the core the finished reconstruction left idle, the climb
                             // from a level start; the better reachable end is kept.

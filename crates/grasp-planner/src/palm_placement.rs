@@ -45,30 +45,6 @@ pub struct PalmPlacementParams {
 /// Clearance (m) the palm keeps above [`PalmPlacementParams::table_height`].
 pub const TABLE_CLEARANCE: f64 = 0.002;
 
-/// The palm link's bound points in its own frame whose lowest one is kept above the table:
-/// the corners of its boxes, the segment ends of its other bounds with their radius.
-fn palm_bound_points(hand: &Hand) -> Vec<(Point3, f64)> {
-    let mut out = Vec::new();
-    for b in hand.shape_bounds(hand.palm_link()) {
-        match b.cuboid() {
-            Some((frame, half)) => {
-                for corner in 0..8 {
-                    let s = |bit: usize| if corner >> bit & 1 == 1 { 1.0 } else { -1.0 };
-                    out.push((
-                        frame * Point3::new(s(0) * half.x, s(1) * half.y, s(2) * half.z),
-                        0.0,
-                    ));
-                }
-            }
-            None => {
-                out.push((b.a(), b.radius()));
-                out.push((b.b(), b.radius()));
-            }
-        }
-    }
-    out
-}
-
 impl Default for PalmPlacementParams {
     fn default() -> Self {
         Self {
@@ -261,9 +237,9 @@ pub fn place_palm(
     let m = 6 + dofs.len();
     // Fingertip rows, plus the palm's table row (all zero while it is inactive).
     let rows = 3 * n + 1;
-    let palm_points = match params.table_height {
-        Some(_) => palm_bound_points(hand),
-        None => Vec::new(),
+    let palm_bounds = match params.table_height {
+        Some(_) => hand.shape_bounds(hand.palm_link()),
+        None => &[],
     };
     let mut kin = FingertipKinematics::new(hand);
     let mut jac_a = nalgebra::Matrix6xX::<f64>::zeros(0);
@@ -331,9 +307,9 @@ pub fn place_palm(
         }
         r[3 * n] = 0.0;
         if let Some(h) = params.table_height
-            && let Some((p, radius)) = palm_points
+            && let Some((p, radius)) = palm_bounds
                 .iter()
-                .map(|(p, radius)| (pose * p, *radius))
+                .map(|b| b.placed(&pose).lowest_along(&Vector3::z()))
                 .min_by(|a, b| (a.0.z - a.1).total_cmp(&(b.0.z - b.1)))
         {
             let lift = h + TABLE_CLEARANCE - (p.z - radius);
@@ -531,9 +507,12 @@ mod tests {
 
     /// The lowest point of the palm link's bounds (world z) at `pose`.
     fn palm_bottom(hand: &Hand, pose: &Isometry3) -> f64 {
-        palm_bound_points(hand)
+        hand.shape_bounds(hand.palm_link())
             .iter()
-            .map(|(p, r)| (pose * p).z - r)
+            .map(|b| {
+                let (p, r) = b.placed(pose).lowest_along(&Vector3::z());
+                p.z - r
+            })
             .fold(f64::INFINITY, f64::min)
     }
 

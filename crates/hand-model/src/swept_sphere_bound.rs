@@ -99,6 +99,35 @@ impl SweptSphereBound {
         self.cuboid
     }
 
+    /// The lowest point along the unit direction `up` of the region the bound holds, as a
+    /// point and a radius to subtract: for a box, its lowest corner (radius 0); otherwise the
+    /// lower end of the core segment and the bound's radius. `p · up − r` is the region's
+    /// lowest height along `up` (exact for boxes, balls and capsules; for other shapes the
+    /// lowest point of their bound).
+    pub fn lowest_along(&self, up: &Vector3) -> (Point3, f64) {
+        match self.cuboid {
+            Some((frame, half)) => {
+                let mut lowest = frame * Point3::from(-half);
+                for corner in 1..8 {
+                    let s = |bit: usize| if corner >> bit & 1 == 1 { 1.0 } else { -1.0 };
+                    let p = frame * Point3::new(s(0) * half.x, s(1) * half.y, s(2) * half.z);
+                    if p.coords.dot(up) < lowest.coords.dot(up) {
+                        lowest = p;
+                    }
+                }
+                (lowest, 0.0)
+            }
+            None => {
+                let end = if self.a.coords.dot(up) <= self.b.coords.dot(up) {
+                    self.a
+                } else {
+                    self.b
+                };
+                (end, self.radius)
+            }
+        }
+    }
+
     /// The bound moved by `pose` (e.g. from its link frame into the palm frame).
     pub fn placed(&self, pose: &Pose) -> Self {
         Self {
@@ -270,5 +299,31 @@ mod tests {
         );
         let d = a.lower_bound_to(&b);
         assert!((d - 0.001).abs() < 1e-12, "{d}");
+    }
+
+    #[test]
+    fn lowest_along_is_the_box_corner_or_the_capsule_end() {
+        let capsule = SweptSphereBound::new(
+            Point3::new(0.0, 0.0, 0.1),
+            Point3::new(0.0, 0.0, -0.2),
+            0.01,
+            None,
+        );
+        let (p, r) = capsule.lowest_along(&Vector3::z());
+        assert!((p.z - r + 0.21).abs() < 1e-12);
+        let tilted = Pose::from_parts(
+            Translation3::new(0.0, 0.0, 1.0),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_4),
+        );
+        let boxed = SweptSphereBound::new(
+            Point3::origin(),
+            Point3::origin(),
+            0.5,
+            Some((tilted, Vector3::new(0.1, 0.2, 0.3))),
+        );
+        let (p, r) = boxed.lowest_along(&Vector3::z());
+        // The lowest corner of a box turned 45° about x: z = 1 − (0.2 + 0.3) / √2.
+        assert_eq!(r, 0.0);
+        assert!((p.z - (1.0 - 0.5 / 2f64.sqrt())).abs() < 1e-12, "{p}");
     }
 }
