@@ -26,9 +26,9 @@ use std::time::Instant;
 use grasp_core::{GraspQualityIndex, Isometry3, Point3, SurfaceGrid, Unit, Vector3};
 use grasp_planner::{
     ExecutableGraspIndex, FingerTargets, GlobalPlannerParams, GripCentredIndex, HandTrajectory,
-    IteratedSearchInfo, LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule, PairMoves,
-    PlannerError, SubGridInfo, SurfaceTarget, TableIndex, TableQuality, TargetVisit,
-    TrajectoryParams, global_search, plan_trajectory, table_quality,
+    IdleFingerParams, IteratedSearchInfo, LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule,
+    PairMoves, PlannerError, SubGridInfo, SurfaceTarget, TableIndex, TableQuality, TargetVisit,
+    TrajectoryParams, global_search, hold_idle_fingers, plan_trajectory, table_quality,
 };
 use hand_model::Hand;
 use hand_model::{IkParams, IkWorkspace};
@@ -106,6 +106,10 @@ pub struct VisualGraspParams {
     /// approach with the force field; `None`: the thesis' planner alone, with the sub-grid
     /// step). See [`IndexRefinement`].
     pub refinement: Option<IndexRefinement>,
+    /// Where the fingers the grasp does not use are held, before the trajectories
+    /// ([`hold_idle_fingers`]: open, or bent when open they would reach below the table;
+    /// the ground is the table unless set).
+    pub idle_fingers: IdleFingerParams,
     /// The acceptance test of the result ([`accept_grasp`]).
     pub acceptance: AcceptanceParams,
 }
@@ -239,6 +243,7 @@ impl Default for VisualGraspParams {
                 ..TrajectoryParams::default()
             },
             refinement: Some(IndexRefinement::default()),
+            idle_fingers: IdleFingerParams::default(),
             acceptance: AcceptanceParams::default(),
         }
     }
@@ -308,7 +313,9 @@ pub struct VisualGrasp {
 /// on early, larger snapshots may lie out of reach of the final palm pose (the palm was
 /// re-placed as the surface shrank); those via points are dropped — only the last target
 /// must be reached exactly (Sec. 3.5). The hand starts from the IK solution for the first
-/// kept floating points (from `q`). When the smoothed path between via points still leaves
+/// kept floating points (from `q`). With a ground plane z = `ground_height` (the table),
+/// via points where a link of the finger would reach below it are dropped too (visits on the
+/// early snapshots, enlarged ellipsoids, may lie under the table). When the smoothed path between via points still leaves
 /// the final palm's reach, the trajectory falls back to the final approach alone (from the
 /// planner's floating configuration `q`), with a warning.
 pub fn grasp_trajectory(
@@ -318,9 +325,11 @@ pub fn grasp_trajectory(
     palm_pose: &Isometry3,
     q: &[f64],
     params: &TrajectoryParams,
+    ground_height: Option<f64>,
 ) -> Result<HandTrajectory, PipelineError> {
     let mut ws = IkWorkspace::new(hand);
     let inv = palm_pose.inverse();
+    let up = inv.rotation * Vector3::z();
     let ik = IkParams::default();
     let mut kept: Vec<Vec<TargetVisit>> = Vec::with_capacity(fingers.len());
     for (k, &f) in fingers.iter().enumerate() {
@@ -332,7 +341,15 @@ pub fn grasp_trajectory(
             let mut qq = q.to_vec();
             let info =
                 hand.solve_fingertip_position(f, &(inv * floating), &mut qq, &ik, &mut ws)?;
-            if i + 1 == h.len() || info.residual <= 1e-5 {
+            let above = match ground_height {
+                Some(g) => {
+                    hand.finger_lowest_height(&hand.link_poses(&qq)?, f, &up)?
+                        + palm_pose.translation.vector.z
+                        >= g
+                }
+                None => true,
+            };
+            if i + 1 == h.len() || (info.residual <= 1e-5 && above) {
                 keep.push(*v);
             }
         }
@@ -528,6 +545,10 @@ pub fn visual_grasp(
         .global
         .palm
         .table_height
+        .get_or_insert(table_height);
+    with_ground
+        .idle_fingers
+        .ground_height
         .get_or_insert(table_height);
     let params = &with_ground;
     let pre_params = &params.reconstruction.preshape;
@@ -826,9 +847,18 @@ fn parallel(
             },
         )
         .stage_with(Stage::Trajectories, traj_rx, move |ctx, rx| {
-            let Some((grasp, _last)) = ctx.recv(rx)? else {
+            let Some((mut grasp, last)) = ctx.recv(rx)? else {
                 return Ok(());
             };
+            grasp.q = hold_idle_fingers(
+                hand,
+                &grasp.fingers,
+                &grasp.palm_pose,
+                &grasp.q,
+                &last,
+                &params.idle_fingers,
+            )?
+            .q;
             let history = with_final_contacts(&grasp.history, &grasp.targets, &grasp.contacts);
             let trajectory = grasp_trajectory(
                 hand,
@@ -837,6 +867,7 @@ fn parallel(
                 &grasp.palm_pose,
                 &grasp.q,
                 &params.trajectory,
+                params.idle_fingers.ground_height,
             )
             .map_err(|e| e.to_string());
             *plan_slot = Some((grasp, history, trajectory));
@@ -959,13 +990,24 @@ fn serial(
         .collect();
     let polygon = grasp_planner::polygon_order(hand, &chosen).map_err(PipelineError::from)?;
     let t4 = Instant::now();
+    let q = hold_idle_fingers(
+        hand,
+        &polygon,
+        &best.palm_pose,
+        &best.q,
+        &surface,
+        &params.idle_fingers,
+    )
+    .map_err(|e| stage(Stage::Trajectories, e.into()))?
+    .q;
     let trajectory = grasp_trajectory(
         hand,
         &polygon,
         &history,
         &best.palm_pose,
-        &best.q,
+        &q,
         &params.trajectory,
+        params.idle_fingers.ground_height,
     )
     .map_err(|e| e.to_string());
     let trajectories_ms = t4.elapsed().as_secs_f64() * 1e3;
@@ -984,7 +1026,7 @@ fn serial(
         trajectory,
         contacts: best.contacts.clone(),
         palm_pose: best.palm_pose,
-        q: best.q.clone(),
+        q,
         history,
         quality,
         timing_ms,

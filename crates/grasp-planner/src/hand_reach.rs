@@ -584,15 +584,18 @@ impl<'h> HandReach<'h> {
         let cap = p.unreachable_magnitude;
         // A link of the finger on the palm (adjacent and rest-touching pairs skipped), at
         // either end of the final approach, is a collision whatever the tip's clearance.
+        // So is a link of the finger below the ground plane, when one is set (its
+        // swept-sphere bound's lowest point, conservative by the bound's slack).
         let mut ends = Vec::with_capacity(2);
         let mut on_palm = false;
+        let up = self.palm_inv.rotation * Vector3::z();
         for q in [&ws.q, &ws.contact_q] {
             let link_poses = self.hand.link_poses(q)?;
             on_palm |= self
                 .hand
                 .finger_palm_distance_below(&link_poses, f, 0.0)?
                 .is_some();
-            let finger_bounds = self
+            let finger_bounds: Vec<(usize, usize, SweptSphereBound)> = self
                 .hand
                 .finger(f)?
                 .links
@@ -606,6 +609,12 @@ impl<'h> HandReach<'h> {
                         .map(move |(i, b)| (l, i, b.placed(&pose)))
                 })
                 .collect();
+            if let Some(h) = p.ground_height {
+                on_palm |= finger_bounds.iter().any(|(_, _, b)| {
+                    let (low, r) = b.lowest_along(&up);
+                    low.coords.dot(&up) - r + self.palm_pose.translation.vector.z < h
+                });
+            }
             ends.push(ApproachEnd {
                 link_poses,
                 finger_bounds,

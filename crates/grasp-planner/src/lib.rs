@@ -27,6 +27,7 @@ mod executable_grasp_index;
 mod global_planner;
 mod grip_centred_index;
 mod hand_reach;
+mod idle_finger_posture;
 mod local_planner;
 mod palm_placement;
 mod sub_grid_refinement;
@@ -42,6 +43,7 @@ pub use global_planner::{
 };
 pub use grip_centred_index::GripCentredIndex;
 pub use hand_reach::{HandReach, HandReachParams, ReachCandidate, tip_radius, touching_point};
+pub use idle_finger_posture::{IdleFingerParams, IdleFingerPosture, hold_idle_fingers};
 pub use local_planner::{
     IteratedSearchInfo, IteratedSearchParams, LocalGrasp, LocalPlanner, LocalPlannerParams,
     LocalRule, PairMoves, SnapshotInfo, SnapshotStop, TargetVisit, plane_basis,

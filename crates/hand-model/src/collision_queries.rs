@@ -8,8 +8,8 @@
 //! common knuckle) count for neither in a finger–finger query. Distances are in metres and
 //! 0 for touching or interpenetrating shapes; `None` means one side has no collision shape.
 
-use grasp_core::Pose;
 use grasp_core::parry_bridge::{parry, to_parry_pose};
+use grasp_core::{Pose, Vector3};
 use parry::shape::Shape;
 
 use crate::error::HandError;
@@ -285,6 +285,27 @@ impl Hand {
                 !self.skipped_pair(x, y)
             })
             .filter(|d| *d <= limit))
+    }
+
+    /// The lowest height along the unit direction `up` of finger `f`'s link bounds
+    /// ([`SweptSphereBound::lowest_along`]) at the link poses `poses` (m, in the poses'
+    /// frame; infinite for a finger without shapes). With `up` the world's z axis seen from
+    /// the palm frame, `R_palmᵀ e_z`, the finger's lowest world z is this plus the palm's z.
+    pub fn finger_lowest_height(
+        &self,
+        poses: &[Pose],
+        f: usize,
+        up: &Vector3,
+    ) -> Result<f64, HandError> {
+        self.check_poses(poses)?;
+        let mut lowest = f64::INFINITY;
+        for &l in &self.finger(f)?.links {
+            for b in self.shape_bounds(l) {
+                let (p, r) = b.placed(&poses[l]).lowest_along(up);
+                lowest = lowest.min(p.coords.dot(up) - r);
+            }
+        }
+        Ok(lowest)
     }
 
     /// Distance between finger `f` and an external parry `shape` whose frame is at
