@@ -10,20 +10,25 @@
 //! that lifts it most), among postures that touch neither the palm, another finger, nor
 //! the object.
 //!
-//! **Postures tried**, for each idle finger, on the joints it does not share with a used
-//! finger: from the open posture `q₀` (each joint at 0, clamped to its limits) toward the
-//! upper limits, `q₀ + s (q_hi − q₀)`, and toward the lower ones, for `s = 1/k … 1`
-//! (`k` = [`IdleFingerParams::steps`]), each also with the finger's first joint (the
-//! spread, on most hands) kept open: 4k postures, in order of increasing `s`.
+//! **Postures tried**, for each idle finger, on the `n` joints it does not share with a
+//! used finger: from the open posture `q₀` (each joint at 0, clamped to its limits) toward
+//! the upper limits, `q₀ + s (q_hi − q₀)`, and toward the lower ones, for `s = 1/k … 1`
+//! (`k` = [`IdleFingerParams::steps`]), bending every suffix of the chain (all joints, all
+//! but the first — the spread, on most hands —, …) or one joint alone: up to
+//! `2k (2n − 1)` postures; and alongside each used finger with as many joints (its joint
+//! values scaled by `s`, as a hand's ring finger follows the middle one); in order of
+//! increasing `s`.
 //!
 //! **Checks**, with the palm at `T_world_palm` (link poses of [`Hand::link_poses`] are in
 //! the palm's frame, as the planner's reach): the finger's links against the palm and the
 //! other fingers (hand-model's distance queries, the pairs it skips skipped); against the
-//! object, every point of the surface grid outside each link's swept-sphere bound by
-//! [`IdleFingerParams::object_clearance`], and the bound's centre in front of its nearest
+//! object, every point of the surface grid at least [`IdleFingerParams::object_clearance`]
+//! from each link shape (parry's point distance, on the points its swept-sphere bound
+//! screens in), and the bound's centre in front of its nearest
 //! surface point (a link wholly inside the object is caught too); the ground, the lowest point of the link bounds
 //! (z of `world`, m).
 
+use grasp_core::parry_bridge::{to_parry_point, to_parry_pose};
 use grasp_core::{Isometry3, Point3, SurfaceGrid, Vector3};
 use hand_model::{Hand, SweptSphereBound};
 
@@ -126,16 +131,26 @@ pub fn hold_idle_fingers(
             lowest_clearance = lowest_clearance.min(open);
             continue;
         }
-        let mut best: Option<(f64, Vec<f64>)> = None;
-        'postures: for s in (1..=params.steps.max(1)).map(|i| i as f64 / params.steps.max(1) as f64)
-        {
+        // Which of the finger's own joints bend: every suffix of the chain (all, all but
+        // the first, …) and each joint alone.
+        let n = own.len();
+        let mut masks: Vec<Vec<bool>> = (0..n).map(|k| (0..n).map(|i| i >= k).collect()).collect();
+        for k in 0..n {
+            let single: Vec<bool> = (0..n).map(|i| i == k).collect();
+            if !masks.contains(&single) {
+                masks.push(single);
+            }
+        }
+        let steps = params.steps.max(1);
+        // The postures, least bend first: toward each limit, then alongside each used finger
+        // with as many own joints (its joint values, scaled by s — the way a hand's ring
+        // finger follows the middle one).
+        let mut postures: Vec<Vec<f64>> = Vec::new();
+        for s in (1..=steps).map(|i| i as f64 / steps as f64) {
             for toward_upper in [true, false] {
-                for keep_first in [true, false] {
+                for mask in &masks {
                     let mut trial = q.clone();
-                    for (i, &d) in own.iter().enumerate() {
-                        if keep_first && i == 0 {
-                            continue;
-                        }
+                    for (&d, _) in own.iter().zip(mask).filter(|(_, bend)| **bend) {
                         let limits = hand.dof_joint(d).limits;
                         let q0 = limits.clamp(0.0);
                         let end = if toward_upper {
@@ -147,22 +162,42 @@ pub fn hold_idle_fingers(
                             trial[d] = q0 + s * (end - q0);
                         }
                     }
-                    hand.apply_mimic(&mut trial);
-                    if trial == q {
-                        continue;
-                    }
-                    let height = lowest_point(hand, f, palm_pose, &trial)? - ground;
-                    if best.as_ref().is_some_and(|(h, _)| *h >= height) || height <= open {
-                        continue;
-                    }
-                    if !posture_is_free(hand, f, palm_pose, &trial, surface, params)? {
-                        continue;
-                    }
-                    best = Some((height, trial));
-                    if height >= params.ground_clearance {
-                        break 'postures;
-                    }
+                    postures.push(trial);
                 }
+            }
+            for &u in used {
+                let theirs: Vec<usize> = hand.fingers()[u]
+                    .joints
+                    .iter()
+                    .filter_map(|&j| hand.joints()[j].dof)
+                    .collect();
+                if theirs.len() == n {
+                    let mut trial = q.clone();
+                    for (&d, &e) in own.iter().zip(&theirs) {
+                        let limits = hand.dof_joint(d).limits;
+                        let q0 = limits.clamp(0.0);
+                        trial[d] = limits.clamp(q0 + s * (q[e] - q0));
+                    }
+                    postures.push(trial);
+                }
+            }
+        }
+        let mut best: Option<(f64, Vec<f64>)> = None;
+        for mut trial in postures {
+            hand.apply_mimic(&mut trial);
+            if trial == q {
+                continue;
+            }
+            let height = lowest_point(hand, f, palm_pose, &trial)? - ground;
+            if best.as_ref().is_some_and(|(h, _)| *h >= height) || height <= open {
+                continue;
+            }
+            if !posture_is_free(hand, f, palm_pose, &trial, surface, params)? {
+                continue;
+            }
+            best = Some((height, trial));
+            if height >= params.ground_clearance {
+                break;
             }
         }
         match best {
@@ -214,14 +249,19 @@ fn posture_is_free(
         }
     }
     for &l in &hand.finger(f)?.links {
-        for b in hand.shape_bounds(l) {
-            let b: SweptSphereBound = b.placed(&(palm_pose * poses[l]));
+        let link_pose = palm_pose * poses[l];
+        for (bound, shape) in hand.shape_bounds(l).iter().zip(&hand.links()[l].collision) {
+            let b: SweptSphereBound = bound.placed(&link_pose);
             let reach = b.radius() + params.object_clearance;
-            if surface
-                .points
-                .iter()
-                .any(|p| point_segment_distance(p, &b.a(), &b.b()) < reach)
-            {
+            let shape_pose = to_parry_pose(&(link_pose * shape.origin));
+            // The bound screens the points; parry measures the few it lets through.
+            if surface.points.iter().any(|p| {
+                point_segment_distance(p, &b.a(), &b.b()) < reach
+                    && shape
+                        .shape
+                        .distance_to_point(&shape_pose, to_parry_point(p), true)
+                        < params.object_clearance
+            }) {
                 return Ok(false);
             }
             // A link wholly inside the object has no surface point near it: its centre is

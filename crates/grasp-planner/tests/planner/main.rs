@@ -1,6 +1,7 @@
 //! Integration tests of grasp-planner (one binary, one module per topic).
 
 mod global;
+mod idle_fingers;
 mod local;
 mod reach;
 mod surfaces;
