@@ -368,6 +368,7 @@ fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(),
     let mut ratios = Vec::new();
     let (mut ok, mut total, mut false_successes) = (0, 0, 0);
     let (mut ok_graspable, mut total_graspable) = (0, 0);
+    let mut refused = 0;
     let mut spreads = Vec::new();
     let mut time_pairs = Vec::new();
     let status = |r: &UnseenRun| match r.status {
@@ -385,6 +386,7 @@ fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(),
             .count();
         ok += n_ok;
         total += o.parallel.len();
+        refused += o.parallel.iter().filter(|r| r.status.is_none()).count();
         false_successes += o.parallel.iter().filter(|r| r.false_success).count();
         if o.serial_q3().is_some() {
             ok_graspable += n_ok;
@@ -454,12 +456,15 @@ fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(),
     let f2 = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.2}"));
     let _ = writeln!(
         md,
-        "\n**Summary.** Accepted runs: {ok} of {total} ({:.0} %); on the {} objects whose serial \
-         grasp was accepted: {ok_graspable} of {total_graspable}. False successes: \
+        "\n**Summary.** Accepted runs: {ok} of {total} ({:.0} %); {refused} runs planned no grasp \
+         (a stage refused the object, with its reason: {ok} of the {} planned grasps accepted); \
+         on the {} objects whose serial grasp was accepted: {ok_graspable} of {total_graspable}. \
+         False successes: \
          {false_successes}. Q3 ratio over {} runs: median {}, 10th percentile {}, min {} \
          (targets ≥ 0.9, ≥ 0.7). Spread: median {}, largest {} (target ≤ 0.10). Parallel over \
          serial time per object (median run): median {} (target < 1).",
         100.0 * ok as f64 / total.max(1) as f64,
+        total - refused,
         results.iter().filter(|o| o.serial_q3().is_some()).count(),
         ratios.len(),
         f2(percentile(&ratios, 0.5)),

@@ -272,17 +272,27 @@ pub fn accept_grasp(
 
 /// 3-D hard-finger force closure of the grasp's contacts about the surface's volume centroid.
 fn force_closure_3d(grasp: &VisualGrasp, friction: f64) -> Result<bool, PipelineError> {
-    let model = ContactModel::HardFinger { friction };
-    let contacts = grasp
-        .contacts
-        .iter()
-        .map(|(p, n)| Contact::new(*p, n.into_inner(), model))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(grasp_quality::QualityError::from)?;
     let com = grasp
         .surface
         .centroid()
         .unwrap_or(grasp.preshape.ellipsoid.center);
+    contacts_force_closure_3d(&grasp.contacts, com, friction)
+}
+
+/// Whether `contacts` (points and outward normals, `world`) are force closure in 3-D as
+/// hard fingers with friction `friction`, torques about `com` (decided exactly,
+/// [`grasp_quality::force_closure`] with 8-edge cones).
+pub(crate) fn contacts_force_closure_3d(
+    contacts: &[(Point3, grasp_core::Unit<Vector3>)],
+    com: Point3,
+    friction: f64,
+) -> Result<bool, PipelineError> {
+    let model = ContactModel::HardFinger { friction };
+    let contacts = contacts
+        .iter()
+        .map(|(p, n)| Contact::new(*p, n.into_inner(), model))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(grasp_quality::QualityError::from)?;
     let geometry = GraspGeometry::new(&contacts, com, None, None, None)?;
     let mut ws = QualityWorkspace::new();
     Ok(force_closure(&contacts, &geometry, None, 8, &mut ws)?.force_closure)

@@ -38,6 +38,7 @@ use serde::Serialize;
 use vision::{SilhouetteHull, TriangleMesh};
 
 use crate::error::PipelineError;
+use crate::grasp_acceptance::contacts_force_closure_3d;
 use crate::grasp_acceptance::{AcceptanceParams, GraspAcceptance, accept_grasp};
 use crate::visual_preshape::{acquire_views, preshape_from_silhouettes, segment_views};
 use crate::visual_reconstruction::{VisualReconstructionParams, wrapped_reconstruction};
@@ -797,12 +798,16 @@ fn parallel(
                                 "refinement climbs"
                             );
                             let mut best = -main.residual;
+                            let mut other = None;
                             if let Some(Some((level, alt))) = level
                                 && alt.reachable
-                                && (!main.reachable || -alt.residual > -main.residual)
                             {
-                                p = level;
-                                best = -alt.residual;
+                                if !main.reachable || -alt.residual > -main.residual {
+                                    other = Some(std::mem::replace(&mut p, level));
+                                    best = -alt.residual;
+                                } else {
+                                    other = Some(level);
+                                }
                             }
                             // Both ends outside the centre-of-grip tolerance (negative): one
                             // more climb without it, kept if it reaches a positive value — an
@@ -821,6 +826,44 @@ fn parallel(
                                 )?;
                                 if info.reachable && -info.residual > 0.0 {
                                     p = trial;
+                                }
+                            }
+                            // The climbs rank by the planar index; the acceptance test also
+                            // asks for 3-D force closure, which a low planar margin with
+                            // tilted normals can miss. Then the other climb's end, and each
+                            // end climbed without the grip tolerance, are tried: the first
+                            // force-closure one, in that order, is kept.
+                            let com = last.centroid().unwrap_or(pre.centroid);
+                            let friction = params.acceptance.friction;
+                            if !contacts_force_closure_3d(&p.grasp().contacts, com, friction)? {
+                                let free = IndexRefinement {
+                                    grip_tolerance: None,
+                                    ..*r
+                                };
+                                let mut tries: Vec<LocalPlanner<'_>> = other.into_iter().collect();
+                                for start in [Some(p.clone()), tries.first().cloned()]
+                                    .into_iter()
+                                    .flatten()
+                                {
+                                    let mut trial = start;
+                                    let info = trial.polish_index_with(
+                                        &last,
+                                        &RefinementIndex::new(&free, approach),
+                                        r.rings,
+                                        r.pair_moves,
+                                    )?;
+                                    if info.reachable && -info.residual > 0.0 {
+                                        tries.push(trial);
+                                    }
+                                }
+                                for trial in tries {
+                                    let g = trial.grasp();
+                                    if g.reachable
+                                        && contacts_force_closure_3d(&g.contacts, com, friction)?
+                                    {
+                                        p = trial;
+                                        break;
+                                    }
                                 }
                             }
                         }

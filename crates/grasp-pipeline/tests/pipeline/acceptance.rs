@@ -64,6 +64,37 @@ fn repeated_free_running_runs_are_accepted() {
     }
 }
 
+/// Objects whose free-running grasps used to fail: the scorpion (the kept climb's end was
+/// planar force closure with a low margin but not force closure in 3-D; now another end
+/// that is replaces it) and the cylinder lying on the table (the idle fingers, parked open,
+/// went through the table when the palm came low from the side; now they bend up). Three
+/// runs each, every one accepted, idle fingers and every link above the table.
+#[test]
+fn low_and_spiky_objects_are_accepted_on_every_run() {
+    let hand = hand();
+    let fixtures =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/third_party");
+    let set = grasp_pipeline::unseen_object_set(&fixtures).unwrap();
+    for name in ["scorpion", "cylinder lying"] {
+        let mesh = &set.iter().find(|(n, _)| n == name).unwrap().1;
+        let table = mesh.bounds().0.z;
+        for run in 0..3 {
+            let g = visual_grasp(mesh, table, &hand, &VisualGraspParams::default()).unwrap();
+            assert_eq!(
+                g.acceptance.status,
+                GraspStatus::Ok,
+                "{name}, run {run}: {}",
+                g.acceptance.summary()
+            );
+            assert!(g.acceptance.checks.force_closure_3d);
+            assert!(
+                g.acceptance.checks.min_link_height_m >= -0.001,
+                "{name}, run {run}"
+            );
+        }
+    }
+}
+
 /// Each check, on a real accepted grasp altered to violate it, gives its reason code.
 #[test]
 fn each_check_reports_its_reason() {
