@@ -30,8 +30,12 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// Most pixels of an image (width × height): 100 million (a 12 000 × 8 000 photo;
+    /// each gray image of that size takes 100 MB, and the pipeline holds ~13).
+    pub const MAX_PIXELS: u64 = 100_000_000;
+
     /// A camera; errors on non-finite or non-positive focal lengths, a non-finite principal
-    /// point or pose, or an empty image.
+    /// point or pose, or an empty image or one over [`MAX_PIXELS`](Self::MAX_PIXELS).
     pub fn new(
         fx: f64,
         fy: f64,
@@ -58,6 +62,14 @@ impl Camera {
                 what: "image size",
                 value: f64::from(width.min(height)),
                 expected: "width and height > 0",
+            });
+        }
+        let pixels = u64::from(width) * u64::from(height);
+        if pixels > Self::MAX_PIXELS {
+            return Err(CoreError::OutOfRange {
+                what: "image pixels (width × height)",
+                value: pixels as f64,
+                expected: "at most Camera::MAX_PIXELS = 100 000 000",
             });
         }
         for v in pose

@@ -265,7 +265,20 @@ fn hand_command(args: &HandArgs) -> Result<String, String> {
             q
         }
     };
-    let report = HandReport::new(&hand, &q).map_err(|e| e.to_string())?;
+    let mut report = HandReport::new(&hand, &q).map_err(|e| e.to_string())?;
+    // Values outside a joint's limits are reported (the kinematics are still computed).
+    for d in 0..hand.dof() {
+        let joint = hand.dof_joint(d);
+        let l = joint.limits;
+        if !(l.lower..=l.upper).contains(&q[d]) {
+            let w = format!(
+                "joint `{}` = {} is outside its limits [{}, {}]",
+                joint.name, q[d], l.lower, l.upper
+            );
+            tracing::warn!("{w}");
+            report.warnings.push(w);
+        }
+    }
     serde_json::to_string_pretty(&report).map_err(|e| e.to_string())
 }
 
@@ -369,14 +382,16 @@ fn views_command(args: &ViewsArgs) -> Result<String, PipelineError> {
 fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> {
     use grasp_pipeline::grasp_core::VisualHull;
     use grasp_pipeline::{recon, vision};
-    if args.views < 3 {
+    if !(3..=grasp_pipeline::vision::MAX_VIEWS).contains(&args.views) {
         return Err(PipelineError::Usage {
             message: format!(
-                "--views {} : at least 3 views are needed (a top view and one on each circle)",
-                args.views
+                "--views {}: between 3 (a top view and one on each circle) and {} views",
+                args.views,
+                grasp_pipeline::vision::MAX_VIEWS
             ),
         });
     }
+    check_points(args.points)?;
     let mut mesh = vision::TriangleMesh::load(&args.object)?;
     if let Some(s) = args.fit_size {
         mesh.fit_size(s)?;
@@ -823,6 +838,7 @@ fn plan_command(args: &PlanArgs) -> Result<Outcome, PipelineError> {
             message: format!("--kcm {}: expected a finite value >= 0", args.kcm),
         });
     }
+    check_points(args.points)?;
     check_writable(&args.out)?;
     let mut mesh = vision::TriangleMesh::load(&args.object)?;
     if let Some(s) = args.fit_size {
@@ -928,15 +944,72 @@ fn run_summary(report: &serde_json::Value, path: &Path) -> String {
 }
 
 fn quality_command(args: &QualityArgs) -> Result<String, PipelineError> {
-    let text = std::fs::read_to_string(&args.input).map_err(io_err(&args.input))?;
-    if args.batch {
-        let mut out = Vec::new();
-        grasp_quality::evaluate_batch(std::io::Cursor::new(text), &mut out)?;
-        return Ok(String::from_utf8_lossy(&out).trim_end().to_string());
+    let path = &args.input;
+    if path.is_dir() {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "--input {}: is a directory, not a request file",
+                path.display()
+            ),
+        });
     }
-    let request = grasp_quality::QualityRequest::from_json(&text)?;
+    if args.batch {
+        // Streamed: one line in memory at a time (MAX_BATCH_LINE_BYTES), answers written as
+        // they are ready; a closed pipe (`| head`) ends the batch quietly.
+        let file = std::fs::File::open(path).map_err(io_err(path))?;
+        let out = std::io::BufWriter::new(std::io::stdout().lock());
+        return match grasp_quality::evaluate_batch(std::io::BufReader::new(file), out) {
+            Ok(_) => Ok(String::new()),
+            Err(grasp_quality::QualityError::Io(e))
+                if e.kind() == std::io::ErrorKind::BrokenPipe =>
+            {
+                Ok(String::new())
+            }
+            Err(e) => Err(e.into()),
+        };
+    }
+    let limit = grasp_quality::MAX_BATCH_LINE_BYTES as u64;
+    let size = std::fs::metadata(path).map_err(io_err(path))?.len();
+    if size > limit {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "--input {}: {size} bytes; a request is at most {limit} bytes (the largest \
+                 admissible request is far smaller); for many requests use --batch",
+                path.display()
+            ),
+        });
+    }
+    let text = std::fs::read_to_string(path).map_err(io_err(path))?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let request = grasp_quality::QualityRequest::from_json(text)?;
     let report = request.evaluate(&mut grasp_quality::QualityWorkspace::new())?;
     Ok(serde_json::to_string_pretty(&report).expect("serialisable"))
+}
+
+/// `--points` against the reticulum's range, before any work.
+fn check_points(points: usize) -> Result<(), PipelineError> {
+    use grasp_pipeline::recon::Reticulum;
+    if !(Reticulum::MIN_POINTS..=Reticulum::MAX_POINTS).contains(&points) {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "--points {points}: the reticulum takes {} ..= {} points (the thesis uses 1500)",
+                Reticulum::MIN_POINTS,
+                Reticulum::MAX_POINTS
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Writes `text` and a newline to stdout (nothing for an empty `text`).
+fn write_stdout(text: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    if text.is_empty() {
+        return Ok(());
+    }
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{text}")?;
+    out.flush()
 }
 
 fn main() -> ExitCode {
@@ -963,7 +1036,14 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(outcome) => {
-            println!("{}", outcome.stdout);
+            // A closed pipe (`grasp hand | head -1`) is not an error: the reader has what it
+            // wanted.
+            if let Err(e) = write_stdout(&outcome.stdout)
+                && e.kind() != std::io::ErrorKind::BrokenPipe
+            {
+                eprintln!("error: writing the output: {e}");
+                return ExitCode::from(EXIT_INPUT_ERROR);
+            }
             match outcome.rejected {
                 None => ExitCode::SUCCESS,
                 Some(why) => {

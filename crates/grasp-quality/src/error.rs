@@ -69,6 +69,17 @@ pub enum QualityError {
         /// Actual length.
         found: usize,
     },
+    /// A computed measure came out NaN or infinite (an input at the edge of `f64`'s range):
+    /// reported as an error, never as a JSON `null`.
+    #[error(
+        "the {measure} came out non-finite ({value}): the input is beyond the range the measures are computed in"
+    )]
+    NonFiniteResult {
+        /// The measure (`q1_min_singular_value`, …).
+        measure: &'static str,
+        /// The value.
+        value: f64,
+    },
     /// A coordinate of an input point or vector was NaN or infinite.
     #[error("{what} {index} has a non-finite coordinate {value}")]
     NonFinite {

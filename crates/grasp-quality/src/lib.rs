@@ -78,7 +78,10 @@ mod mirtich_canny;
 mod request;
 mod workspace;
 
-pub use batch::{BATCH_CHUNK_LINES, BatchError, BatchSummary, evaluate_batch, evaluate_requests};
+pub use batch::{
+    BATCH_CHUNK_LINES, BatchError, BatchSummary, MAX_BATCH_LINE_BYTES, evaluate_batch,
+    evaluate_requests,
+};
 pub use convex_hull::{ConvexHull, HullFacet, HullStatus, MAX_DIM, NearestFacet};
 pub use error::QualityError;
 pub use ferrari_canny::{
@@ -109,7 +112,7 @@ pub use mirtich_canny::{
     MirtichCannyEvaluation, MirtichCannyIndex, MirtichCannyParams, evaluate_mirtich_canny,
 };
 pub use request::{
-    ContactSpec, DUPLICATE_DISTANCE, QualityReport, QualityRequest, ValidatedRequest,
-    mirtich_canny_hook,
+    ContactSpec, DUPLICATE_DISTANCE, MAX_CONE_EDGES, MAX_CONTACTS, MAX_FRICTION,
+    MAX_PRIMITIVE_WRENCHES, QualityReport, QualityRequest, ValidatedRequest, mirtich_canny_hook,
 };
 pub use workspace::QualityWorkspace;

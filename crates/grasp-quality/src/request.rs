@@ -21,6 +21,23 @@ use crate::workspace::QualityWorkspace;
 /// Distance (m) at or below which two contacts count as duplicates (same position).
 pub const DUPLICATE_DISTANCE: f64 = 1e-9;
 
+/// Most contacts one request may have.
+pub const MAX_CONTACTS: usize = 64;
+
+/// Most edges of a linearised friction cone.
+pub const MAX_CONE_EDGES: usize = 64;
+
+/// Most primitive wrenches of one request: contacts × (1 frictionless, `cone_edges` hard
+/// finger, `cone_edges` + 2 soft finger). Q3's convex hull grows fast with them: 1,024 take
+/// about 2 s and 90 MB, 2,048 about 10 s and 340 MB, 4,096 about 29 s and 730 MB (measured
+/// on random contacts of a sphere).
+pub const MAX_PRIMITIVE_WRENCHES: usize = 1024;
+
+/// Largest friction coefficient μ (and torsional coefficient γ, m) a request may give:
+/// measured coefficients of solids stay below about 2; beyond 100 the cones are half-spaces
+/// for every purpose and the scale of Q3 is meaningless.
+pub const MAX_FRICTION: f64 = 100.0;
+
 /// One contact of a request, in the object frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -143,15 +160,33 @@ impl QualityRequest {
     }
 
     /// Checks every field; errors name the field: no contacts, zero or non-finite
-    /// normals/positions, μ < 0, unknown model, duplicate contacts, cone edges < 3, bad
-    /// centre, radius, torque scale or plane normal.
+    /// normals/positions, μ outside `0..=`[`MAX_FRICTION`], unknown model, duplicate
+    /// contacts, cone edges outside `3..=`[`MAX_CONE_EDGES`], more than [`MAX_CONTACTS`]
+    /// contacts or [`MAX_PRIMITIVE_WRENCHES`] primitive wrenches, bad centre, radius, torque
+    /// scale or plane normal.
     pub fn validate(&self) -> Result<ValidatedRequest, QualityError> {
         if self.contacts.is_empty() {
             return Err(invalid("contacts", "no contacts"));
         }
+        if self.contacts.len() > MAX_CONTACTS {
+            return Err(invalid(
+                "contacts",
+                format!(
+                    "{} contacts; at most {MAX_CONTACTS} (MAX_CONTACTS)",
+                    self.contacts.len()
+                ),
+            ));
+        }
         let check_mu = |field: &str, v: f64| {
             if !v.is_finite() || v < 0.0 {
                 Err(invalid(field, format!("must be finite and >= 0, got {v}")))
+            } else if v > MAX_FRICTION {
+                Err(invalid(
+                    field,
+                    format!(
+                        "{v} is above {MAX_FRICTION} (MAX_FRICTION): not a physical coefficient"
+                    ),
+                ))
             } else {
                 Ok(v)
             }
@@ -174,10 +209,30 @@ impl QualityRequest {
                 ));
             }
         };
-        if self.cone_edges < 3 {
+        if !(3..=MAX_CONE_EDGES).contains(&self.cone_edges) {
             return Err(invalid(
                 "cone_edges",
-                format!("must be >= 3, got {}", self.cone_edges),
+                format!(
+                    "must be in 3..={MAX_CONE_EDGES} (MAX_CONE_EDGES), got {}",
+                    self.cone_edges
+                ),
+            ));
+        }
+        let per_contact = match model {
+            ContactModel::Frictionless => 1,
+            ContactModel::HardFinger { .. } => self.cone_edges,
+            _ => self.cone_edges + 2,
+        };
+        let wrenches = per_contact * self.contacts.len();
+        if wrenches > MAX_PRIMITIVE_WRENCHES {
+            return Err(invalid(
+                "contacts",
+                format!(
+                    "{} contacts × {per_contact} cone wrenches = {wrenches} primitive wrenches; at \
+                     most {MAX_PRIMITIVE_WRENCHES} (MAX_PRIMITIVE_WRENCHES): fewer contacts or \
+                     cone_edges",
+                    self.contacts.len()
+                ),
             ));
         }
         let mut contacts = Vec::with_capacity(self.contacts.len());
@@ -235,9 +290,9 @@ impl QualityRequest {
 }
 
 impl ValidatedRequest {
-    /// Q1, Q2, Q3 (+ L∞), the GWS volume and force closure. Never fails on a validated
-    /// request: no step needs a solver to converge (force closure is decided by rank and
-    /// the hull).
+    /// Q1, Q2, Q3 (+ L∞), the GWS volume and force closure. No step needs a solver to
+    /// converge (force closure is decided by rank and the hull); the one error is a measure
+    /// that overflows `f64` ([`QualityError::NonFiniteResult`], inputs near 1e150 m).
     pub fn evaluate(&self, ws: &mut QualityWorkspace) -> Result<QualityReport, QualityError> {
         let g = &self.geometry;
         let c = &self.contacts;
@@ -252,7 +307,7 @@ impl ValidatedRequest {
         // origin strictly inside their hull; Q3 is 0 otherwise, so the fields agree.
         let closure = fc.epsilon > 0.0 && wrenches_span(g.dim(), &ws.wrenches);
         let (cei_deg, eegi_deg) = mirtich_canny_hook(self);
-        Ok(QualityReport {
+        let report = QualityReport {
             q1_min_singular_value: sv.q1_min_singular_value,
             q2_ellipsoid_volume: sv.q2_ellipsoid_volume,
             q3_epsilon: if closure { fc.epsilon } else { 0.0 },
@@ -261,7 +316,24 @@ impl ValidatedRequest {
             force_closure: closure,
             cei_deg,
             eegi_deg,
-        })
+        };
+        // Every reported number is finite: a non-finite one is an error, never `null`.
+        for (measure, value) in [
+            ("q1_min_singular_value", Some(report.q1_min_singular_value)),
+            ("q2_ellipsoid_volume", Some(report.q2_ellipsoid_volume)),
+            ("q3_epsilon", Some(report.q3_epsilon)),
+            ("q3_linf_epsilon", report.q3_linf_epsilon),
+            ("gws_volume", Some(report.gws_volume)),
+            ("cei_deg", report.cei_deg),
+            ("eegi_deg", report.eegi_deg),
+        ] {
+            if let Some(v) = value
+                && !v.is_finite()
+            {
+                return Err(QualityError::NonFiniteResult { measure, value: v });
+            }
+        }
+        Ok(report)
     }
 }
 

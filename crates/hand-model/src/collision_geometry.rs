@@ -98,6 +98,22 @@ pub enum LoadWarning {
         /// Why.
         message: String,
     },
+    /// A floating or planar joint mounting the whole hand was taken as fixed at its origin.
+    FloatingMount {
+        /// The joint.
+        joint: String,
+        /// `floating` or `planar`.
+        kind: String,
+    },
+    /// A `<mimic>` maps its master's range outside the mimic joint's own limits.
+    MimicBeyondLimits {
+        /// The mimic joint.
+        joint: String,
+        /// The range the master's limits map to.
+        mapped: (f64, f64),
+        /// The mimic joint's limits.
+        limits: (f64, f64),
+    },
     /// A collision primitive with non-positive or non-finite size was skipped.
     DegenerateShape {
         /// The link.
@@ -127,6 +143,20 @@ impl std::fmt::Display for LoadWarning {
                     path.display()
                 )
             }
+            LoadWarning::FloatingMount { joint, kind } => write!(
+                f,
+                "joint `{joint}` is {kind}: taken as the hand's fixed mounting at its origin"
+            ),
+            LoadWarning::MimicBeyondLimits {
+                joint,
+                mapped,
+                limits,
+            } => write!(
+                f,
+                "joint `{joint}` mimic maps its master's range to [{}, {}], outside its own \
+                 limits [{}, {}]",
+                mapped.0, mapped.1, limits.0, limits.1
+            ),
             LoadWarning::DegenerateShape { link, message } => {
                 write!(f, "link `{link}`: {message}; shape skipped")
             }

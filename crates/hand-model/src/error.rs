@@ -97,6 +97,74 @@ pub enum HandError {
         /// The joint.
         joint: String,
     },
+    /// The URDF text is larger than [`crate::MAX_URDF_BYTES`].
+    #[error("the URDF is {bytes} bytes, over the {limit}-byte limit (MAX_URDF_BYTES)")]
+    UrdfTooLarge {
+        /// Its size.
+        bytes: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// The URDF's elements nest deeper than [`crate::MAX_URDF_DEPTH`].
+    #[error(
+        "the URDF's XML nests {depth} or more elements deep, over the limit of {limit} \
+         (MAX_URDF_DEPTH; a URDF nests about 5)"
+    )]
+    UrdfTooDeep {
+        /// The depth reached.
+        depth: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// A revolute or prismatic joint without a `<limit>` element (urdfdom rejects it too).
+    #[error(
+        "joint `{joint}` is {kind} but has no <limit lower=… upper=… effort=… velocity=…/>: \
+         give its range, or make it `continuous` (revolute without limits)"
+    )]
+    MissingLimit {
+        /// The joint.
+        joint: String,
+        /// `revolute` or `prismatic`.
+        kind: String,
+    },
+    /// A floating or planar joint below the hand's mounting (inside a finger, or between the
+    /// palm and a finger): only the joint that mounts the whole hand may be one.
+    #[error(
+        "joint `{joint}` is {kind} inside the hand: a {kind} joint is read only as the hand's \
+         mounting (above every finger, where it is taken as fixed); split it into \
+         revolute/prismatic joints"
+    )]
+    FloatingJointInsideHand {
+        /// The joint.
+        joint: String,
+        /// `floating` or `planar`.
+        kind: String,
+    },
+    /// A `<mimic>` whose multiplier or offset is beyond [`crate::MAX_MIMIC_COEFFICIENT`].
+    #[error(
+        "joint `{joint}` mimic: multiplier {multiplier} and offset {offset} must be within \
+         ±{limit} (MAX_MIMIC_COEFFICIENT)"
+    )]
+    MimicOutOfRange {
+        /// The joint.
+        joint: String,
+        /// The multiplier.
+        multiplier: f64,
+        /// The offset.
+        offset: f64,
+        /// The limit.
+        limit: f64,
+    },
+    /// Two of the given fingertip links are the same link, or one lies on the other's chain.
+    #[error("fingertip links `{first}` and `{second}`: {reason}")]
+    TipLinksOverlap {
+        /// One tip link.
+        first: String,
+        /// The other.
+        second: String,
+        /// Why they cannot both be tips.
+        reason: String,
+    },
     /// A joint type this library does not model.
     #[error(
         "joint `{joint}` has unsupported type `{kind}` (floating, planar and spherical joints are not modelled; split them into revolute/prismatic joints)"

@@ -43,6 +43,7 @@ pub mod mesh_resolver;
 mod singularity;
 mod swept_sphere_bound;
 mod urdf_loader;
+mod urdf_structure;
 
 pub use collision_geometry::{CollisionShape, LoadWarning, ShapeSource};
 pub use collision_queries::PlacedShapes;
@@ -56,7 +57,8 @@ pub use joint_limits::normalized_limit_distance;
 pub use link::Link;
 pub use singularity::{SingularityMeasures, singularity_measures};
 pub use swept_sphere_bound::{SweptSphereBound, segment_distance};
-pub use urdf_loader::HandOptions;
+pub use urdf_loader::{HandOptions, MAX_MIMIC_COEFFICIENT};
+pub use urdf_structure::{MAX_URDF_BYTES, MAX_URDF_DEPTH};
 
 /// The bundled DEXMART-like hand (`fixtures/hands/dexmart_like.urdf`): five fingers of one
 /// abduction and three flexion joints each, primitive collision shapes, a `palm_camera`

@@ -14,13 +14,14 @@ use std::path::{Path, PathBuf};
 
 use grasp_core::{Unit, Vector3, pose_from_xyz_rpy};
 
-use crate::collision_geometry::build_shape;
+use crate::collision_geometry::{LoadWarning, build_shape};
 use crate::error::HandError;
 use crate::finger::discover_fingers;
 use crate::hand::Hand;
 use crate::joint::{Joint, JointKind, JointLimits, Mimic};
 use crate::link::Link;
 use crate::mesh_resolver::MeshResolver;
+use crate::urdf_structure::scan_urdf;
 
 /// How to interpret a URDF as a hand.
 #[derive(Debug, Clone, Default)]
@@ -45,10 +46,24 @@ impl Hand {
         options: &HandOptions,
     ) -> Result<Hand, HandError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| HandError::Io {
+        let io = |source| HandError::Io {
             path: path.to_path_buf(),
             source,
-        })?;
+        };
+        if path.is_dir() {
+            return Err(io(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "is a directory, not a URDF file",
+            )));
+        }
+        let bytes = std::fs::metadata(path).map_err(io)?.len();
+        if bytes > crate::MAX_URDF_BYTES as u64 {
+            return Err(HandError::UrdfTooLarge {
+                bytes: bytes as usize,
+                limit: crate::MAX_URDF_BYTES,
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(io)?;
         let mut options = options.clone();
         if options.base_dir.is_none() {
             options.base_dir = path.parent().map(Path::to_path_buf);
@@ -72,12 +87,28 @@ impl Hand {
     /// assert_eq!(hand.dof(), 1);
     /// ```
     pub fn from_urdf_str(urdf: &str, options: &HandOptions) -> Result<Hand, HandError> {
+        let urdf = urdf.strip_prefix('\u{feff}').unwrap_or(urdf);
+        // Size, depth and `<limit>` presence first: urdf-rs recurses per level and fills a
+        // missing `<limit>` with zeros.
+        let elements = scan_urdf(urdf)?;
         let robot = urdf_rs::read_from_string(urdf).map_err(|e| HandError::MalformedUrdf {
             message: e.to_string(),
         })?;
+        for e in &elements {
+            if matches!(e.kind.as_str(), "revolute" | "prismatic") && !e.has_limit {
+                return Err(HandError::MissingLimit {
+                    joint: e.name.clone(),
+                    kind: e.kind.clone(),
+                });
+            }
+        }
         build(robot, options)
     }
 }
+
+/// Largest `|multiplier|` and `|offset|` of a `<mimic>` (1e3: a real coupling is about 1, a
+/// value near `f64::MAX` would make the mimic joint's value overflow).
+pub const MAX_MIMIC_COEFFICIENT: f64 = 1e3;
 
 fn check_finite(element: &str, field: &'static str, values: &[f64]) -> Result<(), HandError> {
     match values.iter().find(|v| !v.is_finite()) {
@@ -125,6 +156,7 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
     // Joints: topology, numbers, types.
     let mut joints = Vec::with_capacity(robot.joints.len());
     let mut dof_count = 0;
+    let mut floating = Vec::new();
     for (ji, j) in robot.joints.iter().enumerate() {
         let element = format!("joint `{}`", j.name);
         let lookup = |name: &str, role| {
@@ -161,6 +193,11 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
             urdf_rs::JointType::Continuous => JointKind::Continuous,
             urdf_rs::JointType::Prismatic => JointKind::Prismatic,
             urdf_rs::JointType::Fixed => JointKind::Fixed,
+            // Only as the hand's mounting: checked below, once the tree is known.
+            urdf_rs::JointType::Floating | urdf_rs::JointType::Planar => {
+                floating.push(ji);
+                JointKind::Fixed
+            }
             ref other => {
                 return Err(HandError::UnsupportedJoint {
                     joint: j.name.clone(),
@@ -259,6 +296,33 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
         });
     }
 
+    // Floating and planar joints: the hand's mounting only — on the trunk from the root down
+    // to the first link where the tree branches (above every finger), taken as fixed.
+    let mut warnings = Vec::new();
+    if !floating.is_empty() {
+        let mut trunk = Vec::new();
+        let mut l = root;
+        while let [j] = links[l].child_joints.as_slice() {
+            trunk.push(*j);
+            l = joints[*j].child;
+        }
+        for &ji in &floating {
+            let kind = format!("{:?}", robot.joints[ji].joint_type).to_lowercase();
+            if !trunk.contains(&ji) {
+                return Err(HandError::FloatingJointInsideHand {
+                    joint: robot.joints[ji].name.clone(),
+                    kind,
+                });
+            }
+            let w = LoadWarning::FloatingMount {
+                joint: robot.joints[ji].name.clone(),
+                kind,
+            };
+            tracing::warn!("{w}");
+            warnings.push(w);
+        }
+    }
+
     // Mimic couplings.
     for (ji, j) in robot.joints.iter().enumerate() {
         let Some(m) = &j.mimic else { continue };
@@ -280,6 +344,14 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
             "multiplier/offset",
             &[multiplier, offset],
         )?;
+        if multiplier.abs() > MAX_MIMIC_COEFFICIENT || offset.abs() > MAX_MIMIC_COEFFICIENT {
+            return Err(HandError::MimicOutOfRange {
+                joint: j.name.clone(),
+                multiplier,
+                offset,
+                limit: MAX_MIMIC_COEFFICIENT,
+            });
+        }
         joints[ji].mimic = Some(Mimic {
             master,
             multiplier,
@@ -300,9 +372,32 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
         }
     }
 
+    // A mimic that maps its master's range outside its own limits: a warning (the values
+    // are clamped nowhere; `Hand::check_limits` reports them).
+    for ji in 0..joints.len() {
+        let Some(m) = joints[ji].mimic else { continue };
+        let (ml, own) = (joints[m.master].limits, joints[ji].limits);
+        if ml.is_bounded() && own.is_bounded() {
+            let (a, b) = (
+                m.multiplier * ml.lower + m.offset,
+                m.multiplier * ml.upper + m.offset,
+            );
+            let mapped = (a.min(b), a.max(b));
+            let slack = 1e-9 * (1.0 + own.upper.abs().max(own.lower.abs()));
+            if mapped.0 < own.lower - slack || mapped.1 > own.upper + slack {
+                let w = LoadWarning::MimicBeyondLimits {
+                    joint: joints[ji].name.clone(),
+                    mapped,
+                    limits: (own.lower, own.upper),
+                };
+                tracing::warn!("{w}");
+                warnings.push(w);
+            }
+        }
+    }
+
     // Collision shapes.
     let resolver = MeshResolver::new(options.packages.clone(), options.base_dir.clone());
-    let mut warnings = Vec::new();
     for (li, l) in robot.links.iter().enumerate() {
         for c in &l.collision {
             let element = format!("link `{}` collision", l.name);
@@ -337,6 +432,32 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
             .collect::<Result<Vec<_>, _>>()?,
         None => Vec::new(),
     };
+    // Each tip its own finger: no tip twice, none above another.
+    for (a, &ta) in tips.iter().enumerate() {
+        for &tb in &tips[a + 1..] {
+            if ta == tb {
+                return Err(HandError::TipLinksOverlap {
+                    first: links[ta].name.clone(),
+                    second: links[tb].name.clone(),
+                    reason: "the same link is given twice".into(),
+                });
+            }
+        }
+        let mut l = ta;
+        while let Some(j) = links[l].parent_joint {
+            l = joints[j].parent;
+            if let Some(&tb) = tips.iter().find(|&&t| t == l) {
+                return Err(HandError::TipLinksOverlap {
+                    first: links[tb].name.clone(),
+                    second: links[ta].name.clone(),
+                    reason: format!(
+                        "`{}` lies on the chain of `{}`: a fingertip is the end of its own chain",
+                        links[tb].name, links[ta].name
+                    ),
+                });
+            }
+        }
+    }
     let fingers = discover_fingers(&links, &joints, palm, &tips, options.tip_links.is_some())?;
     Hand::assemble(
         robot.name, links, joints, order, root, palm, fingers, warnings,

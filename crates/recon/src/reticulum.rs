@@ -35,8 +35,9 @@ pub struct Reticulum {
 impl Reticulum {
     /// Smallest admissible `n_s` (gives `n = 3`, 11 points).
     pub const MIN_POINTS: usize = 10;
-    /// Largest admissible `n_s`.
-    pub const MAX_POINTS: usize = 10_000_000;
+    /// Largest admissible `n_s`: 250 000 (the thesis uses 1 500; at this size the
+    /// reconstruction holds a few hundred MB and runs for minutes).
+    pub const MAX_POINTS: usize = 250_000;
 
     /// The topology for a requested `n_s`: `n = round(√(n_s − 2))`, so the real count
     /// [`len`](Self::len) is `n² + 2` (1523 for `n_s = 1500`; exact for `n_s = n² + 2`).

@@ -50,12 +50,12 @@ pub use camera_model::{CameraModel, Distortion};
 pub use detection::{Detection, center_over, detect_object};
 pub use error::VisionError;
 pub use image_source::{LoadedView, load_views};
-pub use mesh::TriangleMesh;
+pub use mesh::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MeshFormat, TriangleMesh};
 pub use renderer::{RenderedView, SceneParams, Shadow, render_mask, render_views};
 pub use silhouette::{
     BoundingBox, Polarity, Silhouette, SilhouetteParams, extract_silhouette, mask_iou,
 };
 pub use silhouette_hull::SilhouetteHull;
-pub use stations::{Station, StationKind, StationParams, acquisition_stations, look_at};
+pub use stations::{MAX_VIEWS, Station, StationKind, StationParams, acquisition_stations, look_at};
 pub use triangulation::{Triangulation, triangulate_rays};
 pub use view_geometry::{boundary_rays, bounding_box_rays, centroid_ray, pixel_corner_hull};

@@ -11,6 +11,31 @@ use grasp_core::{Point3, Vector3};
 
 use crate::error::VisionError;
 
+/// Largest mesh file read (bytes): 512 MiB.
+pub const MAX_MESH_BYTES: u64 = 512 << 20;
+
+/// Most triangles of a mesh: 2 million (the renderer rasterises every triangle in each of
+/// the ~13 views; a grasp needs far fewer — decimate bigger scans).
+pub const MAX_MESH_TRIANGLES: usize = 2_000_000;
+
+/// The file formats [`TriangleMesh::from_bytes`] reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// Wavefront OBJ (text).
+    Obj,
+    /// STL, binary or ASCII.
+    Stl,
+}
+
+impl std::fmt::Display for MeshFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Obj => "OBJ",
+            Self::Stl => "STL",
+        })
+    }
+}
+
 /// An indexed triangle mesh in `world` (= the file's frame), metres after scaling.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TriangleMesh {
@@ -48,13 +73,19 @@ impl TriangleMesh {
         })
     }
 
-    /// Loads an OBJ (via tobj; missing `.mtl` files are ignored) or STL (via stl_io) file,
-    /// chosen by extension.
+    /// Loads an OBJ (via tobj; `.mtl` files are not read) or STL (via stl_io, binary or
+    /// ASCII) file, chosen by extension. Errors name the file and what is wrong: a
+    /// directory, a file over [`MAX_MESH_BYTES`], an unsupported format (PLY and others: the
+    /// fix is to convert), an empty, truncated or garbled file, more than
+    /// [`MAX_MESH_TRIANGLES`] triangles.
     pub fn load(path: &Path) -> Result<Self, VisionError> {
         let err = |message: String| VisionError::Mesh {
             path: path.to_path_buf(),
             message,
         };
+        if path.is_dir() {
+            return Err(err("is a directory, not a mesh file".into()));
+        }
         if !path.is_file() {
             return Err(VisionError::Io {
                 path: path.to_path_buf(),
@@ -65,38 +96,151 @@ impl TriangleMesh {
             .extension()
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
+        let format = match ext.as_deref() {
+            Some("obj") => MeshFormat::Obj,
+            Some("stl") => MeshFormat::Stl,
+            Some(other) => {
+                return Err(err(format!(
+                    "`.{other}` meshes are not read (OBJ and STL are): convert it to OBJ or STL \
+                     first (e.g. with MeshLab, Blender or trimesh)"
+                )));
+            }
+            None => {
+                return Err(err(
+                    "no file extension: name it `.obj` or `.stl` after its format".into(),
+                ));
+            }
+        };
+        let size = std::fs::metadata(path)
+            .map_err(|source| VisionError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?
+            .len();
+        if size > MAX_MESH_BYTES {
+            return Err(err(format!(
+                "{size} bytes is over the {MAX_MESH_BYTES}-byte limit (MAX_MESH_BYTES): \
+                 decimate the mesh"
+            )));
+        }
+        let bytes = std::fs::read(path).map_err(|source| VisionError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_bytes(&bytes, format).map_err(|e| match e {
+            VisionError::Mesh { message, .. } => err(message),
+            other => other,
+        })
+    }
+
+    /// Parses a mesh from the bytes of an OBJ or STL file (the errors of [`load`](Self::load),
+    /// with the path `<memory>`).
+    pub fn from_bytes(bytes: &[u8], format: MeshFormat) -> Result<Self, VisionError> {
+        let err = |message: String| VisionError::Mesh {
+            path: "<memory>".into(),
+            message,
+        };
+        if bytes.is_empty() {
+            return Err(err(format!(
+                "the file is empty (0 bytes): not an {format} mesh"
+            )));
+        }
         let (vertices, triangles) =
-            match ext.as_deref() {
-                Some("obj") => {
+            match format {
+                MeshFormat::Obj => {
+                    if std::str::from_utf8(bytes).is_err() {
+                        return Err(err(
+                            "not a text file: an OBJ mesh is text (`v x y z` and `f i j k` lines)"
+                                .into(),
+                        ));
+                    }
                     let opts = tobj::LoadOptions {
                         triangulate: true,
                         single_index: true,
                         ..Default::default()
                     };
-                    let (models, _materials) =
-                        tobj::load_obj(path, &opts).map_err(|e| err(e.to_string()))?;
+                    let mut reader = std::io::Cursor::new(bytes);
+                    let (models, _materials) = tobj::load_obj_buf(&mut reader, &opts, |_| {
+                        Err(tobj::LoadError::OpenFileFailed)
+                    })
+                    .map_err(|e| err(format!("not a readable OBJ mesh ({e})")))?;
                     let mut vertices = Vec::new();
                     let mut triangles = Vec::new();
                     for m in &models {
-                        let base = vertices.len() as u32;
+                        let base = vertices.len();
+                        if base + m.mesh.positions.len() / 3 > u32::MAX as usize {
+                            return Err(err("more vertices than a u32 index holds".into()));
+                        }
                         vertices.extend(m.mesh.positions.chunks_exact(3).map(|c| {
                             Point3::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2]))
                         }));
+                        let base = base as u32;
                         triangles.extend(
                             m.mesh
                                 .indices
                                 .chunks_exact(3)
                                 .map(|t| [base + t[0], base + t[1], base + t[2]]),
                         );
+                        if triangles.len() > MAX_MESH_TRIANGLES {
+                            return Err(err(format!(
+                                "more than {MAX_MESH_TRIANGLES} triangles (MAX_MESH_TRIANGLES): \
+                             decimate the mesh"
+                            )));
+                        }
+                    }
+                    if triangles.is_empty() {
+                        return Err(err(
+                            "no faces: an OBJ mesh needs `f` lines (is this a point cloud, or not \
+                         an OBJ file?)"
+                                .into(),
+                        ));
                     }
                     (vertices, triangles)
                 }
-                Some("stl") => {
-                    let mut file = std::fs::File::open(path).map_err(|source| VisionError::Io {
-                        path: path.to_path_buf(),
-                        source,
-                    })?;
-                    let mesh = stl_io::read_stl(&mut file).map_err(|e| err(e.to_string()))?;
+                MeshFormat::Stl => {
+                    let ascii = bytes.trim_ascii_start().starts_with(b"solid");
+                    let binary_len = |n: u64| 84 + 50 * n;
+                    let declared = (bytes.len() >= 84)
+                        .then(|| u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]));
+                    // A binary STL whose header says exactly its length is binary even if its
+                    // 80-byte header starts with "solid" (many exporters write that).
+                    let exact_binary =
+                        declared.is_some_and(|n| binary_len(u64::from(n)) == bytes.len() as u64);
+                    if !ascii || exact_binary {
+                        let Some(n) = declared else {
+                            return Err(err(format!(
+                                "{} bytes is too short for a binary STL (an 84-byte header) and it \
+                             is not an ASCII STL (`solid …`)",
+                                bytes.len()
+                            )));
+                        };
+                        if n as usize > MAX_MESH_TRIANGLES {
+                            return Err(err(format!(
+                                "the binary STL header declares {n} triangles, more than \
+                             {MAX_MESH_TRIANGLES} (MAX_MESH_TRIANGLES)"
+                            )));
+                        }
+                        if binary_len(u64::from(n)) > bytes.len() as u64 {
+                            return Err(err(format!(
+                                "truncated binary STL: the header declares {n} triangles ({} \
+                             bytes) but the file has {} bytes",
+                                binary_len(u64::from(n)),
+                                bytes.len()
+                            )));
+                        }
+                        if n == 0 {
+                            return Err(err("the binary STL declares 0 triangles".into()));
+                        }
+                    }
+                    let mut reader = std::io::Cursor::new(bytes);
+                    let mesh = stl_io::read_stl(&mut reader)
+                        .map_err(|e| err(format!("not a readable STL mesh ({e})")))?;
+                    if mesh.faces.len() > MAX_MESH_TRIANGLES {
+                        return Err(err(format!(
+                            "more than {MAX_MESH_TRIANGLES} triangles (MAX_MESH_TRIANGLES): \
+                         decimate the mesh"
+                        )));
+                    }
                     let vertices = mesh
                         .vertices
                         .iter()
@@ -115,16 +259,8 @@ impl TriangleMesh {
                         .collect();
                     (vertices, triangles)
                 }
-                other => {
-                    return Err(err(format!(
-                        "unsupported mesh format {other:?} (OBJ and STL are read)"
-                    )));
-                }
             };
-        Self::new(vertices, triangles).map_err(|e| match e {
-            VisionError::Mesh { message, .. } => err(message),
-            other => other,
-        })
+        Self::new(vertices, triangles)
     }
 
     /// Axis-aligned bounds `(min, max)`.

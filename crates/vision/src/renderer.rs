@@ -262,21 +262,44 @@ pub fn render_views(
                     (v.x - t * light.x, v.y - t * light.y)
                 })
                 .collect();
-            // imageproc's hull works on i32 products: a 0.1 mm grid keeps them in range.
-            let pts: Vec<imageproc::point::Point<i64>> = slid
-                .iter()
-                .map(|(x, y)| {
-                    imageproc::point::Point::new((x * 1e4).round() as i64, (y * 1e4).round() as i64)
-                })
-                .collect();
+            // imageproc's hull compares cross products in i32: on a grid of 2¹⁴ cells across
+            // the shadow's extent (18 µm for a 30 cm shadow) they stay below 2²⁹ at any scale
+            // of the object (a fixed 0.1 mm grid overflowed them from a few metres on).
+            let (mut lo, mut hi) = (
+                (f64::INFINITY, f64::INFINITY),
+                (f64::NEG_INFINITY, f64::NEG_INFINITY),
+            );
+            for &(x, y) in &slid {
+                lo = (lo.0.min(x), lo.1.min(y));
+                hi = (hi.0.max(x), hi.1.max(y));
+            }
+            let extent = (hi.0 - lo.0).max(hi.1 - lo.1);
+            let cell = extent.max(f64::MIN_POSITIVE) / f64::from(1u32 << 14);
+            let grid_ok = extent.is_finite() && cell.is_finite() && cell > 0.0;
+            let pts: Vec<imageproc::point::Point<i64>> = if grid_ok {
+                slid.iter()
+                    .map(|(x, y)| {
+                        imageproc::point::Point::new(
+                            ((x - lo.0) / cell).round() as i64,
+                            ((y - lo.1) / cell).round() as i64,
+                        )
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
             // Exact duplicates break imageproc's hull ordering: remove them first.
             let mut pts = pts;
             pts.sort_unstable_by_key(|p| (p.x, p.y));
             pts.dedup();
-            let hull = imageproc::geometry::convex_hull(pts);
+            let hull = if pts.len() >= 3 {
+                imageproc::geometry::convex_hull(pts)
+            } else {
+                Vec::new()
+            };
             let vertices: Vec<Point3> = hull
                 .iter()
-                .map(|p| Point3::new(p.x as f64 * 1e-4, p.y as f64 * 1e-4, height))
+                .map(|p| Point3::new(lo.0 + p.x as f64 * cell, lo.1 + p.y as f64 * cell, height))
                 .collect();
             let triangles: Vec<[u32; 3]> = (1..vertices.len().saturating_sub(1))
                 .map(|k| [0, k as u32, k as u32 + 1])

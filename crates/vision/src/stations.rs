@@ -104,7 +104,12 @@ pub fn look_at(eye: &Point3, target: &Point3) -> Result<Pose, VisionError> {
     ))
 }
 
-/// The stations around the estimated centre `center` (`world`).
+/// Most views: 64 (the thesis takes 13; every view is rendered or loaded, segmented and
+/// carved against, so the work grows with them).
+pub const MAX_VIEWS: usize = 64;
+
+/// The stations around the estimated centre `center` (`world`); errors on more than
+/// [`MAX_VIEWS`] views.
 ///
 /// ```
 /// use grasp_core::Point3;
@@ -137,6 +142,14 @@ pub fn acquisition_stations(
                 expected: "in (0, π)",
             });
         }
+    }
+    let views = 1 + params.n1 + params.n2;
+    if views > MAX_VIEWS {
+        return Err(VisionError::InvalidParameter {
+            name: "views (1 + n1 + n2)",
+            value: views as f64,
+            expected: "at most MAX_VIEWS = 64",
+        });
     }
     let mut out = vec![Station {
         kind: StationKind::Top,

@@ -697,3 +697,31 @@ fn the_hulls_fast_projection_agrees_with_the_general_camera_model() {
     );
     assert!(a.iter().filter(|x| **x).count() > 2000);
 }
+
+/// Rendering is correct for any finite geometry: the bottle in millimetres (×1000), ×100,
+/// 10⁶ m and 10¹² m across, with the default shadow, in front of the default stations (the
+/// object fills or overflows every view): every view renders or is a typed error, never a
+/// panic (imageproc's convex hull of the shadow overflowed its integer products on a fixed
+/// grid). At the original size the shadow is still there.
+#[test]
+fn rendering_never_panics_at_any_scale() {
+    let bottle = TriangleMesh::load(&fixture("third_party/ycb_006_mustard_bottle.obj")).unwrap();
+    let (lo, hi) = bottle.bounds();
+    let center = nalgebra::center(&lo, &hi);
+    let cameras = cameras_around(&center, &StationParams::default());
+    for scale in [1.0, 100.0, 1000.0, 1e6, 1e12] {
+        let mut mesh = bottle.clone();
+        for v in &mut mesh.vertices {
+            *v = center + (*v - center) * scale;
+        }
+        match render_views(&mesh, &cameras, &SceneParams::default()) {
+            Ok(views) => {
+                assert_eq!(views.len(), cameras.len());
+                for v in &views {
+                    assert_eq!(v.image.dimensions(), (640, 480), "scale {scale}");
+                }
+            }
+            Err(e) => assert!(matches!(e, VisionError::ObjectNotInView { .. }), "{e}"),
+        }
+    }
+}
