@@ -372,8 +372,8 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
         }
     }
 
-    // A mimic that maps its master's range outside its own limits: a warning (the values
-    // are clamped nowhere; `Hand::check_limits` reports them).
+    // A mimic that maps its master's range outside its own limits (by more than 1 % of its
+    // range): a warning (the values are clamped nowhere; `Hand::check_limits` reports them).
     for ji in 0..joints.len() {
         let Some(m) = joints[ji].mimic else { continue };
         let (ml, own) = (joints[m.master].limits, joints[ji].limits);
@@ -383,7 +383,9 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
                 m.multiplier * ml.upper + m.offset,
             );
             let mapped = (a.min(b), a.max(b));
-            let slack = 1e-9 * (1.0 + own.upper.abs().max(own.lower.abs()));
+            // 1 % of the range: real files round their limits (the Schunk SVH's mimics
+            // overshoot by 1e-5 rad on several joints, by 0.06 rad on one).
+            let slack = 0.01 * (own.upper - own.lower) + 1e-9;
             if mapped.0 < own.lower - slack || mapped.1 > own.upper + slack {
                 let w = LoadWarning::MimicBeyondLimits {
                     joint: joints[ji].name.clone(),

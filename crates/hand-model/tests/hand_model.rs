@@ -283,17 +283,21 @@ fn real_third_party_files_load_despite_their_quirks() {
             == 1
     );
 
-    // Schunk SVH: an <origin> directly inside a <link>, and missing collision meshes.
+    // Schunk SVH: an <origin> directly inside a <link>, missing collision meshes, and mimics
+    // whose masters' ranges overshoot their own limits by more than rounding.
     let svh = load("third_party/schunk_svh_hand_right.urdf");
     let mut svh_names: Vec<&str> = svh.fingers().iter().map(|f| f.name.as_str()).collect();
     svh_names.sort();
     assert_eq!(svh_names, ["ff", "lf", "mf", "rf", "th"]);
     assert!(!svh.warnings().is_empty());
-    assert!(
-        svh.warnings()
-            .iter()
-            .all(|w| matches!(w, LoadWarning::MissingMesh { .. }))
-    );
+    assert!(svh.warnings().iter().all(|w| matches!(
+        w,
+        LoadWarning::MissingMesh { .. } | LoadWarning::MimicBeyondLimits { .. }
+    )));
+    assert!(svh.warnings().iter().any(|w| matches!(
+        w,
+        LoadWarning::MimicBeyondLimits { joint, limits, .. } if joint == "right_hand_j15" && (limits.1 - 1.334).abs() < 1e-9
+    )));
     let q = svh.mid_configuration();
     let mut kin = FingertipKinematics::new(&svh);
     svh.fingertip_kinematics(&q, &mut kin).unwrap();
@@ -938,18 +942,58 @@ fn malformed_urdfs_give_the_right_error() {
             |e| matches!(e, HandError::ZeroAxis { joint } if joint == "j"),
         ),
         (
-            "floating joint",
-            robot(
-                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="floating"><parent link="a"/><child link="b_tip"/></joint>"#,
-            ),
-            |e| matches!(e, HandError::UnsupportedJoint { kind, .. } if kind == "floating"),
+            "floating joint inside a finger",
+            robot(&format!(
+                r#"<link name="p"/><link name="a"/><link name="b_tip"/><link name="c"/><link name="d_tip"/>
+            <joint name="f" type="floating"><parent link="p"/><child link="a"/></joint>
+            {OK_JOINT}
+            <joint name="k" type="revolute"><parent link="p"/><child link="c"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+            <joint name="kt" type="fixed"><parent link="c"/><child link="d_tip"/></joint>"#
+            )),
+            |e| matches!(e, HandError::FloatingJointInsideHand { joint, kind } if joint == "f" && kind == "floating"),
         ),
         (
-            "planar joint",
+            "planar joint inside a finger",
             robot(
-                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="planar"><parent link="a"/><child link="b_tip"/><axis xyz="0 0 1"/></joint>"#,
+                r#"<link name="p"/><link name="a"/><link name="a_tip"/><link name="c"/><link name="c_tip"/>
+            <joint name="j1" type="revolute"><parent link="p"/><child link="a"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+            <joint name="pl" type="planar"><parent link="a"/><child link="a_tip"/><axis xyz="0 0 1"/></joint>
+            <joint name="j2" type="revolute"><parent link="p"/><child link="c"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+            <joint name="j3" type="fixed"><parent link="c"/><child link="c_tip"/></joint>"#,
             ),
-            |e| matches!(e, HandError::UnsupportedJoint { kind, .. } if kind == "planar"),
+            |e| matches!(e, HandError::FloatingJointInsideHand { kind, .. } if kind == "planar"),
+        ),
+        (
+            "revolute joint without limits (urdfdom's bad_revolute_no_limits)",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="revolute"><parent link="a"/><child link="b_tip"/><axis xyz="0 0 1"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::MissingLimit { joint, kind } if joint == "j" && kind == "revolute"),
+        ),
+        (
+            "prismatic joint without limits (urdfdom's bad_prismatic_no_limits)",
+            robot(
+                r#"<link name="a"/><link name="b_tip"/><joint name="j" type="prismatic"><parent link="a"/><child link="b_tip"/><axis xyz="1 0 0"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::MissingLimit { kind, .. } if kind == "prismatic"),
+        ),
+        (
+            "mimic multiplier 1e308",
+            robot(
+                r#"<link name="a"/><link name="b"/><link name="c_tip"/>
+            <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+            <joint name="j2" type="revolute"><parent link="b"/><child link="c_tip"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j1" multiplier="1e308" offset="1e308"/></joint>"#,
+            ),
+            |e| matches!(e, HandError::MimicOutOfRange { joint, .. } if joint == "j2"),
+        ),
+        (
+            "100 000 nested elements",
+            format!(
+                r#"<robot name="r">{}{}</robot>"#,
+                "<a>".repeat(100_000),
+                "</a>".repeat(100_000)
+            ),
+            |e| matches!(e, HandError::UrdfTooDeep { limit, .. } if *limit == hand_model::MAX_URDF_DEPTH),
         ),
         (
             "mimic of unknown joint",
@@ -982,6 +1026,115 @@ fn malformed_urdfs_give_the_right_error() {
             Err(e) => assert!(ok(&e), "{what}: wrong error {e:?}"),
         }
     }
+}
+
+/// Real hand URDFs often hang from a floating (or planar) joint to the world: that joint is
+/// read as the hand's fixed mounting, with a warning, and the hand loads as without it. A
+/// mimic whose master's range maps outside its own limits loads with a warning.
+#[test]
+fn a_floating_mount_is_fixed_with_a_warning() {
+    let dexmart = std::fs::read_to_string(fixture("hands/dexmart_like.urdf")).unwrap();
+    let plain = parse(&dexmart).unwrap();
+    let root = plain.links()[plain.root_link()].name.clone();
+    for kind in ["floating", "planar"] {
+        let mounted = dexmart.replacen(
+            "</robot>",
+            &format!(
+                r#"<link name="world"/><joint name="mount" type="{kind}"><origin xyz="0.3 0 0.2"/><parent link="world"/><child link="{root}"/><axis xyz="0 0 1"/></joint></robot>"#
+            ),
+            1,
+        );
+        let hand = Hand::from_urdf_str(
+            &mounted,
+            &HandOptions {
+                palm_link: Some(root.clone()),
+                ..HandOptions::default()
+            },
+        )
+        .unwrap_or_else(|e| panic!("{kind}: {e}"));
+        assert_eq!(hand.dof(), plain.dof(), "{kind}");
+        assert_eq!(hand.fingers().len(), plain.fingers().len());
+        assert!(
+            hand.warnings().iter().any(|w| matches!(
+                w,
+                LoadWarning::FloatingMount { joint, kind: k } if joint == "mount" && k == kind
+            )),
+            "{kind}: {:?}",
+            hand.warnings()
+        );
+        // The same fingertip poses in the palm frame.
+        let q = plain.mid_configuration();
+        for f in 0..hand.fingers().len() {
+            let a = hand.fingertip_pose(f, &q).unwrap();
+            let b = plain.fingertip_pose(f, &q).unwrap();
+            assert!((a.translation.vector - b.translation.vector).norm() < 1e-12);
+        }
+    }
+    let urdf = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c_tip"/>
+        <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
+        <joint name="j2" type="revolute"><parent link="b"/><child link="c_tip"/><axis xyz="0 0 1"/><limit lower="0" upper="0.5" effort="1" velocity="1"/><mimic joint="j1" multiplier="2"/></joint></robot>"#;
+    let hand = parse(urdf).unwrap();
+    assert!(
+        hand.warnings().iter().any(|w| matches!(
+            w,
+            LoadWarning::MimicBeyondLimits { joint, mapped, .. } if joint == "j2" && (mapped.1 - 2.0).abs() < 1e-12
+        )),
+        "{:?}",
+        hand.warnings()
+    );
+}
+
+/// Given fingertip links must be distinct ends of chains: the same link twice, or one tip
+/// on another's chain, is an error naming both.
+#[test]
+fn overlapping_tip_links_are_refused() {
+    let dexmart = std::fs::read_to_string(fixture("hands/dexmart_like.urdf")).unwrap();
+    let plain = parse(&dexmart).unwrap();
+    let tip = |f: usize| {
+        plain.links()[*plain.fingers()[f].links.last().unwrap()]
+            .name
+            .clone()
+    };
+    let parent_of_tip = |f: usize| {
+        let links = &plain.fingers()[f].links;
+        plain.links()[links[links.len() - 2]].name.clone()
+    };
+    for (tips, want) in [
+        (vec![tip(0), tip(0)], (tip(0), tip(0))),
+        (vec![tip(1), parent_of_tip(1)], (parent_of_tip(1), tip(1))),
+    ] {
+        let e = Hand::from_urdf_str(
+            &dexmart,
+            &HandOptions {
+                tip_links: Some(tips.clone()),
+                ..HandOptions::default()
+            },
+        )
+        .unwrap_err();
+        match e {
+            HandError::TipLinksOverlap { first, second, .. } => {
+                let mut got = [first, second];
+                got.sort();
+                let mut want = [want.0.clone(), want.1.clone()];
+                want.sort();
+                assert_eq!(got, want, "{tips:?}");
+            }
+            other => panic!("{tips:?}: {other:?}"),
+        }
+    }
+}
+
+/// A URDF over the size limit is refused before it is parsed.
+#[test]
+fn a_huge_urdf_is_refused_by_size() {
+    let big = format!(
+        r#"<robot name="r"><link name="a"/>{}</robot>"#,
+        " ".repeat(hand_model::MAX_URDF_BYTES)
+    );
+    assert!(matches!(
+        parse(&big),
+        Err(HandError::UrdfTooLarge { limit, .. }) if limit == hand_model::MAX_URDF_BYTES
+    ));
 }
 
 #[test]

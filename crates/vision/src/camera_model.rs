@@ -149,10 +149,21 @@ impl CameraModel {
     /// `distortion_model` `plumb_bob` or `none`, `distortion_coefficients.data`); the pose
     /// is given separately (`T_world_camera`).
     pub fn from_camera_info_file(path: &Path, pose: Pose) -> Result<Self, VisionError> {
-        let text = std::fs::read_to_string(path).map_err(|source| VisionError::Io {
+        let io = |source| VisionError::Io {
             path: path.to_path_buf(),
             source,
-        })?;
+        };
+        let size = std::fs::metadata(path).map_err(io)?.len();
+        if size > crate::MAX_CAMERA_FILE_BYTES {
+            return Err(VisionError::Parse {
+                path: path.to_path_buf(),
+                message: format!(
+                    "{size} bytes: a camera_info file is at most {} bytes (MAX_CAMERA_FILE_BYTES)",
+                    crate::MAX_CAMERA_FILE_BYTES
+                ),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(io)?;
         Self::from_camera_info_yaml(&text, pose).map_err(|e| match e {
             VisionError::Parse { message, .. } => VisionError::Parse {
                 path: path.to_path_buf(),

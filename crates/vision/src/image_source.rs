@@ -69,16 +69,48 @@ pub struct LoadedView {
 /// files, invalid intrinsics, a non-unit quaternion and images whose size differs from the
 /// intrinsics.
 pub fn load_views(camera_file: &Path) -> Result<Vec<LoadedView>, VisionError> {
-    let text = std::fs::read_to_string(camera_file).map_err(|source| VisionError::Io {
+    let io = |source| VisionError::Io {
         path: camera_file.to_path_buf(),
         source,
-    })?;
+    };
+    let size = std::fs::metadata(camera_file).map_err(io)?.len();
+    if size > MAX_CAMERA_FILE_BYTES {
+        return Err(VisionError::Parse {
+            path: camera_file.to_path_buf(),
+            message: format!(
+                "{size} bytes: a camera file is at most {MAX_CAMERA_FILE_BYTES} bytes \
+                 (MAX_CAMERA_FILE_BYTES)"
+            ),
+        });
+    }
+    let text = std::fs::read_to_string(camera_file).map_err(io)?;
+    let dir = camera_file.parent().unwrap_or(Path::new("."));
+    load_views_from_str(&text, camera_file, dir)
+}
+
+/// Largest camera file (and ROS `camera_info` file) read: 1 MiB.
+pub const MAX_CAMERA_FILE_BYTES: u64 = 1 << 20;
+
+/// [`load_views`] on the camera file's text `text` (named `camera_file` in errors), with
+/// image and `camera_info` paths relative to `dir`. At most [`crate::MAX_VIEWS`] views;
+/// each image's header is checked against the intrinsics' size before it is decoded.
+pub fn load_views_from_str(
+    text: &str,
+    camera_file: &Path,
+    dir: &Path,
+) -> Result<Vec<LoadedView>, VisionError> {
     let parse = |message: String| VisionError::Parse {
         path: camera_file.to_path_buf(),
         message,
     };
-    let file: CameraFile = toml::from_str(&text).map_err(|e| parse(e.to_string()))?;
-    let dir = camera_file.parent().unwrap_or(Path::new("."));
+    let file: CameraFile = toml::from_str(text).map_err(|e| parse(e.to_string()))?;
+    if file.view.len() > crate::MAX_VIEWS {
+        return Err(parse(format!(
+            "{} views; at most {} (MAX_VIEWS)",
+            file.view.len(),
+            crate::MAX_VIEWS
+        )));
+    }
     let base = match &file.camera.camera_info {
         Some(info) => CameraModel::from_camera_info_file(&dir.join(info), Pose::identity())?,
         None => {
@@ -149,12 +181,28 @@ pub fn load_views(camera_file: &Path) -> Result<Vec<LoadedView>, VisionError> {
             UnitQuaternion::new_normalize(q),
         );
         let path = dir.join(&entry.image);
-        let img = image::open(&path)
-            .map_err(|e| VisionError::Image {
-                path: path.clone(),
-                message: e.to_string(),
-            })?
-            .to_luma8();
+        let image_err = |e: &dyn std::fmt::Display| VisionError::Image {
+            path: path.clone(),
+            message: e.to_string(),
+        };
+        // The header first: an image of another size than the intrinsics' is refused
+        // before anything is decoded (a forged header cannot make it allocate).
+        let (found_width, found_height) = image::ImageReader::open(&path)
+            .map_err(|e| image_err(&e))?
+            .with_guessed_format()
+            .map_err(|e| image_err(&e))?
+            .into_dimensions()
+            .map_err(|e| image_err(&e))?;
+        if (found_width, found_height) != (base.pinhole.width, base.pinhole.height) {
+            return Err(VisionError::ImageSize {
+                view,
+                width: base.pinhole.width,
+                height: base.pinhole.height,
+                found_width,
+                found_height,
+            });
+        }
+        let img = image::open(&path).map_err(|e| image_err(&e))?.to_luma8();
         let camera = CameraModel {
             pinhole: Camera::new(
                 base.pinhole.fx,

@@ -49,7 +49,7 @@ mod view_geometry;
 pub use camera_model::{CameraModel, Distortion};
 pub use detection::{Detection, center_over, detect_object};
 pub use error::VisionError;
-pub use image_source::{LoadedView, load_views};
+pub use image_source::{LoadedView, MAX_CAMERA_FILE_BYTES, load_views, load_views_from_str};
 pub use mesh::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MeshFormat, TriangleMesh};
 pub use renderer::{RenderedView, SceneParams, Shadow, render_mask, render_views};
 pub use silhouette::{

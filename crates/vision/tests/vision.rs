@@ -725,3 +725,120 @@ fn rendering_never_panics_at_any_scale() {
         }
     }
 }
+
+/// Mesh files that are not meshes: each error names what is wrong and, where there is one,
+/// the fix; nothing is allocated from a forged header.
+#[test]
+fn broken_mesh_files_say_what_is_wrong() {
+    use vision::{MAX_MESH_TRIANGLES, MeshFormat};
+    let message = |bytes: &[u8], format| match TriangleMesh::from_bytes(bytes, format) {
+        Err(VisionError::Mesh { message, .. }) => message,
+        other => panic!("expected a mesh error, got {other:?}"),
+    };
+    assert!(message(b"", MeshFormat::Stl).contains("empty"));
+    assert!(message(b"", MeshFormat::Obj).contains("empty"));
+    // A binary STL cut short: the header's count against the bytes there are.
+    let mut truncated = vec![0u8; 80];
+    truncated.extend_from_slice(&5u32.to_le_bytes());
+    truncated.extend_from_slice(&[0u8; 20]);
+    let m = message(&truncated, MeshFormat::Stl);
+    assert!(m.contains("truncated") && m.contains("5 triangles"), "{m}");
+    // A header declaring 4 billion triangles is refused before any allocation.
+    let mut forged = vec![0u8; 80];
+    forged.extend_from_slice(&u32::MAX.to_le_bytes());
+    let m = message(&forged, MeshFormat::Stl);
+    assert!(m.contains(&MAX_MESH_TRIANGLES.to_string()), "{m}");
+    assert!(message(&[1, 2, 3], MeshFormat::Stl).contains("too short"));
+    // Binary garbage named .obj, and an OBJ without faces.
+    let garbage: Vec<u8> = (0..=255u8).cycle().take(2560).collect();
+    assert!(message(&garbage, MeshFormat::Obj).contains("not a text file"));
+    assert!(message(b"v 0 0 0\nv 1 0 0\nv 0 1 0\n", MeshFormat::Obj).contains("no faces"));
+    // A valid ASCII STL and a valid OBJ still load.
+    let stl = "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n  endloop\n endfacet\nendsolid t\n";
+    assert_eq!(
+        TriangleMesh::from_bytes(stl.as_bytes(), MeshFormat::Stl)
+            .unwrap()
+            .triangles
+            .len(),
+        1
+    );
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    assert_eq!(
+        TriangleMesh::from_bytes(obj.as_bytes(), MeshFormat::Obj)
+            .unwrap()
+            .triangles
+            .len(),
+        1
+    );
+    // Files: a directory, a PLY, no extension.
+    let dir = std::env::temp_dir().join(format!("vision_bad_meshes_{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("folder.obj")).unwrap();
+    std::fs::write(dir.join("scan.ply"), "ply\nformat ascii 1.0\nend_header\n").unwrap();
+    std::fs::write(dir.join("mesh"), obj).unwrap();
+    let load_message = |name: &str| match TriangleMesh::load(&dir.join(name)) {
+        Err(VisionError::Mesh { message, path }) => {
+            assert_eq!(path, dir.join(name));
+            message
+        }
+        other => panic!("{name}: {other:?}"),
+    };
+    assert!(load_message("folder.obj").contains("directory"));
+    let m = load_message("scan.ply");
+    assert!(m.contains(".ply") && m.contains("convert"), "{m}");
+    assert!(load_message("mesh").contains("extension"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Counts a file or flag can make large are bounded: views, image pixels, views in a camera
+/// file, and an image whose header disagrees with the intrinsics is refused before decoding.
+#[test]
+fn view_counts_and_image_sizes_are_bounded() {
+    let params = StationParams {
+        n1: 50,
+        n2: 50,
+        ..StationParams::default()
+    };
+    assert!(matches!(
+        acquisition_stations(&Point3::origin(), &params),
+        Err(VisionError::InvalidParameter { .. })
+    ));
+    let ok = StationParams {
+        n1: 32,
+        n2: vision::MAX_VIEWS - 33,
+        ..StationParams::default()
+    };
+    assert_eq!(
+        acquisition_stations(&Point3::origin(), &ok).unwrap().len(),
+        vision::MAX_VIEWS
+    );
+    let pose = grasp_core::Pose::identity();
+    assert!(Camera::new(500.0, 500.0, 0.0, 0.0, 100_000, 100_000, pose).is_err());
+    assert!(Camera::new(500.0, 500.0, 0.0, 0.0, 10_000, 10_000, pose).is_ok());
+    // A camera file with more views than MAX_VIEWS.
+    let mut text = String::from(
+        "[camera]\nfx = 500.0\nfy = 500.0\ncx = 320.0\ncy = 240.0\nwidth = 640\nheight = 480\n",
+    );
+    for _ in 0..=vision::MAX_VIEWS {
+        text.push_str("[[view]]\nimage = \"v.png\"\nposition = [0, 0, 0]\nquaternion = [0.0, 0.0, 0.0, 1.0]\n");
+    }
+    let dir = std::env::temp_dir().join(format!("vision_bounds_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    match vision::load_views_from_str(&text, &dir.join("c.toml"), &dir) {
+        Err(VisionError::Parse { message, .. }) => {
+            assert!(message.contains("MAX_VIEWS"), "{message}")
+        }
+        other => panic!("{other:?}"),
+    }
+    // An image of another size than the intrinsics: refused from its header.
+    GrayImage::new(64, 48).save(dir.join("v.png")).unwrap();
+    let one = "[camera]\nfx = 500.0\nfy = 500.0\ncx = 320.0\ncy = 240.0\nwidth = 640\nheight = 480\n[[view]]\nimage = \"v.png\"\nposition = [0, 0, 0]\nquaternion = [0.0, 0.0, 0.0, 1.0]\n";
+    assert!(matches!(
+        vision::load_views_from_str(one, &dir.join("c.toml"), &dir),
+        Err(VisionError::ImageSize {
+            found_width: 64,
+            found_height: 48,
+            ..
+        })
+    ));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -2,6 +2,7 @@
 //! visual preshape through the real vision path, and the threaded stage machinery.
 
 mod acceptance;
+mod bad_input;
 mod bench_report;
 mod cli;
 mod reconstruction;

@@ -192,7 +192,7 @@ fn every_validation_error_names_its_field() {
 }
 
 #[test]
-fn batch_keeps_order_and_reports_bad_lines() {
+fn batch_keeps_order_and_answers_every_line() {
     let good = disk_request("hard_finger");
     let mut input = String::new();
     for i in 0..9000 {
@@ -203,21 +203,28 @@ fn batch_keeps_order_and_reports_bad_lines() {
         }
         input.push('\n');
         if i == 5 {
-            input.push('\n'); // a blank line is skipped
+            input.push('\n'); // a blank line gets its own answer
         }
     }
     let mut out = Vec::new();
     let summary = evaluate_batch(input.as_bytes(), &mut out).unwrap();
     assert_eq!(
         (summary.requests, summary.ok, summary.errors),
-        (9000, 3000, 6000)
+        (9001, 3000, 6001)
     );
     let text = String::from_utf8(out).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines.len(), 9000);
-    for (i, l) in lines.iter().enumerate() {
-        // Input line numbers shift by one after the blank line at index 6.
-        let line_no = if i <= 5 { i + 1 } else { i + 2 };
+    assert_eq!(lines.len(), 9001);
+    for (k, l) in lines.iter().enumerate() {
+        // Output line k answers input line k + 1; the blank line is input line 7.
+        let line_no = k + 1;
+        if line_no == 7 {
+            let e: BatchError = serde_json::from_str(l).unwrap();
+            assert_eq!(e.line, 7);
+            assert!(e.error.contains("blank line"), "{}", e.error);
+            continue;
+        }
+        let i = if line_no < 7 { k } else { k - 1 };
         match i % 3 {
             0 => {
                 let r: QualityReport = serde_json::from_str(l).unwrap();
@@ -233,6 +240,129 @@ fn batch_keeps_order_and_reports_bad_lines() {
                 assert_eq!(e.line, line_no);
                 assert!(e.error.contains("json"));
             }
+        }
+    }
+}
+
+/// A byte-order mark on the first line is skipped; CRLF line ends are read; a line over
+/// `MAX_BATCH_LINE_BYTES` and a line that is not UTF-8 get error answers without stopping
+/// the batch; the answers stay one per input line.
+#[test]
+fn batch_tolerates_a_bom_crlf_and_answers_long_and_binary_lines() {
+    use grasp_quality::MAX_BATCH_LINE_BYTES;
+    let good = disk_request("hard_finger");
+    let mut input: Vec<u8> = Vec::new();
+    input.extend_from_slice("\u{feff}".as_bytes());
+    input.extend_from_slice(good.as_bytes());
+    input.extend_from_slice(b"\r\n");
+    input.extend(std::iter::repeat_n(b' ', MAX_BATCH_LINE_BYTES + 10));
+    input.push(b'\n');
+    input.extend_from_slice(&[0xff, 0xfe, 0x00, b'{']);
+    input.push(b'\n');
+    input.extend_from_slice(good.as_bytes()); // no final newline
+    let mut out = Vec::new();
+    let summary = evaluate_batch(input.as_slice(), &mut out).unwrap();
+    assert_eq!((summary.requests, summary.ok, summary.errors), (4, 2, 2));
+    let text = String::from_utf8(out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4);
+    for k in [0, 3] {
+        let r: QualityReport = serde_json::from_str(lines[k]).unwrap();
+        assert!((r.q3_epsilon - 0.5).abs() < 1e-10);
+    }
+    let long: BatchError = serde_json::from_str(lines[1]).unwrap();
+    assert_eq!(long.line, 2);
+    assert!(
+        long.error.contains("MAX_BATCH_LINE_BYTES"),
+        "{}",
+        long.error
+    );
+    let binary: BatchError = serde_json::from_str(lines[2]).unwrap();
+    assert_eq!(binary.line, 3);
+    assert!(binary.error.contains("UTF-8"), "{}", binary.error);
+}
+
+/// Every resource a request can make large is bounded, and the error names the limit:
+/// contacts, cone edges, primitive wrenches (contacts × cone edges), friction.
+#[test]
+fn request_sizes_and_friction_are_bounded() {
+    use grasp_quality::{MAX_CONE_EDGES, MAX_CONTACTS, MAX_FRICTION, MAX_PRIMITIVE_WRENCHES};
+    let sphere = |n: usize| -> Vec<serde_json::Value> {
+        (0..n)
+            .map(|i| {
+                let z = -1.0 + 2.0 * (i as f64 + 0.5) / n as f64;
+                let t = 2.399_963 * i as f64;
+                let r = (1.0 - z * z).sqrt();
+                let p = [r * t.cos(), r * t.sin(), z];
+                serde_json::json!({"position": p, "normal": p})
+            })
+            .collect()
+    };
+    let request = |v: serde_json::Value| QualityRequest::from_json(&v.to_string()).unwrap();
+    let field_of = |r: &QualityRequest| match r.validate() {
+        Err(QualityError::InvalidInput { field, reason }) => (field, reason),
+        other => panic!("expected an invalid-input error, got {other:?}"),
+    };
+    // cone_edges 1 000 000 with 6 contacts (was: killed at 22 GB).
+    let (field, reason) = field_of(&request(
+        serde_json::json!({"contacts": sphere(6), "cone_edges": 1_000_000}),
+    ));
+    assert_eq!(field, "cone_edges");
+    assert!(reason.contains("MAX_CONE_EDGES"), "{reason}");
+    // 200 000 contacts (was: killed at 24 GB).
+    let (field, reason) = field_of(&request(serde_json::json!({"contacts": sphere(200_000)})));
+    assert_eq!(field, "contacts");
+    assert!(reason.contains("MAX_CONTACTS"), "{reason}");
+    // Within each bound but not their product.
+    let (field, reason) = field_of(&request(
+        serde_json::json!({"contacts": sphere(MAX_CONTACTS), "cone_edges": MAX_CONE_EDGES}),
+    ));
+    assert_eq!(field, "contacts");
+    assert!(reason.contains("MAX_PRIMITIVE_WRENCHES"), "{reason}");
+    // At the product's bound it is evaluated.
+    let n = MAX_PRIMITIVE_WRENCHES / 32;
+    let ok = request(serde_json::json!({"contacts": sphere(n), "cone_edges": 32, "planar": false}));
+    let report = ok
+        .evaluate(&mut grasp_quality::QualityWorkspace::new())
+        .unwrap();
+    assert!(report.force_closure && report.q3_epsilon > 0.0);
+    // μ = 10¹² (was: Q3 7.3e11).
+    let (field, reason) = field_of(&request(
+        serde_json::json!({"contacts": sphere(3), "friction": 1e12}),
+    ));
+    assert_eq!(field, "friction");
+    assert!(reason.contains("MAX_FRICTION"), "{reason}");
+    assert!(
+        request(serde_json::json!({"contacts": sphere(3), "friction": MAX_FRICTION}))
+            .validate()
+            .is_ok()
+    );
+}
+
+/// Every reported number is finite: requests at the edge of f64's range give a report of
+/// finite numbers or an error, never a `null` in the JSON.
+#[test]
+fn reports_never_carry_non_finite_numbers() {
+    for scale in [1e-150, 1e-9, 1.0, 1e9, 1e100, 1e150, 1e200, 1e300] {
+        let p = |x: f64, y: f64, z: f64| [x * scale, y * scale, z * scale];
+        let v = serde_json::json!({
+            "contacts": [
+                {"position": p(1.0, 0.0, 0.0), "normal": [1.0, 0.0, 0.0]},
+                {"position": p(-0.5, 0.866, 0.0), "normal": [-0.5, 0.866, 0.0]},
+                {"position": p(-0.5, -0.866, 0.0), "normal": [-0.5, -0.866, 0.0]},
+                {"position": p(0.0, 0.0, 1.0), "normal": [0.0, 0.0, 1.0]},
+            ],
+            "planar": false
+        });
+        let r = QualityRequest::from_json(&v.to_string()).unwrap();
+        if let Ok(report) = r.evaluate(&mut grasp_quality::QualityWorkspace::new()) {
+            let json = serde_json::to_string(&report).unwrap();
+            assert!(!json.contains("null"), "scale {scale}: {json}");
+            assert_eq!(
+                report.force_closure,
+                report.q3_epsilon > 0.0,
+                "scale {scale}"
+            );
         }
     }
 }

@@ -1,0 +1,9 @@
+//! STL mesh parsing (binary and ASCII) on arbitrary bytes.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(mesh) = vision::TriangleMesh::from_bytes(data, vision::MeshFormat::Stl) {
+        let _ = mesh.bounds();
+    }
+});
