@@ -21,7 +21,11 @@ pub struct CarvedHull {
     pub voxel: f64,
 }
 
-/// Carves `hull` on a grid over the box `[lo, hi]` with spacing `voxel`.
+/// Most voxels of a carved hull: 20 million (a centre and a flag each, about 500 MB).
+pub const MAX_HULL_VOXELS: usize = 20_000_000;
+
+/// Carves `hull` on a grid over the box `[lo, hi]` with spacing `voxel`; errors on more than
+/// [`MAX_HULL_VOXELS`] voxels.
 pub fn carve_hull(
     hull: &dyn VisualHull,
     lo: &Point3,
@@ -33,15 +37,21 @@ pub fn carve_hull(
             message: format!("voxel size {voxel} must be finite and > 0"),
         });
     }
-    let dims: Vec<usize> = (0..3)
-        .map(|k| (((hi[k] - lo[k]) / voxel).ceil() as usize).max(1) + 2)
+    // Counted in f64 first: a tiny voxel must not overflow the product.
+    let cells: Vec<f64> = (0..3)
+        .map(|k| ((hi[k] - lo[k]) / voxel).ceil().max(1.0) + 2.0)
         .collect();
-    let n = dims[0] * dims[1] * dims[2];
-    if n > 50_000_000 {
+    let total = cells[0] * cells[1] * cells[2];
+    if !(total <= MAX_HULL_VOXELS as f64) {
         return Err(PipelineError::Accuracy {
-            message: format!("{n} voxels is too many: use a coarser voxel"),
+            message: format!(
+                "{total:.3e} voxels of {voxel} m is more than {MAX_HULL_VOXELS} \
+                 (MAX_HULL_VOXELS, about 500 MB): use a coarser --hull-voxel"
+            ),
         });
     }
+    let dims: Vec<usize> = cells.iter().map(|&c| c as usize).collect();
+    let n = dims[0] * dims[1] * dims[2];
     let centre = |i: usize, j: usize, k: usize| {
         Point3::new(
             lo.x + (i as f64 - 0.5) * voxel,

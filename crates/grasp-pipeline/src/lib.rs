@@ -55,7 +55,7 @@ pub use grasp_acceptance::{
 };
 pub use grasp_picture::grasp_picture;
 pub use hand_report::{FingerReport, HandReport};
-pub use hull_carving::{CarvedHull, carve_hull, nearest_point_distances};
+pub use hull_carving::{CarvedHull, MAX_HULL_VOXELS, carve_hull, nearest_point_distances};
 pub use manipulation_report::{
     ManipulationReport, ManipulationScenario, ManipulationSummary, run_manipulation,
     write_hand_scenario, write_planar_bimanual, write_planar_bimanual_plots,

@@ -397,6 +397,24 @@ fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> 
         mesh.fit_size(s)?;
     }
     let (lo, hi) = mesh.bounds();
+    // The carved hull's grid (the box below), checked before any work.
+    let box_side = (hi - lo) + grasp_pipeline::grasp_core::Vector3::repeat((hi - lo).norm() * 0.5);
+    let voxels: f64 = box_side
+        .iter()
+        .map(|s| (s / args.hull_voxel).ceil().max(1.0) + 2.0)
+        .product();
+    if !(args.hull_voxel.is_finite() && args.hull_voxel > 0.0)
+        || !(voxels <= grasp_pipeline::MAX_HULL_VOXELS as f64)
+    {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "--hull-voxel {}: must be > 0 and give at most {} voxels over the object's box \
+                 (MAX_HULL_VOXELS); this one gives {voxels:.3e}: use a coarser voxel",
+                args.hull_voxel,
+                grasp_pipeline::MAX_HULL_VOXELS
+            ),
+        });
+    }
     let mut params = VisualReconstructionParams::default();
     let rest = args.views - 1;
     params.preshape.stations.n1 = rest.div_ceil(2);

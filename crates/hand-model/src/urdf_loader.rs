@@ -1,9 +1,14 @@
 //! URDF → [`Hand`]: parsing (urdf-rs), validation and tree building.
 //!
 //! Validation happens here once, so every later query can assume a well-formed tree:
-//! unique names, known parent/child links, one parent per link, exactly one root, no cycles,
-//! finite numbers, `lower ≤ upper`, non-zero axes of movable joints, supported joint types
-//! and acyclic `<mimic>` couplings to movable joints.
+//! the XML's size and nesting depth ([`crate::MAX_URDF_BYTES`], [`crate::MAX_URDF_DEPTH`],
+//! checked by a streaming pass before urdf-rs), unique names, known parent/child links, one
+//! parent per link, exactly one root, no cycles, finite numbers, a `<limit>` on every
+//! revolute and prismatic joint, `lower ≤ upper`, non-zero axes of movable joints, supported
+//! joint types (a floating or planar joint only as the hand's mounting: on the chain from
+//! the root to the first branching link, taken as fixed with a warning), acyclic `<mimic>`
+//! couplings to movable joints with coefficients within [`MAX_MIMIC_COEFFICIENT`], and
+//! given fingertip links that are distinct and not on one another's chains.
 //!
 //! Quirks of real files are accepted: elements urdf-rs does not model (such as an `<origin>`
 //! directly inside a `<link>`, seen in the Schunk SVH description) are ignored, visual

@@ -128,6 +128,22 @@ fn counts_a_flag_can_make_large_are_bounded_before_any_work() {
         ],
         &["--points 100000000", "250000"],
     );
+    for voxel in ["1e-6", "0", "-1", "NaN"] {
+        let flag = format!("--hull-voxel={voxel}");
+        refused(
+            &[
+                "reconstruct",
+                "--object",
+                &cube,
+                "--fit-size",
+                "0.1",
+                &flag,
+                "--out",
+                &out,
+            ],
+            &["--hull-voxel", "MAX_HULL_VOXELS"],
+        );
+    }
     // Refused up front, not after a long computation.
     assert!(started.elapsed().as_secs() < 30);
 }

@@ -366,3 +366,20 @@ fn reports_never_carry_non_finite_numbers() {
         }
     }
 }
+
+/// The centre of mass 10⁶ m from the contacts: Q3 and force closure agree (Q3 was 3.5e-7
+/// with `force_closure: false`).
+#[test]
+fn a_far_centre_keeps_q3_and_force_closure_in_agreement() {
+    let mut req = QualityRequest::from_json(&disk_request("hard_finger")).unwrap();
+    for center in [[1e6, 0.0, 0.0], [0.0, 1e6, 1e6], [-1e9, 0.0, 0.0]] {
+        req.center = center;
+        let report = req.evaluate(&mut QualityWorkspace::new()).unwrap();
+        assert_eq!(
+            report.force_closure,
+            report.q3_epsilon > 0.0,
+            "{center:?}: {report:?}"
+        );
+        assert!(report.q3_epsilon.is_finite() && report.q1_min_singular_value.is_finite());
+    }
+}
