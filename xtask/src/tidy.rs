@@ -6,9 +6,11 @@
 //!    `preshape`; nothing but `grasp-pipeline` (and `xtask`) uses `clik`.
 //! 2. Only `grasp-pipeline` depends on crossbeam; only `hand-model` on `urdf-rs` (normal
 //!    dependencies; dev-dependencies such as the `k` benchmark peer are exempt).
-//! 3. Every Rust source file under `crates/` and `xtask/` opens with a `//!` module doc.
+//! 3. Every Rust source file under `crates/`, `examples/` and `xtask/` opens with a `//!`
+//!    module doc.
 //! 4. No crate but `grasp-pipeline` re-exports a workspace sibling (`pub use sibling…`).
-//! 5. Only `grasp-pipeline`'s binary and `xtask` print to stdout, and only they spawn threads.
+//! 5. Only `grasp-pipeline`'s binary, the example programs (`examples/*/src/main.rs`) and
+//!    `xtask` print to stdout; only `grasp-pipeline` and `xtask` spawn threads.
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -45,6 +47,8 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
         ],
     ),
     ("xtask", &[]),
+    // A user's index crate: the vocabulary, and the pipeline to run it.
+    ("custom-quality-index", &["grasp-core", "grasp-pipeline"]),
 ];
 
 /// External crates only some workspace crates may depend on: (crate prefix, allowed users).
@@ -152,14 +156,15 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The crate a source path belongs to (`crates/<name>/...` or `xtask`).
+/// The crate a source path belongs to (`crates/<name>/...`, `examples/<name>/...` or
+/// `xtask`).
 fn crate_of(root: &Path, path: &Path) -> String {
     let rel = path.strip_prefix(root).unwrap_or(path);
     let mut parts = rel
         .components()
         .map(|c| c.as_os_str().to_string_lossy().into_owned());
     match parts.next().as_deref() {
-        Some("crates") => parts.next().unwrap_or_default(),
+        Some("crates" | "examples") => parts.next().unwrap_or_default(),
         Some(other) => other.to_string(),
         None => String::new(),
     }
@@ -205,8 +210,9 @@ pub fn check_source(
                 }
             }
         }
-        let printer =
-            krate == "xtask" || (krate == "grasp-pipeline" && display.ends_with("src/main.rs"));
+        let printer = krate == "xtask"
+            || (krate == "grasp-pipeline" && display.ends_with("src/main.rs"))
+            || (display.starts_with("examples/") && display.ends_with("src/main.rs"));
         if !printer && (line.contains("println!(") || line.contains("print!(")) {
             out.push(Violation {
                 rule: "stdout",
@@ -231,6 +237,7 @@ pub fn check_all(root: &Path) -> anyhow::Result<Vec<Violation>> {
     let mut files = Vec::new();
     rust_files(&root.join("crates"), &mut files)?;
     rust_files(&root.join("xtask"), &mut files)?;
+    rust_files(&root.join("examples"), &mut files)?;
     files.sort();
     for path in files {
         let text = std::fs::read_to_string(&path)

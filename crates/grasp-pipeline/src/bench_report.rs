@@ -192,6 +192,7 @@ fn local_grasp(
     index_rings: usize,
 ) -> Result<VisualGrasp, PipelineError> {
     // The thesis' planner: the force field's rest point as it is (no Q3 climb).
+    let table_rule = matches!(rule, PlannerRule::Table { .. });
     let mut params = VisualGraspParams {
         fingers,
         approach: lock_step(),
@@ -200,7 +201,7 @@ fn local_grasp(
         ..VisualGraspParams::default()
     };
     params.planner.force_field.k_cm = k_cm;
-    if matches!(rule, PlannerRule::Table { .. }) {
+    if table_rule {
         params.planner.contour_rings = index_rings;
     }
     visual_grasp(mesh, mesh.bounds().0.z, hand, &params)

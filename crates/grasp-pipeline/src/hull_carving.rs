@@ -42,7 +42,7 @@ pub fn carve_hull(
         .map(|k| ((hi[k] - lo[k]) / voxel).ceil().max(1.0) + 2.0)
         .collect();
     let total = cells[0] * cells[1] * cells[2];
-    if !(total <= MAX_HULL_VOXELS as f64) {
+    if total.is_nan() || total > MAX_HULL_VOXELS as f64 {
         return Err(PipelineError::Accuracy {
             message: format!(
                 "{total:.3e} voxels of {voxel} m is more than {MAX_HULL_VOXELS} \

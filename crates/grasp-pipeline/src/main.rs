@@ -15,7 +15,7 @@ use grasp_pipeline::{
 };
 use grasp_pipeline::{
     HandReport, PipelineError, ViewSummary, VisualPreshapeParams, VisualReconstructionParams,
-    carve_hull, ellipsoid_overlay, fraction_inside, nearest_point_distances,
+    carve_hull, check_object_fits, ellipsoid_overlay, fraction_inside, nearest_point_distances,
     point_to_mesh_distances, reticulum_picture, sample_surface, silhouette_picture,
     visual_preshape, visual_reconstruction,
 };
@@ -385,7 +385,8 @@ fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> 
     if !(3..=grasp_pipeline::vision::MAX_VIEWS).contains(&args.views) {
         return Err(PipelineError::Usage {
             message: format!(
-                "--views {}: between 3 (a top view and one on each circle) and {} views",
+                "--views {}: at least 3 views are needed (a top view and one on each circle), \
+                 at most {}",
                 args.views,
                 grasp_pipeline::vision::MAX_VIEWS
             ),
@@ -397,14 +398,22 @@ fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> 
         mesh.fit_size(s)?;
     }
     let (lo, hi) = mesh.bounds();
-    // The carved hull's grid (the box below), checked before any work.
+    let mut params = VisualReconstructionParams::default();
+    let rest = args.views - 1;
+    params.preshape.stations.n1 = rest.div_ceil(2);
+    params.preshape.stations.n2 = rest / 2;
+    params.recon.n_points = args.points;
+    // The object's size first (its message names the fix for a mesh in millimetres), then
+    // the carved hull's grid (the box below), before any work.
+    check_object_fits(&mesh, lo.z, &params.preshape)?;
     let box_side = (hi - lo) + grasp_pipeline::grasp_core::Vector3::repeat((hi - lo).norm() * 0.5);
     let voxels: f64 = box_side
         .iter()
         .map(|s| (s / args.hull_voxel).ceil().max(1.0) + 2.0)
         .product();
     if !(args.hull_voxel.is_finite() && args.hull_voxel > 0.0)
-        || !(voxels <= grasp_pipeline::MAX_HULL_VOXELS as f64)
+        || voxels.is_nan()
+        || voxels > grasp_pipeline::MAX_HULL_VOXELS as f64
     {
         return Err(PipelineError::Usage {
             message: format!(
@@ -415,11 +424,6 @@ fn reconstruct_command(args: &ReconstructArgs) -> Result<String, PipelineError> 
             ),
         });
     }
-    let mut params = VisualReconstructionParams::default();
-    let rest = args.views - 1;
-    params.preshape.stations.n1 = rest.div_ceil(2);
-    params.preshape.stations.n2 = rest / 2;
-    params.recon.n_points = args.points;
     let r = visual_reconstruction(&mesh, lo.z, &params)?;
     std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
     let normals = &r.surface.normals;

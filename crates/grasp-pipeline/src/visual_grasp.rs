@@ -62,7 +62,7 @@ pub enum GraspApproach {
 }
 
 /// What moves the local planner's fingertips.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Clone)]
 pub enum PlannerRule {
     /// The thesis' force field, eq. (3.2) (the default).
     ForceField,
@@ -78,6 +78,53 @@ pub enum PlannerRule {
         /// Largest centre-of-grip to centre-of-mass distance (m), or no constraint.
         grip_tolerance: Option<f64>,
     },
+    /// Any [`GraspQualityIndex`] — a user's own included — by steepest ascent over the
+    /// contours while the surface shrinks, then wider steps and the iterated local search on
+    /// the final surface, exactly as the built-in indices (larger is better; an index that
+    /// errors on a candidate leaves that candidate out). The index sees each grasp's contacts
+    /// (`world`, outward normals) and the surface's centroid as the centre of mass.
+    Index(Arc<dyn GraspQualityIndex>),
+}
+
+impl std::fmt::Debug for PlannerRule {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::ForceField => write!(f, "ForceField"),
+            Self::MirtichCanny(p) => f.debug_tuple("MirtichCanny").field(p).finish(),
+            Self::Table {
+                index,
+                grip_tolerance,
+            } => f
+                .debug_struct("Table")
+                .field("index", index)
+                .field("grip_tolerance", grip_tolerance)
+                .finish(),
+            Self::Index(i) => write!(f, "Index({})", i.name()),
+        }
+    }
+}
+
+/// Rules are equal when they are the same rule with the same parameters; two `Index` rules
+/// when they share one index object.
+impl PartialEq for PlannerRule {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Self::ForceField, Self::ForceField) => true,
+            (Self::MirtichCanny(a), Self::MirtichCanny(b)) => a == b,
+            (
+                Self::Table {
+                    index: a,
+                    grip_tolerance: ta,
+                },
+                Self::Table {
+                    index: b,
+                    grip_tolerance: tb,
+                },
+            ) => a == b && ta == tb,
+            (Self::Index(a), Self::Index(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
 }
 
 /// Parameters of [`visual_grasp`].
@@ -695,22 +742,23 @@ fn parallel(
                     last_unreachable: None,
                 };
                 let mut planner: Option<LocalPlanner<'_>> = None;
-                let index: Option<Box<dyn GraspQualityIndex>> = match params.rule {
+                let index: Option<Arc<dyn GraspQualityIndex>> = match &params.rule {
                     PlannerRule::ForceField => None,
                     PlannerRule::MirtichCanny(p) => {
-                        Some(Box::new(grasp_quality::MirtichCannyIndex { params: p }))
+                        Some(Arc::new(grasp_quality::MirtichCannyIndex { params: *p }))
                     }
                     PlannerRule::Table {
                         index,
                         grip_tolerance: None,
-                    } => Some(Box::new(index)),
+                    } => Some(Arc::new(*index)),
                     PlannerRule::Table {
                         index,
                         grip_tolerance: Some(tolerance),
-                    } => Some(Box::new(GripCentredIndex {
-                        inner: index,
-                        tolerance,
+                    } => Some(Arc::new(GripCentredIndex {
+                        inner: *index,
+                        tolerance: *tolerance,
                     })),
+                    PlannerRule::Index(index) => Some(Arc::clone(index)),
                 };
                 let rule = match &index {
                     Some(index) => LocalRule::Index(index.as_ref()),

@@ -112,7 +112,7 @@ fn counts_a_flag_can_make_large_are_bounded_before_any_work() {
             "--out",
             &out,
         ],
-        &["--views 100000", "64"],
+        &["--views 100000", "at most 64"],
     );
     refused(
         &[
