@@ -22,16 +22,15 @@ fn the_workspace_keeps_its_architecture_invariants() {
 #[test]
 fn every_crate_of_the_design_exists() {
     let root = workspace_root();
-    // Every crate of the architecture's map (docs/architecture.md) but xtask lives under crates/.
+    // Every crate of the architecture's map (docs/architecture.md) but xtask lives under
+    // crates/, or examples/ for the users' example crates.
     for name in ALLOWED.iter().map(|(k, _)| *k).filter(|k| *k != "xtask") {
-        assert!(
-            root.join("crates").join(name).join("Cargo.toml").is_file(),
-            "{name}"
-        );
-        assert!(
-            root.join("crates").join(name).join("src/lib.rs").is_file(),
-            "{name}"
-        );
+        let dir = ["crates", "examples"]
+            .iter()
+            .map(|d| root.join(d).join(name))
+            .find(|d| d.join("Cargo.toml").is_file())
+            .unwrap_or_else(|| panic!("{name}: no crates/{name} or examples/{name}"));
+        assert!(dir.join("src/lib.rs").is_file(), "{name}");
     }
 }
 

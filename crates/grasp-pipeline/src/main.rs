@@ -267,13 +267,13 @@ fn hand_command(args: &HandArgs) -> Result<String, String> {
     };
     let mut report = HandReport::new(&hand, &q).map_err(|e| e.to_string())?;
     // Values outside a joint's limits are reported (the kinematics are still computed).
-    for d in 0..hand.dof() {
+    for (d, &value) in q.iter().enumerate() {
         let joint = hand.dof_joint(d);
         let l = joint.limits;
-        if !(l.lower..=l.upper).contains(&q[d]) {
+        if !(l.lower..=l.upper).contains(&value) {
             let w = format!(
-                "joint `{}` = {} is outside its limits [{}, {}]",
-                joint.name, q[d], l.lower, l.upper
+                "joint `{}` = {value} is outside its limits [{}, {}]",
+                joint.name, l.lower, l.upper
             );
             tracing::warn!("{w}");
             report.warnings.push(w);

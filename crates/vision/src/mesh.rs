@@ -159,7 +159,11 @@ impl TriangleMesh {
                         single_index: true,
                         ..Default::default()
                     };
-                    let mut reader = std::io::Cursor::new(bytes);
+                    // Only positions are read: texture and normal indices are dropped
+                    // before tobj sees them (its index arithmetic on `vt`/`vn` overflows on
+                    // huge indices — found by the `mesh_obj` fuzz target).
+                    let text = positions_only(std::str::from_utf8(bytes).unwrap_or_default());
+                    let mut reader = std::io::Cursor::new(text.as_bytes());
                     let (models, _materials) = tobj::load_obj_buf(&mut reader, &opts, |_| {
                         Err(tobj::LoadError::OpenFileFailed)
                     })
@@ -406,6 +410,29 @@ impl TriangleMesh {
             triangles: self.triangles.clone(),
         }
     }
+}
+
+/// The OBJ text with only what the mesh needs: `vt` and `vn` lines dropped and every face
+/// corner `v/vt/vn` cut to `v`.
+fn positions_only(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.lines() {
+        let body = line.trim_start();
+        let keyword = body.split_whitespace().next().unwrap_or("");
+        match keyword {
+            "vt" | "vn" => continue,
+            "f" => {
+                out.push('f');
+                for corner in body.split_whitespace().skip(1) {
+                    out.push(' ');
+                    out.push_str(corner.split('/').next().unwrap_or(""));
+                }
+            }
+            _ => out.push_str(line),
+        }
+        out.push('\n');
+    }
+    out
 }
 
 #[cfg(test)]

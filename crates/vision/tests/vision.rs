@@ -770,6 +770,16 @@ fn broken_mesh_files_say_what_is_wrong() {
             .len(),
         1
     );
+    // Texture and normal indices are not read: one past usize::MAX / 3 overflowed tobj's
+    // index arithmetic (a fuzz finding); the positions still make the triangle.
+    let huge = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\nf 1/1/7000000000000000000 2/9000000000000000000/1 3//1\n";
+    assert_eq!(
+        TriangleMesh::from_bytes(huge.as_bytes(), MeshFormat::Obj)
+            .unwrap()
+            .triangles
+            .len(),
+        1
+    );
     // Files: a directory, a PLY, no extension.
     let dir = std::env::temp_dir().join(format!("vision_bad_meshes_{}", std::process::id()));
     std::fs::create_dir_all(dir.join("folder.obj")).unwrap();

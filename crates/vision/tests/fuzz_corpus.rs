@@ -1,0 +1,55 @@
+//! Replays the committed fuzz corpora of the vision parsers (`fuzz/corpus/{mesh_obj,
+//! mesh_stl,camera_toml,camera_info_yaml}`, minimised by cargo-fuzz) under `cargo test`:
+//! every input parses or gives a `VisionError`, never a panic.
+
+use std::path::{Path, PathBuf};
+
+use vision::{CameraModel, MeshFormat, TriangleMesh, load_views_from_str};
+
+fn corpus(target: &str) -> Vec<Vec<u8>> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fuzz/corpus")
+        .join(target);
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty(), "{target}: empty corpus");
+    paths.iter().map(|p| std::fs::read(p).unwrap()).collect()
+}
+
+#[test]
+fn the_mesh_fuzz_corpora_parse_or_error() {
+    for (target, format) in [("mesh_obj", MeshFormat::Obj), ("mesh_stl", MeshFormat::Stl)] {
+        let mut parsed = 0;
+        for bytes in corpus(target) {
+            if let Ok(mesh) = TriangleMesh::from_bytes(&bytes, format) {
+                let (lo, hi) = mesh.bounds();
+                assert!(lo.iter().chain(hi.iter()).all(|v| v.is_finite()));
+                parsed += 1;
+            }
+        }
+        assert!(parsed >= 1, "{target}: the seeds parse");
+    }
+}
+
+#[test]
+fn the_camera_fuzz_corpora_parse_or_error() {
+    let dir = Path::new("/nonexistent-floatgrasp-fuzz");
+    for bytes in corpus("camera_toml") {
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            // The images named do not exist: a well-formed file ends in an image error.
+            assert!(load_views_from_str(text, &dir.join("cameras.toml"), dir).is_err());
+        }
+    }
+    let mut parsed = 0;
+    for bytes in corpus("camera_info_yaml") {
+        if let Ok(text) = std::str::from_utf8(&bytes)
+            && CameraModel::from_camera_info_yaml(text, grasp_core::Pose::identity()).is_ok()
+        {
+            parsed += 1;
+        }
+    }
+    assert!(parsed >= 1, "camera_info_yaml: the seed parses");
+}
