@@ -5,13 +5,14 @@
 //! crate that spawns long-lived stage threads or knows crossbeam channels, and the only one
 //! whose binary prints to stdout (docs/architecture.md).
 //!
-//! Today it serves `grasp hand` (the JSON report of a hand's fingers, joints, limits,
-//! fingertip poses and Jacobians; docs/conventions.md, File contracts) and `grasp views` (the visual preshape of
-//! Sec. 3.2 on a rendered mesh: [`visual_preshape`]). The threaded machinery of the parallel
-//! approach (Sec. 3.1) is in place: a [`StageRunner`] puts each [`Stage`] on its own thread
-//! over bounded channels, with a shared [`Cancellation`], first-failure reporting by stage
-//! name and [`StageTimings`]; [`snapshot_link`] connects recon and planner free-running or
-//! lock-step.
+//! The library composes the stages — [`visual_preshape`], [`visual_reconstruction`],
+//! [`visual_grasp`] (parallel or serial, accepted or refused by [`accept_grasp`]) — over the
+//! threaded machinery of the parallel approach (Sec. 3.1): a [`StageRunner`] puts each
+//! [`Stage`] on its own thread over bounded channels, with a shared [`Cancellation`],
+//! first-failure reporting by stage name and [`StageTimings`]; [`snapshot_link`] connects
+//! recon and planner free-running or lock-step. The binary is the `grasp` tool: `run`,
+//! `plan`, `views`, `reconstruct`, `quality`, `manipulate`, `hand` (the JSON contracts are
+//! in docs/conventions.md).
 //!
 //! ```
 //! use grasp_pipeline::{HandReport, hand_model::{Hand, HandOptions}};
