@@ -25,6 +25,13 @@ pub enum PipelineError {
     /// A CLIK scenario failed.
     #[error(transparent)]
     Clik(#[from] clik::ClikError),
+    /// An invariant of the pipeline's own wiring broke (a stage ended without its output, a
+    /// helper thread panicked): a bug to report, not a bad input.
+    #[error("internal error (please report): {what}")]
+    Internal {
+        /// What went wrong.
+        what: String,
+    },
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {

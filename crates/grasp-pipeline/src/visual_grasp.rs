@@ -829,8 +829,8 @@ fn parallel(
                                     p.polish_index_with(&last, &index, r.rings, r.pair_moves);
                                 let level = level.map(|h| {
                                     h.join().unwrap_or_else(|_| {
-                                        Err(PipelineError::Usage {
-                                            message: "the level-start climb panicked".into(),
+                                        Err(PipelineError::Internal {
+                                            what: "the level-start climb panicked".into(),
                                         })
                                     })
                                 });
@@ -965,22 +965,22 @@ fn parallel(
             Ok(())
         })
         .run()?;
-    let recon = recon_out.ok_or_else(|| PipelineError::Usage {
-        message: "recon produced nothing".into(),
+    let recon = recon_out.ok_or_else(|| PipelineError::Internal {
+        what: "recon produced nothing".into(),
     })?;
-    let (grasp, history, trajectory) = plan_out.ok_or_else(|| PipelineError::Usage {
-        message: "plan produced nothing".into(),
+    let (grasp, history, trajectory) = plan_out.ok_or_else(|| PipelineError::Internal {
+        what: "plan produced nothing".into(),
     })?;
-    let pre = preshape_out.ok_or_else(|| PipelineError::Usage {
-        message: "preshape produced nothing".into(),
+    let pre = preshape_out.ok_or_else(|| PipelineError::Internal {
+        what: "preshape produced nothing".into(),
     })?;
     // The planner's last snapshot is the reconstruction's final surface.
     let com = recon.surface.centroid().unwrap_or(pre.centroid);
     let contacts = grasp.contacts.clone();
     let quality = table_quality(&contacts, com).map_err(PlannerError::from)?;
     let recon_iterations = recon.info.iterations;
-    let pre = Arc::try_unwrap(pre).map_err(|_| PipelineError::Usage {
-        message: "preshape still shared".into(),
+    let pre = Arc::try_unwrap(pre).map_err(|_| PipelineError::Internal {
+        what: "preshape still shared".into(),
     })?;
     Ok(VisualGrasp {
         preshape: pre.preshape,
