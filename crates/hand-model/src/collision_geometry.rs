@@ -98,7 +98,8 @@ pub enum LoadWarning {
         /// Why.
         message: String,
     },
-    /// A floating or planar joint mounting the whole hand was taken as fixed at its origin.
+    /// A floating or planar joint off the fingers' chains (the hand's mounting, a sensor
+    /// branch) was taken as fixed at its origin.
     FloatingMount {
         /// The joint.
         joint: String,
@@ -145,7 +146,7 @@ impl std::fmt::Display for LoadWarning {
             }
             LoadWarning::FloatingMount { joint, kind } => write!(
                 f,
-                "joint `{joint}` is {kind}: taken as the hand's fixed mounting at its origin"
+                "joint `{joint}` is {kind}: off the fingers, taken as fixed at its origin"
             ),
             LoadWarning::MimicBeyondLimits {
                 joint,

@@ -127,12 +127,12 @@ pub enum HandError {
         /// `revolute` or `prismatic`.
         kind: String,
     },
-    /// A floating or planar joint below the hand's mounting (inside a finger, or between the
-    /// palm and a finger): only the joint that mounts the whole hand may be one.
+    /// A floating or planar joint on a finger's chain (between the palm and a fingertip):
+    /// such joints are read only off the fingers (the hand's mounting, a camera branch).
     #[error(
-        "joint `{joint}` is {kind} inside the hand: a {kind} joint is read only as the hand's \
-         mounting (above every finger, where it is taken as fixed); split it into \
-         revolute/prismatic joints"
+        "joint `{joint}` is {kind} on a finger's chain: a {kind} joint is read only off the \
+         fingers (the hand's mounting, a sensor branch), where it is taken as fixed; split it \
+         into revolute/prismatic joints"
     )]
     FloatingJointInsideHand {
         /// The joint.

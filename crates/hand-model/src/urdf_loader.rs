@@ -5,8 +5,8 @@
 //! checked by a streaming pass before urdf-rs), unique names, known parent/child links, one
 //! parent per link, exactly one root, no cycles, finite numbers, a `<limit>` on every
 //! revolute and prismatic joint, `lower ≤ upper`, non-zero axes of movable joints, supported
-//! joint types (a floating or planar joint only as the hand's mounting: on the chain from
-//! the root to the first branching link, taken as fixed with a warning), acyclic `<mimic>`
+//! joint types (a floating or planar joint only off the fingers' chains — the hand's
+//! mounting, a camera branch —, taken as fixed with a warning), acyclic `<mimic>`
 //! couplings to movable joints with coefficients within [`MAX_MIMIC_COEFFICIENT`], and
 //! given fingertip links that are distinct and not on one another's chains.
 //!
@@ -301,33 +301,10 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
         });
     }
 
-    // Floating and planar joints: the hand's mounting only — on the trunk from the root down
-    // to the first link where the tree branches (above every finger), taken as fixed.
+    // Floating and planar joints: off the fingers' chains (the hand's mounting, a camera or
+    // other side branch) they are taken as fixed at their origin, with a warning; on a
+    // finger's chain they are refused — checked once the fingers are known, below.
     let mut warnings = Vec::new();
-    if !floating.is_empty() {
-        let mut trunk = Vec::new();
-        let mut l = root;
-        while let [j] = links[l].child_joints.as_slice() {
-            trunk.push(*j);
-            l = joints[*j].child;
-        }
-        for &ji in &floating {
-            let kind = format!("{:?}", robot.joints[ji].joint_type).to_lowercase();
-            if !trunk.contains(&ji) {
-                return Err(HandError::FloatingJointInsideHand {
-                    joint: robot.joints[ji].name.clone(),
-                    kind,
-                });
-            }
-            let w = LoadWarning::FloatingMount {
-                joint: robot.joints[ji].name.clone(),
-                kind,
-            };
-            tracing::warn!("{w}");
-            warnings.push(w);
-        }
-    }
-
     // Mimic couplings.
     for (ji, j) in robot.joints.iter().enumerate() {
         let Some(m) = &j.mimic else { continue };
@@ -466,6 +443,21 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
         }
     }
     let fingers = discover_fingers(&links, &joints, palm, &tips, options.tip_links.is_some())?;
+    for &ji in &floating {
+        let kind = format!("{:?}", robot.joints[ji].joint_type).to_lowercase();
+        if fingers.iter().any(|f| f.links.contains(&joints[ji].child)) {
+            return Err(HandError::FloatingJointInsideHand {
+                joint: robot.joints[ji].name.clone(),
+                kind,
+            });
+        }
+        let w = LoadWarning::FloatingMount {
+            joint: robot.joints[ji].name.clone(),
+            kind,
+        };
+        tracing::warn!("{w}");
+        warnings.push(w);
+    }
     Hand::assemble(
         robot.name, links, joints, order, root, palm, fingers, warnings,
     )

@@ -1070,6 +1070,37 @@ fn a_floating_mount_is_fixed_with_a_warning() {
             assert!((a.translation.vector - b.translation.vector).norm() < 1e-12);
         }
     }
+    // A robot in the shape of urdfdom's full-feature test asset: one chain with every
+    // movable type, plus a floating camera branch and a planar platform branch (with a
+    // mimic) off the root. It loads: one finger, both side joints fixed with warnings.
+    let full = r#"<robot name="full" version="1.0">
+        <link name="base"/><link name="shoulder"/><link name="elbow"/><link name="wrist"/><link name="tool_tip"/>
+        <link name="camera"/><link name="platform"/>
+        <joint name="shoulder_joint" type="revolute"><parent link="base"/><child link="shoulder"/><origin xyz="0.2 0 0.1"/><axis xyz="0 1 0"/><limit lower="-1.57" upper="1.57" effort="50" velocity="1"/><dynamics damping="1"/><calibration rising="0"/></joint>
+        <joint name="elbow_joint" type="prismatic"><parent link="shoulder"/><child link="elbow"/><origin xyz="0 0 0.2"/><axis xyz="0 0 1"/><limit lower="-0.1" upper="0.1" effort="20" velocity="0.2"/></joint>
+        <joint name="wrist_joint" type="continuous"><parent link="elbow"/><child link="wrist"/><axis xyz="1 0 0"/></joint>
+        <joint name="tool_joint" type="fixed"><parent link="wrist"/><child link="tool_tip"/><origin xyz="0 0 0.05"/></joint>
+        <joint name="camera_joint" type="floating"><parent link="base"/><child link="camera"/><origin xyz="-0.1 0 0.15"/></joint>
+        <joint name="platform_joint" type="planar"><parent link="base"/><child link="platform"/><mimic joint="shoulder_joint" multiplier="0.5"/></joint>
+        </robot>"#;
+    let hand = parse(full).unwrap();
+    assert_eq!(hand.fingers().len(), 1);
+    assert_eq!(hand.dof(), 3);
+    let floating: Vec<&str> = hand
+        .warnings()
+        .iter()
+        .filter_map(|w| match w {
+            LoadWarning::FloatingMount { joint, .. } => Some(joint.as_str()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(floating, ["camera_joint", "platform_joint"]);
+    // urdfdom's minimal asset: two links joined by a floating joint. Not refused for the
+    // floating joint any more; a hand needs a movable joint, and the error says so.
+    let basic = r#"<robot name="robot" version="1.0"><link name="link1"/><link name="link2"/>
+        <joint name="joint1" type="floating"><parent link="link1"/><child link="link2"/></joint></robot>"#;
+    assert!(matches!(parse(basic), Err(HandError::NoFingers { .. })));
+
     let urdf = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c_tip"/>
         <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
         <joint name="j2" type="revolute"><parent link="b"/><child link="c_tip"/><axis xyz="0 0 1"/><limit lower="0" upper="0.5" effort="1" velocity="1"/><mimic joint="j1" multiplier="2"/></joint></robot>"#;
