@@ -1,7 +1,7 @@
 //! `cargo xtask bench [--quick]`: regenerates `docs/bench.md` and `docs/bench/*.png`
 //! (docs/conventions.md, Performance targets) by running the CLI's hidden `bench` subcommand in release mode,
-//! `cargo run --release -p grasp-pipeline --bin grasp -- bench --out docs [--quick]`, from
-//! the workspace root with the terminal's stdio. xtask does not link grasp-pipeline: the
+//! `cargo run --release -p grasp-cli --bin grasp -- bench --out docs [--quick]`, from
+//! the workspace root with the terminal's stdio. xtask does not link grasp-cli: the
 //! report is computed by the optimised binary, not by this debug-built tool.
 
 use std::path::Path;
@@ -39,7 +39,7 @@ pub fn bench_command(root: &Path, args: &BenchArgs) -> Command {
         "run",
         "--release",
         "-p",
-        "grasp-pipeline",
+        "grasp-cli",
         "--bin",
         "grasp",
         "--",
@@ -97,7 +97,7 @@ mod tests {
                 "run",
                 "--release",
                 "-p",
-                "grasp-pipeline",
+                "grasp-cli",
                 "--bin",
                 "grasp",
                 "--",

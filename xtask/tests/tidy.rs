@@ -2,7 +2,8 @@
 //! violations.
 
 use xtask::tidy::{
-    ALLOWED, DependencyGraph, check_all, check_dependencies, check_source, workspace_root,
+    ALLOWED, DependencyGraph, check_all, check_dependencies, check_links, check_source,
+    check_unused, code_lines, workspace_root,
 };
 
 #[test]
@@ -30,7 +31,10 @@ fn every_crate_of_the_design_exists() {
             .map(|d| root.join(d).join(name))
             .find(|d| d.join("Cargo.toml").is_file())
             .unwrap_or_else(|| panic!("{name}: no crates/{name} or examples/{name}"));
-        assert!(dir.join("src/lib.rs").is_file(), "{name}");
+        assert!(
+            dir.join("src/lib.rs").is_file() || dir.join("src/main.rs").is_file(),
+            "{name}"
+        );
     }
 }
 
@@ -110,16 +114,99 @@ fn source_rules_catch_violations() {
         )
         .is_empty()
     );
-    // The facade may re-export, and its binary may print.
-    let facade = "//! Docs.\npub use {grasp_core, hand_model};\nfn main() { println!(\"ok\"); }\n";
+    // The facade may re-export; the CLI may print.
+    let facade = "//! Docs.\npub use {grasp_core, hand_model};\n";
     assert!(
         check_source(
             "grasp-pipeline",
-            "crates/grasp-pipeline/src/main.rs",
+            "crates/grasp-pipeline/src/lib.rs",
             facade,
             true,
             &members
         )
         .is_empty()
     );
+    let cli = "//! Docs.\nfn main() { println!(\"ok\"); eprintln!(\"e\"); }\n";
+    assert!(
+        check_source(
+            "grasp-cli",
+            "crates/grasp-cli/src/main.rs",
+            cli,
+            true,
+            &members
+        )
+        .is_empty()
+    );
+    let printing_library = check_source(
+        "grasp-pipeline",
+        "crates/grasp-pipeline/src/lib.rs",
+        cli,
+        true,
+        &members,
+    );
+    assert_eq!(printing_library.len(), 1, "{printing_library:?}");
+    assert_eq!(printing_library[0].rule, "stdout");
+}
+
+#[test]
+fn unused_dependencies_are_caught() {
+    let sources = vec![
+        (
+            "src/lib.rs".to_string(),
+            "use nalgebra::Vector3;\npub use {clik, grasp_core};\nfn f() { serde_json::json!({}); }"
+                .to_string(),
+        ),
+        (
+            "tests/t.rs".to_string(),
+            "use proptest::prelude::*; use rand::Rng;".to_string(),
+        ),
+    ];
+    let v = check_unused(
+        "demo",
+        &[
+            "nalgebra".into(),
+            "serde-json".into(),
+            "rand".into(),
+            "anyhow".into(),
+            "clik".into(),
+        ],
+        &["proptest".into(), "criterion".into()],
+        &sources,
+    );
+    let details: Vec<&str> = v.iter().map(|x| x.detail.as_str()).collect();
+    // `rand` is only used by a test: unused as a normal dependency.
+    assert_eq!(
+        details,
+        [
+            "`demo` declares the dependency `rand` but never uses it",
+            "`demo` declares the dependency `anyhow` but never uses it",
+            "`demo` declares the dev-dependency `criterion` but never uses it",
+        ]
+    );
+}
+
+#[test]
+fn code_lines_skip_blanks_comments_and_unit_tests() {
+    let text =
+        "//! doc\n\nfn a() {}\n    // note\nfn b() {}\n#[cfg(test)]\nmod tests { fn c() {} }\n";
+    assert_eq!(code_lines(text), 2);
+}
+
+#[test]
+fn documentation_pointing_outside_the_repository_is_caught() {
+    let root = workspace_root();
+    let readme = root.join("README.md");
+    assert!(check_links(&root, &readme, "See [the map](docs/architecture.md).").is_empty());
+    let outside = ["see ../", "shared/", "design", ".md and issue #", "12"].concat();
+    let v = check_links(&root, &readme, &outside);
+    assert_eq!(v.len(), 3, "{v:?}");
+    let v = check_links(
+        &root,
+        &readme,
+        "[up](../../etc/passwd) [gone](docs/nowhere.md)",
+    );
+    let details: Vec<&str> = v.iter().map(|x| x.detail.as_str()).collect();
+    assert_eq!(details.len(), 2, "{details:?}");
+    assert!(details[0].contains("outside the repository"), "{details:?}");
+    assert!(details[1].contains("does not exist"), "{details:?}");
 }

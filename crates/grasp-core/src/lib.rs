@@ -33,7 +33,6 @@ mod ellipsoid;
 mod error;
 mod math;
 mod monge_patch;
-pub mod parry_bridge;
 mod pose;
 mod quality_index;
 mod surface_grid;

@@ -41,12 +41,6 @@ pub enum PipelineError {
         #[source]
         source: std::io::Error,
     },
-    /// A surface-accuracy computation could not run.
-    #[error("surface accuracy: {message}")]
-    Accuracy {
-        /// What is wrong.
-        message: String,
-    },
     /// The command line asks for something impossible.
     #[error("{message}")]
     Usage {

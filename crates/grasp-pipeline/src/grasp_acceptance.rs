@@ -28,8 +28,8 @@ use hand_model::Hand;
 use serde::Serialize;
 
 use crate::error::PipelineError;
-use crate::surface_accuracy::point_to_mesh_distances;
 use crate::visual_grasp::VisualGrasp;
+use recon::point_to_mesh_distances;
 
 /// Thresholds of [`accept_grasp`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,6 +67,16 @@ pub enum GraspStatus {
     Ok,
     /// At least one check failed; the reasons say which.
     Failed,
+}
+
+impl GraspStatus {
+    /// The name in `grasp.json` (`ok`, `failed`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::Failed => "failed",
+        }
+    }
 }
 
 /// Machine-readable code of a failed check (module doc).

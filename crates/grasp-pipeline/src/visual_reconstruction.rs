@@ -10,8 +10,8 @@ use serde::Serialize;
 use vision::{SilhouetteHull, TriangleMesh};
 
 use crate::error::PipelineError;
-use crate::surface_accuracy::{SurfaceAccuracy, surface_accuracy};
 use crate::visual_preshape::{VisualPreshape, VisualPreshapeParams, visual_preshape};
+use recon::{SurfaceAccuracy, surface_accuracy};
 
 /// Parameters of [`visual_reconstruction`].
 #[derive(Debug, Clone, Default)]
@@ -86,13 +86,13 @@ impl VisualReconstruction {
         mesh: &TriangleMesh,
         samples: usize,
     ) -> Result<SurfaceAccuracy, PipelineError> {
-        surface_accuracy(
+        Ok(surface_accuracy(
             &self.surface.points,
             &self.triangles_u32(),
             &mesh.vertices,
             &mesh.triangles,
             samples,
-        )
+        )?)
     }
 
     /// The triangulation with `u32` indices (as meshes store them).

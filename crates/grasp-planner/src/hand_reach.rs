@@ -60,9 +60,9 @@
 
 use std::collections::HashMap;
 
-use grasp_core::parry_bridge::{parry, to_parry_pose};
 use grasp_core::{Isometry3, Matrix3, Point3, Unit, Vector3};
 use grasp_quality::hyperbolic_barrier;
+use hand_model::parry_bridge::{parry, to_parry_pose};
 use hand_model::{FingertipKinematics, Hand, IkGiveUp, IkParams, IkWorkspace, SweptSphereBound};
 
 use crate::error::PlannerError;

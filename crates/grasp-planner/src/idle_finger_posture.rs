@@ -28,8 +28,8 @@
 //! surface point (a link wholly inside the object is caught too); the ground, the lowest point of the link bounds
 //! (z of `world`, m).
 
-use grasp_core::parry_bridge::{to_parry_point, to_parry_pose};
 use grasp_core::{Isometry3, Point3, SurfaceGrid, Vector3};
+use hand_model::parry_bridge::{to_parry_point, to_parry_pose};
 use hand_model::{Hand, SweptSphereBound};
 
 use crate::error::PlannerError;

@@ -8,7 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
-use grasp_core::parry_bridge::{parry, to_parry_vector};
+use crate::parry_bridge::{parry, to_parry_vector};
 use grasp_core::{Pose, UnitQuaternion, Vector3};
 use parry::shape::SharedShape;
 

@@ -8,7 +8,7 @@
 //! common knuckle) count for neither in a finger–finger query. Distances are in metres and
 //! 0 for touching or interpenetrating shapes; `None` means one side has no collision shape.
 
-use grasp_core::parry_bridge::{parry, to_parry_pose};
+use crate::parry_bridge::{parry, to_parry_pose};
 use grasp_core::{Pose, Vector3};
 use parry::shape::Shape;
 

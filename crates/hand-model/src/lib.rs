@@ -40,6 +40,7 @@ mod joint;
 mod joint_limits;
 mod link;
 pub mod mesh_resolver;
+pub mod parry_bridge;
 mod singularity;
 mod swept_sphere_bound;
 mod urdf_loader;

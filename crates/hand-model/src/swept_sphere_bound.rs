@@ -2,7 +2,7 @@
 //! between two shapes, so distance queries can skip pairs that cannot touch (or cannot beat
 //! the best distance so far) without a parry query.
 
-use grasp_core::parry_bridge::from_parry_point;
+use crate::parry_bridge::from_parry_point;
 use grasp_core::{Point3, Pose, Vector3};
 
 use crate::collision_geometry::CollisionShape;
@@ -213,7 +213,7 @@ pub fn segment_distance(p1: &Point3, q1: &Point3, p2: &Point3, q2: &Point3) -> f
 #[cfg(test)]
 mod tests {
     use super::*;
-    use grasp_core::parry_bridge::{parry, to_parry_pose};
+    use crate::parry_bridge::{parry, to_parry_pose};
     use grasp_core::{Translation3, UnitQuaternion};
     use proptest::prelude::*;
 

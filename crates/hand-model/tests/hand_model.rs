@@ -649,7 +649,7 @@ fn ik_on_an_unreachable_target_reports_the_closest_point() {
 
 #[test]
 fn collision_distances_are_geometric() {
-    use grasp_core::parry_bridge::parry::shape::Ball;
+    use hand_model::parry_bridge::parry::shape::Ball;
     let hand = load("hands/dexmart_like.urdf");
     let q = vec![0.0; 20];
     let poses = hand.link_poses(&q).unwrap();

@@ -2,8 +2,8 @@
 //! intersection through the dual convex hull (thesis Sec. 3.2.3: the vertices `x_v`, the
 //! LP's basic feasible solutions).
 
-use grasp_core::parry_bridge::{from_parry_point, to_parry_point};
 use grasp_core::{Matrix3, Point3, Vector3};
+use parry3d_f64::math::Vector as ParryVector;
 use parry3d_f64::transformation::try_convex_hull;
 
 use crate::error::PreshapeError;
@@ -178,11 +178,18 @@ pub fn polyhedron_vertices(
         .zip(&slacks)
         .map(|(a, s)| Point3::from(a * (scale / s)))
         .collect();
-    let dual_parry: Vec<_> = dual.iter().map(to_parry_point).collect();
+    // parry (glam) takes points as vectors; nalgebra ↔ glam at the call.
+    let dual_parry: Vec<_> = dual
+        .iter()
+        .map(|p| ParryVector::new(p.x, p.y, p.z))
+        .collect();
     let (hull_pts, tris) = try_convex_hull(&dual_parry).map_err(|e| PreshapeError::ConvexHull {
         reason: format!("{e:?}"),
     })?;
-    let hull: Vec<Point3> = hull_pts.into_iter().map(from_parry_point).collect();
+    let hull: Vec<Point3> = hull_pts
+        .into_iter()
+        .map(|v| Point3::new(v.x, v.y, v.z))
+        .collect();
     if hull.len() < 4 || tris.len() < 4 {
         return Err(PreshapeError::unbounded(m));
     }

@@ -75,6 +75,13 @@ pub enum ReconError {
         #[source]
         source: std::io::Error,
     },
+    /// A surface-accuracy or hull-carving computation could not run (empty or degenerate
+    /// input, a non-positive voxel).
+    #[error("surface accuracy: {message}")]
+    Accuracy {
+        /// What is wrong.
+        message: String,
+    },
     /// An error from the shared vocabulary crate.
     #[error(transparent)]
     Core(#[from] grasp_core::CoreError),

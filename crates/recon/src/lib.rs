@@ -52,19 +52,25 @@
 mod alpha_sequence;
 mod bisection;
 mod error;
+mod hull_carving;
 mod integrator;
 pub mod mesh_export;
 mod params;
 mod reconstruction;
 mod reticulum;
 mod snapshot;
+mod surface_accuracy;
 pub mod surface_quantities;
 
 pub use alpha_sequence::AlphaSequence;
 pub use bisection::bisect_to_hull;
 pub use error::ReconError;
+pub use hull_carving::{CarvedHull, MAX_HULL_VOXELS, carve_hull, nearest_point_distances};
 pub use integrator::{Integrator, force_limited_time_step, spring_stable_time_step};
 pub use params::ReconParams;
 pub use reconstruction::{ReconInfo, ReconReport, Reconstruction, StopReason};
 pub use reticulum::Reticulum;
 pub use snapshot::{Observers, SnapshotCallback, SnapshotSlot};
+pub use surface_accuracy::{
+    SurfaceAccuracy, point_to_mesh_distances, sample_surface, surface_accuracy,
+};

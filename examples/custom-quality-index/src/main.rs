@@ -11,7 +11,7 @@ use custom_quality_index::WideRadialGrasp;
 use grasp_core::{Contact, ContactModel, GraspQualityIndex, GraspQuery};
 use grasp_pipeline::hand_model::{DEXMART_LIKE_URDF, Hand, HandOptions};
 use grasp_pipeline::{
-    FeedMode, GraspApproach, PlannerRule, VisualGrasp, VisualGraspParams, bottle_like_mesh,
+    FeedMode, GraspApproach, PlannerRule, VisualGrasp, VisualGraspParams, vision::bottle_like_mesh,
     visual_grasp,
 };
 

@@ -6,7 +6,7 @@ use grasp_pipeline::grasp_core::{Point3, Unit, Vector3};
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_pipeline::{
     AcceptanceParams, GraspStatus, PipelineError, ReasonCode, VisualGraspParams,
-    VisualPreshapeParams, accept_grasp, check_object_fits, procedural_shapes, visual_grasp,
+    VisualPreshapeParams, accept_grasp, check_object_fits, vision::procedural_shapes, visual_grasp,
 };
 
 fn hand() -> Hand {
@@ -61,55 +61,6 @@ fn repeated_free_running_runs_are_accepted() {
             best - worst <= 0.1 * best,
             "{name}, {fingers} fingers: Q3 {q3:?}"
         );
-    }
-}
-
-/// Objects whose free-running grasps used to fail. The scorpion: the kept climb's end was
-/// planar force closure with a low margin but not force closure in 3-D; now another end that
-/// is replaces it — three runs, every one accepted. The cylinder lying on the table: the idle
-/// fingers, parked open, went through the table when the palm came low from the side; now
-/// they bend up, and the planner keeps every finger link above the table — most runs are
-/// accepted, and a run whose idle fingers find no free bend (about one in five, free-running)
-/// is refused as `below_table`: never accepted with a link under the table, and a refused
-/// run always says why.
-#[test]
-fn low_and_spiky_objects_are_grasped_or_honestly_refused() {
-    let hand = hand();
-    let fixtures =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/third_party");
-    let set = grasp_pipeline::unseen_object_set(&fixtures).unwrap();
-    let mesh = |name: &str| &set.iter().find(|(n, _)| n == name).unwrap().1;
-    let scorpion = mesh("scorpion");
-    for run in 0..3 {
-        let table = scorpion.bounds().0.z;
-        let g = visual_grasp(scorpion, table, &hand, &VisualGraspParams::default()).unwrap();
-        assert_eq!(
-            g.acceptance.status,
-            GraspStatus::Ok,
-            "scorpion, run {run}: {}",
-            g.acceptance.summary()
-        );
-        assert!(g.acceptance.checks.force_closure_3d);
-        assert!(g.acceptance.checks.min_link_height_m >= -0.001);
-    }
-    let cylinder = mesh("cylinder lying");
-    for run in 0..3 {
-        let table = cylinder.bounds().0.z;
-        let g = visual_grasp(cylinder, table, &hand, &VisualGraspParams::default()).unwrap();
-        let below = g.acceptance.checks.min_link_height_m < -0.001;
-        match g.acceptance.status {
-            GraspStatus::Ok => assert!(!below, "cylinder, run {run}: accepted below the table"),
-            _ => assert!(
-                !g.acceptance.reasons.is_empty()
-                    && (!below
-                        || g.acceptance
-                            .reasons
-                            .iter()
-                            .any(|r| r.code == ReasonCode::BelowTable)),
-                "cylinder, run {run}: {}",
-                g.acceptance.summary()
-            ),
-        }
     }
 }
 

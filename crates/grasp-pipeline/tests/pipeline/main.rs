@@ -1,10 +1,8 @@
-//! The grasp-pipeline integration tests (one binary): the `grasp` CLI end to end, and the
-//! visual preshape through the real vision path, and the threaded stage machinery.
+//! The grasp-pipeline integration tests (one binary): the visual preshape, reconstruction
+//! and grasp through the real vision path, their acceptance, and the threaded stage
+//! machinery.
 
 mod acceptance;
-mod bad_input;
-mod bench_report;
-mod cli;
 mod reconstruction;
 mod stages;
 mod visual_grasp;

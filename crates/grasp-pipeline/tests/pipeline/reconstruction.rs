@@ -1,14 +1,11 @@
 //! The reconstruction through the real vision path: the accuracy bars of the thesis-level
-//! issue (sphere ≤ 1 mm, YCB bottle ≤ 3 mm, koala at 15 cm ≤ 5 mm Chamfer), the CLI's files,
-//! and determinism.
+//! bars (sphere ≤ 1 mm, YCB bottle ≤ 3 mm, koala at 15 cm ≤ 5 mm Chamfer) and determinism.
 
 use std::path::PathBuf;
-use std::process::Command;
 
 use grasp_pipeline::grasp_core::Point3;
 use grasp_pipeline::vision::TriangleMesh;
 use grasp_pipeline::{VisualReconstructionParams, visual_reconstruction};
-use serde_json::Value;
 
 fn fixture(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -48,77 +45,4 @@ fn the_reconstruction_is_deterministic() {
     let b = visual_reconstruction(&mesh, 0.0, &p).unwrap();
     assert_eq!(a.surface.points, b.surface.points);
     assert_eq!(a.info.iterations, b.info.iterations);
-}
-
-#[test]
-fn reconstruct_writes_the_surface_report_and_pictures() {
-    let dir = std::env::temp_dir().join(format!("grasp_recon_{}", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
-        .args([
-            "reconstruct",
-            "--object",
-            fixture("third_party/ycb_006_mustard_bottle.obj")
-                .to_str()
-                .unwrap(),
-        ])
-        .args([
-            "--out",
-            dir.to_str().unwrap(),
-            "--points",
-            "1000",
-            "--views",
-            "9",
-            "--hull-voxel",
-            "0.002",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
-    assert_eq!(v["requested_points"], 1000);
-    assert_eq!(v["points"], 1026, "31² + 2: the real count is reported");
-    assert_eq!(v["views"], 9);
-    assert_eq!(v["converged"], true);
-    for key in ["iterations", "chamfer_mm", "hausdorff_mm"] {
-        assert!(v[key].as_f64().is_some(), "{key}");
-    }
-    for key in ["vision", "preshape", "recon", "total"] {
-        assert!(
-            v["timing_ms"][key].as_f64().unwrap() > 0.0,
-            "timing_ms.{key}"
-        );
-    }
-    // The visual hull bounds what any silhouette method can reach; recon sits on it.
-    let hull = &v["visual_hull"];
-    assert!(hull["recon_vs_hull_chamfer_mm"].as_f64().unwrap() < 2.0);
-    let ply = std::fs::read_to_string(dir.join("surface.ply")).unwrap();
-    assert!(ply.starts_with("ply") && ply.contains("element vertex 1026"));
-    let obj = std::fs::read_to_string(dir.join("surface.obj")).unwrap();
-    assert_eq!(obj.lines().filter(|l| l.starts_with("v ")).count(), 1026);
-    let pics = v["pictures"].as_array().unwrap();
-    assert!(pics.len() >= 2);
-    for p in pics {
-        assert!(image::open(dir.join(p.as_str().unwrap())).is_ok());
-    }
-    std::fs::remove_dir_all(&dir).ok();
-    let bad = Command::new(env!("CARGO_BIN_EXE_grasp"))
-        .args([
-            "reconstruct",
-            "--object",
-            "x.obj",
-            "--out",
-            "/tmp/y",
-            "--views",
-            "2",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        !bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("at least 3 views")
-    );
 }

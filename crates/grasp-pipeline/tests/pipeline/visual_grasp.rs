@@ -1,12 +1,13 @@
 //! The visual grasp end to end: spheres, an ellipsoid and the bottle-like object through the
-//! real vision path; lock-step determinism; the serial approach; bad input.
+//! real vision path; lock-step determinism; the serial approach; bad input. (The Table 3.1
+//! cells on the YCB bottle are tested with the bench, in grasp-bench.)
 
 use grasp_pipeline::grasp_core::{Point3, Vector3};
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_pipeline::vision::TriangleMesh;
 use grasp_pipeline::{
-    FeedMode, GraspApproach, PipelineError, PlannerRule, VisualGraspParams, bottle_like_mesh,
-    grasp_planner::TableIndex, visual_grasp,
+    FeedMode, GraspApproach, PipelineError, PlannerRule, VisualGraspParams,
+    grasp_planner::TableIndex, vision::bottle_like_mesh, visual_grasp,
 };
 
 fn hand() -> Hand {
@@ -220,79 +221,4 @@ fn bad_input_is_reported_with_the_stage() {
         text.contains("plan stage") && text.contains("no reachable configuration"),
         "{text}"
     );
-}
-
-/// Table 3.1's index-driven cell for the YCB bottle (4 fingers, lock-step): Q_k of the
-/// local planner driven by `index` against the serial search's optimum for `index` on the
-/// same final surface with the same fingers, as `cargo xtask bench` computes it.
-fn bottle_local_and_global(k_cm: f64, index: TableIndex) -> (f64, f64) {
-    use grasp_pipeline::grasp_planner::{GlobalPlannerParams, PlaneFamily, global_search};
-    let hand = hand();
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
-    let mesh = TriangleMesh::load(&root.join("third_party/ycb_006_mustard_bottle.obj")).unwrap();
-    let mut params = lock_step(4);
-    params.planner.force_field.k_cm = k_cm;
-    params.rule = PlannerRule::Table {
-        index,
-        grip_tolerance: (k_cm > 0.0).then_some(0.01),
-    };
-    params.planner.contour_rings = grasp_pipeline::INDEX_DRIVEN_RINGS;
-    let local = visual_grasp(&mesh, mesh.bounds().0.z, &hand, &params).unwrap();
-    let planes = if k_cm > 0.0 {
-        PlaneFamily::ThroughCenterOfMass {
-            grip_tolerance: 0.01,
-        }
-    } else {
-        PlaneFamily::Offsets {
-            count: 5,
-            span: 0.5,
-        }
-    };
-    let search = global_search(
-        &hand,
-        &local.fingers,
-        &local.surface,
-        &[&index],
-        &GlobalPlannerParams {
-            planes,
-            plane_directions: 24,
-            ..GlobalPlannerParams::default()
-        },
-        &|_, _| {},
-    )
-    .unwrap();
-    let q = local.quality;
-    let l = match index {
-        TableIndex::MinSingularValue => q.q1_min_singular_value,
-        TableIndex::EllipsoidVolume => q.q2_ellipsoid_volume,
-        TableIndex::Epsilon => q.q3_epsilon,
-    };
-    (l, search.best[0].value)
-}
-
-#[test]
-fn on_the_ycb_bottle_the_q3_driven_planner_comes_within_10_percent_of_the_global_search() {
-    // k_cm = 0. Following only the moves the re-placed palm reaches with every other finger
-    // in place, it stopped at 0.88 of the global optimum.
-    let (l, g) = bottle_local_and_global(0.0, TableIndex::Epsilon);
-    assert!(l >= 0.9 * g, "local {l:.3} global {g:.3}");
-}
-
-#[test]
-fn on_the_ycb_bottle_the_q1_driven_planner_comes_within_10_percent_of_the_global_search() {
-    // k_cm = 0. The steepest ascent and its wider final pass stopped at 0.87 of the global
-    // optimum (a maximum whose improving moves the hand does not reach); the iterated local
-    // search's kicks and re-climbs take it past the optimum of the global search's
-    // subsampled candidates (1.11 of it).
-    let (l, g) = bottle_local_and_global(0.0, TableIndex::MinSingularValue);
-    assert!(l >= 0.9 * g, "local {l:.3} global {g:.3}");
-}
-
-#[test]
-fn on_the_ycb_bottle_the_grip_centred_q2_ascent_reaches_the_global_search() {
-    // k_cm = 1 (centre of grip within 1 cm of the centre of mass). Each finger taking its
-    // best move in turn (Gauss–Seidel) stopped at 0.53 of the global optimum; the one best
-    // move over all fingers per iteration goes past it (the global search subsamples).
-    let (l, g) = bottle_local_and_global(1.0, TableIndex::EllipsoidVolume);
-    assert!(l >= 0.9 * g, "local {l:.3} global {g:.3}");
 }

@@ -2,10 +2,10 @@
 //! (`hold_idle_fingers`), and the planner's ground plane excluding targets where a link of
 //! the finger, not only its tip, dips below it.
 
-use grasp_core::parry_bridge::parry;
 use grasp_core::{Isometry3, Point3, SurfaceGrid, Unit, UnitQuaternion, Vector3};
 use grasp_planner::{HandReach, HandReachParams, IdleFingerParams, hold_idle_fingers};
 use hand_model::Hand;
+use hand_model::parry_bridge::parry;
 
 use crate::surfaces::{dexmart, fingers, sphere_grid};
 

@@ -38,8 +38,8 @@ use clik::scenario::planar_bimanual::{
 };
 use serde::Serialize;
 
-use crate::error::PipelineError;
 use crate::plots::{BLUE_RGB, GREEN_RGB, LinePlot, ORANGE_RGB, PlotSeries, RED_RGB};
+use grasp_pipeline::PipelineError;
 
 /// Width and height (pixels) of the Chapter 4 plots.
 const PLOT_SIZE: (u32, u32) = (900, 500);

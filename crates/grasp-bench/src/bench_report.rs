@@ -44,13 +44,13 @@ use vision::TriangleMesh;
 use clik::scenario::hand_object::{HandScenarioParams, run_hand_scenario};
 use clik::scenario::planar_bimanual::{PlanarBimanualParams, RunSummary, run_planar_bimanual};
 
-use crate::error::PipelineError;
-use crate::manipulation_report::write_planar_bimanual_plots;
-use crate::visual_grasp::{
-    GraspApproach, PlannerRule, VisualGrasp, VisualGraspParams, visual_grasp,
+use grasp_pipeline::{
+    FeedMode, GraspApproach, GraspStatus, PipelineError, PlannerRule, StageTimings, VisualGrasp,
+    VisualGraspParams, visual_grasp,
 };
-use crate::{FeedMode, StageTimings};
-use crate::{GraspStatus, UnseenRun, unseen_object_set, unseen_objects_benchmark};
+use grasp_reports::write_planar_bimanual_plots;
+
+use crate::unseen_objects::{UnseenRun, unseen_object_set, unseen_objects_benchmark};
 
 /// Options of [`bench_report`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

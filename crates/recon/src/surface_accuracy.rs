@@ -9,14 +9,19 @@
 //! the larger of the two directions' maximum distances.
 
 use grasp_core::Point3;
-use grasp_core::parry_bridge::{parry, to_parry_point};
-use parry::query::PointQuery;
-use parry::shape::TriMesh;
+use parry3d_f64::math::Vector as ParryVector;
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::TriMesh;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::error::PipelineError;
+use crate::error::ReconError;
+
+/// nalgebra point → parry (glam) vector, parry's point type.
+fn to_parry(p: &Point3) -> ParryVector {
+    ParryVector::new(p.x, p.y, p.z)
+}
 
 /// Symmetric distances between two surfaces (m).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -31,13 +36,11 @@ pub struct SurfaceAccuracy {
     pub mean_from_reference: f64,
 }
 
-fn trimesh(vertices: &[Point3], triangles: &[[u32; 3]]) -> Result<TriMesh, PipelineError> {
-    TriMesh::new(
-        vertices.iter().map(to_parry_point).collect(),
-        triangles.to_vec(),
-    )
-    .map_err(|e| PipelineError::Accuracy {
-        message: format!("invalid triangle mesh: {e:?}"),
+fn trimesh(vertices: &[Point3], triangles: &[[u32; 3]]) -> Result<TriMesh, ReconError> {
+    TriMesh::new(vertices.iter().map(to_parry).collect(), triangles.to_vec()).map_err(|e| {
+        ReconError::Accuracy {
+            message: format!("invalid triangle mesh: {e:?}"),
+        }
     })
 }
 
@@ -97,16 +100,16 @@ pub fn point_to_mesh_distances(
     points: &[Point3],
     vertices: &[Point3],
     triangles: &[[u32; 3]],
-) -> Result<(f64, f64), PipelineError> {
+) -> Result<(f64, f64), ReconError> {
     if points.is_empty() || triangles.is_empty() {
-        return Err(PipelineError::Accuracy {
+        return Err(ReconError::Accuracy {
             message: "no points or no triangles".into(),
         });
     }
     let mesh = trimesh(vertices, triangles)?;
     let d: Vec<f64> = points
         .iter()
-        .map(|p| mesh.distance_to_local_point(to_parry_point(p), false))
+        .map(|p| mesh.distance_to_local_point(to_parry(p), false))
         .collect();
     Ok((
         d.iter().sum::<f64>() / d.len() as f64,
@@ -121,9 +124,9 @@ pub fn surface_accuracy(
     reference_vertices: &[Point3],
     reference_triangles: &[[u32; 3]],
     samples: usize,
-) -> Result<SurfaceAccuracy, PipelineError> {
+) -> Result<SurfaceAccuracy, ReconError> {
     if recon_vertices.is_empty() || reference_triangles.is_empty() || recon_triangles.is_empty() {
-        return Err(PipelineError::Accuracy {
+        return Err(ReconError::Accuracy {
             message: "both surfaces need triangles".into(),
         });
     }
@@ -143,9 +146,43 @@ pub fn surface_accuracy(
 mod tests {
     use super::*;
 
+    /// A UV sphere of radius `r` about the origin: `n` stacks, `2n` slices, poles shared.
     fn sphere(r: f64, n: usize) -> (Vec<Point3>, Vec<[u32; 3]>) {
-        let m = vision::TriangleMesh::uv_sphere(Point3::origin(), r, n, 2 * n);
-        (m.vertices, m.triangles)
+        use std::f64::consts::{PI, TAU};
+        let slices = 2 * n;
+        let mut v = vec![Point3::new(0.0, 0.0, r)];
+        for i in 1..n {
+            let t = PI * i as f64 / n as f64;
+            for j in 0..slices {
+                let p = TAU * j as f64 / slices as f64;
+                v.push(Point3::new(
+                    r * t.sin() * p.cos(),
+                    r * t.sin() * p.sin(),
+                    r * t.cos(),
+                ));
+            }
+        }
+        v.push(Point3::new(0.0, 0.0, -r));
+        let ring = |i: usize, j: usize| (1 + (i - 1) * slices + j % slices) as u32;
+        let south = (v.len() - 1) as u32;
+        let mut t = Vec::new();
+        for j in 0..slices {
+            t.push([0, ring(1, j), ring(1, j + 1)]);
+            t.push([south, ring(n - 1, j + 1), ring(n - 1, j)]);
+        }
+        for i in 1..n - 1 {
+            for j in 0..slices {
+                let (a, b, c, d) = (
+                    ring(i, j),
+                    ring(i, j + 1),
+                    ring(i + 1, j + 1),
+                    ring(i + 1, j),
+                );
+                t.push([a, d, c]);
+                t.push([a, c, b]);
+            }
+        }
+        (v, t)
     }
 
     #[test]

@@ -206,7 +206,11 @@ fn plan_with_an_index_rule_writes_a_reachable_grasp_and_rejects_unknown_rules() 
     );
     assert!(to >= from, "{search}");
     let (ok, _, stderr) = grasp(&["plan", "--object", &object, "--rule", "bogus", "--out", out]);
-    assert!(!ok && stderr.contains("--rule bogus"), "{stderr}");
+    assert!(
+        !ok && stderr.contains("invalid value 'bogus' for '--rule")
+            && stderr.contains("force-field, mirtich-canny, q1, q2, q3"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -8,7 +8,7 @@
 use grasp_core::{Point3, VisualHull};
 use rayon::prelude::*;
 
-use crate::error::PipelineError;
+use crate::error::ReconError;
 
 /// The carved hull's boundary samples.
 #[derive(Debug, Clone)]
@@ -31,9 +31,9 @@ pub fn carve_hull(
     lo: &Point3,
     hi: &Point3,
     voxel: f64,
-) -> Result<CarvedHull, PipelineError> {
+) -> Result<CarvedHull, ReconError> {
     if !(voxel.is_finite() && voxel > 0.0) {
-        return Err(PipelineError::Accuracy {
+        return Err(ReconError::Accuracy {
             message: format!("voxel size {voxel} must be finite and > 0"),
         });
     }
@@ -43,7 +43,7 @@ pub fn carve_hull(
         .collect();
     let total = cells[0] * cells[1] * cells[2];
     if total.is_nan() || total > MAX_HULL_VOXELS as f64 {
-        return Err(PipelineError::Accuracy {
+        return Err(ReconError::Accuracy {
             message: format!(
                 "{total:.3e} voxels of {voxel} m is more than {MAX_HULL_VOXELS} \
                  (MAX_HULL_VOXELS, about 500 MB): use a coarser --hull-voxel"
@@ -96,12 +96,9 @@ pub fn carve_hull(
 
 /// Mean and maximum distance from each of `from` to its nearest point of `to` (brute force,
 /// data-parallel; deterministic). Errors when either set is empty.
-pub fn nearest_point_distances(
-    from: &[Point3],
-    to: &[Point3],
-) -> Result<(f64, f64), PipelineError> {
+pub fn nearest_point_distances(from: &[Point3], to: &[Point3]) -> Result<(f64, f64), ReconError> {
     if from.is_empty() || to.is_empty() {
-        return Err(PipelineError::Accuracy {
+        return Err(ReconError::Accuracy {
             message: "nearest-point distances need two non-empty point sets".into(),
         });
     }

@@ -1,10 +1,14 @@
-//! The one boundary between nalgebra (used everywhere in floatgrasp) and parry's glam types.
+//! The boundary between nalgebra (used everywhere in floatgrasp) and parry's glam types, for
+//! the crates that query parry shapes (hand-model's collision geometry, the planner's reach
+//! and idle-finger checks).
 //!
 //! parry 0.2x/0.3x moved from nalgebra to glam (`glamx`). floatgrasp keeps nalgebra for all
-//! its geometry and depends on the current `parry3d-f64` (f64, glam-based); every
-//! conversion goes through this module so the choice is made once (docs/conventions.md, Conventions).
+//! its geometry and depends on the current `parry3d-f64` (f64, glam-based); the
+//! conversions live here so the choice is made once (docs/conventions.md, Conventions).
+//! Crates below hand-model that call parry once (preshape's convex hull, recon's
+//! point-to-mesh distances) convert points at their call site.
 
-use crate::math::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use grasp_core::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 pub use parry3d_f64 as parry;
 use parry3d_f64::math::{Pose as ParryPose, Rotation as ParryRotation, Vector as ParryVector};
 
@@ -49,7 +53,7 @@ pub fn from_parry_pose(pose: &ParryPose) -> Isometry3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pose_from_xyz_rpy;
+    use grasp_core::pose_from_xyz_rpy;
 
     #[test]
     fn pose_round_trip_and_action_agree() {

@@ -1,6 +1,7 @@
 //! The "unseen objects" benchmark: the visual grasp on a set of varied objects nothing was
 //! tuned on, several free-running parallel runs each against the serial search on the same
-//! object ([`unseen_objects_benchmark`]), and the procedural shapes of that set.
+//! object ([`unseen_objects_benchmark`]); the set is the real meshes of
+//! `fixtures/third_party` and vision's procedural shapes.
 //!
 //! Every object is scaled so its largest bounding-box side is [`UNSEEN_SIZE`] (about its own
 //! origin) and set on the table at its lowest point, in the pose its file has; the
@@ -8,159 +9,19 @@
 
 use std::path::Path;
 
-use grasp_core::Point3;
 use grasp_planner::TableIndex;
 use hand_model::Hand;
 use serde::Serialize;
 use vision::TriangleMesh;
 
-use crate::error::PipelineError;
-use crate::visual_grasp::{GraspApproach, VisualGraspParams, visual_grasp};
-use crate::{FeedMode, GraspStatus, bottle_like_mesh};
+use grasp_pipeline::{
+    FeedMode, GraspApproach, GraspStatus, PipelineError, VisualGrasp, VisualGraspParams,
+    visual_grasp,
+};
+use vision::procedural_shapes;
 
 /// Largest bounding-box side (m) every object of the set is scaled to.
-pub const UNSEEN_SIZE: f64 = 0.14;
-
-/// A closed mesh on a `(u, v)` grid, `u` around (`nu` ≥ 3, periodic) and `v` along
-/// (`nv` ≥ 1 rows of quads; periodic when `closed_v`), from `point(u, v)` with `u, v` in
-/// `[0, 1)`; open `v` ends are capped with fans. Winding outward for a point function that is
-/// counter-clockwise in `u` seen from `+v`'s outside.
-fn grid_mesh(
-    nu: usize,
-    nv: usize,
-    closed_v: bool,
-    point: impl Fn(f64, f64) -> Point3,
-) -> Result<TriangleMesh, PipelineError> {
-    let rows = if closed_v { nv } else { nv + 1 };
-    let mut vertices = Vec::with_capacity(nu * rows + 2);
-    for j in 0..rows {
-        for i in 0..nu {
-            vertices.push(point(i as f64 / nu as f64, j as f64 / nv as f64));
-        }
-    }
-    let id = |i: usize, j: usize| ((j % rows) * nu + i % nu) as u32;
-    let mut triangles = Vec::new();
-    for j in 0..nv {
-        for i in 0..nu {
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            triangles.push([a, b, c]);
-            triangles.push([a, c, d]);
-        }
-    }
-    if !closed_v {
-        let centre = |j: usize| {
-            let s = (0..nu).fold(Point3::origin().coords, |acc, i| {
-                acc + vertices[j * nu + i].coords
-            });
-            Point3::from(s / nu as f64)
-        };
-        let (c0, c1) = (centre(0), centre(nv));
-        let k0 = vertices.len() as u32;
-        vertices.push(c0);
-        vertices.push(c1);
-        for i in 0..nu {
-            triangles.push([k0, id(i + 1, 0), id(i, 0)]);
-            triangles.push([k0 + 1, id(i, nv), id(i + 1, nv)]);
-        }
-    }
-    Ok(TriangleMesh::new(vertices, triangles)?)
-}
-
-/// An axis-aligned box with half extents `h` centred at `c`, outward winding.
-fn box_mesh(c: Point3, h: [f64; 3]) -> Result<TriangleMesh, PipelineError> {
-    let v: Vec<Point3> = (0..8)
-        .map(|k| {
-            let s = |bit: usize| if k >> bit & 1 == 1 { 1.0 } else { -1.0 };
-            Point3::new(c.x + s(0) * h[0], c.y + s(1) * h[1], c.z + s(2) * h[2])
-        })
-        .collect();
-    let quads = [
-        [0, 2, 3, 1], // -z
-        [4, 5, 7, 6], // +z
-        [0, 1, 5, 4], // -y
-        [2, 6, 7, 3], // +y
-        [0, 4, 6, 2], // -x
-        [1, 3, 7, 5], // +x
-    ];
-    let mut t = Vec::with_capacity(12);
-    for q in quads {
-        t.push([q[0], q[1], q[2]]);
-        t.push([q[0], q[2], q[3]]);
-    }
-    Ok(TriangleMesh::new(v, t)?)
-}
-
-fn merged(a: TriangleMesh, b: TriangleMesh) -> Result<TriangleMesh, PipelineError> {
-    let offset = a.vertices.len() as u32;
-    let mut vertices = a.vertices;
-    vertices.extend(b.vertices);
-    let mut triangles = a.triangles;
-    triangles.extend(b.triangles.iter().map(|t| t.map(|i| i + offset)));
-    Ok(TriangleMesh::new(vertices, triangles)?)
-}
-
-/// The procedural shapes of the set (name, mesh at its final size on the table, z = 0 the
-/// lowest point): a sphere, an egg lying down, a cylinder lying down, a tall box, a flat
-/// plate lying on the table, a torus lying on the table (a hole), two separate cubes side by
-/// side, and the bottle-like object of the default scene.
-pub fn procedural_shapes() -> Result<Vec<(String, TriangleMesh)>, PipelineError> {
-    use std::f64::consts::{PI, TAU};
-    let r = UNSEEN_SIZE / 2.0;
-    let mut shapes = vec![
-        (
-            "sphere".to_string(),
-            TriangleMesh::uv_sphere(Point3::new(0.0, 0.0, 0.045), 0.045, 24, 36),
-        ),
-        (
-            "egg lying".into(),
-            grid_mesh(36, 24, false, |u, v| {
-                let (t, p) = (PI * v, TAU * u);
-                let x = -(t.cos()) * r;
-                let w = 0.035 * t.sin() * (1.0 + 0.2 * t.cos());
-                Point3::new(x, w * p.cos(), 0.035 + w * p.sin())
-            })?,
-        ),
-        (
-            "cylinder lying".into(),
-            grid_mesh(32, 8, false, |u, v| {
-                let p = TAU * u;
-                Point3::new(r * (2.0 * v - 1.0), 0.03 * p.cos(), 0.03 + 0.03 * p.sin())
-            })?,
-        ),
-        (
-            "tall box".into(),
-            box_mesh(Point3::new(0.0, 0.0, r), [0.03, 0.025, r])?,
-        ),
-        (
-            "flat plate".into(),
-            box_mesh(Point3::new(0.0, 0.0, 0.006), [r, 0.05, 0.006])?,
-        ),
-        (
-            "torus".into(),
-            grid_mesh(48, 24, true, |u, v| {
-                let (a, b) = (TAU * u, -TAU * v);
-                let (big, small) = (r - 0.015, 0.015);
-                let rr = big + small * b.cos();
-                Point3::new(rr * a.cos(), rr * a.sin(), small + small * b.sin())
-            })?,
-        ),
-        (
-            "two cubes".into(),
-            merged(
-                box_mesh(Point3::new(-0.045, 0.0, 0.025), [0.025; 3])?,
-                box_mesh(Point3::new(0.045, 0.0, 0.025), [0.025; 3])?,
-            )?,
-        ),
-        ("bottle-like".into(), bottle_like_mesh(64, 64)?),
-    ];
-    for (_, m) in &mut shapes {
-        let lo = m.bounds().0.z;
-        for v in &mut m.vertices {
-            v.z -= lo;
-        }
-    }
-    Ok(shapes)
-}
+pub const UNSEEN_SIZE: f64 = vision::PROCEDURAL_OBJECT_SIZE;
 
 /// The whole set: the real meshes of `fixtures/third_party` under `fixtures` (scaled to
 /// [`UNSEEN_SIZE`]) and the [`procedural_shapes`].
@@ -238,7 +99,7 @@ impl UnseenObject {
 
 /// The 3-D hard-finger force closure of `g`'s contacts through the JSON contract of `grasp
 /// quality` (the path a user would check a grasp with).
-fn independently_force_closure(g: &crate::VisualGrasp) -> Result<bool, PipelineError> {
+fn independently_force_closure(g: &VisualGrasp) -> Result<bool, PipelineError> {
     let com = g.surface.centroid().unwrap_or(g.preshape.ellipsoid.center);
     let request = grasp_quality::QualityRequest {
         contacts: g

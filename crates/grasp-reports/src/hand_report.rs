@@ -6,7 +6,7 @@ use hand_model::{FingertipKinematics, Hand, singularity_measures};
 use nalgebra::Matrix6xX;
 use serde::Serialize;
 
-use crate::error::PipelineError;
+use grasp_pipeline::PipelineError;
 
 /// One finger of a [`HandReport`]. Positions in `base` (the palm frame), metres; angles in
 /// radians; unbounded (continuous) limits are `null`.

@@ -12,7 +12,7 @@ use std::sync::OnceLock;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
-use crate::error::PipelineError;
+use grasp_pipeline::PipelineError;
 
 /// DejaVu Sans (see `fixtures/fonts/README.md`).
 const FONT: &[u8] = include_bytes!("../../../fixtures/fonts/DejaVuSans.ttf");

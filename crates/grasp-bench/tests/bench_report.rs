@@ -3,9 +3,8 @@
 
 use std::path::Path;
 
-use grasp_pipeline::{
-    BenchOptions, ManipulationScenario, ManipulationSummary, bench_report, run_manipulation,
-};
+use grasp_bench::{BenchOptions, bench_report};
+use grasp_reports::{ManipulationScenario, ManipulationSummary, run_manipulation};
 
 fn png_size(path: &Path) -> (u32, u32) {
     let img = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

@@ -1,0 +1,19 @@
+//! # grasp-bench
+//!
+//! The benchmark report of floatgrasp, behind `cargo xtask bench` (which runs the hidden
+//! `grasp bench` subcommand in release mode and writes `docs/bench.md` and
+//! `docs/bench/*.png`): the thesis' Table 3.1 (local versus global, Q1–Q3), App. A.3
+//! (the discretised Mirtich–Canny rule), the timing of the parallel and serial approaches,
+//! the Chapter 4 manipulation case study, and the unseen-objects benchmark (free-running
+//! runs on objects nothing was tuned on, against the serial search). A report, not a
+//! library to link: it reads `fixtures/` from the source tree.
+
+mod bench_report;
+mod unseen_objects;
+
+pub use bench_report::{
+    BenchOptions, INDEX_DRIVEN_RINGS, bench_report, egg_mesh, rounded_prism_mesh,
+};
+pub use unseen_objects::{
+    UNSEEN_SIZE, UnseenObject, UnseenRun, unseen_object_set, unseen_objects_benchmark,
+};

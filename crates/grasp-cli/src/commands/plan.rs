@@ -1,0 +1,206 @@
+//! `grasp plan --object MESH --out DIR`: the visual grasp of a mesh (thesis Sec. 3.1–3.6),
+//! parallel (the thesis' approach) or serial, written by [`write_grasp`]. Exit code 3 when
+//! the grasp is not accepted.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use grasp_pipeline::grasp_planner::TableIndex;
+use grasp_pipeline::{
+    FeedMode, GraspApproach, IndexRefinement, PipelineError, PlannerRule, VisualGraspParams,
+    grasp_quality, vision,
+};
+
+use crate::checks::{check_fingers, check_points, check_writable, load_hand};
+use crate::outcome::{Outcome, pretty_json};
+use crate::written_grasp::write_grasp;
+
+/// What moves the fingertips in the parallel approach (`--rule`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RuleArg {
+    /// The force field of eq. (3.2) (the thesis).
+    ForceField,
+    /// The discretised Mirtich–Canny rule (App. A; Φ_CEI = 15°, Φ_EEGI = 10°; 3 fingers).
+    MirtichCanny,
+    /// Steepest ascent of Q1 (Table 3.1).
+    Q1,
+    /// Steepest ascent of Q2 (Table 3.1).
+    Q2,
+    /// Steepest ascent of Q3 (Table 3.1).
+    Q3,
+}
+
+/// The index that refines the force field's rest point on the final surface (`--refine`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RefineArg {
+    /// Q1 by steepest ascent with 2-ring steps.
+    Q1,
+    /// Q2 by steepest ascent with 2-ring steps.
+    Q2,
+    /// Q3 by steepest ascent with 2-ring steps.
+    Q3,
+    /// The thesis' planner alone (the rest point refined between grid points instead).
+    None,
+}
+
+/// `--approach`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ApproachArg {
+    /// Reconstruction and local planner at once (Sec. 3.1).
+    Parallel,
+    /// Full reconstruction, then the global search maximising Q3.
+    Serial,
+}
+
+/// `--feed`: how the parallel planner sees the shrinking surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FeedArg {
+    /// The latest snapshot whenever the planner asks (the thesis; timing-dependent).
+    FreeRunning,
+    /// Every snapshot in order, the reconstruction waiting for the planner (deterministic).
+    LockStep,
+}
+
+/// Arguments of `grasp plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Object mesh (OBJ or STL), placed in its own frame (z up; the table at its lowest z).
+    #[arg(long)]
+    object: PathBuf,
+    /// Scale the mesh about its origin so its largest bounding-box side is this many metres.
+    #[arg(long)]
+    fit_size: Option<f64>,
+    /// Hand URDF (default: the bundled DEXMART-like hand).
+    #[arg(long)]
+    hand: Option<PathBuf>,
+    /// Number of fingers (3 ..= the hand's; exactly 3 with `--rule mirtich-canny`).
+    #[arg(long, default_value_t = 3)]
+    fingers: usize,
+    /// Gain k_cm of the centre-of-mass term of eq. (3.2) (1: the grasp plane through the
+    /// centre of mass; 0: free).
+    #[arg(long, default_value_t = 1.0)]
+    kcm: f64,
+    /// `parallel` (the thesis' approach) or `serial` (full reconstruction, then the global
+    /// search maximising Q3).
+    #[arg(long, value_enum, default_value_t = ApproachArg::Parallel)]
+    approach: ApproachArg,
+    /// Snapshot feed of the parallel approach: `free-running` or `lock-step` (deterministic).
+    #[arg(long, value_enum, default_value_t = FeedArg::FreeRunning)]
+    feed: FeedArg,
+    /// What moves the fingertips in the parallel approach: `force-field` (eq. (3.2), the
+    /// thesis), `mirtich-canny` (App. A, Φ_CEI = 15°, Φ_EEGI = 10°, three fingers), or
+    /// `q1`, `q2`, `q3` (the Table 3.1 index itself by steepest ascent; with --kcm > 0 the
+    /// centre of grip stays within 1 cm of the centre of mass).
+    #[arg(long, value_enum, default_value_t = RuleArg::ForceField)]
+    rule: RuleArg,
+    /// With the force field: the index that refines its rest point on the final surface
+    /// (`q1`, `q2`, `q3`; steepest ascent with 2-ring steps), or `none` for the thesis'
+    /// planner alone (then the rest point is refined between grid points instead).
+    #[arg(long, value_enum, default_value_t = RefineArg::Q3)]
+    refine: RefineArg,
+    /// Reticulum points n_s.
+    #[arg(long, default_value_t = 1500)]
+    points: usize,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// The grip tolerance of the index-driven rules: 1 cm when the centre of mass is enforced.
+fn grip_tolerance(k_cm: f64) -> Option<f64> {
+    (k_cm > 0.0).then_some(0.01)
+}
+
+impl RuleArg {
+    /// The planner rule.
+    pub fn rule(self, k_cm: f64) -> PlannerRule {
+        let table = |index| PlannerRule::Table {
+            index,
+            grip_tolerance: grip_tolerance(k_cm),
+        };
+        match self {
+            RuleArg::ForceField => PlannerRule::ForceField,
+            RuleArg::MirtichCanny => PlannerRule::MirtichCanny(grasp_quality::MirtichCannyParams {
+                phi_cei_deg: 15.0,
+                phi_eegi_deg: 10.0,
+            }),
+            RuleArg::Q1 => table(TableIndex::MinSingularValue),
+            RuleArg::Q2 => table(TableIndex::EllipsoidVolume),
+            RuleArg::Q3 => table(TableIndex::Epsilon),
+        }
+    }
+}
+
+impl RefineArg {
+    /// The refinement, `None` for the thesis' planner alone.
+    pub fn refinement(self, k_cm: f64) -> Option<IndexRefinement> {
+        let index = match self {
+            RefineArg::None => return None,
+            RefineArg::Q1 => TableIndex::MinSingularValue,
+            RefineArg::Q2 => TableIndex::EllipsoidVolume,
+            RefineArg::Q3 => TableIndex::Epsilon,
+        };
+        Some(IndexRefinement {
+            index,
+            grip_tolerance: grip_tolerance(k_cm),
+            ..IndexRefinement::default()
+        })
+    }
+}
+
+/// The approach of `--approach` with the feed of `--feed`.
+pub fn approach(approach: ApproachArg, feed: FeedArg) -> GraspApproach {
+    let feed = match feed {
+        FeedArg::FreeRunning => FeedMode::FreeRunning,
+        FeedArg::LockStep => FeedMode::LockStep { capacity: 4 },
+    };
+    match approach {
+        ApproachArg::Parallel => GraspApproach::Parallel { feed },
+        ApproachArg::Serial => GraspApproach::Serial {
+            index: TableIndex::Epsilon,
+        },
+    }
+}
+
+/// Checks the arguments, plans, writes and prints `grasp.json`.
+pub fn run(args: &PlanArgs) -> Result<Outcome, PipelineError> {
+    let hand = load_hand(args.hand.as_deref())?;
+    check_fingers(args.fingers, &hand, args.rule == RuleArg::MirtichCanny)?;
+    if !(args.kcm.is_finite() && args.kcm >= 0.0) {
+        return Err(PipelineError::Usage {
+            message: format!("--kcm {}: expected a finite value >= 0", args.kcm),
+        });
+    }
+    check_points(args.points)?;
+    check_writable(&args.out)?;
+    let mut mesh = vision::TriangleMesh::load(&args.object)?;
+    if let Some(s) = args.fit_size {
+        mesh.fit_size(s)?;
+    }
+    let mut params = VisualGraspParams {
+        fingers: args.fingers,
+        approach: approach(args.approach, args.feed),
+        rule: args.rule.rule(args.kcm),
+        refinement: args.refine.refinement(args.kcm),
+        ..VisualGraspParams::default()
+    };
+    params.planner.force_field.k_cm = args.kcm;
+    params.reconstruction.recon.n_points = args.points;
+    let file = write_grasp(
+        &mesh,
+        &hand,
+        &params,
+        &args.out,
+        &args.object.display().to_string(),
+    )?;
+    Ok(Outcome {
+        stdout: pretty_json(&file)?,
+        rejected: (!file.accepted()).then(|| {
+            format!(
+                "no accepted grasp ({}/grasp.json): {}",
+                args.out.display(),
+                file.why()
+            )
+        }),
+    })
+}

@@ -1,0 +1,225 @@
+//! `grasp reconstruct --object MESH --out DIR`: views, preshape, and the elastic reticulum
+//! shrunk onto the visual hull (thesis Sec. 3.3); writes `surface.ply`, `surface.obj`,
+//! `reticulum_step_NNNNN.png` (like Fig. 3.10) and `report.json` ([`ReconstructionFile`]),
+//! which compares the surface with the object and with the carved visual hull.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use grasp_pipeline::grasp_core::{Vector3, VisualHull};
+use grasp_pipeline::recon::{
+    self, MAX_HULL_VOXELS, ReconInfo, StopReason, carve_hull, nearest_point_distances,
+    point_to_mesh_distances, sample_surface,
+};
+use grasp_pipeline::{
+    PipelineError, ReconstructionTimings, VisualReconstructionParams, check_object_fits, vision,
+    visual_reconstruction,
+};
+use grasp_reports::reticulum_picture;
+use serde::Serialize;
+
+use crate::checks::{check_points, create_file, io_err, save_png, write_text};
+use crate::oblique_camera::oblique_view;
+use crate::outcome::{Outcome, pretty_json};
+
+/// Arguments of `grasp reconstruct`.
+#[derive(Debug, Args)]
+pub struct ReconstructArgs {
+    /// Object mesh (OBJ or STL), placed in its own frame (z up; the table at its lowest z).
+    #[arg(long)]
+    object: PathBuf,
+    /// Scale the mesh about its origin so its largest bounding-box side is this many metres.
+    #[arg(long)]
+    fit_size: Option<f64>,
+    /// Reticulum points n_s (rounded to n² + 2; the real count is reported).
+    #[arg(long, default_value_t = 1500)]
+    points: usize,
+    /// Number of views n_img (the top view plus two circles; at least 3).
+    #[arg(long, default_value_t = 13)]
+    views: usize,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Voxel size (m) of the carved visual hull the result is also compared with.
+    #[arg(long, default_value_t = 0.001)]
+    hull_voxel: f64,
+}
+
+/// How the surface and the object compare with the carved visual hull (mm).
+#[derive(Debug, Clone, Serialize)]
+struct HullComparison {
+    voxel_mm: f64,
+    boundary_voxels: usize,
+    hull_vs_object_chamfer_mm: f64,
+    hull_vs_object_hausdorff_mm: f64,
+    recon_vs_hull_chamfer_mm: f64,
+    recon_vs_hull_hausdorff_mm: f64,
+    sampling: &'static str,
+}
+
+/// The content of `report.json` (also printed).
+#[derive(Debug, Clone, Serialize)]
+pub struct ReconstructionFile {
+    object: String,
+    points: usize,
+    requested_points: usize,
+    views: usize,
+    iterations: usize,
+    converged: bool,
+    reason: StopReason,
+    recon_info: ReconInfo,
+    wrap_factor: f64,
+    timing_ms: ReconstructionTimings,
+    chamfer_mm: f64,
+    hausdorff_mm: f64,
+    accuracy_sampling: &'static str,
+    visual_hull: HullComparison,
+    centroid: [f64; 3],
+    pictures: Vec<String>,
+}
+
+const ACCURACY_SAMPLING: &str = "recon→object: every reticulum vertex, exact point-to-mesh distance; object→recon: 20000 area-uniform samples of the mesh (seed 7), point-to-mesh distance to the triangulated reticulum; chamfer = mean of the two means, hausdorff = max of the two maxima";
+const HULL_SAMPLING: &str = "hull boundary = centres of inside voxels with an outside 6-neighbour; hull→object exact point-to-mesh; object→hull and recon↔hull nearest boundary voxel centre (accurate to half a voxel)";
+
+/// `--views`: 3 ..= [`vision::MAX_VIEWS`].
+fn check_views(args: &ReconstructArgs) -> Result<(), PipelineError> {
+    if !(3..=vision::MAX_VIEWS).contains(&args.views) {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "--views {}: at least 3 views are needed (a top view and one on each circle), \
+                 at most {}",
+                args.views,
+                vision::MAX_VIEWS
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// `--hull-voxel`: at most [`MAX_HULL_VOXELS`] over the object's padded box of sides
+/// `box_side` (m).
+fn check_hull_voxel(args: &ReconstructArgs, box_side: Vector3) -> Result<(), PipelineError> {
+    let voxels: f64 = box_side
+        .iter()
+        .map(|s| (s / args.hull_voxel).ceil().max(1.0) + 2.0)
+        .product();
+    if !(args.hull_voxel.is_finite() && args.hull_voxel > 0.0)
+        || voxels.is_nan()
+        || voxels > MAX_HULL_VOXELS as f64
+    {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "--hull-voxel {}: must be > 0 and give at most {} voxels over the object's box \
+                 (MAX_HULL_VOXELS); this one gives {voxels:.3e}: use a coarser voxel",
+                args.hull_voxel, MAX_HULL_VOXELS
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Reconstructs, writes the surface, the pictures and `report.json`.
+pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
+    check_views(args)?;
+    check_points(args.points)?;
+    let mut mesh = vision::TriangleMesh::load(&args.object)?;
+    if let Some(s) = args.fit_size {
+        mesh.fit_size(s)?;
+    }
+    let (lo, hi) = mesh.bounds();
+    let mut params = VisualReconstructionParams::default();
+    let rest = args.views - 1;
+    params.preshape.stations.n1 = rest.div_ceil(2);
+    params.preshape.stations.n2 = rest / 2;
+    params.recon.n_points = args.points;
+    // The object's size first (its message names the fix for a mesh in millimetres), then
+    // the carved hull's grid (the box below), before any work.
+    check_object_fits(&mesh, lo.z, &params.preshape)?;
+    check_hull_voxel(args, (hi - lo) + Vector3::repeat((hi - lo).norm() * 0.5))?;
+    let r = visual_reconstruction(&mesh, lo.z, &params)?;
+    std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
+    let normals = &r.surface.normals;
+    recon::mesh_export::write_ply(
+        create_file(&args.out.join("surface.ply"))?,
+        &r.surface.points,
+        normals,
+        &r.triangles,
+    )?;
+    recon::mesh_export::write_obj(
+        create_file(&args.out.join("surface.obj"))?,
+        &r.surface.points,
+        normals,
+        &r.triangles,
+    )?;
+
+    // Accuracy against the object, and the carved visual hull as the silhouettes' best.
+    let tri_u32 = r.triangles_u32();
+    let acc = r.accuracy_against(&mesh, 20_000)?;
+    let pad = Vector3::repeat((hi - lo).norm() * 0.25);
+    let carved = carve_hull(
+        &r.hull as &dyn VisualHull,
+        &(lo - pad),
+        &(hi + pad),
+        args.hull_voxel,
+    )?;
+    let object_samples = sample_surface(&mesh.vertices, &mesh.triangles, 20_000, 11);
+    let (hull_to_obj, hull_to_obj_max) =
+        point_to_mesh_distances(&carved.boundary, &mesh.vertices, &mesh.triangles)?;
+    let (obj_to_hull, obj_to_hull_max) =
+        nearest_point_distances(&object_samples, &carved.boundary)?;
+    let (recon_to_hull, recon_to_hull_max) =
+        nearest_point_distances(&r.surface.points, &carved.boundary)?;
+    let (hull_to_recon, hull_to_recon_max) =
+        point_to_mesh_distances(&carved.boundary, &r.surface.points, &tri_u32)?;
+
+    // Pictures: the reticulum over a side view at several times (like Fig. 3.10).
+    let (cam, view) = oblique_view(&mesh, Vector3::new(0.7, -0.6, 0.4), &params.preshape.scene)?;
+    let picks = 6.min(r.snapshots.len());
+    let mut pictures = Vec::new();
+    for k in 0..picks {
+        let idx = if picks == 1 {
+            0
+        } else {
+            k * (r.snapshots.len() - 1) / (picks - 1)
+        };
+        let (step, pts) = &r.snapshots[idx];
+        let name = format!("reticulum_step_{step:05}.png");
+        save_png(
+            &reticulum_picture(&view, &cam, pts, &r.triangles),
+            &args.out.join(&name),
+        )?;
+        pictures.push(name);
+    }
+
+    let mm = |m: f64| m * 1e3;
+    let c = r.preshape.centroid.point;
+    let report = ReconstructionFile {
+        object: args.object.display().to_string(),
+        points: r.info.points,
+        requested_points: r.info.requested_points,
+        views: r.preshape.cameras.len(),
+        iterations: r.info.iterations,
+        converged: r.info.converged,
+        reason: r.info.reason,
+        recon_info: r.info.clone(),
+        wrap_factor: r.wrap_factor,
+        timing_ms: r.timing_ms,
+        chamfer_mm: mm(acc.chamfer),
+        hausdorff_mm: mm(acc.hausdorff),
+        accuracy_sampling: ACCURACY_SAMPLING,
+        visual_hull: HullComparison {
+            voxel_mm: mm(args.hull_voxel),
+            boundary_voxels: carved.boundary.len(),
+            hull_vs_object_chamfer_mm: mm(0.5 * (hull_to_obj + obj_to_hull)),
+            hull_vs_object_hausdorff_mm: mm(hull_to_obj_max.max(obj_to_hull_max)),
+            recon_vs_hull_chamfer_mm: mm(0.5 * (recon_to_hull + hull_to_recon)),
+            recon_vs_hull_hausdorff_mm: mm(recon_to_hull_max.max(hull_to_recon_max)),
+            sampling: HULL_SAMPLING,
+        },
+        centroid: [c.x, c.y, c.z],
+        pictures,
+    };
+    let text = pretty_json(&report)?;
+    write_text(&args.out.join("report.json"), &text)?;
+    Ok(Outcome::done(text))
+}

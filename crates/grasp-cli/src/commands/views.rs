@@ -1,0 +1,193 @@
+//! `grasp views --object MESH --out DIR`: the acquisition views rendered, segmented and
+//! preshaped (thesis Sec. 3.2); writes `view_NN.png`, `silhouette_NN.png`,
+//! `ellipsoid_NN.png` and `preshape.json` ([`PreshapeFile`]).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use grasp_pipeline::grasp_core::{Ellipsoid, Point3};
+use grasp_pipeline::preshape::EnlargementInfo;
+use grasp_pipeline::{
+    PipelineError, PreshapeTimings, ViewSummary, VisualPreshapeParams, fraction_inside, preshape,
+    vision, visual_preshape,
+};
+use grasp_reports::{ellipsoid_overlay, silhouette_picture};
+use serde::Serialize;
+
+use crate::checks::{io_err, save_png, write_text};
+use crate::outcome::{Outcome, pretty_json};
+
+/// Arguments of `grasp views`.
+#[derive(Debug, Args)]
+pub struct ViewsArgs {
+    /// Object mesh (OBJ or STL), placed in its own frame (z up; the table at its lowest z).
+    #[arg(long)]
+    object: PathBuf,
+    /// Scale the mesh about its origin so its largest bounding-box side is this many metres.
+    #[arg(long)]
+    fit_size: Option<f64>,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Fingers of the initial grasp configuration (2..5).
+    #[arg(long, default_value_t = 3)]
+    fingers: usize,
+    /// Noise seed of the rendered views.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+/// An ellipsoid in `world` (m): centre, principal axes as rows (unit vectors), semi-axes.
+#[derive(Debug, Clone, Serialize)]
+pub struct EllipsoidReport {
+    center: [f64; 3],
+    axes: [[f64; 3]; 3],
+    semi_axes: [f64; 3],
+}
+
+impl EllipsoidReport {
+    fn new(e: &Ellipsoid) -> Self {
+        let m = &e.axes;
+        Self {
+            center: p3(&e.center),
+            axes: [0, 1, 2].map(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)]]),
+            semi_axes: [e.semi_axes[0], e.semi_axes[1], e.semi_axes[2]],
+        }
+    }
+}
+
+/// One contact of the initial grasp: position (m) and outward normal in `world`.
+#[derive(Debug, Clone, Serialize)]
+struct InitialContact {
+    position: [f64; 3],
+    normal: [f64; 3],
+}
+
+/// How much of the object's mesh the preshape bounds (ground truth, known here).
+#[derive(Debug, Clone, Copy, Serialize)]
+struct GroundTruth {
+    mesh_vertices_inside_ellipsoid: f64,
+    mesh_vertices_inside_polyhedron: f64,
+}
+
+/// The content of `preshape.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PreshapeFile {
+    object: String,
+    fit_scale: f64,
+    detected_table_point: [f64; 3],
+    centroid: [f64; 3],
+    centroid_rms_ray_distance: f64,
+    ellipsoid: EllipsoidReport,
+    raw_ellipsoid: EllipsoidReport,
+    enlargement: f64,
+    enlargement_info: EnlargementInfo,
+    polyhedron_vertices: Vec<[f64; 3]>,
+    initial_grasp: Vec<InitialContact>,
+    views: Vec<ViewSummary>,
+    ground_truth: GroundTruth,
+    timing_ms: PreshapeTimings,
+}
+
+/// What `grasp views` prints.
+#[derive(Debug, Clone, Serialize)]
+struct ViewsSummary<'a> {
+    out: String,
+    views: usize,
+    centroid: [f64; 3],
+    ellipsoid: &'a EllipsoidReport,
+    enlargement: f64,
+    ground_truth: GroundTruth,
+    timing_ms: PreshapeTimings,
+}
+
+fn p3(p: &Point3) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
+/// Renders, segments and preshapes; writes the pictures and `preshape.json`.
+pub fn run(args: &ViewsArgs) -> Result<Outcome, PipelineError> {
+    let mut mesh = vision::TriangleMesh::load(&args.object)?;
+    let scale = match args.fit_size {
+        Some(s) => mesh.fit_size(s)?,
+        None => 1.0,
+    };
+    let (lo, _) = mesh.bounds();
+    let mut params = VisualPreshapeParams::default();
+    params.scene.seed = args.seed;
+    let result = visual_preshape(&mesh, lo.z, &params)?;
+    let grasp = preshape::initial_grasp(&result.preshape.ellipsoid, args.fingers)?;
+    std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
+    for (i, ((v, s), cam)) in result
+        .views
+        .iter()
+        .zip(&result.silhouettes)
+        .zip(&result.cameras)
+        .enumerate()
+    {
+        let p = args.out.join(format!("view_{i:02}.png"));
+        v.image.save(&p).map_err(|e| PipelineError::Io {
+            path: p.clone(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
+        save_png(
+            &silhouette_picture(s),
+            &args.out.join(format!("silhouette_{i:02}.png")),
+        )?;
+        save_png(
+            &ellipsoid_overlay(&v.image, cam, s, &result.preshape.ellipsoid),
+            &args.out.join(format!("ellipsoid_{i:02}.png")),
+        )?;
+    }
+    let e = &result.preshape.ellipsoid;
+    let inside_polyhedron = mesh
+        .vertices
+        .iter()
+        .filter(|v| result.preshape.halfspaces.max_violation(v) <= 1e-9)
+        .count() as f64
+        / mesh.vertices.len() as f64;
+    let report = PreshapeFile {
+        object: args.object.display().to_string(),
+        fit_scale: scale,
+        detected_table_point: p3(&result.detected_table_point),
+        centroid: p3(&result.centroid.point),
+        centroid_rms_ray_distance: result.centroid.rms_distance,
+        ellipsoid: EllipsoidReport::new(e),
+        raw_ellipsoid: EllipsoidReport::new(&result.preshape.raw_ellipsoid),
+        enlargement: result.preshape.enlargement.factor,
+        enlargement_info: result.preshape.enlargement,
+        polyhedron_vertices: result.preshape.polyhedron.vertices.iter().map(p3).collect(),
+        initial_grasp: grasp
+            .iter()
+            .map(|(p, n)| InitialContact {
+                position: p3(p),
+                normal: [n.x, n.y, n.z],
+            })
+            .collect(),
+        views: result
+            .silhouettes
+            .iter()
+            .map(|s| ViewSummary {
+                bbox: s.bbox,
+                area: s.area,
+                threshold: s.threshold,
+                touches_border: s.touches_border,
+            })
+            .collect(),
+        ground_truth: GroundTruth {
+            mesh_vertices_inside_ellipsoid: fraction_inside(e, &mesh.vertices),
+            mesh_vertices_inside_polyhedron: inside_polyhedron,
+        },
+        timing_ms: result.timing_ms,
+    };
+    write_text(&args.out.join("preshape.json"), &pretty_json(&report)?)?;
+    Outcome::json(&ViewsSummary {
+        out: args.out.display().to_string(),
+        views: result.views.len(),
+        centroid: report.centroid,
+        ellipsoid: &report.ellipsoid,
+        enlargement: report.enlargement,
+        ground_truth: report.ground_truth,
+        timing_ms: report.timing_ms,
+    })
+}

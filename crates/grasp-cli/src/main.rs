@@ -1,0 +1,115 @@
+//! The `grasp` command-line tool: one module per subcommand ([`commands`]), each parsing its
+//! arguments with clap and printing a typed, serialisable report (the JSON contracts of
+//! docs/conventions.md, File contracts).
+//!
+//! Exit codes: 0 success; 2 a usage or input error (the message names the fix); 3 a run
+//! that found no accepted grasp (`plan`, `run`).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod checks;
+mod commands;
+mod oblique_camera;
+mod outcome;
+mod written_grasp;
+
+use commands::{bench, hand, manipulate, plan, quality, reconstruct, run, views};
+use outcome::{EXIT_INPUT_ERROR, EXIT_NO_GRASP, write_stdout};
+
+/// floatgrasp: visual grasp planning and manipulation with a multi-fingered hand.
+#[derive(Debug, Parser)]
+#[command(
+    name = "grasp",
+    version,
+    about,
+    after_help = "Exit codes: 0 = success (for `plan` and `run`: every grasp accepted); \
+                  2 = usage or input error (the message names the fix); 3 = the run found \
+                  no accepted grasp (`grasp.json` has \"status\": \"failed\" and its \
+                  \"reasons\"; one line on stderr says why)."
+)]
+struct Cli {
+    /// Without a subcommand, `grasp` runs the main job (`grasp run`).
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Load a hand and print fingers, joints, limits, fingertip poses and Jacobians as JSON.
+    Hand(hand::HandArgs),
+    /// Render the acquisition views of a mesh, segment them and preshape the ellipsoid
+    /// (thesis Sec. 3.2); writes pictures and `preshape.json` into `--out`.
+    Views(views::ViewsArgs),
+    /// Render the views of a mesh, preshape, and shrink the elastic reticulum onto the
+    /// visual hull (thesis Sec. 3.3); writes `surface.ply`, `surface.obj`, `report.json` and
+    /// pictures into `--out`.
+    Reconstruct(reconstruct::ReconstructArgs),
+    /// The visual grasp of a mesh (thesis Sec. 3.1-3.6): views, preshape, reconstruction and
+    /// the local planner in parallel (or the serial global search), trajectories; writes
+    /// `grasp.json`, `trajectory.json`, `trajectory.csv`, `fingertips.csv`, `surface.ply`
+    /// and `grasp.png` into `--out`.
+    Plan(plan::PlanArgs),
+    /// The main job on the embedded default scene (a bottle-like object, the DEXMART-like
+    /// hand, 13 views): the parallel visual grasp with 3 and 4 fingers; writes a report
+    /// folder (`report.json` and one sub-folder per grasp).
+    Run(run::RunArgs),
+    /// Classic and thesis quality indices of given contacts (the JSON of docs/conventions.md, File contracts); with
+    /// `--batch`, JSON Lines in, JSON Lines out.
+    Quality(quality::QualityArgs),
+    /// CLIK manipulation scenarios (thesis Ch. 4): `planar-bimanual` (the case study of
+    /// Sec. 4.5), `hand-sphere`, `hand-ellipsoid`; writes `history.csv`, `summary.json` and
+    /// PNG plots into `--out`.
+    Manipulate(manipulate::ManipulateArgs),
+    /// Regenerate the benchmark report (used by `cargo xtask bench`).
+    #[command(hide = true)]
+    Bench(bench::BenchArgs),
+}
+
+fn main() -> ExitCode {
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()),
+        )
+        .init();
+    let cli = Cli::parse();
+    let default = Command::Run(run::RunArgs {
+        out: PathBuf::from("grasp-report"),
+    });
+    let result = match cli.command.as_ref().unwrap_or(&default) {
+        Command::Hand(args) => hand::run(args),
+        Command::Views(args) => views::run(args),
+        Command::Reconstruct(args) => reconstruct::run(args),
+        Command::Plan(args) => plan::run(args),
+        Command::Run(args) => run::run(args),
+        Command::Quality(args) => quality::run(args),
+        Command::Bench(args) => bench::run(args),
+        Command::Manipulate(args) => manipulate::run(args),
+    };
+    match result {
+        Ok(outcome) => {
+            // A closed pipe (`grasp hand | head -1`) is not an error: the reader has what it
+            // wanted.
+            if let Err(e) = write_stdout(&outcome.stdout)
+                && e.kind() != std::io::ErrorKind::BrokenPipe
+            {
+                eprintln!("error: writing the output: {e}");
+                return ExitCode::from(EXIT_INPUT_ERROR);
+            }
+            match outcome.rejected {
+                None => ExitCode::SUCCESS,
+                Some(why) => {
+                    eprintln!("failed: {why}");
+                    ExitCode::from(EXIT_NO_GRASP)
+                }
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_INPUT_ERROR)
+        }
+    }
+}

@@ -1,0 +1,27 @@
+//! The oblique camera the pictures of `reconstruct` and `plan` are drawn from.
+
+use grasp_pipeline::PipelineError;
+use grasp_pipeline::grasp_core::{Camera, Point3, Vector3};
+use grasp_pipeline::vision::{self, CameraModel, SceneParams, TriangleMesh, VisionError};
+
+/// A 640 × 480 pinhole camera (f = 525 px) looking at the centre of the object's bounding
+/// box from `direction` (world frame, need not be unit), 1.6 box diagonals away, and its
+/// rendered view of `mesh` under `scene`.
+pub fn oblique_view(
+    mesh: &TriangleMesh,
+    direction: Vector3,
+    scene: &SceneParams,
+) -> Result<(CameraModel, image::GrayImage), PipelineError> {
+    let (lo, hi) = mesh.bounds();
+    let mid: Point3 = nalgebra::center(&lo, &hi);
+    let reach = 1.6 * (hi - lo).norm();
+    let pose = vision::look_at(&(mid + direction.normalize() * reach), &mid)?;
+    let cam = CameraModel::pinhole(
+        Camera::new(525.0, 525.0, 320.0, 240.0, 640, 480, pose).map_err(VisionError::from)?,
+    );
+    let mut views = vision::render_views(mesh, &[cam], scene)?;
+    let view = views.pop().ok_or_else(|| PipelineError::Internal {
+        what: "the renderer returned no view for one camera".into(),
+    })?;
+    Ok((cam, view.image))
+}

@@ -1,0 +1,36 @@
+//! # grasp-reports
+//!
+//! floatgrasp's results as files, for the `grasp` command-line tool (`grasp-cli`) and the
+//! benchmark report (`grasp-bench`): the only library crate that draws (image, imageproc,
+//! plotters; docs/architecture.md).
+//!
+//! - [`pictures`]: the stages drawn over a camera view — silhouettes with their bounding
+//!   boxes and the preshaped ellipsoid (Fig. 3.4), the reticulum while it shrinks
+//!   (Fig. 3.10), a planned grasp with the floating points the fingertips visited
+//!   (Fig. 3.11);
+//! - [`LinePlot`]: time-series PNG plots (Figs. 4.5–4.7);
+//! - [`HandReport`]: the `grasp hand` JSON report (docs/conventions.md, File contracts);
+//! - [`run_manipulation`]: a Chapter 4 manipulation scenario run and written as
+//!   `history.csv`, `summary.json` and plots.
+//!
+//! ```
+//! use grasp_reports::HandReport;
+//! use hand_model::{Hand, HandOptions};
+//! let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default()).unwrap();
+//! let report = HandReport::new(&hand, &hand.mid_configuration()).unwrap();
+//! assert_eq!(report.fingers.len(), 5);
+//! assert_eq!(report.fingers[1].jacobian.len(), 6); // six rows: linear then angular
+//! ```
+
+mod hand_report;
+mod manipulation_report;
+pub mod pictures;
+mod plots;
+
+pub use hand_report::{FingerReport, HandReport};
+pub use manipulation_report::{
+    ManipulationReport, ManipulationScenario, ManipulationSummary, run_manipulation,
+    write_hand_scenario, write_planar_bimanual, write_planar_bimanual_plots,
+};
+pub use pictures::{ellipsoid_overlay, grasp_picture, reticulum_picture, silhouette_picture};
+pub use plots::{LinePlot, PlotSeries};
