@@ -38,7 +38,11 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
         &["grasp-core", "grasp-quality", "hand-model"],
     ),
     ("contact-kinematics", &["grasp-core", "hand-model"]),
-    ("clik", &["grasp-core", "contact-kinematics", "hand-model"]),
+    ("clik", &["grasp-core"]),
+    (
+        "clik-scenarios",
+        &["grasp-core", "contact-kinematics", "hand-model", "clik"],
+    ),
     (
         "grasp-pipeline",
         &[
@@ -51,6 +55,7 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
             "grasp-planner",
             "contact-kinematics",
             "clik",
+            "clik-scenarios",
         ],
     ),
     (
@@ -60,7 +65,7 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
             "hand-model",
             "vision",
             "grasp-planner",
-            "clik",
+            "clik-scenarios",
             "grasp-pipeline",
         ],
     ),
@@ -72,7 +77,7 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
             "vision",
             "grasp-quality",
             "grasp-planner",
-            "clik",
+            "clik-scenarios",
             "grasp-pipeline",
             "grasp-reports",
         ],

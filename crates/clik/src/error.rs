@@ -50,14 +50,10 @@ pub enum ClikError {
         /// Where.
         what: &'static str,
     },
-    /// The re-closure (Newton projection onto the closed-chain constraints) did not converge.
-    #[error("re-closure did not converge at t = {t} s: residual {residual:e}")]
-    ClosureFailed {
-        /// Simulation time (s).
-        t: f64,
-        /// Final residual norm.
-        residual: f64,
-    },
+    /// The measure of a secondary task (a caller's function of the configuration, such as a
+    /// manipulability measure over a hand model) failed; the source says why.
+    #[error("task measure failed: {0}")]
+    Measure(#[source] Box<dyn std::error::Error + Send + Sync>),
     /// An I/O error while writing an output (CSV history).
     #[error("i/o error: {0}")]
     Io(#[from] std::io::Error),

@@ -5,10 +5,9 @@
 //! method for prioritised secondary tasks, task activation with smooth transitions, time
 //! laws and paths.
 //!
-//! Worked scenarios ([`scenario`]): the thesis' planar bimanual case study (Sec. 4.5,
-//! `scenario::planar_bimanual`) and scenario 2, the DEXMART-like hand of `hand-model`
-//! translating and rotating a sphere or an ellipsoid with 3 or 4 hard-finger contacts
-//! (`scenario::hand_object::run_hand_scenario`).
+//! The worked scenarios (the thesis' planar bimanual case study of Sec. 4.5, and a hand of
+//! `hand-model` manipulating an object) are the `clik-scenarios` crate: this one holds the
+//! laws, tasks and priorities, over `nalgebra` alone.
 //!
 //! ```
 //! use nalgebra::{DMatrix, DVector};
@@ -42,9 +41,7 @@ pub mod path;
 mod pose_error;
 pub mod priority;
 mod pseudo_inverse;
-pub mod scenario;
 pub mod task;
-mod time_law;
 
 pub use activation::{ActivationState, BoundSide, Threshold, smoothstep};
 pub use clik_law::{
@@ -61,4 +58,3 @@ pub use task::{
     ContactSeparationTask, JointLimitTask, ManipulabilityTask, SecondaryTask, SlidingContactTask,
     TaskOutput,
 };
-pub use time_law::QuinticTimeLaw;

@@ -4,7 +4,7 @@
 use grasp_core::{Unit, UnitQuaternion, Vector3};
 
 use crate::error::{ClikError, check_non_negative, check_positive};
-use crate::time_law::QuinticTimeLaw;
+use grasp_core::QuinticTimeLaw;
 
 /// A geometric segment `p(s)`, `s ∈ [0, 1]`, in the frame its points are given in (`base`).
 #[derive(Debug, Clone, PartialEq)]

@@ -41,8 +41,8 @@ use grasp_quality::{MirtichCannyParams, evaluate_mirtich_canny};
 use hand_model::{Hand, HandOptions};
 use vision::TriangleMesh;
 
-use clik::scenario::hand_object::{HandScenarioParams, run_hand_scenario};
-use clik::scenario::planar_bimanual::{PlanarBimanualParams, RunSummary, run_planar_bimanual};
+use clik_scenarios::hand_object::{HandScenarioParams, run_hand_scenario};
+use clik_scenarios::planar_bimanual::{PlanarBimanualParams, RunSummary, run_planar_bimanual};
 
 use grasp_pipeline::{
     FeedMode, GraspApproach, GraspStatus, PipelineError, PlannerRule, StageTimings, VisualGrasp,

@@ -25,6 +25,9 @@ pub enum PipelineError {
     /// A CLIK scenario failed.
     #[error(transparent)]
     Clik(#[from] clik::ClikError),
+    /// A manipulation scenario failed.
+    #[error(transparent)]
+    Scenario(#[from] clik_scenarios::ScenarioError),
     /// An invariant of the pipeline's own wiring broke (a stage ended without its output, a
     /// helper thread panicked): a bug to report, not a bad input.
     #[error("internal error (please report): {what}")]

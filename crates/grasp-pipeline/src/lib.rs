@@ -62,6 +62,6 @@ pub use visual_reconstruction::{
 
 /// The stage crates, re-exported by the facade (the only crate allowed to).
 pub use {
-    clik, contact_kinematics, grasp_core, grasp_planner, grasp_quality, hand_model, preshape,
-    recon, vision,
+    clik, clik_scenarios, contact_kinematics, grasp_core, grasp_planner, grasp_quality, hand_model,
+    preshape, recon, vision,
 };

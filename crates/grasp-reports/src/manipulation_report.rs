@@ -30,10 +30,10 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-use clik::scenario::hand_object::{
+use clik_scenarios::hand_object::{
     HandHistory, HandScenarioParams, HandScenarioRun, HandScenarioSummary, run_hand_scenario,
 };
-use clik::scenario::planar_bimanual::{
+use clik_scenarios::planar_bimanual::{
     History, PlanarBimanualParams, ScenarioRun, Summary, XI1, XI3, run_planar_bimanual,
 };
 use serde::Serialize;
@@ -128,7 +128,7 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PipelineError + '_ {
 
 fn write_csv(
     path: &Path,
-    write: impl FnOnce(&mut BufWriter<fs::File>) -> Result<(), clik::ClikError>,
+    write: impl FnOnce(&mut BufWriter<fs::File>) -> Result<(), clik_scenarios::ScenarioError>,
 ) -> Result<(), PipelineError> {
     let file = fs::File::create(path).map_err(io_err(path))?;
     let mut w = BufWriter::new(file);
@@ -270,7 +270,7 @@ fn hand_series(
     label: &str,
     h: &HandHistory,
     rgb: (u8, u8, u8),
-    f: fn(&clik::scenario::hand_object::HandHistoryRow) -> f64,
+    f: fn(&clik_scenarios::hand_object::HandHistoryRow) -> f64,
 ) -> PlotSeries {
     PlotSeries {
         label: label.to_string(),

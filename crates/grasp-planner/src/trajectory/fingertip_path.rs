@@ -21,9 +21,9 @@ use grasp_core::{Point3, Vector3};
 
 use super::params::TrajectoryParams;
 use super::path_spline::PathSpline;
-use super::time_law::{QUINTIC_PEAK_VELOCITY, QuinticTimeLaw};
 use super::via_points::via_point_indices;
 use crate::error::PlannerError;
+use grasp_core::{QUINTIC_PEAK_VELOCITY, QuinticTimeLaw};
 
 /// A point the planner visited: a surface point and its outward unit normal (targets'
 /// frame, m).

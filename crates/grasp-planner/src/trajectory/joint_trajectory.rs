@@ -38,9 +38,9 @@ use rayon::prelude::*;
 
 use super::fingertip_path::{FingertipPath, PhaseTiming, SurfaceTarget};
 use super::params::TrajectoryParams;
-use super::time_law::QuinticTimeLaw;
 use crate::error::PlannerError;
 use grasp_core::Point3;
+use grasp_core::QuinticTimeLaw;
 
 /// The intermediate targets of one finger, in visiting order (the last = final contact).
 #[derive(Debug, Clone, PartialEq)]

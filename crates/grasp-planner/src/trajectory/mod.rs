@@ -9,9 +9,9 @@
 //! as ROS 2 `JointTrajectory` JSON ([`JointTrajectoryMsg`]) and CSV.
 //!
 //! ```
-//! use grasp_core::{Point3, Vector3};
+//! use grasp_core::{Point3, QuinticTimeLaw, Vector3};
 //! use grasp_planner::trajectory::{
-//!     FingertipPath, PhaseTiming, QuinticTimeLaw, SurfaceTarget, TrajectoryParams,
+//!     FingertipPath, PhaseTiming, SurfaceTarget, TrajectoryParams,
 //! };
 //!
 //! // A planner's walk over a 5 cm sphere (outward normals); the last target is the contact.
@@ -47,7 +47,6 @@ mod joint_trajectory;
 mod params;
 mod path_spline;
 mod spatial_filter;
-mod time_law;
 mod via_points;
 
 pub use export::{JointTrajectoryMsg, JointTrajectoryPoint, RosDuration, RosHeader, RosTime};
@@ -58,5 +57,4 @@ pub use joint_trajectory::{
 pub use params::TrajectoryParams;
 pub use path_spline::PathSpline;
 pub use spatial_filter::{SpatialFilter, binomial_weights};
-pub use time_law::{QUINTIC_PEAK_VELOCITY, QuinticTimeLaw};
 pub use via_points::via_point_indices;

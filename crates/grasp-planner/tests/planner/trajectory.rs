@@ -3,7 +3,9 @@
 //! joint trajectories on the DEXMART-like hand (IK tracking, limits, collisions, exports,
 //! typed errors).
 
-use grasp_core::{Isometry3, Point3, Pose, Rotation3, Unit, Vector3, pose_from_xyz_rpy};
+use grasp_core::{
+    Isometry3, Point3, Pose, QuinticTimeLaw, Rotation3, Unit, Vector3, pose_from_xyz_rpy,
+};
 use grasp_planner::PlannerError;
 use grasp_planner::trajectory::*;
 use hand_model::{Hand, HandOptions, IkParams, IkWorkspace};

@@ -80,7 +80,7 @@ pub fn closure(
         BarSide::Top => h,
         BarSide::Bottom => -h,
     };
-    let theta = crate::wrap_angle(pose[2] + side.frame_angle() - tip_angle);
+    let theta = clik::wrap_angle(pose[2] + side.frame_angle() - tip_angle);
     (local[0], theta, local[1] - y)
 }
 

@@ -50,15 +50,15 @@ use super::planar_contact::{
     BarSide, closure, grasp_transpose, j_xi, object_pose_from_finger, rotate,
 };
 use super::planar_gripper::{GRIPPER_JOINTS, PlanarGripper};
-use crate::activation::{BoundSide, Threshold};
-use crate::error::{ClikError, check_positive};
-use crate::path::{Segment, SequencedPath};
-use crate::pose_error::{planar_pose_error, wrap_angle};
-use crate::priority::{PriorityWorkspace, augmented_projection};
-use crate::pseudo_inverse::{Damping, RightInverse};
-use crate::task::{
+use crate::error::{ScenarioError, check_positive};
+use clik::activation::{BoundSide, Threshold};
+use clik::path::{Segment, SequencedPath};
+use clik::priority::{PriorityWorkspace, augmented_projection};
+use clik::task::{
     ContactSeparationTask, JointLimitTask, SecondaryTask, SlidingContactTask, TaskOutput,
 };
+use clik::{Damping, RightInverse};
+use clik::{planar_pose_error, wrap_angle};
 
 /// Number of variables (joints + contact variables).
 pub const N_VARIABLES: usize = 20;
@@ -204,7 +204,7 @@ impl Default for BimanualGeometry {
 impl BimanualGeometry {
     /// The object path (Fig. 4.4): pause, line 1–2, pause, arc 2–3, pause, line 3–2, pause,
     /// arc 2–3 — each motion a quintic of `segment` s after a pause of `pause` s.
-    pub fn path(&self, segment: f64, pause: f64) -> Result<SequencedPath, ClikError> {
+    pub fn path(&self, segment: f64, pause: f64) -> Result<SequencedPath, ScenarioError> {
         let p1 = Vector3::new(self.initial_pose[0], self.initial_pose[1], 0.0);
         let p2 = Vector3::new(self.point_2[0], self.point_2[1], 0.0);
         let c = Vector3::new(self.arc_center[0], self.arc_center[1], 0.0);
@@ -215,7 +215,7 @@ impl BimanualGeometry {
             angle: self.arc_angle,
         };
         let p3 = arc.end();
-        SequencedPath::new(vec![
+        Ok(SequencedPath::new(vec![
             (Segment::Pause { at: p1 }, pause),
             (Segment::Line { from: p1, to: p2 }, segment),
             (Segment::Pause { at: p2 }, pause),
@@ -224,11 +224,11 @@ impl BimanualGeometry {
             (Segment::Line { from: p3, to: p2 }, segment),
             (Segment::Pause { at: p2 }, pause),
             (arc, segment),
-        ])
+        ])?)
     }
 
     /// The initial `x`: trunks as given, branches by IK onto the contact points, `θ` by closure.
-    pub fn initial_configuration(&self) -> Result<DVector<f64>, ClikError> {
+    pub fn initial_configuration(&self) -> Result<DVector<f64>, ScenarioError> {
         let mut x = DVector::zeros(N_VARIABLES);
         for g in 0..2 {
             for k in 0..3 {
@@ -243,7 +243,7 @@ impl BimanualGeometry {
             let c = rotate(pose[2], f.side.chart(self.xi[i], self.half_thickness));
             let target = [pose[0] + c[0], pose[1] + c[1]];
             let b = grip.branch_ik(start, angle, target, self.elbows[i]).ok_or(
-                ClikError::InvalidParameter {
+                ScenarioError::InvalidParameter {
                     name: "geometry: contact point out of the branch's reach (finger index)",
                     value: i as f64,
                     expected: "within 2 link lengths of the trunk end",
@@ -367,7 +367,7 @@ pub struct History {
 impl History {
     /// Writes the CSV: `t, pose_error, <variables>, h_<task>…, q3, tip_1_3_distance,
     /// contact_1_offset, contact_3_offset, closure_residual`.
-    pub fn write_csv(&self, w: &mut impl Write) -> Result<(), ClikError> {
+    pub fn write_csv(&self, w: &mut impl Write) -> Result<(), ScenarioError> {
         write!(w, "t,pose_error")?;
         for n in VARIABLE_NAMES {
             write!(w, ",{n}")?;
@@ -506,7 +506,7 @@ pub struct PlanarBimanual {
 
 impl PlanarBimanual {
     /// Validates the parameters and builds the model.
-    pub fn new(params: PlanarBimanualParams) -> Result<Self, ClikError> {
+    pub fn new(params: PlanarBimanualParams) -> Result<Self, ScenarioError> {
         check_positive("dt", params.dt)?;
         check_positive("gain", params.gain)?;
         check_positive("sliding_gain", params.sliding_gain)?;
@@ -654,7 +654,7 @@ impl PlanarBimanual {
         t: f64,
         with_tasks: bool,
         ws: &mut StepWorkspace,
-    ) -> Result<StepReport, ClikError> {
+    ) -> Result<StepReport, ScenarioError> {
         let dt = self.params.dt;
         let k = self.params.gain;
         let (xd, vd) = self.desired(t);
@@ -747,10 +747,10 @@ impl PlanarBimanual {
             *x += &ws.xdot;
         }
         if residual.is_nan() || residual > 1e3 * self.params.closure_tolerance {
-            return Err(ClikError::ClosureFailed { t, residual });
+            return Err(ScenarioError::ClosureFailed { t, residual });
         }
         if x.iter().any(|v| !v.is_finite()) {
-            return Err(ClikError::NonFinite { what: "state" });
+            return Err(ScenarioError::NonFinite { what: "state" });
         }
         Ok(report)
     }
@@ -792,7 +792,7 @@ impl PlanarBimanual {
     }
 
     /// Runs the whole path from the initial configuration.
-    pub fn run(&self, with_tasks: bool) -> Result<History, ClikError> {
+    pub fn run(&self, with_tasks: bool) -> Result<History, ScenarioError> {
         let mut x = self.params.geometry.initial_configuration()?;
         let mut ws = StepWorkspace::default();
         let n = self.steps();
@@ -861,7 +861,7 @@ pub fn summarize(history: &History) -> RunSummary {
 }
 
 /// Runs the case study with and without the secondary tasks and summarises both.
-pub fn run_planar_bimanual(params: &PlanarBimanualParams) -> Result<ScenarioRun, ClikError> {
+pub fn run_planar_bimanual(params: &PlanarBimanualParams) -> Result<ScenarioRun, ScenarioError> {
     let scenario = PlanarBimanual::new(params.clone())?;
     let with_tasks = scenario.run(true)?;
     let without_tasks = scenario.run(false)?;

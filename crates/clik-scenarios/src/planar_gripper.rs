@@ -94,7 +94,7 @@ impl PlanarGripper {
         }
         let q2 = elbow.signum() * c2.acos();
         let a = dy.atan2(dx) - (l * q2.sin()).atan2(l + l * q2.cos());
-        Some([crate::wrap_angle(a - start_angle), q2])
+        Some([clik::wrap_angle(a - start_angle), q2])
     }
 
     /// End of the trunk `(point, angle)` for trunk joints `q[0..3]`.

@@ -2,12 +2,12 @@
 //! (target ≤ 20 µs) and the whole 44 s scenario at 1 kHz (target ≤ 1 s); one step of
 //! scenario 2 (the DEXMART-like hand and a sphere, 3 hard fingers; target ≤ 30 µs).
 //!
-//! `cargo bench -p clik --bench clik -- --warm-up-time 1 --measurement-time 2`
+//! `cargo bench -p clik-scenarios --bench scenarios -- --warm-up-time 1 --measurement-time 2`
 
 use std::hint::black_box;
 
-use clik::scenario::hand_object::{HandScenario, HandScenarioParams};
-use clik::scenario::planar_bimanual::{PlanarBimanual, PlanarBimanualParams, StepWorkspace};
+use clik_scenarios::hand_object::{HandScenario, HandScenarioParams};
+use clik_scenarios::planar_bimanual::{PlanarBimanual, PlanarBimanualParams, StepWorkspace};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench(c: &mut Criterion) {

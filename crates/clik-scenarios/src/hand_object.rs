@@ -1,5 +1,6 @@
-//! Scenario 2 — beyond the thesis: the DEXMART-like hand (`hand-model`) manipulating a
-//! sphere or an ellipsoid with 3 or 4 hard-finger contacts.
+//! Scenario 2 — beyond the thesis: a hand of `hand-model` (the DEXMART-like hand by default,
+//! any hand through [`HandScenario::with_hand`], any number of joints per finger)
+//! manipulating a sphere or an ellipsoid with 3 or 4 hard-finger contacts.
 //!
 //! **Model.** Frames: everything in the hand's palm (`base`) frame (x thumb side, y towards
 //! the fingers, z out of the palm), lengths in m, angles in rad, twists `[linear; angular]`.
@@ -27,7 +28,7 @@
 //! `segment_duration` s preceded by a pause of `pause` s.
 //!
 //! **CLIK** (as scenario 1): stacked `J̃ ẋ = Gᵀ (v_d + K e_o)` (`6 n_f × Σ(n_i + 3)`),
-//! `e_o` the pose error of [`crate::pose_error`] (quaternion vector part) of each finger's
+//! `e_o` the pose error of [`clik::pose_error`] (quaternion vector part) of each finger's
 //! object pose, solved by eq. (4.10) (weighted `W = I`, damped) plus the augmented
 //! projection (eq. (4.13)) of the secondary tasks in decreasing priority: joint limits (an
 //! upper and a lower [`JointLimitTask`] per finger joint, active within
@@ -49,24 +50,24 @@ use std::cell::RefCell;
 use std::io::Write;
 
 use contact_kinematics::{
-    ClosureParams, ContactJacobians, ContactKinematicsError, ContactVariables, EllipsoidChart,
-    ExtendedFingerJacobian, GaussFrame, SphereChart, SurfaceChart, closure_residual,
-    contact_closure, xyz_euler_rotation,
+    ClosureParams, ContactJacobians, ContactVariables, EllipsoidChart, ExtendedFingerJacobian,
+    GaussFrame, SphereChart, SurfaceChart, closure_residual, contact_closure, xyz_euler_rotation,
 };
 use grasp_core::{
     ContactModel, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
     Vector6,
 };
-use hand_model::{FingertipKinematics, Hand, HandError, HandOptions};
-use nalgebra::{DMatrix, DVector, Matrix3x4, Unit};
+use hand_model::{FingertipKinematics, Hand, HandOptions};
+use nalgebra::{DMatrix, DVector, Unit};
 
-use crate::activation::{BoundSide, Threshold};
-use crate::error::{ClikError, check_non_negative, check_positive};
-use crate::pose_error::pose_error;
-use crate::priority::{PriorityWorkspace, augmented_projection};
-use crate::pseudo_inverse::{Damping, RightInverse};
-use crate::task::{JointLimitTask, ManipulabilityTask, SecondaryTask, TaskOutput};
-use crate::time_law::QuinticTimeLaw;
+use crate::error::{ScenarioError, check_non_negative, check_positive};
+use clik::ClikError;
+use clik::activation::{BoundSide, Threshold};
+use clik::pose_error;
+use clik::priority::{PriorityWorkspace, augmented_projection};
+use clik::task::{JointLimitTask, ManipulabilityTask, SecondaryTask, TaskOutput};
+use clik::{Damping, RightInverse};
+use grasp_core::QuinticTimeLaw;
 
 /// The manipulated object, centred at the object frame's origin (object frame, m).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -84,26 +85,21 @@ pub enum HandObject {
 }
 
 impl HandObject {
-    fn chart(&self) -> Result<Box<dyn SurfaceChart>, ClikError> {
+    fn chart(&self) -> Result<Box<dyn SurfaceChart>, ScenarioError> {
         match *self {
             HandObject::Sphere { radius } => {
                 check_positive("object radius", radius)?;
-                Ok(Box::new(
-                    SphereChart::new(Point3::origin(), radius).map_err(contact_error)?,
-                ))
+                Ok(Box::new(SphereChart::new(Point3::origin(), radius)?))
             }
             HandObject::Ellipsoid { semi_axes } => {
                 for a in semi_axes {
                     check_positive("object semi-axis", a)?;
                 }
-                Ok(Box::new(
-                    EllipsoidChart::new(
-                        Point3::origin(),
-                        Rotation3::identity(),
-                        Vector3::from(semi_axes),
-                    )
-                    .map_err(contact_error)?,
-                ))
+                Ok(Box::new(EllipsoidChart::new(
+                    Point3::origin(),
+                    Rotation3::identity(),
+                    Vector3::from(semi_axes),
+                )?))
             }
         }
     }
@@ -283,7 +279,7 @@ pub struct HandScenario {
     manipulability: Option<ManipulabilityTask<Measure>>,
     variable_names: Vec<String>,
     task_names: Vec<String>,
-    motion: Vec<(Motion, f64)>,
+    motion: Vec<(Motion, QuinticTimeLaw)>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -354,7 +350,7 @@ pub struct HandHistory {
 impl HandHistory {
     /// Writes the CSV: `t, pose_error, <variables>, h_<task>…, min_limit_margin,
     /// closure_residual`.
-    pub fn write_csv(&self, w: &mut impl Write) -> Result<(), ClikError> {
+    pub fn write_csv(&self, w: &mut impl Write) -> Result<(), ScenarioError> {
         write!(w, "t,pose_error")?;
         for n in &self.variable_names {
             write!(w, ",{n}")?;
@@ -429,38 +425,23 @@ pub struct HandScenarioRun {
     pub summary: HandScenarioSummary,
 }
 
-/// `ClikError` has no `hand-model` variant: the failure is reported as an invalid
-/// configuration (the scenario only calls FK on validated, finite configurations).
-fn hand_error(_: HandError) -> ClikError {
-    ClikError::InvalidParameter {
-        name: "hand model",
-        value: f64::NAN,
-        expected: "a configuration the hand-model accepts",
-    }
-}
-
-fn contact_error(e: ContactKinematicsError) -> ClikError {
-    match e {
-        ContactKinematicsError::OffSurface { distance, .. } => ClikError::ClosureFailed {
-            t: f64::NAN,
-            residual: distance,
-        },
-        _ => ClikError::InvalidParameter {
-            name: "contact kinematics (chart, closure or Euler singularity)",
-            value: f64::NAN,
-            expected: "a regular contact",
-        },
-    }
-}
-
 fn iso(r: &Matrix3, p: &Vector3) -> Isometry3 {
     let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
     Isometry3::from_parts(Translation3::from(*p), q)
 }
 
 impl HandScenario {
-    /// Validates the parameters, loads the DEXMART-like hand and finds the initial grasp.
-    pub fn new(params: HandScenarioParams) -> Result<Self, ClikError> {
+    /// Validates the parameters, loads the DEXMART-like hand and finds the initial grasp
+    /// ([`HandScenario::with_hand`] with `hand_model::DEXMART_LIKE_URDF`).
+    pub fn new(params: HandScenarioParams) -> Result<Self, ScenarioError> {
+        let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default())?;
+        Self::with_hand(hand, params)
+    }
+
+    /// The scenario with any hand: `params.fingers` name fingers of `hand`, each with any
+    /// number of independent (non-mimic) joints; validates the parameters and finds the
+    /// initial grasp.
+    pub fn with_hand(hand: Hand, params: HandScenarioParams) -> Result<Self, ScenarioError> {
         check_positive("dt", params.dt)?;
         check_positive("gain", params.gain)?;
         check_positive("segment_duration", params.segment_duration)?;
@@ -474,14 +455,14 @@ impl HandScenario {
         check_positive("manipulability_period", params.manipulability_period as f64)?;
         params.damping.validate()?;
         if params.joint_limit_full >= params.joint_limit_activation {
-            return Err(ClikError::InvalidParameter {
+            return Err(ScenarioError::InvalidParameter {
                 name: "joint_limit_full",
                 value: params.joint_limit_full,
                 expected: "< joint_limit_activation",
             });
         }
         if !(3..=4).contains(&params.fingers.len()) {
-            return Err(ClikError::InvalidParameter {
+            return Err(ScenarioError::InvalidParameter {
                 name: "fingers (count)",
                 value: params.fingers.len() as f64,
                 expected: "3 or 4 grasping fingers",
@@ -489,70 +470,77 @@ impl HandScenario {
         }
         for v in params.object_position.iter().chain(&params.translation) {
             if !v.is_finite() {
-                return Err(ClikError::NonFinite {
+                return Err(ScenarioError::NonFinite {
                     what: "object position or translation",
                 });
             }
         }
+        let segment = QuinticTimeLaw::new(params.segment_duration)?;
         let mut motion = vec![(
             Motion::Translate(Vector3::from(params.translation)),
-            params.segment_duration,
+            segment,
         )];
         for r in &params.rotations {
             let a = Vector3::from(r.axis);
             if !(a.iter().all(|v| v.is_finite()) && r.angle.is_finite()) {
-                return Err(ClikError::NonFinite {
+                return Err(ScenarioError::NonFinite {
                     what: "rotation axis or angle",
                 });
             }
             let n = a.norm();
             if n < 1e-12 {
-                return Err(ClikError::InvalidParameter {
+                return Err(ScenarioError::InvalidParameter {
                     name: "rotation axis norm",
                     value: n,
                     expected: "non-zero",
                 });
             }
-            motion.push((
-                Motion::Rotate(Unit::new_normalize(a), r.angle),
-                params.segment_duration,
-            ));
+            motion.push((Motion::Rotate(Unit::new_normalize(a), r.angle), segment));
         }
         let chart = params.object.chart()?;
-        let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default())
-            .map_err(hand_error)?;
         // Fingers: names, chains, columns.
         let mut fingers = Vec::new();
         let mut offset = 0;
         let mut variable_names = Vec::new();
         let mut joint_columns = Vec::new();
         for (i, name) in params.fingers.iter().enumerate() {
-            let f = hand.finger_index(name).ok_or(ClikError::InvalidParameter {
-                name: "fingers (unknown finger name; index in the list)",
-                value: i as f64,
-                expected: "thumb, index, middle, ring or little",
-            })?;
+            let f = hand
+                .finger_index(name)
+                .ok_or_else(|| ScenarioError::Finger {
+                    finger: name.clone(),
+                    reason: format!(
+                        "not a finger of the hand (it has {})",
+                        hand.fingers()
+                            .iter()
+                            .map(|f| f.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                })?;
             if fingers.iter().any(|g: &GraspFinger| g.hand_index == f) {
-                return Err(ClikError::InvalidParameter {
-                    name: "fingers (duplicate; index in the list)",
-                    value: i as f64,
-                    expected: "distinct fingers",
+                return Err(ScenarioError::Finger {
+                    finger: name.clone(),
+                    reason: format!("listed twice (position {i} of `fingers`)"),
                 });
             }
-            let finger = hand.finger(f).map_err(hand_error)?;
+            let finger = hand.finger(f)?;
             let mut dofs = Vec::new();
             for &j in &finger.joints {
                 let joint = &hand.joints()[j];
-                let dof = joint.dof.ok_or(ClikError::InvalidParameter {
-                    name: "hand joint without dof",
-                    value: j as f64,
-                    expected: "movable chain joints",
+                let dof = joint.dof.ok_or_else(|| ScenarioError::Finger {
+                    finger: name.clone(),
+                    reason: format!(
+                        "joint `{}` of its chain has no degree of freedom",
+                        joint.name
+                    ),
                 })?;
                 if joint.mimic.is_some() {
-                    return Err(ClikError::InvalidParameter {
-                        name: "coupled (mimic) finger joint",
-                        value: j as f64,
-                        expected: "independent joints (DEXMART_LIKE_URDF)",
+                    return Err(ScenarioError::Finger {
+                        finger: name.clone(),
+                        reason: format!(
+                            "joint `{}` is coupled (mimic); the scenario needs independent joints",
+                            joint.name
+                        ),
                     });
                 }
                 joint_columns.push((offset + dofs.len(), joint.limits.lower, joint.limits.upper));
@@ -571,8 +559,7 @@ impl HandScenario {
                 xi: nalgebra::Vector2::zeros(),
                 point: Vector3::zeros(),
                 frame: Matrix3::identity(),
-                gauss: GaussFrame::new(&*chart, &nalgebra::Vector2::zeros())
-                    .map_err(contact_error)?,
+                gauss: GaussFrame::new(&*chart, &nalgebra::Vector2::zeros())?,
             });
             offset += n_joints + 3;
         }
@@ -587,8 +574,7 @@ impl HandScenario {
         for g in fingers.iter_mut() {
             let mut residual = f64::INFINITY;
             for _ in 0..GRASP_ITERATIONS {
-                hand.fingertip_kinematics(&q, &mut kin)
-                    .map_err(hand_error)?;
+                hand.fingertip_kinematics(&q, &mut kin)?;
                 let p = kin.tip_position(g.hand_index).coords - centre;
                 let (f, grad) = params.object.level(&p);
                 residual = f.abs();
@@ -612,16 +598,15 @@ impl HandScenario {
                 }
             }
             if residual > 1e-9 {
-                return Err(ClikError::InvalidParameter {
+                return Err(ScenarioError::InvalidParameter {
                     name: "initial grasp: finger cannot reach the object (surface distance)",
                     value: residual,
                     expected: "an object within reach of every grasping finger",
                 });
             }
-            let tip = hand.fingertip_pose(g.hand_index, &q).map_err(hand_error)?;
-            let (eta, _) = contact_closure(&*chart, &pose0, &tip, None, &ClosureParams::default())
-                .map_err(contact_error)?;
-            let gauss = GaussFrame::new(&*chart, &eta.xi).map_err(contact_error)?;
+            let tip = hand.fingertip_pose(g.hand_index, &q)?;
+            let (eta, _) = contact_closure(&*chart, &pose0, &tip, None, &ClosureParams::default())?;
+            let gauss = GaussFrame::new(&*chart, &eta.xi)?;
             g.xi = eta.xi;
             g.point = gauss.point.coords;
             g.frame = gauss.rotation;
@@ -693,11 +678,11 @@ impl HandScenario {
             let raw = scenario.manipulability_measure();
             let w0 = raw(&scenario.x0)?;
             if w0 <= 1e-18 {
-                return Err(ClikError::Singular {
+                return Err(ScenarioError::Clik(ClikError::Singular {
                     what: "initial finger position Jacobians (manipulability)",
                     sigma_min: w0,
                     tolerance: 1e-18,
-                });
+                }));
             }
             let measure: Measure = Box::new(move |x| Ok(raw(x)? / w0));
             scenario.manipulability = Some(ManipulabilityTask {
@@ -729,16 +714,13 @@ impl HandScenario {
                     q[d] = x[off + k];
                 }
             }
-            hand.fingertip_kinematics(q, kin).map_err(hand_error)?;
+            hand.fingertip_kinematics(q, kin)
+                .map_err(|e| ClikError::Measure(Box::new(e)))?;
             let mut w = 0.0;
             for (f, _, dofs) in &fingers {
                 let j = kin.jacobian(*f);
-                let mut jp = Matrix3x4::zeros();
-                for c in 0..dofs.len().min(4) {
-                    for r in 0..3 {
-                        jp[(r, c)] = j[(r, c)];
-                    }
-                }
+                // The position rows over the finger's own columns, however many joints.
+                let jp = j.view((0, 0), (3, dofs.len()));
                 let det = (jp * jp.transpose()).determinant();
                 w += det.max(0.0).sqrt();
             }
@@ -783,7 +765,10 @@ impl HandScenario {
 
     /// Total duration of the motion (s).
     pub fn duration(&self) -> f64 {
-        self.motion.iter().map(|(_, d)| d + self.params.pause).sum()
+        self.motion
+            .iter()
+            .map(|(_, law)| law.duration() + self.params.pause)
+            .sum()
     }
 
     /// Number of integration steps of the whole motion.
@@ -797,9 +782,9 @@ impl HandScenario {
         let mut r = UnitQuaternion::identity();
         let mut v = Vector6::zeros();
         let mut t0 = 0.0;
-        for (m, d) in &self.motion {
+        for (m, law) in &self.motion {
             t0 += self.params.pause;
-            let (s, sd, _) = QuinticTimeLaw { duration: *d }.sample(t - t0);
+            let (s, sd, _) = law.sample(t - t0);
             match m {
                 Motion::Translate(dp) => {
                     p += dp * s;
@@ -811,7 +796,7 @@ impl HandScenario {
                         .axpy(sd * angle, &axis.into_inner(), 1.0);
                 }
             }
-            t0 += d;
+            t0 += law.duration();
         }
         (Isometry3::from_parts(Translation3::from(p), r), v)
     }
@@ -854,9 +839,9 @@ impl HandScenario {
         x: &DVector<f64>,
         ws: &mut HandStepWorkspace,
         with_jacobian: bool,
-    ) -> Result<(), ClikError> {
+    ) -> Result<(), ScenarioError> {
         if x.len() != self.n_vars {
-            return Err(ClikError::DimensionMismatch {
+            return Err(ScenarioError::DimensionMismatch {
                 what: "hand scenario state",
                 expected: self.n_vars,
                 got: x.len(),
@@ -867,9 +852,7 @@ impl HandScenario {
                 ws.q_full[d] = x[g.offset + k];
             }
         }
-        self.hand
-            .fingertip_kinematics(&ws.q_full, &mut ws.kin)
-            .map_err(hand_error)?;
+        self.hand.fingertip_kinematics(&ws.q_full, &mut ws.kin)?;
         if with_jacobian {
             ws.jac.fill(0.0);
         }
@@ -887,11 +870,8 @@ impl HandScenario {
             ws.offsets[i] = r;
             ws.est[i] = iso(&r_o, &(p_f - r));
             if with_jacobian {
-                let contact = ContactJacobians::new(&ws.est[i], &g.gauss, &r_f, &theta)
-                    .map_err(contact_error)?;
-                ws.ext[i]
-                    .update(ws.kin.jacobian(g.hand_index), &contact)
-                    .map_err(contact_error)?;
+                let contact = ContactJacobians::new(&ws.est[i], &g.gauss, &r_f, &theta)?;
+                ws.ext[i].update(ws.kin.jacobian(g.hand_index), &contact)?;
                 let m = ws.ext[i].matrix();
                 ws.jac
                     .view_mut((6 * i, g.offset), (6, g.n_joints + 3))
@@ -902,7 +882,7 @@ impl HandScenario {
     }
 
     /// The object pose seen through each finger's extended chain at `x`.
-    pub fn object_poses(&self, x: &DVector<f64>) -> Result<Vec<Isometry3>, ClikError> {
+    pub fn object_poses(&self, x: &DVector<f64>) -> Result<Vec<Isometry3>, ScenarioError> {
         let mut ws = self.workspace();
         self.evaluate(x, &mut ws, false)?;
         Ok(ws.est)
@@ -914,7 +894,7 @@ impl HandScenario {
     pub fn stacked_jacobian(
         &self,
         x: &DVector<f64>,
-    ) -> Result<(DMatrix<f64>, DMatrix<f64>), ClikError> {
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), ScenarioError> {
         let mut ws = self.workspace();
         self.evaluate(x, &mut ws, true)?;
         let nf = self.fingers.len();
@@ -943,7 +923,7 @@ impl HandScenario {
         t: f64,
         with_tasks: bool,
         ws: &mut HandStepWorkspace,
-    ) -> Result<HandStepReport, ClikError> {
+    ) -> Result<HandStepReport, ScenarioError> {
         let dt = self.params.dt;
         let k = self.params.gain;
         let (xd, vd) = self.desired(t);
@@ -1048,10 +1028,10 @@ impl HandScenario {
             *x += &ws.xdot;
         }
         if residual.is_nan() || residual > 1e3 * self.params.closure_tolerance {
-            return Err(ClikError::ClosureFailed { t, residual });
+            return Err(ScenarioError::ClosureFailed { t, residual });
         }
         if x.iter().any(|v| !v.is_finite()) {
-            return Err(ClikError::NonFinite { what: "state" });
+            return Err(ScenarioError::NonFinite { what: "state" });
         }
         Ok(report)
     }
@@ -1066,7 +1046,7 @@ impl HandScenario {
 
     /// Largest `‖closure_residual‖∞` (contact-kinematics) of every finger with respect to the
     /// object pose seen by the first finger, at the fixed `ξ_i`.
-    pub fn closure_residual(&self, x: &DVector<f64>) -> Result<f64, ClikError> {
+    pub fn closure_residual(&self, x: &DVector<f64>) -> Result<f64, ScenarioError> {
         let mut ws = self.workspace();
         self.evaluate(x, &mut ws, false)?;
         let object = ws.est[0];
@@ -1083,8 +1063,7 @@ impl HandScenario {
                 &object,
                 &tip,
                 &ContactVariables { xi: g.xi, theta },
-            )
-            .map_err(contact_error)?;
+            )?;
             worst = worst.max(r.amax());
         }
         Ok(worst)
@@ -1095,7 +1074,7 @@ impl HandScenario {
         x: &DVector<f64>,
         t: f64,
         report: &HandStepReport,
-    ) -> Result<HandHistoryRow, ClikError> {
+    ) -> Result<HandHistoryRow, ScenarioError> {
         Ok(HandHistoryRow {
             t,
             pose_error: report.pose_error,
@@ -1107,7 +1086,7 @@ impl HandScenario {
     }
 
     /// Runs the whole motion from the initial grasp.
-    pub fn run(&self, with_tasks: bool) -> Result<HandHistory, ClikError> {
+    pub fn run(&self, with_tasks: bool) -> Result<HandHistory, ScenarioError> {
         let mut x = self.x0.clone();
         let mut ws = self.workspace();
         let n = self.steps();
@@ -1171,7 +1150,7 @@ pub fn summarize_hand(history: &HandHistory, n_limit_tasks: usize) -> HandRunSum
 }
 
 /// Runs scenario 2 with and without the secondary tasks and summarises both.
-pub fn run_hand_scenario(params: &HandScenarioParams) -> Result<HandScenarioRun, ClikError> {
+pub fn run_hand_scenario(params: &HandScenarioParams) -> Result<HandScenarioRun, ScenarioError> {
     let sc = HandScenario::new(params.clone())?;
     let with_tasks = sc.run(true)?;
     let without_tasks = sc.run(false)?;

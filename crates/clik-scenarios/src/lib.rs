@@ -1,0 +1,24 @@
+//! # clik-scenarios
+//!
+//! The manipulation scenarios of Chapter 4, built on `clik`'s laws, tasks and priorities:
+//!
+//! - [`planar_bimanual`] — the thesis' case study (Sec. 4.5): two planar 7-joint grippers
+//!   ([`planar_gripper`]) hold a bar through sliding contacts ([`planar_contact`], a planar
+//!   specialisation of eqs. (4.2)–(4.9)) and move it along line–arc–line–arc, with and
+//!   without the secondary tasks of eq. (4.13);
+//! - [`hand_object`] — beyond the thesis: a multi-fingered hand from `hand-model` (the
+//!   DEXMART-like hand by default, or any `Hand` with any number of joints per finger)
+//!   manipulating a sphere or an ellipsoid through hard-finger contacts, with joint-limit
+//!   and manipulability tasks in the null space.
+//!
+//! Outputs are data (histories, serde summaries); nothing here prints or opens files
+//! (`grasp-reports` writes them). Errors are [`ScenarioError`], which keeps the cause
+//! (`clik`, `hand-model`, `contact-kinematics`) as its source.
+
+mod error;
+pub mod hand_object;
+pub mod planar_bimanual;
+pub mod planar_contact;
+pub mod planar_gripper;
+
+pub use error::ScenarioError;
