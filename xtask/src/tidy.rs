@@ -28,8 +28,9 @@ use anyhow::Context;
 /// Allowed workspace dependencies per crate (normal and build dependencies).
 pub const ALLOWED: &[(&str, &[&str])] = &[
     ("grasp-core", &[]),
-    ("hand-model", &["grasp-core"]),
-    ("vision", &["grasp-core"]),
+    ("triangle-mesh", &["grasp-core"]),
+    ("hand-model", &["grasp-core", "triangle-mesh"]),
+    ("vision", &["grasp-core", "triangle-mesh"]),
     ("preshape", &["grasp-core", "vision"]),
     ("recon", &["grasp-core"]),
     ("grasp-quality", &["grasp-core"]),
@@ -47,6 +48,7 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
         "grasp-pipeline",
         &[
             "grasp-core",
+            "triangle-mesh",
             "hand-model",
             "vision",
             "preshape",
@@ -73,6 +75,7 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
         "grasp-bench",
         &[
             "grasp-core",
+            "triangle-mesh",
             "hand-model",
             "vision",
             "grasp-quality",
@@ -84,7 +87,12 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
     ),
     (
         "grasp-cli",
-        &["grasp-pipeline", "grasp-reports", "grasp-bench"],
+        &[
+            "triangle-mesh",
+            "grasp-pipeline",
+            "grasp-reports",
+            "grasp-bench",
+        ],
     ),
     ("xtask", &[]),
     // A user's index crate: the vocabulary, and the pipeline to run it.

@@ -270,7 +270,10 @@ fn quintic_boundary_conditions_and_derivatives() {
         assert_relative_eq!(a, (vp - vm) / (2.0 * h), epsilon = 1e-8);
     }
     // A zero duration is a step already complete; a path refuses such a segment.
-    assert_eq!(QuinticTimeLaw::new(0.0).unwrap().sample(0.0), (1.0, 0.0, 0.0));
+    assert_eq!(
+        QuinticTimeLaw::new(0.0).unwrap().sample(0.0),
+        (1.0, 0.0, 0.0)
+    );
     assert!(QuinticTimeLaw::new(-1.0).is_err());
     let line = Segment::Line {
         from: Vector3::zeros(),

@@ -39,7 +39,7 @@ use grasp_planner::{
 };
 use grasp_quality::{MirtichCannyParams, evaluate_mirtich_canny};
 use hand_model::{Hand, HandOptions};
-use vision::TriangleMesh;
+use triangle_mesh::TriangleMesh;
 
 use clik_scenarios::hand_object::{HandScenarioParams, run_hand_scenario};
 use clik_scenarios::planar_bimanual::{PlanarBimanualParams, RunSummary, run_planar_bimanual};

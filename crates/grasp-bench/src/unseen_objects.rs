@@ -12,16 +12,16 @@ use std::path::Path;
 use grasp_planner::TableIndex;
 use hand_model::Hand;
 use serde::Serialize;
-use vision::TriangleMesh;
+use triangle_mesh::TriangleMesh;
 
 use grasp_pipeline::{
     FeedMode, GraspApproach, GraspStatus, PipelineError, VisualGrasp, VisualGraspParams,
     visual_grasp,
 };
-use vision::procedural_shapes;
+use triangle_mesh::procedural_shapes;
 
 /// Largest bounding-box side (m) every object of the set is scaled to.
-pub const UNSEEN_SIZE: f64 = vision::PROCEDURAL_OBJECT_SIZE;
+pub const UNSEEN_SIZE: f64 = triangle_mesh::PROCEDURAL_OBJECT_SIZE;
 
 /// The whole set: the real meshes of `fixtures/third_party` under `fixtures` (scaled to
 /// [`UNSEEN_SIZE`]) and the [`procedural_shapes`].

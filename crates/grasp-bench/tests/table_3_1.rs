@@ -5,7 +5,7 @@
 use grasp_bench::INDEX_DRIVEN_RINGS;
 use grasp_pipeline::grasp_planner::TableIndex;
 use grasp_pipeline::hand_model::{Hand, HandOptions};
-use grasp_pipeline::vision::TriangleMesh;
+use grasp_pipeline::triangle_mesh::TriangleMesh;
 use grasp_pipeline::{FeedMode, GraspApproach, PlannerRule, VisualGraspParams, visual_grasp};
 
 fn hand() -> Hand {

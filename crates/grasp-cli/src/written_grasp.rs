@@ -12,7 +12,7 @@ use grasp_pipeline::hand_model::Hand;
 use grasp_pipeline::recon::mesh_export::write_ply;
 use grasp_pipeline::{
     AcceptanceChecks, GraspApproach, GraspIterations, GraspStatus, PipelineError, RejectReason,
-    Stage, StageTimings, VisualGraspParams, grasp_quality, vision, visual_grasp,
+    Stage, StageTimings, VisualGraspParams, grasp_quality, visual_grasp,
 };
 use grasp_reports::grasp_picture;
 use serde::Serialize;
@@ -163,7 +163,7 @@ fn is_planning_failure(e: &PipelineError) -> bool {
 /// `out`. Input errors are errors; a run that plans no grasp is a [`GraspFile`] with status
 /// `failed`.
 pub fn write_grasp(
-    mesh: &vision::TriangleMesh,
+    mesh: &triangle_mesh::TriangleMesh,
     hand: &Hand,
     params: &VisualGraspParams,
     out: &Path,

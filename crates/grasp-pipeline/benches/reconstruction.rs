@@ -8,7 +8,8 @@ use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use grasp_pipeline::recon::{self, Observers, ReconParams, Reconstruction, Reticulum};
-use grasp_pipeline::vision::{SilhouetteHull, TriangleMesh};
+use grasp_pipeline::triangle_mesh::TriangleMesh;
+use grasp_pipeline::vision::SilhouetteHull;
 use grasp_pipeline::{VisualPreshapeParams, visual_preshape, wrapped_reconstruction};
 
 fn bench(c: &mut Criterion) {

@@ -7,7 +7,8 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use grasp_pipeline::vision::{self, SilhouetteParams, TriangleMesh};
+use grasp_pipeline::triangle_mesh::TriangleMesh;
+use grasp_pipeline::vision::{self, SilhouetteParams};
 use grasp_pipeline::{VisualPreshapeParams, preshape_from_silhouettes, visual_preshape};
 
 fn bench(c: &mut Criterion) {

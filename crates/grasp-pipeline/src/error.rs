@@ -4,6 +4,9 @@
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PipelineError {
+    /// A mesh could not be loaded or used.
+    #[error(transparent)]
+    Mesh(#[from] triangle_mesh::MeshError),
     /// The vision stage failed.
     #[error(transparent)]
     Vision(#[from] vision::VisionError),

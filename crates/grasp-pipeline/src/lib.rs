@@ -17,7 +17,7 @@
 //! use grasp_pipeline::hand_model::{Hand, HandOptions};
 //! use grasp_pipeline::{VisualGraspParams, vision, visual_grasp};
 //! let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default()).unwrap();
-//! let mesh = vision::bottle_like_mesh(48, 48).unwrap(); // standing on the table z = 0
+//! let mesh = triangle_mesh::bottle_like_mesh(48, 48).unwrap(); // standing on the table z = 0
 //! let grasp = visual_grasp(&mesh, 0.0, &hand, &VisualGraspParams::default()).unwrap();
 //! assert!(grasp.acceptance.is_ok(), "{}", grasp.acceptance.summary());
 //! assert_eq!(grasp.contacts.len(), 3);
@@ -63,5 +63,5 @@ pub use visual_reconstruction::{
 /// The stage crates, re-exported by the facade (the only crate allowed to).
 pub use {
     clik, clik_scenarios, contact_kinematics, grasp_core, grasp_planner, grasp_quality, hand_model,
-    preshape, recon, vision,
+    preshape, recon, triangle_mesh, vision,
 };

@@ -35,7 +35,8 @@ use hand_model::{IkParams, IkWorkspace};
 use preshape::Preshape;
 use recon::{Observers, ReconInfo};
 use serde::Serialize;
-use vision::{SilhouetteHull, TriangleMesh};
+use triangle_mesh::TriangleMesh;
+use vision::SilhouetteHull;
 
 use crate::error::PipelineError;
 use crate::grasp_acceptance::contacts_force_closure_3d;

@@ -9,9 +9,10 @@ use rayon::prelude::*;
 use grasp_core::{Camera, Ellipsoid, Point3, Vector3};
 use preshape::{Preshape, PreshapeParams, ViewCone};
 use serde::Serialize;
+use triangle_mesh::TriangleMesh;
 use vision::{
     BoundingBox, CameraModel, RenderedView, SceneParams, Shadow, Silhouette, SilhouetteParams,
-    StationParams, TriangleMesh, Triangulation,
+    StationParams, Triangulation,
 };
 
 use crate::error::PipelineError;

@@ -7,7 +7,8 @@ use std::time::Instant;
 use grasp_core::{Ellipsoid, Point3, SurfaceGrid, VisualHull};
 use recon::{Observers, ReconInfo, ReconParams, Reconstruction};
 use serde::Serialize;
-use vision::{SilhouetteHull, TriangleMesh};
+use triangle_mesh::TriangleMesh;
+use vision::SilhouetteHull;
 
 use crate::error::PipelineError;
 use crate::visual_preshape::{VisualPreshape, VisualPreshapeParams, visual_preshape};

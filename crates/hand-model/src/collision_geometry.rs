@@ -2,7 +2,8 @@
 //!
 //! Boxes, spheres, cylinders and capsules become the matching parry shapes (URDF cylinders
 //! and capsules run along their local z, parry's along y: the conversion rotates them).
-//! Meshes (OBJ or STL, with the URDF `scale`) become the **convex hull** of their vertices:
+//! Meshes (OBJ or STL, read by triangle-mesh, with the URDF `scale`) become the **convex
+//! hull** of their vertices:
 //! fast, robust distance queries for phalanges and palms. A mesh that cannot be found or
 //! parsed is a [`LoadWarning`], never an error: the link keeps its other shapes.
 
@@ -284,53 +285,25 @@ pub(crate) fn build_shape(
     })
 }
 
-/// Reads the vertex positions of an OBJ (tobj) or STL (stl_io) file, chosen by extension.
+/// Reads the vertex positions of an OBJ or STL file, chosen by extension, through
+/// triangle-mesh's loader (its input limits and messages: a directory, a file over
+/// `MAX_MESH_BYTES`, an unsupported format, a truncated or garbled file).
 pub fn load_mesh_vertices(path: &Path) -> Result<Vec<[f64; 3]>, HandError> {
-    let err = |message: String| HandError::MeshLoad {
+    let mesh = triangle_mesh::TriangleMesh::load(path).map_err(|source| HandError::MeshLoad {
         path: path.to_path_buf(),
-        message,
-    };
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let verts: Vec<[f64; 3]> = match ext.as_deref() {
-        Some("obj") => {
-            let opts = tobj::LoadOptions {
-                triangulate: true,
-                single_index: true,
-                ..Default::default()
-            };
-            let (models, _materials) =
-                tobj::load_obj(path, &opts).map_err(|e| err(e.to_string()))?;
-            models
-                .iter()
-                .flat_map(|m| m.mesh.positions.chunks_exact(3))
-                .map(|c| [f64::from(c[0]), f64::from(c[1]), f64::from(c[2])])
-                .collect()
-        }
-        Some("stl") => {
-            let mut file = std::fs::File::open(path).map_err(|source| HandError::Io {
+        source,
+    })?;
+    if mesh.vertices.len() < 4 {
+        return Err(HandError::MeshLoad {
+            path: path.to_path_buf(),
+            source: triangle_mesh::MeshError::Invalid {
                 path: path.to_path_buf(),
-                source,
-            })?;
-            let mesh = stl_io::read_stl(&mut file).map_err(|e| err(e.to_string()))?;
-            mesh.vertices
-                .iter()
-                .map(|v| [f64::from(v[0]), f64::from(v[1]), f64::from(v[2])])
-                .collect()
-        }
-        other => {
-            return Err(err(format!(
-                "unsupported mesh format {other:?} (OBJ and STL are read)"
-            )));
-        }
-    };
-    if verts.iter().flatten().any(|v| !v.is_finite()) {
-        return Err(err("non-finite vertex coordinate".into()));
+                message: format!(
+                    "only {} vertices: a collision hull needs at least 4",
+                    mesh.vertices.len()
+                ),
+            },
+        });
     }
-    if verts.len() < 4 {
-        return Err(err(format!("only {} vertices", verts.len())));
-    }
-    Ok(verts)
+    Ok(mesh.vertices.iter().map(|v| [v.x, v.y, v.z]).collect())
 }

@@ -275,12 +275,13 @@ pub enum HandError {
         /// The admissible range, in words.
         expected: &'static str,
     },
-    /// A mesh file exists but cannot be parsed.
-    #[error("cannot load mesh {path}: {message}")]
+    /// A mesh file exists but cannot be read or parsed.
+    #[error("cannot load mesh {path}: {source}")]
     MeshLoad {
         /// The resolved path.
         path: PathBuf,
         /// What went wrong.
-        message: String,
+        #[source]
+        source: triangle_mesh::MeshError,
     },
 }

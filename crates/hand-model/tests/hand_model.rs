@@ -1256,6 +1256,31 @@ fn collision_meshes_resolve_through_the_package_map_or_warn() {
     };
     let hand = Hand::from_urdf_str(&urdf("meshes/bad.stl"), &opts).unwrap();
     assert!(matches!(&hand.warnings()[0], LoadWarning::BadMesh { .. }));
+    // Meshes go through triangle-mesh's loader: texture and normal indices are not read
+    // (huge ones overflowed tobj's index arithmetic in vision, a fuzz finding; hand-model's
+    // own loader skipped this mesh as "texcoord index out of bounds"), so the hull loads; a
+    // format it does not read is a warning that names the fix.
+    std::fs::write(
+        dir.join("meshes/huge_indices.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0 0\nvn 0 0 1\n\
+         f 1/7000000000000000000/1 2/1/9000000000000000000 3//1\nf 1 2 4\nf 1 3 4\nf 2 3 4\n",
+    )
+    .unwrap();
+    let hand = Hand::from_urdf_str(&urdf("meshes/huge_indices.obj"), &opts).unwrap();
+    assert!(hand.warnings().is_empty(), "{:?}", hand.warnings());
+    assert_eq!(hand.links()[0].collision.len(), 1);
+    std::fs::write(
+        dir.join("meshes/scan.ply"),
+        "ply\nformat ascii 1.0\nend_header\n",
+    )
+    .unwrap();
+    let hand = Hand::from_urdf_str(&urdf("meshes/scan.ply"), &opts).unwrap();
+    match &hand.warnings()[0] {
+        LoadWarning::BadMesh { message, .. } => {
+            assert!(message.contains("convert"), "{message}");
+        }
+        other => panic!("expected BadMesh, got {other:?}"),
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -8,10 +8,10 @@ use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use grasp_core::{Camera, Point3, VisualHull};
+use triangle_mesh::TriangleMesh;
 use vision::{
     CameraModel, SceneParams, Shadow, SilhouetteHull, SilhouetteParams, StationParams,
-    TriangleMesh, acquisition_stations, centroid_ray, extract_silhouette, render_views,
-    triangulate_rays,
+    acquisition_stations, centroid_ray, extract_silhouette, render_views, triangulate_rays,
 };
 
 fn bench(c: &mut Criterion) {

@@ -120,12 +120,7 @@ pub enum VisionError {
         /// Ratio of the smallest to the largest eigenvalue of the normal matrix.
         condition: f64,
     },
-    /// A mesh could not be used.
-    #[error("mesh {path}: {message}")]
-    Mesh {
-        /// The path (or `<memory>`).
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
+    /// A mesh could not be loaded or used.
+    #[error(transparent)]
+    Mesh(#[from] triangle_mesh::MeshError),
 }

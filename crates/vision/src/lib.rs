@@ -37,8 +37,6 @@ mod camera_model;
 mod detection;
 mod error;
 mod image_source;
-mod mesh;
-mod procedural_objects;
 mod renderer;
 mod run_components;
 mod silhouette;
@@ -51,8 +49,6 @@ pub use camera_model::{CameraModel, Distortion};
 pub use detection::{Detection, center_over, detect_object};
 pub use error::VisionError;
 pub use image_source::{LoadedView, MAX_CAMERA_FILE_BYTES, load_views, load_views_from_str};
-pub use mesh::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MeshFormat, TriangleMesh};
-pub use procedural_objects::{PROCEDURAL_OBJECT_SIZE, bottle_like_mesh, procedural_shapes};
 pub use renderer::{RenderedView, SceneParams, Shadow, render_mask, render_views};
 pub use silhouette::{
     BoundingBox, Polarity, Silhouette, SilhouetteParams, extract_silhouette, mask_iou,

@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use crate::camera_model::CameraModel;
 use crate::error::VisionError;
-use crate::mesh::TriangleMesh;
+use triangle_mesh::TriangleMesh;
 
 /// The darker region cast by the object.
 #[derive(Debug, Clone, Copy, PartialEq)]

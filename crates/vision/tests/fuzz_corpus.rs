@@ -1,10 +1,10 @@
-//! Replays the committed fuzz corpora of the vision parsers (`fuzz/corpus/{mesh_obj,
-//! mesh_stl,camera_toml,camera_info_yaml}`, minimised by cargo-fuzz) under `cargo test`:
-//! every input parses or gives a `VisionError`, never a panic.
+//! Replays the committed fuzz corpora of the vision parsers (`fuzz/corpus/{camera_toml,
+//! camera_info_yaml}`, minimised by cargo-fuzz) under `cargo test`: every input parses or
+//! gives a `VisionError`, never a panic. (The mesh corpora are replayed by triangle-mesh.)
 
 use std::path::{Path, PathBuf};
 
-use vision::{CameraModel, MeshFormat, TriangleMesh, load_views_from_str};
+use vision::{CameraModel, load_views_from_str};
 
 fn corpus(target: &str) -> Vec<Vec<u8>> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -17,21 +17,6 @@ fn corpus(target: &str) -> Vec<Vec<u8>> {
     paths.sort();
     assert!(!paths.is_empty(), "{target}: empty corpus");
     paths.iter().map(|p| std::fs::read(p).unwrap()).collect()
-}
-
-#[test]
-fn the_mesh_fuzz_corpora_parse_or_error() {
-    for (target, format) in [("mesh_obj", MeshFormat::Obj), ("mesh_stl", MeshFormat::Stl)] {
-        let mut parsed = 0;
-        for bytes in corpus(target) {
-            if let Ok(mesh) = TriangleMesh::from_bytes(&bytes, format) {
-                let (lo, hi) = mesh.bounds();
-                assert!(lo.iter().chain(hi.iter()).all(|v| v.is_finite()));
-                parsed += 1;
-            }
-        }
-        assert!(parsed >= 1, "{target}: the seeds parse");
-    }
 }
 
 #[test]

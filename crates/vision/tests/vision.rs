@@ -8,10 +8,11 @@ use grasp_core::{Camera, Ellipsoid, Matrix3, Point3, Rotation3, Vector3, VisualH
 use image::{GrayImage, Luma};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use triangle_mesh::TriangleMesh;
 use vision::{
     CameraModel, Distortion, SceneParams, Shadow, SilhouetteHull, SilhouetteParams, StationParams,
-    TriangleMesh, VisionError, acquisition_stations, centroid_ray, extract_silhouette, mask_iou,
-    render_mask, render_views, triangulate_rays,
+    VisionError, acquisition_stations, centroid_ray, extract_silhouette, mask_iou, render_mask,
+    render_views, triangulate_rays,
 };
 
 fn fixture(rel: &str) -> PathBuf {
@@ -356,7 +357,7 @@ fn bad_images_and_cameras_give_typed_errors() {
     ));
     assert!(matches!(
         TriangleMesh::load(&fixture("no/such.obj")),
-        Err(VisionError::Io { .. })
+        Err(triangle_mesh::MeshError::Io { .. })
     ));
     let bad = SceneParams {
         noise_sigma: -1.0,
@@ -724,79 +725,6 @@ fn rendering_never_panics_at_any_scale() {
             Err(e) => assert!(matches!(e, VisionError::ObjectNotInView { .. }), "{e}"),
         }
     }
-}
-
-/// Mesh files that are not meshes: each error names what is wrong and, where there is one,
-/// the fix; nothing is allocated from a forged header.
-#[test]
-fn broken_mesh_files_say_what_is_wrong() {
-    use vision::{MAX_MESH_TRIANGLES, MeshFormat};
-    let message = |bytes: &[u8], format| match TriangleMesh::from_bytes(bytes, format) {
-        Err(VisionError::Mesh { message, .. }) => message,
-        other => panic!("expected a mesh error, got {other:?}"),
-    };
-    assert!(message(b"", MeshFormat::Stl).contains("empty"));
-    assert!(message(b"", MeshFormat::Obj).contains("empty"));
-    // A binary STL cut short: the header's count against the bytes there are.
-    let mut truncated = vec![0u8; 80];
-    truncated.extend_from_slice(&5u32.to_le_bytes());
-    truncated.extend_from_slice(&[0u8; 20]);
-    let m = message(&truncated, MeshFormat::Stl);
-    assert!(m.contains("truncated") && m.contains("5 triangles"), "{m}");
-    // A header declaring 4 billion triangles is refused before any allocation.
-    let mut forged = vec![0u8; 80];
-    forged.extend_from_slice(&u32::MAX.to_le_bytes());
-    let m = message(&forged, MeshFormat::Stl);
-    assert!(m.contains(&MAX_MESH_TRIANGLES.to_string()), "{m}");
-    assert!(message(&[1, 2, 3], MeshFormat::Stl).contains("too short"));
-    // Binary garbage named .obj, and an OBJ without faces.
-    let garbage: Vec<u8> = (0..=255u8).cycle().take(2560).collect();
-    assert!(message(&garbage, MeshFormat::Obj).contains("not a text file"));
-    assert!(message(b"v 0 0 0\nv 1 0 0\nv 0 1 0\n", MeshFormat::Obj).contains("no faces"));
-    // A valid ASCII STL and a valid OBJ still load.
-    let stl = "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n  endloop\n endfacet\nendsolid t\n";
-    assert_eq!(
-        TriangleMesh::from_bytes(stl.as_bytes(), MeshFormat::Stl)
-            .unwrap()
-            .triangles
-            .len(),
-        1
-    );
-    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-    assert_eq!(
-        TriangleMesh::from_bytes(obj.as_bytes(), MeshFormat::Obj)
-            .unwrap()
-            .triangles
-            .len(),
-        1
-    );
-    // Texture and normal indices are not read: one past usize::MAX / 3 overflowed tobj's
-    // index arithmetic (a fuzz finding); the positions still make the triangle.
-    let huge = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\nf 1/1/7000000000000000000 2/9000000000000000000/1 3//1\n";
-    assert_eq!(
-        TriangleMesh::from_bytes(huge.as_bytes(), MeshFormat::Obj)
-            .unwrap()
-            .triangles
-            .len(),
-        1
-    );
-    // Files: a directory, a PLY, no extension.
-    let dir = std::env::temp_dir().join(format!("vision_bad_meshes_{}", std::process::id()));
-    std::fs::create_dir_all(dir.join("folder.obj")).unwrap();
-    std::fs::write(dir.join("scan.ply"), "ply\nformat ascii 1.0\nend_header\n").unwrap();
-    std::fs::write(dir.join("mesh"), obj).unwrap();
-    let load_message = |name: &str| match TriangleMesh::load(&dir.join(name)) {
-        Err(VisionError::Mesh { message, path }) => {
-            assert_eq!(path, dir.join(name));
-            message
-        }
-        other => panic!("{name}: {other:?}"),
-    };
-    assert!(load_message("folder.obj").contains("directory"));
-    let m = load_message("scan.ply");
-    assert!(m.contains(".ply") && m.contains("convert"), "{m}");
-    assert!(load_message("mesh").contains("extension"));
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// Counts a file or flag can make large are bounded: views, image pixels, views in a camera

@@ -9,8 +9,8 @@ use custom_quality_index::WideRadialGrasp;
 use grasp_core::{Contact, ContactModel, GraspQualityIndex, GraspQuery, Point3};
 use grasp_pipeline::hand_model::{DEXMART_LIKE_URDF, Hand, HandOptions};
 use grasp_pipeline::{
-    FeedMode, GraspApproach, PlannerRule, VisualGrasp, VisualGraspParams, vision::bottle_like_mesh,
-    visual_grasp,
+    FeedMode, GraspApproach, PlannerRule, VisualGrasp, VisualGraspParams,
+    triangle_mesh::bottle_like_mesh, visual_grasp,
 };
 
 fn contacts(points: &[[f64; 3]], normals: &[[f64; 3]]) -> Vec<Contact> {

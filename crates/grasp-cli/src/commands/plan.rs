@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use grasp_pipeline::grasp_planner::TableIndex;
 use grasp_pipeline::{
     FeedMode, GraspApproach, IndexRefinement, PipelineError, PlannerRule, VisualGraspParams,
-    grasp_quality, vision,
+    grasp_quality,
 };
 
 use crate::checks::{check_fingers, check_points, check_writable, load_hand};
@@ -173,7 +173,7 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, PipelineError> {
     }
     check_points(args.points)?;
     check_writable(&args.out)?;
-    let mut mesh = vision::TriangleMesh::load(&args.object)?;
+    let mut mesh = triangle_mesh::TriangleMesh::load(&args.object)?;
     if let Some(s) = args.fit_size {
         mesh.fit_size(s)?;
     }

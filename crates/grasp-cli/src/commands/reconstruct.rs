@@ -122,7 +122,7 @@ fn check_hull_voxel(args: &ReconstructArgs, box_side: Vector3) -> Result<(), Pip
 pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
     check_views(args)?;
     check_points(args.points)?;
-    let mut mesh = vision::TriangleMesh::load(&args.object)?;
+    let mut mesh = triangle_mesh::TriangleMesh::load(&args.object)?;
     if let Some(s) = args.fit_size {
         mesh.fit_size(s)?;
     }

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use grasp_pipeline::{PipelineError, VisualGraspParams, vision};
+use grasp_pipeline::{PipelineError, VisualGraspParams};
 use serde::Serialize;
 
 use crate::checks::{check_writable, load_hand, write_text};
@@ -33,7 +33,7 @@ const SCENE: &str = "embedded bottle-like object (12 cm, body radius 3 cm) on a 
 /// Plans both grasps, writes the report folder and prints the summary table.
 pub fn run(args: &RunArgs) -> Result<Outcome, PipelineError> {
     check_writable(&args.out)?;
-    let mesh = vision::bottle_like_mesh(64, 64)?;
+    let mesh = triangle_mesh::bottle_like_mesh(64, 64)?;
     let hand = load_hand(None)?;
     let mut grasps = Vec::new();
     let mut failed = Vec::new();

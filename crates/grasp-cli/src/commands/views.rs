@@ -9,7 +9,7 @@ use grasp_pipeline::grasp_core::{Ellipsoid, Point3};
 use grasp_pipeline::preshape::EnlargementInfo;
 use grasp_pipeline::{
     PipelineError, PreshapeTimings, ViewSummary, VisualPreshapeParams, fraction_inside, preshape,
-    vision, visual_preshape,
+    visual_preshape,
 };
 use grasp_reports::{ellipsoid_overlay, silhouette_picture};
 use serde::Serialize;
@@ -107,7 +107,7 @@ fn p3(p: &Point3) -> [f64; 3] {
 
 /// Renders, segments and preshapes; writes the pictures and `preshape.json`.
 pub fn run(args: &ViewsArgs) -> Result<Outcome, PipelineError> {
-    let mut mesh = vision::TriangleMesh::load(&args.object)?;
+    let mut mesh = triangle_mesh::TriangleMesh::load(&args.object)?;
     let scale = match args.fit_size {
         Some(s) => mesh.fit_size(s)?,
         None => 1.0,

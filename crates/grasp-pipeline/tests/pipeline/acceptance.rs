@@ -6,7 +6,8 @@ use grasp_pipeline::grasp_core::{Point3, Unit, Vector3};
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_pipeline::{
     AcceptanceParams, GraspStatus, PipelineError, ReasonCode, VisualGraspParams,
-    VisualPreshapeParams, accept_grasp, check_object_fits, vision::procedural_shapes, visual_grasp,
+    VisualPreshapeParams, accept_grasp, check_object_fits, triangle_mesh::procedural_shapes,
+    visual_grasp,
 };
 
 fn hand() -> Hand {
@@ -17,7 +18,7 @@ fn hand() -> Hand {
     .unwrap()
 }
 
-fn shape(name: &str) -> grasp_pipeline::vision::TriangleMesh {
+fn shape(name: &str) -> grasp_pipeline::triangle_mesh::TriangleMesh {
     procedural_shapes()
         .unwrap()
         .into_iter()
@@ -119,7 +120,7 @@ fn each_check_reports_its_reason() {
 fn object_size_is_checked_against_the_stations_before_rendering() {
     let params = VisualPreshapeParams::default();
     let cuboid = |lo: [f64; 3], hi: [f64; 3]| {
-        grasp_pipeline::vision::TriangleMesh::new(
+        grasp_pipeline::triangle_mesh::TriangleMesh::new(
             (0..8)
                 .map(|k| {
                     let pick = |bit: usize, a: f64, b: f64| if k >> bit & 1 == 1 { b } else { a };

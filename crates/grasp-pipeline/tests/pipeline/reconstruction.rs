@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use grasp_pipeline::grasp_core::Point3;
-use grasp_pipeline::vision::TriangleMesh;
+use grasp_pipeline::triangle_mesh::TriangleMesh;
 use grasp_pipeline::{VisualReconstructionParams, visual_reconstruction};
 
 fn fixture(rel: &str) -> PathBuf {

@@ -4,10 +4,10 @@
 
 use grasp_pipeline::grasp_core::{Point3, Vector3};
 use grasp_pipeline::hand_model::{Hand, HandOptions};
-use grasp_pipeline::vision::TriangleMesh;
+use grasp_pipeline::triangle_mesh::TriangleMesh;
 use grasp_pipeline::{
     FeedMode, GraspApproach, PipelineError, PlannerRule, VisualGraspParams,
-    grasp_planner::TableIndex, vision::bottle_like_mesh, visual_grasp,
+    grasp_planner::TableIndex, triangle_mesh::bottle_like_mesh, visual_grasp,
 };
 
 fn hand() -> Hand {

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use grasp_pipeline::grasp_core::{Ellipsoid, Matrix3, Point3, Rotation3, Vector3};
-use grasp_pipeline::vision::TriangleMesh;
+use grasp_pipeline::triangle_mesh::TriangleMesh;
 use grasp_pipeline::{VisualPreshapeParams, fraction_inside, visual_preshape};
 
 fn fixture(rel: &str) -> PathBuf {

@@ -1,5 +1,5 @@
-//! Triangle meshes of objects: loading (OBJ, STL), the `--fit-size` scaling, and an exact
-//! point-in-mesh test.
+//! Triangle meshes: loading (OBJ, STL) within input limits, the `--fit-size` scaling, and an
+//! exact point-in-mesh test.
 //!
 //! Placement contract (docs/conventions.md, File contracts): the `world` frame **is** the mesh's own frame; the only
 //! transformation ever applied is [`TriangleMesh::fit_size`], a uniform scale about the mesh
@@ -9,7 +9,7 @@ use std::path::Path;
 
 use grasp_core::{Point3, Vector3};
 
-use crate::error::VisionError;
+use crate::error::MeshError;
 
 /// Largest mesh file read (bytes): 512 MiB.
 pub const MAX_MESH_BYTES: u64 = 512 << 20;
@@ -47,8 +47,8 @@ pub struct TriangleMesh {
 
 impl TriangleMesh {
     /// A mesh; errors on no triangles, an index out of range or a non-finite vertex.
-    pub fn new(vertices: Vec<Point3>, triangles: Vec<[u32; 3]>) -> Result<Self, VisionError> {
-        let err = |message: String| VisionError::Mesh {
+    pub fn new(vertices: Vec<Point3>, triangles: Vec<[u32; 3]>) -> Result<Self, MeshError> {
+        let err = |message: String| MeshError::Invalid {
             path: "<memory>".into(),
             message,
         };
@@ -78,8 +78,8 @@ impl TriangleMesh {
     /// directory, a file over [`MAX_MESH_BYTES`], an unsupported format (PLY and others: the
     /// fix is to convert), an empty, truncated or garbled file, more than
     /// [`MAX_MESH_TRIANGLES`] triangles.
-    pub fn load(path: &Path) -> Result<Self, VisionError> {
-        let err = |message: String| VisionError::Mesh {
+    pub fn load(path: &Path) -> Result<Self, MeshError> {
+        let err = |message: String| MeshError::Invalid {
             path: path.to_path_buf(),
             message,
         };
@@ -87,7 +87,7 @@ impl TriangleMesh {
             return Err(err("is a directory, not a mesh file".into()));
         }
         if !path.is_file() {
-            return Err(VisionError::Io {
+            return Err(MeshError::Io {
                 path: path.to_path_buf(),
                 source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such mesh file"),
             });
@@ -112,7 +112,7 @@ impl TriangleMesh {
             }
         };
         let size = std::fs::metadata(path)
-            .map_err(|source| VisionError::Io {
+            .map_err(|source| MeshError::Io {
                 path: path.to_path_buf(),
                 source,
             })?
@@ -123,20 +123,20 @@ impl TriangleMesh {
                  decimate the mesh"
             )));
         }
-        let bytes = std::fs::read(path).map_err(|source| VisionError::Io {
+        let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
             path: path.to_path_buf(),
             source,
         })?;
         Self::from_bytes(&bytes, format).map_err(|e| match e {
-            VisionError::Mesh { message, .. } => err(message),
+            MeshError::Invalid { message, .. } => err(message),
             other => other,
         })
     }
 
     /// Parses a mesh from the bytes of an OBJ or STL file (the errors of [`load`](Self::load),
     /// with the path `<memory>`).
-    pub fn from_bytes(bytes: &[u8], format: MeshFormat) -> Result<Self, VisionError> {
-        let err = |message: String| VisionError::Mesh {
+    pub fn from_bytes(bytes: &[u8], format: MeshFormat) -> Result<Self, MeshError> {
+        let err = |message: String| MeshError::Invalid {
             path: "<memory>".into(),
             message,
         };
@@ -280,9 +280,9 @@ impl TriangleMesh {
 
     /// Scales uniformly about the mesh origin so the largest bounding-box side is `size` m.
     /// Returns the factor applied.
-    pub fn fit_size(&mut self, size: f64) -> Result<f64, VisionError> {
+    pub fn fit_size(&mut self, size: f64) -> Result<f64, MeshError> {
         if !(size.is_finite() && size > 0.0) {
-            return Err(VisionError::InvalidParameter {
+            return Err(MeshError::InvalidParameter {
                 name: "fit size",
                 value: size,
                 expected: "finite and > 0",
@@ -291,7 +291,7 @@ impl TriangleMesh {
         let (lo, hi) = self.bounds();
         let side = (hi - lo).max();
         if side <= 0.0 {
-            return Err(VisionError::Mesh {
+            return Err(MeshError::Invalid {
                 path: "<memory>".into(),
                 message: "the mesh has zero extent".into(),
             });

@@ -8,8 +8,8 @@
 
 use grasp_core::Point3;
 
-use crate::error::VisionError;
-use crate::mesh::TriangleMesh;
+use crate::error::MeshError;
+use crate::triangle_mesh::TriangleMesh;
 
 /// Largest bounding-box side (m) of the procedural shapes (their design size).
 pub const PROCEDURAL_OBJECT_SIZE: f64 = 0.14;
@@ -31,7 +31,7 @@ fn bottle_radius(z: f64) -> f64 {
 /// The bottle-like object standing on a table at z = 0, axis along world z through the
 /// origin, 12 cm tall: `slices` around the axis (≥ 8) and `stacks` along it (≥ 4), closed by
 /// flat caps, outward winding.
-pub fn bottle_like_mesh(slices: usize, stacks: usize) -> Result<TriangleMesh, VisionError> {
+pub fn bottle_like_mesh(slices: usize, stacks: usize) -> Result<TriangleMesh, MeshError> {
     let (slices, stacks) = (slices.max(8), stacks.max(4));
     let height = 0.12;
     let mut vertices = Vec::with_capacity(slices * (stacks + 1) + 2);
@@ -72,7 +72,7 @@ fn grid_mesh(
     nv: usize,
     closed_v: bool,
     point: impl Fn(f64, f64) -> Point3,
-) -> Result<TriangleMesh, VisionError> {
+) -> Result<TriangleMesh, MeshError> {
     let rows = if closed_v { nv } else { nv + 1 };
     let mut vertices = Vec::with_capacity(nu * rows + 2);
     for j in 0..rows {
@@ -109,7 +109,7 @@ fn grid_mesh(
 }
 
 /// An axis-aligned box with half extents `h` centred at `c`, outward winding.
-fn box_mesh(c: Point3, h: [f64; 3]) -> Result<TriangleMesh, VisionError> {
+fn box_mesh(c: Point3, h: [f64; 3]) -> Result<TriangleMesh, MeshError> {
     let v: Vec<Point3> = (0..8)
         .map(|k| {
             let s = |bit: usize| if k >> bit & 1 == 1 { 1.0 } else { -1.0 };
@@ -132,7 +132,7 @@ fn box_mesh(c: Point3, h: [f64; 3]) -> Result<TriangleMesh, VisionError> {
     TriangleMesh::new(v, t)
 }
 
-fn merged(a: TriangleMesh, b: TriangleMesh) -> Result<TriangleMesh, VisionError> {
+fn merged(a: TriangleMesh, b: TriangleMesh) -> Result<TriangleMesh, MeshError> {
     let offset = a.vertices.len() as u32;
     let mut vertices = a.vertices;
     vertices.extend(b.vertices);
@@ -145,7 +145,7 @@ fn merged(a: TriangleMesh, b: TriangleMesh) -> Result<TriangleMesh, VisionError>
 /// lowest point): a sphere, an egg lying down, a cylinder lying down, a tall box, a flat
 /// plate lying on the table, a torus lying on the table (a hole), two separate cubes side by
 /// side, and the bottle-like object of the default scene.
-pub fn procedural_shapes() -> Result<Vec<(String, TriangleMesh)>, VisionError> {
+pub fn procedural_shapes() -> Result<Vec<(String, TriangleMesh)>, MeshError> {
     use std::f64::consts::{PI, TAU};
     let r = PROCEDURAL_OBJECT_SIZE / 2.0;
     let mut shapes = vec![
