@@ -798,7 +798,28 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
         );
     }
 
-    // ---- Table 3.1 -------------------------------------------------------------------
+    let bottle = TriangleMesh::load(&fixture("ycb_006_mustard_bottle.obj"))?;
+    table_3_1_section(&mut md, &hand, &bottle, opts)?;
+    app_a3_section(&mut md, &hand)?;
+    write_unseen_objects(&mut md, &hand, opts.quick)?;
+    timing_section(&mut md, &hand, &bottle, opts)?;
+    chapter_4_section(&mut md, &fig_dir, opts)?;
+    let _ = writeln!(
+        md,
+        "\n---\nReport computed in {:.1} s.",
+        t_report.elapsed().as_secs_f64()
+    );
+    Ok(md)
+}
+
+/// Table 3.1 (Sec. 3.6): local against global on the YCB bottle and the koala, k_cm = 1
+/// and 0, then the step-size sensitivity table.
+fn table_3_1_section(
+    md: &mut String,
+    hand: &Hand,
+    bottle: &TriangleMesh,
+    opts: &BenchOptions,
+) -> Result<(), PipelineError> {
     md.push_str("\n## Table 3.1 — local (parallel) vs global (serial) grasp quality\n\n");
     md.push_str(
         "Local: the parallel approach (force field, eq. (3.2); lock-step feed, deterministic). \
@@ -819,7 +840,6 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
          itself (`PlannerRule::Table`): local search against global search for the same \
          index, under the same constraints.\n",
     );
-    let bottle = TriangleMesh::load(&fixture("ycb_006_mustard_bottle.obj"))?;
     let koala_src = TriangleMesh::load(&fixture("koala_low_resolution.obj"))?;
     let ks: &[f64] = if opts.quick { &[1.0] } else { &[1.0, 0.0] };
     let mut koala_notes: Vec<String> = Vec::new();
@@ -830,7 +850,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
         let bottle_row = TableRow {
             object: "bottle (YCB 006, 19 cm, 4 fingers)".into(),
             ratio_target: BOTTLE_RATIO_TARGET,
-            result: table_row("bottle", &bottle, &hand, 4, k_cm, opts.quick)
+            result: table_row("bottle", bottle, hand, 4, k_cm, opts.quick)
                 .map_err(|e| e.to_string()),
         };
         // The koala: the first size of KOALA_SIZES the hand manages (found with k_cm = 1
@@ -843,7 +863,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
         for size in sizes {
             let mut mesh = koala_src.clone();
             mesh.fit_size(size)?;
-            match table_row("koala", &mesh, &hand, 3, k_cm, opts.quick) {
+            match table_row("koala", &mesh, hand, 3, k_cm, opts.quick) {
                 Ok(r) => {
                     koala_size = Some(size);
                     koala_row = Some(TableRow {
@@ -873,18 +893,21 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
             }
         }
         let rows: Vec<TableRow> = std::iter::once(bottle_row).chain(koala_row).collect();
-        write_table_3_1(&mut md, k_index, k_cm, &rows);
+        write_table_3_1(md, k_index, k_cm, &rows);
         tables.push((k_cm, rows));
     }
-    write_sensitivity(&mut md, &tables);
+    write_sensitivity(md, &tables);
     if !koala_notes.is_empty() {
         md.push_str("\nKoala sizes that failed (the next smaller size was tried):\n\n");
         for n in &koala_notes {
             let _ = writeln!(md, "- {}", n.replace('\n', " "));
         }
     }
+    Ok(())
+}
 
-    // ---- App. A.3 --------------------------------------------------------------------
+/// App. A.3: the discretised Mirtich–Canny rule on an egg and a rounded prism.
+fn app_a3_section(md: &mut String, hand: &Hand) -> Result<(), PipelineError> {
     md.push_str("\n## App. A.3 — discretised Mirtich–Canny index (3 fingers)\n\n");
     md.push_str(
         "The local planner driven by the discretised Mirtich–Canny index (App. A.2, \
@@ -912,7 +935,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
             approach: lock_step(),
             ..VisualGraspParams::default()
         };
-        let result = visual_grasp(mesh, mesh.bounds().0.z, &hand, &params).and_then(|g| {
+        let result = visual_grasp(mesh, mesh.bounds().0.z, hand, &params).and_then(|g| {
             let (p, n) = contacts_split(&g.contacts);
             Ok(evaluate_mirtich_canny(&mc, &p, &n)?)
         });
@@ -937,11 +960,17 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
             }
         }
     }
+    Ok(())
+}
 
-    // ---- Unseen objects -----------------------------------------------------------------
-    write_unseen_objects(&mut md, &hand, opts.quick)?;
-
-    // ---- Timing ----------------------------------------------------------------------
+/// Timing: the bottle, 4 fingers, parallel against serial in the same run (medians, the
+/// planner-move groups, the paired speed-up, the targets).
+fn timing_section(
+    md: &mut String,
+    hand: &Hand,
+    bottle: &TriangleMesh,
+    opts: &BenchOptions,
+) -> Result<(), PipelineError> {
     let reps = if opts.quick { 1 } else { 21 };
     let _ = writeln!(
         md,
@@ -986,7 +1015,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
                 approach: *approach,
                 ..VisualGraspParams::default()
             };
-            match visual_grasp(&bottle, bottle.bounds().0.z, &hand, &params) {
+            match visual_grasp(bottle, bottle.bounds().0.z, hand, &params) {
                 Ok(g) if rep > 0 => {
                     if a == 0 {
                         parallel_moves.push(g.iterations.moves);
@@ -1101,13 +1130,21 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
         THESIS_RECON_S * 1e3,
         recon_alone.map_or("—".into(), |t| format!("{t:.1} ms")),
     );
+    Ok(())
+}
 
-    // ---- Chapter 4 -------------------------------------------------------------------
+/// Chapter 4: the planar bimanual case study with its figures (into `fig_dir`); outside
+/// quick mode also the hand scenarios.
+fn chapter_4_section(
+    md: &mut String,
+    fig_dir: &Path,
+    opts: &BenchOptions,
+) -> Result<(), PipelineError> {
     md.push_str("\n## Chapter 4 — the planar bimanual case study (Sec. 4.5)\n\n");
     let t_clik = Instant::now();
     let run = run_planar_bimanual(&PlanarBimanualParams::default())?;
     let clik_ms = t_clik.elapsed().as_secs_f64() * 1e3;
-    let figures = write_planar_bimanual_plots(&run, &fig_dir)?;
+    let figures = write_planar_bimanual_plots(&run, fig_dir)?;
     let s = &run.summary;
     let _ = writeln!(
         md,
@@ -1121,8 +1158,8 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
         clik_ms / 2.0,
         s.max_pose_error_difference
     );
-    summary_row(&mut md, "with tasks", &s.with_tasks);
-    summary_row(&mut md, "without tasks", &s.without_tasks);
+    summary_row(md, "with tasks", &s.with_tasks);
+    summary_row(md, "without tasks", &s.without_tasks);
     let _ = writeln!(
         md,
         "\nπ/2 = {:.4} rad. Figures (both runs on each):\n",
@@ -1169,12 +1206,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
             }
         }
     }
-    let _ = writeln!(
-        md,
-        "\n---\nReport computed in {:.1} s.",
-        t_report.elapsed().as_secs_f64()
-    );
-    Ok(md)
+    Ok(())
 }
 
 #[cfg(test)]

@@ -43,7 +43,226 @@ use crate::grasp_acceptance::contacts_force_closure_3d;
 use crate::grasp_acceptance::{AcceptanceParams, GraspAcceptance, accept_grasp};
 use crate::visual_preshape::{acquire_views, preshape_from_silhouettes, segment_views};
 use crate::visual_reconstruction::{VisualReconstructionParams, wrapped_reconstruction};
-use crate::{FeedMode, FeedPoll, Stage, StageRunner, StageTimings, snapshot_link, stage_channel};
+use crate::{
+    FeedMode, FeedPoll, SnapshotFeed, Stage, StageContext, StageRunner, StageTimings,
+    snapshot_link, stage_channel,
+};
+
+/// The index that drives the parallel planner for `rule` (`None`: the force field).
+fn planner_index(rule: &PlannerRule) -> Option<Arc<dyn GraspQualityIndex>> {
+    match rule {
+        PlannerRule::ForceField => None,
+        PlannerRule::MirtichCanny(p) => {
+            Some(Arc::new(grasp_quality::MirtichCannyIndex { params: *p }))
+        }
+        PlannerRule::Table {
+            index,
+            grip_tolerance: None,
+        } => Some(Arc::new(*index)),
+        PlannerRule::Table {
+            index,
+            grip_tolerance: Some(tolerance),
+        } => Some(Arc::new(GripCentredIndex {
+            inner: *index,
+            tolerance: *tolerance,
+        })),
+        PlannerRule::Index(index) => Some(Arc::clone(index)),
+    }
+}
+
+/// The plan stage's loop over the reconstruction's snapshots (Sec. 3.4): the planner starts
+/// on the first snapshot where the hand reaches the initial grasp and then optimises on each
+/// snapshot it receives; returns the planner and the last snapshot (the final surface).
+fn plan_on_the_snapshots<'h>(
+    ctx: &StageContext,
+    feed: &mut SnapshotFeed<Arc<SurfaceGrid>>,
+    pre: &PreshapeOut,
+    hand: &'h Hand,
+    params: &VisualGraspParams,
+    feed_mode: FeedMode,
+    rule: LocalRule<'_>,
+) -> Result<(LocalPlanner<'h>, Arc<SurfaceGrid>), PipelineError> {
+    let mut start = PlannerStart {
+        indices: None,
+        last_unreachable: None,
+    };
+    let mut planner: Option<LocalPlanner<'h>> = None;
+    let mut last: Option<Arc<SurfaceGrid>> = None;
+    while let Some(mut grid) = feed.recv()? {
+        ctx.check()?;
+        ctx.start_work();
+        if planner.is_none() {
+            planner = start.try_start(hand, &grid, &pre.initial, params)?;
+            // Free-running, the planner works on the newest snapshot: the start
+            // takes a while, so the targets go on from there on the snapshot
+            // published meanwhile, if any (carried over by reticulum index).
+            if planner.is_some()
+                && feed_mode == FeedMode::FreeRunning
+                && let FeedPoll::Ready(newer) = feed.try_recv()?
+            {
+                grid = newer;
+            }
+        }
+        if let Some(p) = planner.as_mut() {
+            p.optimise(&grid, rule)?;
+        }
+        last = Some(grid);
+    }
+    let Some(last) = last else {
+        return Err(PipelineError::Usage {
+            message: "the reconstruction published no surface".into(),
+        });
+    };
+    let Some(p) = planner else {
+        return Err(start
+            .last_unreachable
+            .map(PipelineError::from)
+            .unwrap_or_else(|| PipelineError::Usage {
+                message: "no snapshot to plan on".into(),
+            }));
+    };
+    Ok((p, last))
+}
+
+/// `start` climbed once more by `r`'s index without the centre-of-grip tolerance; the
+/// climb's end when it is reachable at a positive value (an executable grasp off the centre
+/// of mass), else `None`.
+fn climb_without_grip_tolerance<'h>(
+    start: &LocalPlanner<'h>,
+    last: &SurfaceGrid,
+    r: &IndexRefinement,
+    approach: Unit<Vector3>,
+) -> Result<Option<LocalPlanner<'h>>, PipelineError> {
+    let free = IndexRefinement {
+        grip_tolerance: None,
+        ..*r
+    };
+    let mut trial = start.clone();
+    let info = trial.polish_index_with(
+        last,
+        &RefinementIndex::new(&free, approach),
+        r.rings,
+        r.pair_moves,
+    )?;
+    Ok((info.reachable && -info.residual > 0.0).then_some(trial))
+}
+
+/// What the planner does on the final surface after the last snapshot: the force field's
+/// rest point climbed by the refinement index (and a second climb from a level start on
+/// its own thread, the grip-free climb, the 3-D force-closure fallback), or refined between
+/// grid points without a refinement; an index rule's wider steps and iterated search.
+fn refine_on_the_final_surface<'h>(
+    p: &mut LocalPlanner<'h>,
+    last: &SurfaceGrid,
+    pre_centroid: Point3,
+    hand: &'h Hand,
+    params: &VisualGraspParams,
+    rule: LocalRule<'_>,
+) -> Result<(), PipelineError> {
+    match rule {
+        LocalRule::ForceField if params.refinement.is_some() => {
+            if let Some(r) = &params.refinement {
+                let approach = params.planner.approach;
+                let second = r.second_climb == SecondClimb::FromLevelStart;
+                // The climb from the force field's rest point and, side by side
+                // on the core the finished reconstruction left idle, the climb
+                // from a level start; the better reachable end is kept.
+                let (main, level) = std::thread::scope(|scope| {
+                    let level = second.then(|| {
+                        scope.spawn(|| -> Result<_, PipelineError> {
+                            let Some(mut level) = level_start(hand, last, params, approach)? else {
+                                return Ok(None);
+                            };
+                            let index = RefinementIndex::new(r, approach);
+                            let info =
+                                level.polish_index_with(last, &index, r.rings, r.pair_moves)?;
+                            Ok(Some((level, info)))
+                        })
+                    });
+                    let index = RefinementIndex::new(r, approach);
+                    let main = p.polish_index_with(last, &index, r.rings, r.pair_moves);
+                    let level = level.map(|h| {
+                        h.join().unwrap_or_else(|_| {
+                            Err(PipelineError::Internal {
+                                what: "the level-start climb panicked".into(),
+                            })
+                        })
+                    });
+                    (main, level)
+                });
+                let main = main?;
+                let level = level.transpose()?;
+                tracing::debug!(
+                    main_value = -main.residual,
+                    main_reachable = main.reachable,
+                    level_value = ?level.as_ref().and_then(|l| l.as_ref()).map(|(_, i)| -i.residual),
+                    level_reachable = ?level.as_ref().and_then(|l| l.as_ref()).map(|(_, i)| i.reachable),
+                    "refinement climbs"
+                );
+                let mut best = -main.residual;
+                let mut other = None;
+                if let Some(Some((level, alt))) = level
+                    && alt.reachable
+                {
+                    if !main.reachable || -alt.residual > -main.residual {
+                        other = Some(std::mem::replace(p, level));
+                        best = -alt.residual;
+                    } else {
+                        other = Some(level);
+                    }
+                }
+                // Both ends outside the centre-of-grip tolerance (negative): one
+                // more climb without it, kept if it reaches a positive value — an
+                // executable grasp off the centre of mass beats none.
+                if best < 0.0 && r.grip_tolerance.is_some() {
+                    if let Some(trial) = climb_without_grip_tolerance(p, last, r, approach)? {
+                        *p = trial;
+                    }
+                }
+                // The climbs rank by the planar index; the acceptance test also
+                // asks for 3-D force closure, which a low planar margin with
+                // tilted normals can miss. Then the other climb's end, and each
+                // end climbed without the grip tolerance, are tried: the first
+                // force-closure one, in that order, is kept.
+                let com = last.centroid().unwrap_or(pre_centroid);
+                let friction = params.acceptance.friction;
+                if !contacts_force_closure_3d(&p.grasp().contacts, com, friction)? {
+                    let mut tries: Vec<LocalPlanner<'_>> = other.into_iter().collect();
+                    let starts = [Some(p.clone()), tries.first().cloned()];
+                    for start in starts.iter().flatten() {
+                        if let Some(trial) = climb_without_grip_tolerance(start, last, r, approach)?
+                        {
+                            tries.push(trial);
+                        }
+                    }
+                    for trial in tries {
+                        let g = trial.grasp();
+                        if g.reachable && contacts_force_closure_3d(&g.contacts, com, friction)? {
+                            *p = trial;
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        LocalRule::ForceField => {
+            // Between the grid points of the final surface (beyond the thesis). It
+            // only polishes a valid grasp: a failure keeps the grid contacts.
+            if let Err(e) = p.refine_sub_grid(last) {
+                tracing::warn!("sub-grid refinement failed, keeping the grid contacts: {e}");
+            }
+        }
+        LocalRule::Index(index) => {
+            // Wider steps on the final surface (beyond the thesis).
+            p.polish_index(last, index, 2 * params.planner.contour_rings)?;
+            // Kicks and re-climbs from that maximum (beyond the thesis).
+            if let Some(search) = &params.planner.iterated_search {
+                p.iterate_index(last, index, search)?;
+            }
+        }
+    }
+    Ok(())
+}
 
 /// How the grasp is planned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -738,203 +957,14 @@ fn parallel(
                 let Some(pre) = ctx.recv(rx)? else {
                     return Ok(());
                 };
-                let mut start = PlannerStart {
-                    indices: None,
-                    last_unreachable: None,
-                };
-                let mut planner: Option<LocalPlanner<'_>> = None;
-                let index: Option<Arc<dyn GraspQualityIndex>> = match &params.rule {
-                    PlannerRule::ForceField => None,
-                    PlannerRule::MirtichCanny(p) => {
-                        Some(Arc::new(grasp_quality::MirtichCannyIndex { params: *p }))
-                    }
-                    PlannerRule::Table {
-                        index,
-                        grip_tolerance: None,
-                    } => Some(Arc::new(*index)),
-                    PlannerRule::Table {
-                        index,
-                        grip_tolerance: Some(tolerance),
-                    } => Some(Arc::new(GripCentredIndex {
-                        inner: *index,
-                        tolerance: *tolerance,
-                    })),
-                    PlannerRule::Index(index) => Some(Arc::clone(index)),
-                };
+                let index = planner_index(&params.rule);
                 let rule = match &index {
                     Some(index) => LocalRule::Index(index.as_ref()),
                     None => LocalRule::ForceField,
                 };
-                let mut last: Option<Arc<SurfaceGrid>> = None;
-                while let Some(mut grid) = feed.recv()? {
-                    ctx.check()?;
-                    ctx.start_work();
-                    if planner.is_none() {
-                        planner = start.try_start(hand, &grid, &pre.initial, params)?;
-                        // Free-running, the planner works on the newest snapshot: the start
-                        // takes a while, so the targets go on from there on the snapshot
-                        // published meanwhile, if any (carried over by reticulum index).
-                        if planner.is_some()
-                            && feed_mode == FeedMode::FreeRunning
-                            && let FeedPoll::Ready(newer) = feed.try_recv()?
-                        {
-                            grid = newer;
-                        }
-                    }
-                    if let Some(p) = planner.as_mut() {
-                        p.optimise(&grid, rule)?;
-                    }
-                    last = Some(grid);
-                }
-                let Some(last) = last else {
-                    return Err(PipelineError::Usage {
-                        message: "the reconstruction published no surface".into(),
-                    });
-                };
-                let Some(mut p) = planner else {
-                    return Err(start
-                        .last_unreachable
-                        .map(PipelineError::from)
-                        .unwrap_or_else(|| PipelineError::Usage {
-                            message: "no snapshot to plan on".into(),
-                        }));
-                };
-                match rule {
-                    LocalRule::ForceField if params.refinement.is_some() => {
-                        if let Some(r) = &params.refinement {
-                            let approach = params.planner.approach;
-                            let second = r.second_climb == SecondClimb::FromLevelStart;
-                            // The climb from the force field's rest point and, side by side
-                            // on the core the finished reconstruction left idle, the climb
-                            // from a level start; the better reachable end is kept.
-                            let (main, level) = std::thread::scope(|scope| {
-                                let level = second.then(|| {
-                                    scope.spawn(|| -> Result<_, PipelineError> {
-                                        let Some(mut level) =
-                                            level_start(hand, &last, params, approach)?
-                                        else {
-                                            return Ok(None);
-                                        };
-                                        let index = RefinementIndex::new(r, approach);
-                                        let info = level.polish_index_with(
-                                            &last,
-                                            &index,
-                                            r.rings,
-                                            r.pair_moves,
-                                        )?;
-                                        Ok(Some((level, info)))
-                                    })
-                                });
-                                let index = RefinementIndex::new(r, approach);
-                                let main =
-                                    p.polish_index_with(&last, &index, r.rings, r.pair_moves);
-                                let level = level.map(|h| {
-                                    h.join().unwrap_or_else(|_| {
-                                        Err(PipelineError::Internal {
-                                            what: "the level-start climb panicked".into(),
-                                        })
-                                    })
-                                });
-                                (main, level)
-                            });
-                            let main = main?;
-                            let level = level.transpose()?;
-                            tracing::debug!(
-                                main_value = -main.residual,
-                                main_reachable = main.reachable,
-                                level_value = ?level.as_ref().and_then(|l| l.as_ref()).map(|(_, i)| -i.residual),
-                                level_reachable = ?level.as_ref().and_then(|l| l.as_ref()).map(|(_, i)| i.reachable),
-                                "refinement climbs"
-                            );
-                            let mut best = -main.residual;
-                            let mut other = None;
-                            if let Some(Some((level, alt))) = level
-                                && alt.reachable
-                            {
-                                if !main.reachable || -alt.residual > -main.residual {
-                                    other = Some(std::mem::replace(&mut p, level));
-                                    best = -alt.residual;
-                                } else {
-                                    other = Some(level);
-                                }
-                            }
-                            // Both ends outside the centre-of-grip tolerance (negative): one
-                            // more climb without it, kept if it reaches a positive value — an
-                            // executable grasp off the centre of mass beats none.
-                            if best < 0.0 && r.grip_tolerance.is_some() {
-                                let free = IndexRefinement {
-                                    grip_tolerance: None,
-                                    ..*r
-                                };
-                                let mut trial = p.clone();
-                                let info = trial.polish_index_with(
-                                    &last,
-                                    &RefinementIndex::new(&free, approach),
-                                    r.rings,
-                                    r.pair_moves,
-                                )?;
-                                if info.reachable && -info.residual > 0.0 {
-                                    p = trial;
-                                }
-                            }
-                            // The climbs rank by the planar index; the acceptance test also
-                            // asks for 3-D force closure, which a low planar margin with
-                            // tilted normals can miss. Then the other climb's end, and each
-                            // end climbed without the grip tolerance, are tried: the first
-                            // force-closure one, in that order, is kept.
-                            let com = last.centroid().unwrap_or(pre.centroid);
-                            let friction = params.acceptance.friction;
-                            if !contacts_force_closure_3d(&p.grasp().contacts, com, friction)? {
-                                let free = IndexRefinement {
-                                    grip_tolerance: None,
-                                    ..*r
-                                };
-                                let mut tries: Vec<LocalPlanner<'_>> = other.into_iter().collect();
-                                for start in [Some(p.clone()), tries.first().cloned()]
-                                    .into_iter()
-                                    .flatten()
-                                {
-                                    let mut trial = start;
-                                    let info = trial.polish_index_with(
-                                        &last,
-                                        &RefinementIndex::new(&free, approach),
-                                        r.rings,
-                                        r.pair_moves,
-                                    )?;
-                                    if info.reachable && -info.residual > 0.0 {
-                                        tries.push(trial);
-                                    }
-                                }
-                                for trial in tries {
-                                    let g = trial.grasp();
-                                    if g.reachable
-                                        && contacts_force_closure_3d(&g.contacts, com, friction)?
-                                    {
-                                        p = trial;
-                                        break;
-                                    }
-                                }
-                            }
-                        }
-                    }
-                    LocalRule::ForceField => {
-                        // Between the grid points of the final surface (beyond the thesis). It
-                        // only polishes a valid grasp: a failure keeps the grid contacts.
-                        if let Err(e) = p.refine_sub_grid(&last) {
-                            tracing::warn!(
-                                "sub-grid refinement failed, keeping the grid contacts: {e}"
-                            );
-                        }
-                    }
-                    LocalRule::Index(index) => {
-                        // Wider steps on the final surface (beyond the thesis).
-                        p.polish_index(&last, index, 2 * params.planner.contour_rings)?;
-                        // Kicks and re-climbs from that maximum (beyond the thesis).
-                        if let Some(search) = &params.planner.iterated_search {
-                            p.iterate_index(&last, index, search)?;
-                        }
-                    }
-                }
+                let (mut p, last) =
+                    plan_on_the_snapshots(ctx, feed, &pre, hand, params, feed_mode, rule)?;
+                refine_on_the_final_surface(&mut p, &last, pre.centroid, hand, params, rule)?;
                 ctx.send(tx, (p.grasp(), last))
             },
         )

@@ -605,7 +605,6 @@ impl<'h> LocalPlanner<'h> {
         grid: &SurfaceGrid,
         rule: LocalRule<'_>,
     ) -> Result<SnapshotInfo, PlannerError> {
-        let n = self.fingers.len();
         let com = self.snapshot_center_of_mass(grid)?;
         let mut info = SnapshotInfo {
             iterations: 0,
@@ -617,321 +616,15 @@ impl<'h> LocalPlanner<'h> {
         let snapshot = self.snapshots;
         for _ in 0..self.params.max_palm_placements.max(1) {
             let placed = self.targets.clone();
-            let fit = self.place_palm_for(grid, &self.targets)?;
-            // A placement from which the targets (floating and touching) are not reached
-            // replaces the palm only if the current one does not reach them either
-            // (re-placing must not lose the grasp).
-            let old = (self.palm_pose, std::mem::replace(&mut self.q, fit.q));
-            self.palm_pose = fit.palm_pose;
-            if !self.reaches_all(grid)? {
-                let (palm, q) = (self.palm_pose, std::mem::replace(&mut self.q, old.1));
-                self.palm_pose = old.0;
-                if !self.reaches_all(grid)? {
-                    self.palm_pose = palm;
-                    self.q = q;
-                }
-            }
+            let fit_reachable = self.place_palm_keeping_the_grasp(grid)?;
             // Targets the palm does not reach are repaired before the fingers move, so the
             // moves start from a grasp the hand holds.
             self.verify(grid, snapshot, &mut info)?;
-            let mut reach = self.hand_reach()?;
-            info.reachable = fit.reachable;
-            let mut seen: HashSet<Vec<usize>> = HashSet::new();
-            seen.insert(self.targets.clone());
-            // Moves (finger, from, to) that closed a cycle: forbidden for the rest of this
-            // placement, so the other fingers keep going while the oscillation stops.
-            let mut tabu: HashSet<(usize, usize, usize)> = HashSet::new();
-            // The best configuration seen on this snapshot (residual, targets, joints): a cycle
-            // or the move cap falls back to it (the fingers step back, which the history records).
-            let mut best: Option<(f64, Vec<usize>, Vec<f64>)> = None;
-            // Force field stuck on the reach of this palm: the moves the field wants, for a
-            // palm placed for them (below).
-            let mut lookahead: Vec<(usize, usize)> = Vec::new();
-            // Index at a local maximum for this palm: single moves it would take from a
-            // palm placed for them, best first.
-            let mut index_wanted: Vec<(usize, usize)> = Vec::new();
-            loop {
-                info.iterations += 1;
-                self.evaluate_contours(grid, &mut reach)?;
-                let moved: Vec<(usize, usize)> = match rule {
-                    LocalRule::ForceField => {
-                        let unit = 1.0 / self.params.length_unit;
-                        let positions: Vec<Point3> = self
-                            .targets
-                            .iter()
-                            .map(|&i| grid.points[i] * unit)
-                            .collect();
-                        let normals: Vec<Unit<Vector3>> =
-                            self.targets.iter().map(|&i| grid.normals[i]).collect();
-                        for c in &mut self.contour_points {
-                            for (p, _) in c.iter_mut() {
-                                *p *= unit;
-                            }
-                        }
-                        let contour_refs: Vec<&[(Point3, Unit<Vector3>)]> =
-                            self.contour_points.iter().map(|c| c.as_slice()).collect();
-                        let input = ForceFieldInput {
-                            positions: &positions,
-                            normals: &normals,
-                            center_of_mass: com * unit,
-                            contours: &contour_refs,
-                        };
-                        let barrier = ContourBarrier {
-                            points: &self.contour_points,
-                            candidates: &self.candidates,
-                        };
-                        let ff = evaluate_force_field(
-                            &self.params.force_field,
-                            &input,
-                            &barrier,
-                            &mut self.output,
-                        )?;
-                        info.residual = ff.residual;
-                        if ff.residual <= self.params.force_field.sigma_f {
-                            info.stop = SnapshotStop::AtRest;
-                            break;
-                        }
-                        // Gauss–Seidel over the fingers: candidates in order of alignment
-                        // with f'_k; the first whose predicted tangential force (the field
-                        // without barriers at the trial layout plus the finger's current
-                        // barrier force) is smaller than now is taken. A step longer than the
-                        // wanted displacement would overshoot and is refused, so fingers do
-                        // not hop back and forth across the optimum.
-                        let mut moves = Vec::new();
-                        let mut trial: Vec<Point3> = positions.clone();
-                        for k in 0..n {
-                            let ft = self.output.tangential[k];
-                            let norm = ft.norm();
-                            if norm <= self.params.force_field.sigma_f {
-                                continue;
-                            }
-                            let dir = ft / norm;
-                            let here = grid.points[self.targets[k]];
-                            let barrier_k = self.output.components[k].barrier;
-                            let order =
-                                aligned_contour(grid, here, &dir, &self.contours[k], |c, j| {
-                                    self.candidates[k][c].reachable
-                                        && !self.targets.contains(&j)
-                                        && !moves.iter().any(|&(_, _, jj)| jj == j)
-                                        && !tabu.contains(&(k, self.targets[k], j))
-                                });
-                            for c in order {
-                                let j = self.contours[k][c];
-                                let keep = trial[k];
-                                trial[k] = grid.points[j] * unit;
-                                let mut trial_normals = normals.clone();
-                                trial_normals[k] = grid.normals[j];
-                                if let Some(f) = trial_force(
-                                    &self.params.force_field,
-                                    (&trial, &trial_normals, com * unit),
-                                    k,
-                                    &mut self.trial_output,
-                                ) {
-                                    let f = f + barrier_k;
-                                    let v = grid.normals[j].into_inner();
-                                    let ft_new = f - v * f.dot(&v);
-                                    if ft_new.norm() < norm {
-                                        moves.push((k, c, j));
-                                        break;
-                                    }
-                                }
-                                trial[k] = keep;
-                            }
-                        }
-                        if moves.is_empty() {
-                            lookahead = self.wanted_moves(grid, com, &positions, &normals);
-                        }
-                        moves.into_iter().map(|(k, c, _)| (k, c)).collect()
-                    }
-                    LocalRule::Index(index) => {
-                        let current = self.index_value(grid, com, index, &self.targets)?;
-                        info.residual = -current;
-                        let mut moves = Vec::new();
-                        let mut trial = self.targets.clone();
-                        let mut value = current;
-                        // Steepest ascent: over every finger's reachable contour points, the
-                        // one single move that raises the index most (ties: the first finger,
-                        // then the first contour point).
-                        let mut best: Option<(f64, usize, usize)> = None;
-                        // Per finger, the single-move values of its candidates (for a
-                        // pair scan restricted to the best of them).
-                        let mut single: Vec<Vec<(f64, usize)>> = vec![Vec::new(); n];
-                        for k in 0..n {
-                            for (c, &j) in self.contours[k].iter().enumerate() {
-                                if !self.candidates[k][c].reachable || trial.contains(&j) {
-                                    continue;
-                                }
-                                let keep = trial[k];
-                                trial[k] = j;
-                                let v = self.index_value(grid, com, index, &trial);
-                                trial[k] = keep;
-                                if let Ok(v) = v {
-                                    single[k].push((v, c));
-                                    if raises(v, current) && best.is_none_or(|b| v > b.0) {
-                                        best = Some((v, k, c));
-                                    }
-                                }
-                            }
-                        }
-                        let pair_candidates: Option<Vec<Vec<usize>>> = match self.params.pair_moves
-                        {
-                            PairMoves::WhenSingleMovesStop => Some(
-                                (0..n)
-                                    .map(|k| (0..self.contours[k].len()).collect())
-                                    .collect(),
-                            ),
-                            PairMoves::BestSingleMoves(m) => Some(
-                                single
-                                    .iter_mut()
-                                    .map(|v| {
-                                        // Best first; ties by contour order (deterministic).
-                                        v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-                                        let mut c: Vec<usize> =
-                                            v.iter().take(m).map(|x| x.1).collect();
-                                        c.sort_unstable();
-                                        c
-                                    })
-                                    .collect(),
-                            ),
-                            PairMoves::Never => None,
-                        };
-                        if let Some((v, k, c)) = best {
-                            value = v;
-                            moves.push((k, c));
-                        }
-                        if moves.is_empty()
-                            && let Some(pair_candidates) = &pair_candidates
-                        {
-                            // No single finger improves the index: try two fingers moving
-                            // together (the best improving pair of reachable contour points).
-                            let mut best: Option<(f64, usize, usize, usize, usize)> = None;
-                            for a in 0..n {
-                                for b in a + 1..n {
-                                    for &ca in &pair_candidates[a] {
-                                        let ja = self.contours[a][ca];
-                                        if !self.candidates[a][ca].reachable || trial.contains(&ja)
-                                        {
-                                            continue;
-                                        }
-                                        for &cb in &pair_candidates[b] {
-                                            let jb = self.contours[b][cb];
-                                            if !self.candidates[b][cb].reachable
-                                                || jb == ja
-                                                || trial.contains(&jb)
-                                            {
-                                                continue;
-                                            }
-                                            let (ka, kb) = (trial[a], trial[b]);
-                                            trial[a] = ja;
-                                            trial[b] = jb;
-                                            let v = self.index_value(grid, com, index, &trial);
-                                            trial[a] = ka;
-                                            trial[b] = kb;
-                                            if let Ok(v) = v
-                                                && raises(v, value)
-                                                && best.is_none_or(|x| v > x.0)
-                                            {
-                                                best = Some((v, a, ca, b, cb));
-                                            }
-                                        }
-                                    }
-                                }
-                            }
-                            if let Some((v, a, ca, b, cb)) = best {
-                                value = v;
-                                moves.push((a, ca));
-                                moves.push((b, cb));
-                            }
-                        }
-                        if moves.is_empty() {
-                            // A local maximum for this palm: the improving single-finger
-                            // moves this palm does not reach, best first, for a palm placed
-                            // for them (below).
-                            index_wanted = self.wanted_index_moves(grid, com, index, value);
-                            info.stop = SnapshotStop::AtRest;
-                            break;
-                        }
-                        info.residual = -value;
-                        moves
-                    }
-                };
-                if best.as_ref().is_none_or(|b| info.residual < b.0) {
-                    best = Some((
-                        info.residual,
-                        self.targets.clone(),
-                        reach.configuration().to_vec(),
-                    ));
-                }
-                if moved.is_empty() {
-                    info.stop = if tabu.is_empty() {
-                        SnapshotStop::Stuck
-                    } else {
-                        SnapshotStop::Cycle
-                    };
-                    break;
-                }
-                let mut steps = Vec::with_capacity(moved.len());
-                for (k, c) in moved {
-                    let j = self.contours[k][c];
-                    steps.push((k, self.targets[k], j));
-                    let candidate = self.candidates[k][c].clone();
-                    self.step_finger(&mut reach, grid, snapshot, (k, j, &candidate))?;
-                    info.moves += 1;
-                }
-                if !seen.insert(self.targets.clone()) {
-                    tabu.extend(steps);
-                }
-                if info.moves >= self.params.max_moves_per_snapshot {
-                    info.stop = SnapshotStop::MoveCap;
-                    break;
-                }
-            }
-            if matches!(info.stop, SnapshotStop::Cycle | SnapshotStop::MoveCap)
-                && let Some((residual, targets, q)) = best
-                && residual < f64::INFINITY
-            {
-                // Fall back to the best configuration of the cycle; its history ends there.
-                info.residual = residual;
-                self.targets = targets;
-                reach.set_configuration(&q)?;
-                self.end_histories_on_targets(grid, snapshot);
-            }
-            self.q = reach.configuration().to_vec();
-            if info.stop == SnapshotStop::Stuck
-                && !lookahead.is_empty()
-                && self.follow_with_palm(grid, snapshot, &lookahead, &mut info)?
-            {
+            info.reachable = fit_reachable;
+            let wanted = self.climb_for_this_palm(grid, com, rule, snapshot, &mut info)?;
+            if self.follow_beyond_reach(grid, (com, rule), snapshot, &placed, &wanted, &mut info)? {
                 // The fingers moved with a palm placed for them; go on from there.
                 continue;
-            }
-            if info.stop == SnapshotStop::AtRest && self.targets == placed {
-                let mut followed = false;
-                for &m in &index_wanted {
-                    if self.follow_with_palm(grid, snapshot, &[m], &mut info)? {
-                        followed = true;
-                        break;
-                    }
-                }
-                // None of them with every other finger where it is: the same moves, the
-                // fingers the new palm misses stepping to their nearest reachable points.
-                if !followed && let LocalRule::Index(index) = rule {
-                    let value = self.index_value(grid, com, index, &self.targets)?;
-                    for &m in &index_wanted {
-                        if self.follow_index_with_palm(
-                            grid,
-                            snapshot,
-                            m,
-                            (index, com, value),
-                            &mut info,
-                        )? {
-                            followed = true;
-                            break;
-                        }
-                    }
-                }
-                if followed {
-                    continue;
-                }
             }
             // The force field at rest is the snapshot's optimum. An index at a local maximum
             // for this palm may climb further once the palm is re-placed for the new targets.
@@ -940,9 +633,191 @@ impl<'h> LocalPlanner<'h> {
                 break;
             }
         }
-        // The final targets from the final palm: floating and touching reached? (`verify`).
-        // If not, the palm is re-placed for the floating points, then for the touching
-        // points, and the best of the attempts is kept.
+        let before_verify = self.targets.clone();
+        self.verify_from_the_best_palm(grid, snapshot, &mut info)?;
+        if self.targets != before_verify
+            && let LocalRule::Index(index) = rule
+            && let Ok(v) = self.index_value(grid, com, index, &self.targets)
+        {
+            info.residual = -v;
+        }
+        self.snapshots += 1;
+        self.moves += info.moves;
+        self.iterations += info.iterations;
+        self.last_contacts = self
+            .targets
+            .iter()
+            .map(|&i| (grid.points[i], grid.normals[i]))
+            .collect();
+        Ok(info)
+    }
+
+    /// Places the palm for the current targets; a placement from which the targets
+    /// (floating and touching) are not reached replaces the palm only if the current one does
+    /// not reach them either (re-placing must not lose the grasp). Returns whether the new
+    /// placement reached them.
+    fn place_palm_keeping_the_grasp(&mut self, grid: &SurfaceGrid) -> Result<bool, PlannerError> {
+        let fit = self.place_palm_for(grid, &self.targets)?;
+        // A placement from which the targets (floating and touching) are not reached
+        // replaces the palm only if the current one does not reach them either
+        // (re-placing must not lose the grasp).
+        let old = (self.palm_pose, std::mem::replace(&mut self.q, fit.q));
+        self.palm_pose = fit.palm_pose;
+        if !self.reaches_all(grid)? {
+            let (palm, q) = (self.palm_pose, std::mem::replace(&mut self.q, old.1));
+            self.palm_pose = old.0;
+            if !self.reaches_all(grid)? {
+                self.palm_pose = palm;
+                self.q = q;
+            }
+        }
+        Ok(fit.reachable)
+    }
+
+    /// The climb of `rule` from the current palm (its iterations, moves, tabu cycles and the
+    /// fall-back to the best configuration of a cycle or the move cap): `info.stop` says how
+    /// it ended; the moves it wanted beyond this palm's reach are returned.
+    fn climb_for_this_palm(
+        &mut self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        rule: LocalRule<'_>,
+        snapshot: usize,
+        info: &mut SnapshotInfo,
+    ) -> Result<WantedBeyondReach, PlannerError> {
+        let mut reach = self.hand_reach()?;
+        let mut seen: HashSet<Vec<usize>> = HashSet::new();
+        seen.insert(self.targets.clone());
+        // Moves (finger, from, to) that closed a cycle: forbidden for the rest of this
+        // placement, so the other fingers keep going while the oscillation stops.
+        let mut tabu: HashSet<(usize, usize, usize)> = HashSet::new();
+        // The best configuration seen on this snapshot (residual, targets, joints): a cycle
+        // or the move cap falls back to it (the fingers step back, which the history records).
+        let mut best: Option<(f64, Vec<usize>, Vec<f64>)> = None;
+        // Force field stuck on the reach of this palm: the moves the field wants, for a
+        // palm placed for them (below).
+        let mut lookahead: Vec<(usize, usize)> = Vec::new();
+        // Index at a local maximum for this palm: single moves it would take from a
+        // palm placed for them, best first.
+        let mut index_wanted: Vec<(usize, usize)> = Vec::new();
+        loop {
+            info.iterations += 1;
+            self.evaluate_contours(grid, &mut reach)?;
+            let step = match rule {
+                LocalRule::ForceField => {
+                    self.force_field_step(grid, com, &tabu, info, &mut lookahead)?
+                }
+                LocalRule::Index(index) => {
+                    self.index_step(grid, com, index, info, &mut index_wanted)?
+                }
+            };
+            let RuleStep::Moves(moved) = step else {
+                info.stop = SnapshotStop::AtRest;
+                break;
+            };
+            if best.as_ref().is_none_or(|b| info.residual < b.0) {
+                best = Some((
+                    info.residual,
+                    self.targets.clone(),
+                    reach.configuration().to_vec(),
+                ));
+            }
+            if moved.is_empty() {
+                info.stop = if tabu.is_empty() {
+                    SnapshotStop::Stuck
+                } else {
+                    SnapshotStop::Cycle
+                };
+                break;
+            }
+            let mut steps = Vec::with_capacity(moved.len());
+            for (k, c) in moved {
+                let j = self.contours[k][c];
+                steps.push((k, self.targets[k], j));
+                let candidate = self.candidates[k][c].clone();
+                self.step_finger(&mut reach, grid, snapshot, (k, j, &candidate))?;
+                info.moves += 1;
+            }
+            if !seen.insert(self.targets.clone()) {
+                tabu.extend(steps);
+            }
+            if info.moves >= self.params.max_moves_per_snapshot {
+                info.stop = SnapshotStop::MoveCap;
+                break;
+            }
+        }
+        if matches!(info.stop, SnapshotStop::Cycle | SnapshotStop::MoveCap)
+            && let Some((residual, targets, q)) = best
+            && residual < f64::INFINITY
+        {
+            // Fall back to the best configuration of the cycle; its history ends there.
+            info.residual = residual;
+            self.targets = targets;
+            reach.set_configuration(&q)?;
+            self.end_histories_on_targets(grid, snapshot);
+        }
+        self.q = reach.configuration().to_vec();
+        Ok(WantedBeyondReach {
+            lookahead,
+            index_wanted,
+        })
+    }
+
+    /// The ideal arm follows what a climb wanted beyond this palm's reach (module doc):
+    /// the force field's wanted moves when stuck, an index's improving single moves at its
+    /// maximum (also with the other fingers stepping to their nearest reachable points).
+    /// Returns whether the fingers moved with a palm placed for them.
+    fn follow_beyond_reach(
+        &mut self,
+        grid: &SurfaceGrid,
+        (com, rule): (Point3, LocalRule<'_>),
+        snapshot: usize,
+        placed: &[usize],
+        wanted: &WantedBeyondReach,
+        info: &mut SnapshotInfo,
+    ) -> Result<bool, PlannerError> {
+        if info.stop == SnapshotStop::Stuck
+            && !wanted.lookahead.is_empty()
+            && self.follow_with_palm(grid, snapshot, &wanted.lookahead, info)?
+        {
+            return Ok(true);
+        }
+        if info.stop == SnapshotStop::AtRest && self.targets == placed {
+            let mut followed = false;
+            for &m in &wanted.index_wanted {
+                if self.follow_with_palm(grid, snapshot, &[m], info)? {
+                    followed = true;
+                    break;
+                }
+            }
+            // None of them with every other finger where it is: the same moves, the
+            // fingers the new palm misses stepping to their nearest reachable points.
+            if !followed && let LocalRule::Index(index) = rule {
+                let value = self.index_value(grid, com, index, &self.targets)?;
+                for &m in &wanted.index_wanted {
+                    if self.follow_index_with_palm(grid, snapshot, m, (index, com, value), info)? {
+                        followed = true;
+                        break;
+                    }
+                }
+            }
+            return Ok(followed);
+        }
+        Ok(false)
+    }
+
+    /// The final targets from the final palm: floating and touching reached? ([`verify`]).
+    /// If not, the palm is re-placed for the floating points, then for the touching points,
+    /// and the best of the attempts (fewest unreachable targets) is kept; `info.reachable`
+    /// is the verdict.
+    ///
+    /// [`verify`]: Self::verify
+    fn verify_from_the_best_palm(
+        &mut self,
+        grid: &SurfaceGrid,
+        snapshot: usize,
+        info: &mut SnapshotInfo,
+    ) -> Result<(), PlannerError> {
         let before_verify = self.targets.clone();
         let saved_q = self.q.clone();
         let saved_history: Vec<usize> = self.history.iter().map(Vec::len).collect();
@@ -966,7 +841,7 @@ impl<'h> LocalPlanner<'h> {
                 self.palm_pose = fit.palm_pose;
                 self.q = fit.q;
             }
-            let unreachable = self.verify(grid, snapshot, &mut info)?;
+            let unreachable = self.verify(grid, snapshot, info)?;
             let history_len: Vec<usize> = self.history.iter().map(Vec::len).collect();
             if best_attempt.as_ref().is_none_or(|b| unreachable < b.0) {
                 best_attempt = Some((
@@ -994,21 +869,221 @@ impl<'h> LocalPlanner<'h> {
             info.reachable = unreachable == 0;
             self.reachable = info.reachable;
         }
-        if self.targets != before_verify
-            && let LocalRule::Index(index) = rule
-            && let Ok(v) = self.index_value(grid, com, index, &self.targets)
-        {
-            info.residual = -v;
-        }
-        self.snapshots += 1;
-        self.moves += info.moves;
-        self.iterations += info.iterations;
-        self.last_contacts = self
+        Ok(())
+    }
+
+    /// One iteration of the force-field rule (steps 1–2 of the module doc): at rest when
+    /// every ‖f'_i‖ ≤ σ_f, else the Gauss–Seidel moves `(finger, contour index)`; when no
+    /// finger can move, `lookahead` receives the moves the field wants from a palm placed
+    /// for them.
+    fn force_field_step(
+        &mut self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        tabu: &HashSet<(usize, usize, usize)>,
+        info: &mut SnapshotInfo,
+        lookahead: &mut Vec<(usize, usize)>,
+    ) -> Result<RuleStep, PlannerError> {
+        let n = self.fingers.len();
+        let unit = 1.0 / self.params.length_unit;
+        let positions: Vec<Point3> = self
             .targets
             .iter()
-            .map(|&i| (grid.points[i], grid.normals[i]))
+            .map(|&i| grid.points[i] * unit)
             .collect();
-        Ok(info)
+        let normals: Vec<Unit<Vector3>> = self.targets.iter().map(|&i| grid.normals[i]).collect();
+        for c in &mut self.contour_points {
+            for (p, _) in c.iter_mut() {
+                *p *= unit;
+            }
+        }
+        let contour_refs: Vec<&[(Point3, Unit<Vector3>)]> =
+            self.contour_points.iter().map(|c| c.as_slice()).collect();
+        let input = ForceFieldInput {
+            positions: &positions,
+            normals: &normals,
+            center_of_mass: com * unit,
+            contours: &contour_refs,
+        };
+        let barrier = ContourBarrier {
+            points: &self.contour_points,
+            candidates: &self.candidates,
+        };
+        let ff =
+            evaluate_force_field(&self.params.force_field, &input, &barrier, &mut self.output)?;
+        info.residual = ff.residual;
+        if ff.residual <= self.params.force_field.sigma_f {
+            return Ok(RuleStep::AtRest);
+        }
+        // Gauss–Seidel over the fingers: candidates in order of alignment
+        // with f'_k; the first whose predicted tangential force (the field
+        // without barriers at the trial layout plus the finger's current
+        // barrier force) is smaller than now is taken. A step longer than the
+        // wanted displacement would overshoot and is refused, so fingers do
+        // not hop back and forth across the optimum.
+        let mut moves = Vec::new();
+        let mut trial: Vec<Point3> = positions.clone();
+        for k in 0..n {
+            let ft = self.output.tangential[k];
+            let norm = ft.norm();
+            if norm <= self.params.force_field.sigma_f {
+                continue;
+            }
+            let dir = ft / norm;
+            let here = grid.points[self.targets[k]];
+            let barrier_k = self.output.components[k].barrier;
+            let order = aligned_contour(grid, here, &dir, &self.contours[k], |c, j| {
+                self.candidates[k][c].reachable
+                    && !self.targets.contains(&j)
+                    && !moves.iter().any(|&(_, _, jj)| jj == j)
+                    && !tabu.contains(&(k, self.targets[k], j))
+            });
+            for c in order {
+                let j = self.contours[k][c];
+                let keep = trial[k];
+                trial[k] = grid.points[j] * unit;
+                let mut trial_normals = normals.clone();
+                trial_normals[k] = grid.normals[j];
+                if let Some(f) = trial_force(
+                    &self.params.force_field,
+                    (&trial, &trial_normals, com * unit),
+                    k,
+                    &mut self.trial_output,
+                ) {
+                    let f = f + barrier_k;
+                    let v = grid.normals[j].into_inner();
+                    let ft_new = f - v * f.dot(&v);
+                    if ft_new.norm() < norm {
+                        moves.push((k, c, j));
+                        break;
+                    }
+                }
+                trial[k] = keep;
+            }
+        }
+        if moves.is_empty() {
+            *lookahead = self.wanted_moves(grid, com, &positions, &normals);
+        }
+        Ok(RuleStep::Moves(
+            moves.into_iter().map(|(k, c, _)| (k, c)).collect(),
+        ))
+    }
+
+    /// One iteration of an index rule (steepest ascent): the best improving single move,
+    /// else the best improving pair; at rest when neither exists, with `index_wanted` the
+    /// improving moves this palm does not reach, best first.
+    fn index_step(
+        &mut self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        index: &dyn GraspQualityIndex,
+        info: &mut SnapshotInfo,
+        index_wanted: &mut Vec<(usize, usize)>,
+    ) -> Result<RuleStep, PlannerError> {
+        let n = self.fingers.len();
+        let current = self.index_value(grid, com, index, &self.targets)?;
+        info.residual = -current;
+        let mut moves = Vec::new();
+        let mut trial = self.targets.clone();
+        let mut value = current;
+        // Steepest ascent: over every finger's reachable contour points, the
+        // one single move that raises the index most (ties: the first finger,
+        // then the first contour point).
+        let mut best: Option<(f64, usize, usize)> = None;
+        // Per finger, the single-move values of its candidates (for a
+        // pair scan restricted to the best of them).
+        let mut single: Vec<Vec<(f64, usize)>> = vec![Vec::new(); n];
+        for k in 0..n {
+            for (c, &j) in self.contours[k].iter().enumerate() {
+                if !self.candidates[k][c].reachable || trial.contains(&j) {
+                    continue;
+                }
+                let keep = trial[k];
+                trial[k] = j;
+                let v = self.index_value(grid, com, index, &trial);
+                trial[k] = keep;
+                if let Ok(v) = v {
+                    single[k].push((v, c));
+                    if raises(v, current) && best.is_none_or(|b| v > b.0) {
+                        best = Some((v, k, c));
+                    }
+                }
+            }
+        }
+        let pair_candidates: Option<Vec<Vec<usize>>> = match self.params.pair_moves {
+            PairMoves::WhenSingleMovesStop => Some(
+                (0..n)
+                    .map(|k| (0..self.contours[k].len()).collect())
+                    .collect(),
+            ),
+            PairMoves::BestSingleMoves(m) => Some(
+                single
+                    .iter_mut()
+                    .map(|v| {
+                        // Best first; ties by contour order (deterministic).
+                        v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+                        let mut c: Vec<usize> = v.iter().take(m).map(|x| x.1).collect();
+                        c.sort_unstable();
+                        c
+                    })
+                    .collect(),
+            ),
+            PairMoves::Never => None,
+        };
+        if let Some((v, k, c)) = best {
+            value = v;
+            moves.push((k, c));
+        }
+        if moves.is_empty()
+            && let Some(pair_candidates) = &pair_candidates
+        {
+            // No single finger improves the index: try two fingers moving
+            // together (the best improving pair of reachable contour points).
+            let mut best: Option<(f64, usize, usize, usize, usize)> = None;
+            for a in 0..n {
+                for b in a + 1..n {
+                    for &ca in &pair_candidates[a] {
+                        let ja = self.contours[a][ca];
+                        if !self.candidates[a][ca].reachable || trial.contains(&ja) {
+                            continue;
+                        }
+                        for &cb in &pair_candidates[b] {
+                            let jb = self.contours[b][cb];
+                            if !self.candidates[b][cb].reachable || jb == ja || trial.contains(&jb)
+                            {
+                                continue;
+                            }
+                            let (ka, kb) = (trial[a], trial[b]);
+                            trial[a] = ja;
+                            trial[b] = jb;
+                            let v = self.index_value(grid, com, index, &trial);
+                            trial[a] = ka;
+                            trial[b] = kb;
+                            if let Ok(v) = v
+                                && raises(v, value)
+                                && best.is_none_or(|x| v > x.0)
+                            {
+                                best = Some((v, a, ca, b, cb));
+                            }
+                        }
+                    }
+                }
+            }
+            if let Some((v, a, ca, b, cb)) = best {
+                value = v;
+                moves.push((a, ca));
+                moves.push((b, cb));
+            }
+        }
+        if moves.is_empty() {
+            // A local maximum for this palm: the improving single-finger
+            // moves this palm does not reach, best first, for a palm placed
+            // for them (below).
+            *index_wanted = self.wanted_index_moves(grid, com, index, value);
+            return Ok(RuleStep::AtRest);
+        }
+        info.residual = -value;
+        Ok(RuleStep::Moves(moves))
     }
 
     /// Moves finger `k` to reticulum point `j` with the joints of `candidate` (its
@@ -1746,6 +1821,22 @@ fn nearest_reachable(
         }
     }
     Ok(nearest.map(|(_, j, cj)| (j, cj)))
+}
+
+/// The moves a climb wanted beyond its palm's reach, for a palm placed for them.
+struct WantedBeyondReach {
+    /// The force field stuck on this palm's reach: the moves the field wants.
+    lookahead: Vec<(usize, usize)>,
+    /// An index at a maximum for this palm: its improving single moves, best first.
+    index_wanted: Vec<(usize, usize)>,
+}
+
+/// What one iteration of a rule decided.
+enum RuleStep {
+    /// The snapshot's optimum for this palm.
+    AtRest,
+    /// Moves `(finger, index into its contour)` to take, in order.
+    Moves(Vec<(usize, usize)>),
 }
 
 /// Where on a finger's final approach (Sec. 3.5) the palm is placed for its target.
