@@ -1,0 +1,244 @@
+//! The index rule of the local planner: steepest ascent of any `GraspQualityIndex` over
+//! single and paired finger moves, the improving moves beyond the palm's reach, and the
+//! wider-step passes on the final surface (`polish_index`).
+
+use super::*;
+
+impl<'h> LocalPlanner<'h> {
+    /// One iteration of an index rule (steepest ascent): the best improving single move,
+    /// else the best improving pair; at rest when neither exists, with `index_wanted` the
+    /// improving moves this palm does not reach, best first.
+    pub(super) fn index_step(
+        &mut self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        index: &dyn GraspQualityIndex,
+        info: &mut SnapshotInfo,
+        index_wanted: &mut Vec<(usize, usize)>,
+    ) -> Result<RuleStep, PlannerError> {
+        let n = self.fingers.len();
+        let current = self.index_value(grid, com, index, &self.targets)?;
+        info.residual = -current;
+        let mut moves = Vec::new();
+        let mut trial = self.targets.clone();
+        let mut value = current;
+        // Steepest ascent: over every finger's reachable contour points, the
+        // one single move that raises the index most (ties: the first finger,
+        // then the first contour point).
+        let mut best: Option<(f64, usize, usize)> = None;
+        // Per finger, the single-move values of its candidates (for a
+        // pair scan restricted to the best of them).
+        let mut single: Vec<Vec<(f64, usize)>> = vec![Vec::new(); n];
+        for k in 0..n {
+            for (c, &j) in self.contours[k].iter().enumerate() {
+                if !self.candidates[k][c].reachable || trial.contains(&j) {
+                    continue;
+                }
+                let keep = trial[k];
+                trial[k] = j;
+                let v = self.index_value(grid, com, index, &trial);
+                trial[k] = keep;
+                if let Ok(v) = v {
+                    single[k].push((v, c));
+                    if raises(v, current) && best.is_none_or(|b| v > b.0) {
+                        best = Some((v, k, c));
+                    }
+                }
+            }
+        }
+        let pair_candidates: Option<Vec<Vec<usize>>> = match self.params.pair_moves {
+            PairMoves::WhenSingleMovesStop => Some(
+                (0..n)
+                    .map(|k| (0..self.contours[k].len()).collect())
+                    .collect(),
+            ),
+            PairMoves::BestSingleMoves(m) => Some(
+                single
+                    .iter_mut()
+                    .map(|v| {
+                        // Best first; ties by contour order (deterministic).
+                        v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+                        let mut c: Vec<usize> = v.iter().take(m).map(|x| x.1).collect();
+                        c.sort_unstable();
+                        c
+                    })
+                    .collect(),
+            ),
+            PairMoves::Never => None,
+        };
+        if let Some((v, k, c)) = best {
+            value = v;
+            moves.push((k, c));
+        }
+        if moves.is_empty()
+            && let Some(pair_candidates) = &pair_candidates
+        {
+            // No single finger improves the index: try two fingers moving
+            // together (the best improving pair of reachable contour points).
+            let mut best: Option<(f64, usize, usize, usize, usize)> = None;
+            for a in 0..n {
+                for b in a + 1..n {
+                    for &ca in &pair_candidates[a] {
+                        let ja = self.contours[a][ca];
+                        if !self.candidates[a][ca].reachable || trial.contains(&ja) {
+                            continue;
+                        }
+                        for &cb in &pair_candidates[b] {
+                            let jb = self.contours[b][cb];
+                            if !self.candidates[b][cb].reachable || jb == ja || trial.contains(&jb)
+                            {
+                                continue;
+                            }
+                            let (ka, kb) = (trial[a], trial[b]);
+                            trial[a] = ja;
+                            trial[b] = jb;
+                            let v = self.index_value(grid, com, index, &trial);
+                            trial[a] = ka;
+                            trial[b] = kb;
+                            if let Ok(v) = v
+                                && raises(v, value)
+                                && best.is_none_or(|x| v > x.0)
+                            {
+                                best = Some((v, a, ca, b, cb));
+                            }
+                        }
+                    }
+                }
+            }
+            if let Some((v, a, ca, b, cb)) = best {
+                value = v;
+                moves.push((a, ca));
+                moves.push((b, cb));
+            }
+        }
+        if moves.is_empty() {
+            // A local maximum for this palm: the improving single-finger
+            // moves this palm does not reach, best first, for a palm placed
+            // for them (below).
+            *index_wanted = self.wanted_index_moves(grid, com, index, value);
+            return Ok(RuleStep::AtRest);
+        }
+        info.residual = -value;
+        Ok(RuleStep::Moves(moves))
+    }
+
+    /// The single-finger moves that raise `index` above `value` (the current targets'),
+    /// reachability from the current palm ignored: `(finger, grid index)`, best first, at
+    /// most [`INDEX_FOLLOW_CANDIDATES`]. Moves whose evaluation fails are skipped.
+    pub(super) fn wanted_index_moves(
+        &self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        index: &dyn GraspQualityIndex,
+        value: f64,
+    ) -> Vec<(usize, usize)> {
+        let mut trial = self.targets.clone();
+        let mut wanted: Vec<(f64, usize, usize)> = Vec::new();
+        for k in 0..self.fingers.len() {
+            for (c, &j) in self.contours[k].iter().enumerate() {
+                if self.candidates[k][c].reachable || trial.contains(&j) {
+                    continue;
+                }
+                let keep = trial[k];
+                trial[k] = j;
+                if let Ok(v) = self.index_value(grid, com, index, &trial)
+                    && raises(v, value)
+                {
+                    wanted.push((v, k, j));
+                }
+                trial[k] = keep;
+            }
+        }
+        // Best first; ties by finger and grid index, so the order is deterministic.
+        wanted.sort_by(|a, b| b.0.total_cmp(&a.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+        wanted
+            .into_iter()
+            .take(INDEX_FOLLOW_CANDIDATES)
+            .map(|(_, k, j)| (k, j))
+            .collect()
+    }
+
+    pub(super) fn index_value(
+        &self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        index: &dyn GraspQualityIndex,
+        targets: &[usize],
+    ) -> Result<f64, PlannerError> {
+        let contacts: Vec<Contact> = targets
+            .iter()
+            .map(|&i| Contact {
+                position: grid.points[i],
+                normal: grid.normals[i],
+                model: self.params.contact_model,
+            })
+            .collect();
+        Ok(index.evaluate(&GraspQuery {
+            contacts: &contacts,
+            center_of_mass: com,
+        })?)
+    }
+
+    /// One more pass of a scalar index over `grid` (normally the last snapshot, already
+    /// optimised) with contours `rings` wide instead of
+    /// [`LocalPlannerParams::contour_rings`]: the same steepest ascent as
+    /// [`optimise`](Self::optimise) (single and two-finger moves, palm re-placement and
+    /// following), across wider steps, so the final grasp leaves the shallow maxima of the
+    /// narrow contour. It starts from the current optimum and only takes improving moves (a
+    /// target the final palm does not reach is still repaired). It counts as one more pass
+    /// in [`LocalGrasp::snapshots`]. Errors: `rings` below the contour's
+    /// ([`PlannerError::InvalidParameter`]) and those of [`optimise`](Self::optimise). The
+    /// force field is meant for the thesis' 2-ring and has its own final step
+    /// ([`refine_sub_grid`](Self::refine_sub_grid)).
+    pub fn polish_index(
+        &mut self,
+        grid: &SurfaceGrid,
+        index: &dyn GraspQualityIndex,
+        rings: usize,
+    ) -> Result<SnapshotInfo, PlannerError> {
+        self.polish_index_with(grid, index, rings, self.params.pair_moves)
+    }
+
+    /// [`polish_index`](Self::polish_index) with the two-finger moves set for this pass
+    /// only (e.g. [`PairMoves::Never`] for a cheaper climb).
+    pub fn polish_index_with(
+        &mut self,
+        grid: &SurfaceGrid,
+        index: &dyn GraspQualityIndex,
+        rings: usize,
+        pair_moves: PairMoves,
+    ) -> Result<SnapshotInfo, PlannerError> {
+        let pairs = std::mem::replace(&mut self.params.pair_moves, pair_moves);
+        let info = self.polish_rings(grid, index, rings);
+        self.params.pair_moves = pairs;
+        info
+    }
+
+    pub(super) fn polish_rings(
+        &mut self,
+        grid: &SurfaceGrid,
+        index: &dyn GraspQualityIndex,
+        rings: usize,
+    ) -> Result<SnapshotInfo, PlannerError> {
+        if rings < self.params.contour_rings {
+            return Err(PlannerError::InvalidParameter {
+                name: "rings",
+                value: rings as f64,
+                expected: "at least LocalPlannerParams::contour_rings",
+            });
+        }
+        let narrow = std::mem::replace(&mut self.params.contour_rings, rings);
+        let info = self.optimise(grid, LocalRule::Index(index));
+        self.params.contour_rings = narrow;
+        info
+    }
+}
+
+/// Whether moving from contacts `before` to `after` (world points, outward normals) loses the
+/// planar force closure `before` had (Table 3.1's Q3 > 0 about the centre of mass `com`): the
+/// sub-grid refinement's guard. A layout whose quality cannot be computed has no closure.
+/// Whether index value `v` raises `value` by more than round-off (a relative 1e-12): the
+/// rule every index move and palm following takes a change by.
+pub(super) fn raises(v: f64, value: f64) -> bool {
+    v > value + 1e-12 * value.abs().max(1e-12)
+}
