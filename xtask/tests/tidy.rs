@@ -59,7 +59,13 @@ fn dependency_rules_catch_violations() {
     g.insert("contact-kinematics".into(), vec!["clik".into()]);
     let v = check_dependencies(&g);
     let details: Vec<String> = v.iter().map(|x| x.detail.clone()).collect();
-    assert_eq!(v.len(), 5, "{details:#?}");
+    assert_eq!(v.len(), 6, "{details:#?}");
+    // clik holds the laws alone: even the contact kinematics are the scenarios' business.
+    assert!(
+        details
+            .iter()
+            .any(|d| d.contains("`clik` must not depend on `contact-kinematics`"))
+    );
     assert!(
         details
             .iter()

@@ -256,7 +256,9 @@ pub fn write_grasp(
                     max_tracking_error_m: t.info.max_tracking_error,
                     files: ["trajectory.json", "trajectory.csv", "fingertips.csv"],
                 },
-                Err(e) => TrajectoryEntry::Failed { error: e.clone() },
+                Err(e) => TrajectoryEntry::Failed {
+                    error: e.to_string(),
+                },
             },
         }),
     };

@@ -557,7 +557,7 @@ pub struct VisualGrasp {
     /// The fingertip and joint trajectories to the grasp, or why none could be planned (the
     /// grasp itself stands: e.g. the fingertip IK cannot follow the smoothed path within
     /// tolerance when the grasp sits at the edge of the hand's workspace).
-    pub trajectory: Result<HandTrajectory, String>,
+    pub trajectory: Result<HandTrajectory, Arc<PipelineError>>,
     /// Wall-clock ms per stage and in total.
     pub timing_ms: StageTimings,
     /// Iteration counts.
@@ -678,7 +678,7 @@ pub fn grasp_trajectory(
 type PlanOut = (
     LocalGrasp,
     Vec<Vec<TargetVisit>>,
-    Result<HandTrajectory, String>,
+    Result<HandTrajectory, Arc<PipelineError>>,
 );
 
 /// What the preshape stage hands on.
@@ -991,7 +991,7 @@ fn parallel(
                 &params.trajectory,
                 params.idle_fingers.ground_height,
             )
-            .map_err(|e| e.to_string());
+            .map_err(Arc::new);
             *plan_slot = Some((grasp, history, trajectory));
             Ok(())
         })
@@ -1131,7 +1131,7 @@ fn serial(
         &params.trajectory,
         params.idle_fingers.ground_height,
     )
-    .map_err(|e| e.to_string());
+    .map_err(Arc::new);
     let trajectories_ms = t4.elapsed().as_secs_f64() * 1e3;
     let timing_ms = StageTimings {
         vision: Some(vision_ms),

@@ -3,6 +3,7 @@
 //! full hull for reference), force closure LP, and batch JSON Lines
 //! throughput (grasps/s).
 
+use grasp_quality::WrenchSpace;
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -39,9 +40,11 @@ fn classic(c: &mut Criterion) {
                 ferrari_canny(
                     black_box(&contacts),
                     &g,
-                    None,
-                    8,
-                    WrenchSpaceNorm::L1,
+                    &WrenchSpace {
+                        cone_edges: 8,
+                        norm: WrenchSpaceNorm::L1,
+                        ..WrenchSpace::default()
+                    },
                     &mut ws,
                 )
                 .unwrap(),
@@ -54,9 +57,11 @@ fn classic(c: &mut Criterion) {
                 ferrari_canny_full_hull(
                     black_box(&contacts),
                     &g,
-                    None,
-                    8,
-                    WrenchSpaceNorm::L1,
+                    &WrenchSpace {
+                        cone_edges: 8,
+                        norm: WrenchSpaceNorm::L1,
+                        ..WrenchSpace::default()
+                    },
                     &mut ws,
                 )
                 .unwrap(),

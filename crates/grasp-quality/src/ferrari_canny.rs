@@ -41,6 +41,28 @@ pub enum WrenchSpaceNorm {
     LInf,
 }
 
+/// The grasp wrench space Q3 is measured in: the contact model (each contact's own, or
+/// `model_override` for all), the friction-cone edges per contact, and the norm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WrenchSpace {
+    /// A contact model for every contact instead of each contact's own. Default `None`.
+    pub model_override: Option<ContactModel>,
+    /// Edges of each linearised friction cone. Default 8.
+    pub cone_edges: usize,
+    /// L1 or L∞. Default L1.
+    pub norm: WrenchSpaceNorm,
+}
+
+impl Default for WrenchSpace {
+    fn default() -> Self {
+        Self {
+            model_override: None,
+            cone_edges: 8,
+            norm: WrenchSpaceNorm::L1,
+        }
+    }
+}
+
 /// Q3 of one grasp with the facet it is attained on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EpsilonQuality {
@@ -65,13 +87,11 @@ pub struct EpsilonQuality {
 pub fn ferrari_canny(
     contacts: &[Contact],
     geometry: &GraspGeometry,
-    model_override: Option<ContactModel>,
-    cone_edges: usize,
-    norm: WrenchSpaceNorm,
+    space: &WrenchSpace,
     ws: &mut QualityWorkspace,
 ) -> Result<EpsilonQuality, QualityError> {
-    let d = wrench_space_points(contacts, geometry, model_override, cone_edges, norm, ws)?;
-    let points = match norm {
+    let d = wrench_space_points(contacts, geometry, space, ws)?;
+    let points = match space.norm {
         WrenchSpaceNorm::L1 => &ws.wrenches,
         WrenchSpaceNorm::LInf => &ws.minkowski,
     };
@@ -96,13 +116,11 @@ pub fn ferrari_canny(
 pub fn ferrari_canny_full_hull(
     contacts: &[Contact],
     geometry: &GraspGeometry,
-    model_override: Option<ContactModel>,
-    cone_edges: usize,
-    norm: WrenchSpaceNorm,
+    space: &WrenchSpace,
     ws: &mut QualityWorkspace,
 ) -> Result<EpsilonQuality, QualityError> {
-    let d = wrench_space_points(contacts, geometry, model_override, cone_edges, norm, ws)?;
-    let status = match norm {
+    let d = wrench_space_points(contacts, geometry, space, ws)?;
+    let status = match space.norm {
         WrenchSpaceNorm::L1 => ws.hull.compute(d, &ws.wrenches)?,
         WrenchSpaceNorm::LInf => ws.hull.compute(d, &ws.minkowski)?,
     };
@@ -113,11 +131,14 @@ pub fn ferrari_canny_full_hull(
 fn wrench_space_points(
     contacts: &[Contact],
     geometry: &GraspGeometry,
-    model_override: Option<ContactModel>,
-    cone_edges: usize,
-    norm: WrenchSpaceNorm,
+    space: &WrenchSpace,
     ws: &mut QualityWorkspace,
 ) -> Result<usize, QualityError> {
+    let WrenchSpace {
+        model_override,
+        cone_edges,
+        norm,
+    } = *space;
     if contacts.is_empty() {
         return Err(QualityError::InvalidInput {
             field: "contacts".into(),
@@ -154,9 +175,11 @@ pub fn epsilon_l1(
     Ok(ferrari_canny(
         contacts,
         geometry,
-        model_override,
-        cone_edges,
-        WrenchSpaceNorm::L1,
+        &WrenchSpace {
+            model_override,
+            cone_edges,
+            norm: WrenchSpaceNorm::L1,
+        },
         ws,
     )?
     .epsilon)
@@ -173,9 +196,11 @@ pub fn gws_volume(
     let d = wrench_space_points(
         contacts,
         geometry,
-        model_override,
-        cone_edges,
-        WrenchSpaceNorm::L1,
+        &WrenchSpace {
+            model_override,
+            cone_edges,
+            norm: WrenchSpaceNorm::L1,
+        },
         ws,
     )?;
     Ok(match ws.hull.compute(d, &ws.wrenches)? {

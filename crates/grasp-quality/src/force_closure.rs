@@ -7,6 +7,7 @@
 //! origin is a strictly positive combination, i.e. the LP
 //! `max t  s.t.  Σ λⱼ wⱼ = 0, Σ λⱼ = 1, λⱼ ≥ t` has `t* > 0`.
 
+use crate::WrenchSpace;
 use clarabel::solver::SupportedConeT::{NonnegativeConeT, ZeroConeT};
 use grasp_core::{Contact, ContactModel};
 
@@ -219,9 +220,11 @@ pub fn closure_agreement(
     let q = ferrari_canny(
         &request.contacts,
         &request.geometry,
-        None,
-        request.cone_edges,
-        WrenchSpaceNorm::L1,
+        &WrenchSpace {
+            cone_edges: request.cone_edges,
+            norm: WrenchSpaceNorm::L1,
+            ..WrenchSpace::default()
+        },
         ws,
     )?;
     let dim = request.geometry.dim();

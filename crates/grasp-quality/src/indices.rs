@@ -1,6 +1,7 @@
 //! Q1, Q2 and Q3 as swappable [`GraspQualityIndex`] implementations (thesis Sec. 3.4: any
 //! index on a discretised surface can replace the proposed one).
 
+use crate::WrenchSpace;
 use std::sync::Mutex;
 
 use grasp_core::{ContactModel, CoreError, GraspQualityIndex, GraspQuery, Unit, Vector3};
@@ -125,13 +126,10 @@ classic_index!(
     /// Q3 = Ferrari–Canny epsilon of the L1 grasp wrench space, see [`crate::ferrari_canny`].
     FerrariCannyEpsilon,
     "q3_epsilon",
-    |cfg, q, g, ws| Ok(ferrari_canny(
-        q.contacts,
-        &g,
-        cfg.contact_model,
-        cfg.cone_edges,
-        WrenchSpaceNorm::L1,
-        ws
-    )?
+    |cfg, q, g, ws| Ok(ferrari_canny(q.contacts, &g, &WrenchSpace {
+model_override: cfg.contact_model,
+cone_edges: cfg.cone_edges,
+norm: WrenchSpaceNorm::L1,
+}, ws)?
     .epsilon)
 );

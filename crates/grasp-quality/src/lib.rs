@@ -32,7 +32,7 @@
 //! ```
 //! use grasp_core::{Contact, ContactModel, Point3, Vector3};
 //! use grasp_quality::{
-//!     GraspGeometry, PlanarFrame, QualityWorkspace, WrenchSpaceNorm, ferrari_canny,
+//!     GraspGeometry, PlanarFrame, QualityWorkspace, WrenchSpace, ferrari_canny,
 //!     force_closure, li_sastry_measures,
 //! };
 //!
@@ -49,7 +49,8 @@
 //! let g = GraspGeometry::new(&contacts, Point3::origin(), None, None, Some(plane)).unwrap();
 //! let mut ws = QualityWorkspace::new();
 //!
-//! let q3 = ferrari_canny(&contacts, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
+//! // The default wrench space: each contact's own model, 8 cone edges, the L1 norm.
+//! let q3 = ferrari_canny(&contacts, &g, &WrenchSpace::default(), &mut ws).unwrap();
 //! assert!((q3.epsilon - 0.5).abs() < 1e-10);
 //! assert!(force_closure(&contacts, &g, None, 8, &mut ws).unwrap().force_closure);
 //! let q12 = li_sastry_measures(&contacts, &g, None, &mut ws).unwrap();
@@ -85,7 +86,7 @@ pub use batch::{
 pub use convex_hull::{ConvexHull, HullFacet, HullStatus, MAX_DIM, NearestFacet};
 pub use error::QualityError;
 pub use ferrari_canny::{
-    EpsilonQuality, MAX_MINKOWSKI_POINTS, WrenchSpaceNorm, epsilon_l1, ferrari_canny,
+    EpsilonQuality, MAX_MINKOWSKI_POINTS, WrenchSpace, WrenchSpaceNorm, epsilon_l1, ferrari_canny,
     ferrari_canny_full_hull, gws_volume,
 };
 pub use force_closure::{

@@ -7,6 +7,7 @@
 //!  "center": [0, 0, 0], "planar": true, "plane_normal": [0, 0, 1]}
 //! ```
 
+use crate::WrenchSpace;
 use grasp_core::{Contact, ContactModel, Point3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -297,9 +298,30 @@ impl ValidatedRequest {
         let g = &self.geometry;
         let c = &self.contacts;
         let sv = li_sastry_measures(c, g, None, ws)?;
-        let fc = ferrari_canny(c, g, None, self.cone_edges, WrenchSpaceNorm::L1, ws)?;
+        let fc = ferrari_canny(
+            c,
+            g,
+            &WrenchSpace {
+                cone_edges: self.cone_edges,
+                norm: WrenchSpaceNorm::L1,
+                ..WrenchSpace::default()
+            },
+            ws,
+        )?;
         let q3_linf_epsilon = if self.linf {
-            Some(ferrari_canny(c, g, None, self.cone_edges, WrenchSpaceNorm::LInf, ws)?.epsilon)
+            Some(
+                ferrari_canny(
+                    c,
+                    g,
+                    &WrenchSpace {
+                        cone_edges: self.cone_edges,
+                        norm: WrenchSpaceNorm::LInf,
+                        ..WrenchSpace::default()
+                    },
+                    ws,
+                )?
+                .epsilon,
+            )
         } else {
             None
         };

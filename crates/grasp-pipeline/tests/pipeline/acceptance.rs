@@ -88,7 +88,13 @@ fn each_check_reports_its_reason() {
     assert_eq!(codes(&unreachable, 0.0), vec![ReasonCode::Unreachable]);
 
     let mut no_trajectory = g.clone();
-    no_trajectory.trajectory = Err("IK failed".into());
+    no_trajectory.trajectory = Err(std::sync::Arc::new(PipelineError::Planner(
+        grasp_pipeline::grasp_planner::PlannerError::InvalidParameter {
+            name: "fingertip IK",
+            value: 1.0,
+            expected: "a path the IK follows",
+        },
+    )));
     assert_eq!(codes(&no_trajectory, 0.0), vec![ReasonCode::NoTrajectory]);
 
     // A contact 5 mm off the surface along its normal.

@@ -2,6 +2,7 @@
 
 use approx::assert_relative_eq;
 use grasp_core::{ContactModel, Point3, Vector3};
+use grasp_quality::WrenchSpace;
 use grasp_quality::{
     GraspGeometry, PlanarFrame, QualityWorkspace, WrenchSpaceNorm, epsilon_l1, ferrari_canny,
     ferrari_canny_full_hull, grasp_matrix, li_sastry_measures,
@@ -74,10 +75,29 @@ fn frictionless_3d_grasps_with_fewer_than_seven_contacts_have_zero_epsilon() {
         for _ in 0..20 {
             let c = random_sphere_grasp(&mut r, n, ContactModel::Frictionless);
             let g = GraspGeometry::new(&c, Point3::origin(), None, None, None).unwrap();
-            let q = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
+            let q = ferrari_canny(
+                &c,
+                &g,
+                &WrenchSpace {
+                    cone_edges: 8,
+                    norm: WrenchSpaceNorm::L1,
+                    ..WrenchSpace::default()
+                },
+                &mut ws,
+            )
+            .unwrap();
             assert_eq!(q.epsilon, 0.0, "{n} contacts");
             assert_eq!(q.gws_volume, None);
-            let full = ferrari_canny_full_hull(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws);
+            let full = ferrari_canny_full_hull(
+                &c,
+                &g,
+                &WrenchSpace {
+                    cone_edges: 8,
+                    norm: WrenchSpaceNorm::L1,
+                    ..WrenchSpace::default()
+                },
+                &mut ws,
+            );
             let full = full.unwrap();
             assert_eq!((full.epsilon, full.gws_volume), (0.0, Some(0.0)));
         }
@@ -103,12 +123,52 @@ fn linf_epsilon_dominates_l1_and_volume_matches_planar_hull() {
     let c = disk_grasp(0.0, ContactModel::HardFinger { friction: 0.5 });
     let g = planar(&c);
     let mut ws = QualityWorkspace::new();
-    let l1 = ferrari_canny_full_hull(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
-    let li = ferrari_canny_full_hull(&c, &g, None, 8, WrenchSpaceNorm::LInf, &mut ws).unwrap();
+    let l1 = ferrari_canny_full_hull(
+        &c,
+        &g,
+        &WrenchSpace {
+            cone_edges: 8,
+            norm: WrenchSpaceNorm::L1,
+            ..WrenchSpace::default()
+        },
+        &mut ws,
+    )
+    .unwrap();
+    let li = ferrari_canny_full_hull(
+        &c,
+        &g,
+        &WrenchSpace {
+            cone_edges: 8,
+            norm: WrenchSpaceNorm::LInf,
+            ..WrenchSpace::default()
+        },
+        &mut ws,
+    )
+    .unwrap();
     assert!(li.epsilon >= l1.epsilon - 1e-12);
     assert!(li.gws_volume.unwrap() > l1.gws_volume.unwrap());
-    let l1_fast = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
-    let li_fast = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::LInf, &mut ws).unwrap();
+    let l1_fast = ferrari_canny(
+        &c,
+        &g,
+        &WrenchSpace {
+            cone_edges: 8,
+            norm: WrenchSpaceNorm::L1,
+            ..WrenchSpace::default()
+        },
+        &mut ws,
+    )
+    .unwrap();
+    let li_fast = ferrari_canny(
+        &c,
+        &g,
+        &WrenchSpace {
+            cone_edges: 8,
+            norm: WrenchSpaceNorm::LInf,
+            ..WrenchSpace::default()
+        },
+        &mut ws,
+    )
+    .unwrap();
     assert!((l1_fast.epsilon - l1.epsilon).abs() < 1e-12);
     assert!((li_fast.epsilon - li.epsilon).abs() < 1e-12);
     // L1 hull volume by an independent decomposition: the hull of the 6 points

@@ -1,6 +1,7 @@
 //! Force closure from the LP agrees with Q3 > 0.
 
 use grasp_core::{ContactModel, Point3};
+use grasp_quality::WrenchSpace;
 use grasp_quality::{
     GraspGeometry, QualityWorkspace, WrenchSpaceNorm, ferrari_canny, force_closure,
 };
@@ -20,7 +21,17 @@ fn lp_force_closure_agrees_with_positive_epsilon_on_10000_grasps() {
         let mu = r.random_range(0.05..0.8);
         let c = random_sphere_grasp(&mut r, n, ContactModel::HardFinger { friction: mu });
         let g = GraspGeometry::new(&c, Point3::origin(), None, None, None).unwrap();
-        let q = ferrari_canny(&c, &g, None, 4, WrenchSpaceNorm::L1, &mut ws).unwrap();
+        let q = ferrari_canny(
+            &c,
+            &g,
+            &WrenchSpace {
+                cone_edges: 4,
+                norm: WrenchSpaceNorm::L1,
+                ..WrenchSpace::default()
+            },
+            &mut ws,
+        )
+        .unwrap();
         let fc = force_closure(&c, &g, None, 4, &mut ws).unwrap();
         assert_eq!(
             fc.force_closure,

@@ -5,6 +5,7 @@
 
 use grasp_core::Vector3;
 use grasp_core::{ContactModel, Point3};
+use grasp_quality::WrenchSpace;
 use grasp_quality::{
     ConvexHull, GraspGeometry, HullStatus, MAX_DIM, PlanarFrame, QualityWorkspace, WrenchSpaceNorm,
     ferrari_canny, ferrari_canny_full_hull, primitive_wrenches, ray_exit_distance,
@@ -21,7 +22,17 @@ fn epsilon_equals_lp_ray_distance_along_nearest_facet_normal() {
     for _ in 0..200 {
         let c = random_sphere_grasp(&mut r, 4, ContactModel::HardFinger { friction: 0.7 });
         let g = GraspGeometry::new(&c, Point3::origin(), None, None, None).unwrap();
-        let q = ferrari_canny(&c, &g, None, 8, WrenchSpaceNorm::L1, &mut ws).unwrap();
+        let q = ferrari_canny(
+            &c,
+            &g,
+            &WrenchSpace {
+                cone_edges: 8,
+                norm: WrenchSpaceNorm::L1,
+                ..WrenchSpace::default()
+            },
+            &mut ws,
+        )
+        .unwrap();
         if q.epsilon == 0.0 {
             continue;
         }
@@ -117,8 +128,28 @@ fn pruned_nearest_facet_equals_full_hull_epsilon() {
         } else {
             WrenchSpaceNorm::L1
         };
-        let fast = ferrari_canny(&c, &g, None, edges, norm, &mut ws).unwrap();
-        let full = ferrari_canny_full_hull(&c, &g, None, edges, norm, &mut ws).unwrap();
+        let fast = ferrari_canny(
+            &c,
+            &g,
+            &WrenchSpace {
+                cone_edges: edges,
+                norm,
+                ..WrenchSpace::default()
+            },
+            &mut ws,
+        )
+        .unwrap();
+        let full = ferrari_canny_full_hull(
+            &c,
+            &g,
+            &WrenchSpace {
+                cone_edges: edges,
+                norm,
+                ..WrenchSpace::default()
+            },
+            &mut ws,
+        )
+        .unwrap();
         assert!(
             (fast.epsilon - full.epsilon).abs() < 1e-9,
             "grasp {k}: pruned {} vs full {}",

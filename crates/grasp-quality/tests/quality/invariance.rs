@@ -4,6 +4,7 @@ use grasp_core::{
     Contact, ContactModel, GraspQualityIndex, GraspQuery, Isometry3, Point3, Translation3,
     UnitQuaternion, Vector3,
 };
+use grasp_quality::WrenchSpace;
 use grasp_quality::{
     EllipsoidVolume, FerrariCannyEpsilon, GraspGeometry, MinSingularValue, QualityConfig,
     QualityWorkspace, WrenchSpaceNorm, ferrari_canny, force_closure, gws_volume,
@@ -78,8 +79,16 @@ proptest! {
         let v1 = gws_volume(&perm, &g1, None, 4, &mut ws).unwrap();
         prop_assert!(close(v0, v1), "{} vs {}", v0, v1);
         if n <= 3 {
-            let l0 = ferrari_canny(&c, &g0, None, 4, WrenchSpaceNorm::LInf, &mut ws).unwrap();
-            let l1 = ferrari_canny(&perm, &g1, None, 4, WrenchSpaceNorm::LInf, &mut ws).unwrap();
+            let l0 = ferrari_canny(&c, &g0, &WrenchSpace {
+cone_edges: 4,
+norm: WrenchSpaceNorm::LInf,
+..WrenchSpace::default()
+}, &mut ws).unwrap();
+            let l1 = ferrari_canny(&perm, &g1, &WrenchSpace {
+cone_edges: 4,
+norm: WrenchSpaceNorm::LInf,
+..WrenchSpace::default()
+}, &mut ws).unwrap();
             prop_assert!(close(l0.epsilon, l1.epsilon), "{} vs {}", l0.epsilon, l1.epsilon);
         }
         let f0 = force_closure(&c, &g0, None, 4, &mut ws).unwrap();
