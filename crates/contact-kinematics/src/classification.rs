@@ -16,7 +16,7 @@
 //! default 1e-9 is far above round-off (~1e-15) and far below the smallest singular values
 //! of the well-conditioned grasps of the tests (≥ 1e-3 for objects of centimetres).
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Dim, Dyn, Matrix, RawStorage};
 
 use crate::contact_jacobians::ContactJacobians;
 use crate::error::{ContactKinematicsError, positive};
@@ -89,24 +89,12 @@ pub fn classify_grasp(
     let blocks: Vec<Block> = fingers
         .iter()
         .map(|f| {
-            let vars = f.extended.passive_variables();
-            let mut jeta = DMatrix::zeros(6, vars.len());
-            for (k, &v) in vars.iter().enumerate() {
-                jeta.set_column(k, &f.contact.j_eta.column(v));
-            }
-            Block {
-                extended: DMatrix::from_column_slice(
-                    6,
-                    f.extended.matrix().ncols(),
-                    f.extended.matrix().as_slice(),
-                ),
-                j_eta: jeta,
-                g_t: DMatrix::from_iterator(
-                    6,
-                    6,
-                    f.contact.grasp_matrix.transpose().iter().copied(),
-                ),
-            }
+            Block::new(
+                f.extended.matrix(),
+                &f.contact.j_eta,
+                f.extended.passive_variables(),
+                &f.contact.grasp_matrix,
+            )
         })
         .collect();
     classify(6, &blocks, params)
@@ -120,24 +108,12 @@ pub fn classify_planar_grasp(
     let blocks: Vec<Block> = fingers
         .iter()
         .map(|f| {
-            let vars = f.extended.passive_variables();
-            let mut jeta = DMatrix::zeros(3, vars.len());
-            for (k, &v) in vars.iter().enumerate() {
-                jeta.set_column(k, &f.contact.j_eta.column(v));
-            }
-            Block {
-                extended: DMatrix::from_column_slice(
-                    3,
-                    f.extended.matrix().ncols(),
-                    f.extended.matrix().as_slice(),
-                ),
-                j_eta: jeta,
-                g_t: DMatrix::from_iterator(
-                    3,
-                    3,
-                    f.contact.grasp_matrix.transpose().iter().copied(),
-                ),
-            }
+            Block::new(
+                f.extended.matrix(),
+                &f.contact.j_eta,
+                f.extended.passive_variables(),
+                &f.contact.grasp_matrix,
+            )
         })
         .collect();
     classify(3, &blocks, params)
@@ -147,6 +123,32 @@ struct Block {
     extended: DMatrix<f64>,
     j_eta: DMatrix<f64>,
     g_t: DMatrix<f64>,
+}
+
+impl Block {
+    /// One finger's block, in 3-D (`R` = 6 rows) or in the plane (`R` = 3): its extended
+    /// Jacobian `J̃_i`, the passive columns `vars` of its contact Jacobian `J_η`, and `G_iᵀ`
+    /// from its grasp matrix.
+    fn new<R, C, SE, SJ, SG>(
+        extended: &Matrix<f64, R, Dyn, SE>,
+        j_eta: &Matrix<f64, R, C, SJ>,
+        vars: &[usize],
+        grasp_matrix: &Matrix<f64, R, R, SG>,
+    ) -> Self
+    where
+        R: Dim,
+        C: Dim,
+        SE: RawStorage<f64, R, Dyn>,
+        SJ: RawStorage<f64, R, C>,
+        SG: RawStorage<f64, R, R>,
+    {
+        let rows = extended.nrows();
+        Self {
+            extended: DMatrix::from_fn(rows, extended.ncols(), |r, c| extended[(r, c)]),
+            j_eta: DMatrix::from_fn(rows, vars.len(), |r, k| j_eta[(r, vars[k])]),
+            g_t: DMatrix::from_fn(rows, rows, |r, c| grasp_matrix[(c, r)]),
+        }
+    }
 }
 
 fn classify(

@@ -16,6 +16,7 @@ use crate::closure_params::{ClosureInfo, ClosureParams};
 use crate::contact_jacobians::finger_side_contact_rotation;
 use crate::error::{ContactKinematicsError, all_finite};
 use crate::euler::{rotation_vector, xyz_euler_angles};
+use crate::foot_point_line_search::backtracking_step;
 use crate::gauss_frame::GaussFrame;
 
 /// The contact variables `η = [ξ; θ]` of one contact: chart coordinates ξ = (u, v) of the
@@ -177,23 +178,17 @@ fn foot_point(
             return Ok((xi, it));
         }
         let e0 = r.norm_squared();
-        let mut alpha = 1.0;
-        let mut accepted = false;
-        for _ in 0..30 {
+        let accepted = backtracking_step(e0, |alpha| {
             let cand = xi + step * alpha;
-            if let Ok(dc) = chart.derivatives(&cand) {
-                if (dc.point - p).norm_squared() <= e0 * (1.0 + 1e-12) + 1e-30 {
-                    xi = cand;
-                    d = dc;
-                    accepted = true;
-                    break;
-                }
-            }
-            alpha *= 0.5;
-        }
-        if !accepted {
+            let dc = chart.derivatives(&cand).ok()?;
+            let e = (dc.point - p).norm_squared();
+            Some((cand, dc, e))
+        });
+        let Some((cand, dc)) = accepted else {
             return Ok((xi, it + 1));
-        }
+        };
+        xi = cand;
+        d = dc;
     }
     Err(ContactKinematicsError::NotConverged {
         what: "foot-point Newton iteration",

@@ -69,6 +69,7 @@ mod contact_model;
 mod error;
 mod euler;
 mod extended_finger;
+mod foot_point_line_search;
 mod gauss_frame;
 mod planar;
 

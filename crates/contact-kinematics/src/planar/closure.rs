@@ -10,6 +10,7 @@ use nalgebra::{Isometry2, Point2, Vector2, Vector3};
 use crate::closure_params::{ClosureInfo, ClosureParams};
 use crate::error::{ContactKinematicsError, all_finite};
 use crate::euler::unwrap_near;
+use crate::foot_point_line_search::backtracking_step;
 use crate::planar::curve::{PlanarContactFrame, PlanarCurve};
 
 /// The planar contact variables `η = [ξ, θ]`: the chart coordinate ξ of the contact point
@@ -127,25 +128,19 @@ fn foot_point(
             return Ok((xi, it));
         }
         let e0 = (d.point - p).norm_squared();
-        let mut alpha = 1.0;
-        let mut accepted = false;
-        for _ in 0..30 {
+        let accepted = backtracking_step(e0, |alpha| {
             let cand = xi + alpha * step;
-            if let Ok(dc) = curve.derivatives(cand) {
-                if (dc.point - p).norm_squared() <= e0 * (1.0 + 1e-12) + 1e-30 {
-                    xi = cand;
-                    d = dc;
-                    accepted = true;
-                    break;
-                }
-            }
-            alpha *= 0.5;
-        }
-        f = d.tangent.dot(&(d.point - p));
-        if !accepted {
+            let dc = curve.derivatives(cand).ok()?;
+            let e = (dc.point - p).norm_squared();
+            Some((cand, dc, e))
+        });
+        let Some((cand, dc)) = accepted else {
             // No descent: stationary to machine precision.
             return Ok((xi, it + 1));
-        }
+        };
+        xi = cand;
+        d = dc;
+        f = d.tangent.dot(&(d.point - p));
     }
     Err(ContactKinematicsError::NotConverged {
         what: "planar foot-point Newton iteration",
