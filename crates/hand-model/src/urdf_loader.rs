@@ -126,39 +126,14 @@ fn check_finite(element: &str, field: &'static str, values: &[f64]) -> Result<()
     }
 }
 
-fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError> {
-    if robot.links.is_empty() {
-        return Err(HandError::NoLinks);
-    }
-    let mut link_index = HashMap::new();
-    for (i, l) in robot.links.iter().enumerate() {
-        if link_index.insert(l.name.clone(), i).is_some() {
-            return Err(HandError::DuplicateLink {
-                link: l.name.clone(),
-            });
-        }
-    }
-    let mut joint_index = HashMap::new();
-    for (i, j) in robot.joints.iter().enumerate() {
-        if joint_index.insert(j.name.clone(), i).is_some() {
-            return Err(HandError::DuplicateJoint {
-                joint: j.name.clone(),
-            });
-        }
-    }
-
-    let mut links: Vec<Link> = robot
-        .links
-        .iter()
-        .map(|l| Link {
-            name: l.name.clone(),
-            parent_joint: None,
-            child_joints: Vec::new(),
-            collision: Vec::new(),
-        })
-        .collect();
-
-    // Joints: topology, numbers, types.
+/// The URDF joints as [`Joint`]s (kinds, limits, axes pre-rotated, degree-of-freedom
+/// numbers), each linked to its parent and child in `links`; with the floating and planar
+/// joints (taken as fixed, checked against the fingers later).
+fn convert_joints(
+    robot: &urdf_rs::Robot,
+    link_index: &HashMap<String, usize>,
+    links: &mut [Link],
+) -> Result<(Vec<Joint>, Vec<usize>), HandError> {
     let mut joints = Vec::with_capacity(robot.joints.len());
     let mut dof_count = 0;
     let mut floating = Vec::new();
@@ -263,8 +238,12 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
             dof,
         });
     }
+    Ok((joints, floating))
+}
 
-    // Exactly one root, everything reachable from it (no cycles).
+/// The one root link and the joints in depth-first order from it; errors on several roots,
+/// a cycle or a link the root does not reach.
+fn root_and_order(links: &[Link], joints: &[Joint]) -> Result<(usize, Vec<usize>), HandError> {
     let roots: Vec<usize> = (0..links.len())
         .filter(|&i| links[i].parent_joint.is_none())
         .collect();
@@ -300,12 +279,18 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
             link: links[unreached].name.clone(),
         });
     }
+    Ok((root, order))
+}
 
-    // Floating and planar joints: off the fingers' chains (the hand's mounting, a camera or
-    // other side branch) they are taken as fixed at their origin, with a warning; on a
-    // finger's chain they are refused — checked once the fingers are known, below.
-    let mut warnings = Vec::new();
-    // Mimic couplings.
+/// The `<mimic>` couplings: each on a movable joint with a movable master, no chain of
+/// couplings closing a loop; a coupling that maps its master's range more than 1 % outside
+/// its own limits is a warning.
+fn couple_mimics(
+    robot: &urdf_rs::Robot,
+    joint_index: &HashMap<String, usize>,
+    joints: &mut [Joint],
+    warnings: &mut Vec<LoadWarning>,
+) -> Result<(), HandError> {
     for (ji, j) in robot.joints.iter().enumerate() {
         let Some(m) = &j.mimic else { continue };
         if !joints[ji].kind.is_movable() {
@@ -379,6 +364,53 @@ fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError
             }
         }
     }
+    Ok(())
+}
+
+fn build(robot: urdf_rs::Robot, options: &HandOptions) -> Result<Hand, HandError> {
+    if robot.links.is_empty() {
+        return Err(HandError::NoLinks);
+    }
+    let mut link_index = HashMap::new();
+    for (i, l) in robot.links.iter().enumerate() {
+        if link_index.insert(l.name.clone(), i).is_some() {
+            return Err(HandError::DuplicateLink {
+                link: l.name.clone(),
+            });
+        }
+    }
+    let mut joint_index = HashMap::new();
+    for (i, j) in robot.joints.iter().enumerate() {
+        if joint_index.insert(j.name.clone(), i).is_some() {
+            return Err(HandError::DuplicateJoint {
+                joint: j.name.clone(),
+            });
+        }
+    }
+
+    let mut links: Vec<Link> = robot
+        .links
+        .iter()
+        .map(|l| Link {
+            name: l.name.clone(),
+            parent_joint: None,
+            child_joints: Vec::new(),
+            collision: Vec::new(),
+        })
+        .collect();
+
+    // Joints: topology, numbers, types.
+    let (mut joints, floating) = convert_joints(&robot, &link_index, &mut links)?;
+
+    // Exactly one root, everything reachable from it (no cycles).
+    let (root, order) = root_and_order(&links, &joints)?;
+
+    // Floating and planar joints: off the fingers' chains (the hand's mounting, a camera or
+    // other side branch) they are taken as fixed at their origin, with a warning; on a
+    // finger's chain they are refused — checked once the fingers are known, below.
+    let mut warnings = Vec::new();
+    // Mimic couplings.
+    couple_mimics(&robot, &joint_index, &mut joints, &mut warnings)?;
 
     // Collision shapes.
     let resolver = MeshResolver::new(options.packages.clone(), options.base_dir.clone());
