@@ -9,8 +9,8 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use grasp_core::{Contact, ContactModel, Point3, Vector3};
 use grasp_quality::{
-    GraspGeometry, QualityWorkspace, WrenchSpaceNorm, evaluate_batch, ferrari_canny,
-    ferrari_canny_full_hull, force_closure, li_sastry_measures,
+    GraspGeometry, QualityWorkspace, evaluate_batch, ferrari_canny, ferrari_canny_full_hull,
+    force_closure, li_sastry_measures,
 };
 
 fn four_contacts() -> Vec<Contact> {
@@ -37,34 +37,15 @@ fn classic(c: &mut Criterion) {
     grp.bench_function("q3_6d_8_edges", |b| {
         b.iter(|| {
             black_box(
-                ferrari_canny(
-                    black_box(&contacts),
-                    &g,
-                    &WrenchSpace {
-                        cone_edges: 8,
-                        norm: WrenchSpaceNorm::L1,
-                        ..WrenchSpace::default()
-                    },
-                    &mut ws,
-                )
-                .unwrap(),
+                ferrari_canny(black_box(&contacts), &g, &WrenchSpace::default(), &mut ws).unwrap(),
             )
         })
     });
     grp.bench_function("q3_6d_8_edges_full_hull", |b| {
         b.iter(|| {
             black_box(
-                ferrari_canny_full_hull(
-                    black_box(&contacts),
-                    &g,
-                    &WrenchSpace {
-                        cone_edges: 8,
-                        norm: WrenchSpaceNorm::L1,
-                        ..WrenchSpace::default()
-                    },
-                    &mut ws,
-                )
-                .unwrap(),
+                ferrari_canny_full_hull(black_box(&contacts), &g, &WrenchSpace::default(), &mut ws)
+                    .unwrap(),
             )
         })
     });

@@ -14,7 +14,7 @@ use grasp_core::{Contact, ContactModel};
 use crate::conic::{ConicProblem, infeasible, solved};
 use crate::convex_hull::{ConvexHull, HullStatus, MAX_DIM};
 use crate::error::QualityError;
-use crate::ferrari_canny::{WrenchSpaceNorm, ferrari_canny};
+use crate::ferrari_canny::ferrari_canny;
 use crate::grasp_matrix::{GraspGeometry, primitive_wrenches};
 use crate::li_sastry::measures_from_columns;
 use crate::request::ValidatedRequest;
@@ -222,7 +222,6 @@ pub fn closure_agreement(
         &request.geometry,
         &WrenchSpace {
             cone_edges: request.cone_edges,
-            norm: WrenchSpaceNorm::L1,
             ..WrenchSpace::default()
         },
         ws,

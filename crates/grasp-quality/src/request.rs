@@ -303,7 +303,6 @@ impl ValidatedRequest {
             g,
             &WrenchSpace {
                 cone_edges: self.cone_edges,
-                norm: WrenchSpaceNorm::L1,
                 ..WrenchSpace::default()
             },
             ws,

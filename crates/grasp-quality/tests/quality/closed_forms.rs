@@ -75,29 +75,10 @@ fn frictionless_3d_grasps_with_fewer_than_seven_contacts_have_zero_epsilon() {
         for _ in 0..20 {
             let c = random_sphere_grasp(&mut r, n, ContactModel::Frictionless);
             let g = GraspGeometry::new(&c, Point3::origin(), None, None, None).unwrap();
-            let q = ferrari_canny(
-                &c,
-                &g,
-                &WrenchSpace {
-                    cone_edges: 8,
-                    norm: WrenchSpaceNorm::L1,
-                    ..WrenchSpace::default()
-                },
-                &mut ws,
-            )
-            .unwrap();
+            let q = ferrari_canny(&c, &g, &WrenchSpace::default(), &mut ws).unwrap();
             assert_eq!(q.epsilon, 0.0, "{n} contacts");
             assert_eq!(q.gws_volume, None);
-            let full = ferrari_canny_full_hull(
-                &c,
-                &g,
-                &WrenchSpace {
-                    cone_edges: 8,
-                    norm: WrenchSpaceNorm::L1,
-                    ..WrenchSpace::default()
-                },
-                &mut ws,
-            );
+            let full = ferrari_canny_full_hull(&c, &g, &WrenchSpace::default(), &mut ws);
             let full = full.unwrap();
             assert_eq!((full.epsilon, full.gws_volume), (0.0, Some(0.0)));
         }
@@ -123,22 +104,11 @@ fn linf_epsilon_dominates_l1_and_volume_matches_planar_hull() {
     let c = disk_grasp(0.0, ContactModel::HardFinger { friction: 0.5 });
     let g = planar(&c);
     let mut ws = QualityWorkspace::new();
-    let l1 = ferrari_canny_full_hull(
-        &c,
-        &g,
-        &WrenchSpace {
-            cone_edges: 8,
-            norm: WrenchSpaceNorm::L1,
-            ..WrenchSpace::default()
-        },
-        &mut ws,
-    )
-    .unwrap();
+    let l1 = ferrari_canny_full_hull(&c, &g, &WrenchSpace::default(), &mut ws).unwrap();
     let li = ferrari_canny_full_hull(
         &c,
         &g,
         &WrenchSpace {
-            cone_edges: 8,
             norm: WrenchSpaceNorm::LInf,
             ..WrenchSpace::default()
         },
@@ -147,22 +117,11 @@ fn linf_epsilon_dominates_l1_and_volume_matches_planar_hull() {
     .unwrap();
     assert!(li.epsilon >= l1.epsilon - 1e-12);
     assert!(li.gws_volume.unwrap() > l1.gws_volume.unwrap());
-    let l1_fast = ferrari_canny(
-        &c,
-        &g,
-        &WrenchSpace {
-            cone_edges: 8,
-            norm: WrenchSpaceNorm::L1,
-            ..WrenchSpace::default()
-        },
-        &mut ws,
-    )
-    .unwrap();
+    let l1_fast = ferrari_canny(&c, &g, &WrenchSpace::default(), &mut ws).unwrap();
     let li_fast = ferrari_canny(
         &c,
         &g,
         &WrenchSpace {
-            cone_edges: 8,
             norm: WrenchSpaceNorm::LInf,
             ..WrenchSpace::default()
         },

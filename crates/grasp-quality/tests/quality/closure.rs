@@ -2,9 +2,7 @@
 
 use grasp_core::{ContactModel, Point3};
 use grasp_quality::WrenchSpace;
-use grasp_quality::{
-    GraspGeometry, QualityWorkspace, WrenchSpaceNorm, ferrari_canny, force_closure,
-};
+use grasp_quality::{GraspGeometry, QualityWorkspace, ferrari_canny, force_closure};
 use rand::Rng;
 
 use crate::{random_sphere_grasp, rng};
@@ -26,7 +24,6 @@ fn lp_force_closure_agrees_with_positive_epsilon_on_10000_grasps() {
             &g,
             &WrenchSpace {
                 cone_edges: 4,
-                norm: WrenchSpaceNorm::L1,
                 ..WrenchSpace::default()
             },
             &mut ws,

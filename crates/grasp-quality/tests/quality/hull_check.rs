@@ -22,17 +22,7 @@ fn epsilon_equals_lp_ray_distance_along_nearest_facet_normal() {
     for _ in 0..200 {
         let c = random_sphere_grasp(&mut r, 4, ContactModel::HardFinger { friction: 0.7 });
         let g = GraspGeometry::new(&c, Point3::origin(), None, None, None).unwrap();
-        let q = ferrari_canny(
-            &c,
-            &g,
-            &WrenchSpace {
-                cone_edges: 8,
-                norm: WrenchSpaceNorm::L1,
-                ..WrenchSpace::default()
-            },
-            &mut ws,
-        )
-        .unwrap();
+        let q = ferrari_canny(&c, &g, &WrenchSpace::default(), &mut ws).unwrap();
         if q.epsilon == 0.0 {
             continue;
         }
