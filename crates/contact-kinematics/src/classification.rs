@@ -20,8 +20,8 @@ use nalgebra::{DMatrix, Dim, Dyn, Matrix, RawStorage};
 
 use crate::contact_jacobians::ContactJacobians;
 use crate::error::{ContactKinematicsError, positive};
-use crate::extended_finger::ExtendedFingerJacobian;
-use crate::planar::jacobians::{PlanarContactJacobians, PlanarExtendedFingerJacobian};
+use crate::extended_finger::{ExtendedFingerJacobian, PlanarExtendedFingerJacobian};
+use crate::planar::jacobians::PlanarContactJacobians;
 
 /// Parameters of the classification.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -94,12 +94,13 @@ pub use euler::{
     DEFAULT_EULER_SINGULARITY_TOLERANCE, check_euler_regular, euler_rate_matrix, rotation_vector,
     unwrap_near, xyz_euler_angles, xyz_euler_rotation,
 };
-pub use extended_finger::ExtendedFingerJacobian;
+pub use extended_finger::{
+    ContactSpace, ExtendedFingerJacobian, ExtendedJacobian, Planar, PlanarExtendedFingerJacobian,
+    Spatial,
+};
 pub use gauss_frame::GaussFrame;
 pub use planar::closure::{PlanarContactVariables, planar_closure, planar_closure_residual};
 pub use planar::curve::{
     CurveDerivatives, PlanarCircle, PlanarContactFrame, PlanarCurve, PlanarLine,
 };
-pub use planar::jacobians::{
-    PlanarContactJacobians, PlanarExtendedFingerJacobian, planar_grasp_matrix,
-};
+pub use planar::jacobians::{PlanarContactJacobians, planar_grasp_matrix};

@@ -1,5 +1,5 @@
-//! Planar grasp matrix, contact Jacobians and extended-finger Jacobian: eqs. (4.2)–(4.9)
-//! with 3 components, `v = [ẋ, ẏ, ω]` in the base (palm) frame.
+//! Planar grasp matrix and contact Jacobians: eqs. (4.2)–(4.9) with 3 components (the
+//! planar extended-finger Jacobian is `crate::PlanarExtendedFingerJacobian`), `v = [ẋ, ẏ, ω]` in the base (palm) frame.
 //!
 //! With the object pose `(R_o, o_o)` in the base frame, the contact point `p_c = o_o + r`,
 //! `r = R_o c^o(ξ)`, and the contact frame angle `φ_c = φ_o + α(ξ)`:
@@ -12,12 +12,8 @@
 //! J q̇ + J_η η̇ = Gᵀ v_o,  η = [ξ, θ],  J_η = [−J_ξ  J_θ]  (3 × 2)          (4.9)
 //! ```
 
-use nalgebra::{Isometry2, Matrix3, Matrix3x2, Matrix3xX, Point2, Vector2, Vector3};
+use nalgebra::{Isometry2, Matrix3, Matrix3x2, Point2, Vector2, Vector3};
 
-use grasp_core::ContactModel;
-
-use crate::contact_model::planar_passive_variables;
-use crate::error::ContactKinematicsError;
 use crate::planar::curve::PlanarContactFrame;
 
 /// The planar contact Jacobians of one contact at one instant, base frame.
@@ -77,75 +73,4 @@ impl PlanarContactJacobians {
 /// `r` (base frame) from the object origin to the contact point.
 pub fn planar_grasp_matrix(offset: &Vector2<f64>) -> Matrix3<f64> {
     Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -offset.y, offset.x, 1.0)
-}
-
-/// The planar extended-finger Jacobian `J̃_i = [J_i  J_ηi]` (eq. (4.9)): the finger's
-/// `3 × n_i` Jacobian (rows `[ẋ, ẏ, ω]` of the fingertip, base frame) followed by the columns
-/// of `J_η` the contact model leaves free (ξ then θ for a frictionless point, θ only for a
-/// hard or soft finger). It maps `[q̇_i; η̇_i]` to `Gᵀ v_o`.
-///
-/// The matrix is kept between updates: [`PlanarExtendedFingerJacobian::update`] does not
-/// allocate.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlanarExtendedFingerJacobian {
-    model: ContactModel,
-    n_joints: usize,
-    matrix: Matrix3xX<f64>,
-}
-
-impl PlanarExtendedFingerJacobian {
-    /// An all-zero `3 × (n_joints + n_c)` Jacobian for a finger of `n_joints` joints with a
-    /// `model` contact.
-    pub fn new(n_joints: usize, model: ContactModel) -> Self {
-        let n_c = planar_passive_variables(&model).len();
-        Self {
-            model,
-            n_joints,
-            matrix: Matrix3xX::zeros(n_joints + n_c),
-        }
-    }
-
-    /// Fills the matrix from the finger Jacobian `j_finger` (3 × n_joints) and the contact
-    /// Jacobians. Errors if `j_finger` has the wrong number of columns.
-    pub fn update(
-        &mut self,
-        j_finger: &Matrix3xX<f64>,
-        contact: &PlanarContactJacobians,
-    ) -> Result<(), ContactKinematicsError> {
-        if j_finger.ncols() != self.n_joints {
-            return Err(ContactKinematicsError::DimensionMismatch {
-                what: "planar finger Jacobian columns",
-                expected: self.n_joints,
-                found: j_finger.ncols(),
-            });
-        }
-        self.matrix
-            .columns_mut(0, self.n_joints)
-            .copy_from(j_finger);
-        for (k, &var) in planar_passive_variables(&self.model).iter().enumerate() {
-            self.matrix
-                .set_column(self.n_joints + k, &contact.j_eta.column(var));
-        }
-        Ok(())
-    }
-
-    /// `J̃_i` (3 × (n_i + n_c)).
-    pub fn matrix(&self) -> &Matrix3xX<f64> {
-        &self.matrix
-    }
-
-    /// The number of finger joints n_i (the first columns).
-    pub fn n_joints(&self) -> usize {
-        self.n_joints
-    }
-
-    /// The contact model.
-    pub fn model(&self) -> &ContactModel {
-        &self.model
-    }
-
-    /// Indices into η = [ξ, θ] of the passive columns, in column order.
-    pub fn passive_variables(&self) -> &'static [usize] {
-        planar_passive_variables(&self.model)
-    }
 }
