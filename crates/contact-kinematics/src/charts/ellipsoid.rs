@@ -4,6 +4,7 @@ use nalgebra::Vector2;
 
 use grasp_core::{Matrix3, Point3, Rotation3, Vector3};
 
+use super::longitude_latitude::{longitude_latitude, unit_sphere_derivatives};
 use crate::chart::{ChartDerivatives, SurfaceChart};
 use crate::error::{ContactKinematicsError, all_finite, positive};
 
@@ -57,31 +58,22 @@ impl SurfaceChart for EllipsoidChart {
     }
 
     fn derivatives(&self, xi: &Vector2<f64>) -> Result<ChartDerivatives, ContactKinematicsError> {
-        all_finite("xi", xi.iter())?;
-        let (su, cu) = xi[0].sin_cos();
-        let (sv, cv) = xi[1].sin_cos();
-        if cv.abs() < 1e-9 {
-            return Err(ContactKinematicsError::ChartSingular {
-                chart: "ellipsoid",
-                u: xi[0],
-                v: xi[1],
-                reason: "pole of the longitude-latitude chart (|cos v| < 1e-9)",
-            });
-        }
+        let [p, c_u, c_v, c_uu, c_uv, c_vv] = unit_sphere_derivatives("ellipsoid", xi)?;
         let s = self.semi_axes;
         let m = |v: Vector3| self.axes * v.component_mul(&s);
         Ok(ChartDerivatives {
-            point: self.centre + m(Vector3::new(cv * cu, cv * su, sv)),
-            c_u: m(Vector3::new(-cv * su, cv * cu, 0.0)),
-            c_v: m(Vector3::new(-sv * cu, -sv * su, cv)),
-            c_uu: m(Vector3::new(-cv * cu, -cv * su, 0.0)),
-            c_uv: m(Vector3::new(sv * su, -sv * cu, 0.0)),
-            c_vv: m(Vector3::new(-cv * cu, -cv * su, -sv)),
+            point: self.centre + m(p),
+            c_u: m(c_u),
+            c_v: m(c_v),
+            c_uu: m(c_uu),
+            c_uv: m(c_uv),
+            c_vv: m(c_vv),
         })
     }
 
     fn foot_point_guess(&self, p: &Point3) -> Vector2<f64> {
-        let d = (self.axes.inverse() * (p - self.centre)).component_div(&self.semi_axes);
-        Vector2::new(d.y.atan2(d.x), d.z.atan2(d.x.hypot(d.y)))
+        longitude_latitude(
+            &(self.axes.inverse() * (p - self.centre)).component_div(&self.semi_axes),
+        )
     }
 }

@@ -2,6 +2,7 @@
 
 pub mod cylinder;
 pub mod ellipsoid;
+mod longitude_latitude;
 pub mod plane;
 pub mod quadric_patch;
 pub mod sphere;

@@ -2,8 +2,9 @@
 
 use nalgebra::Vector2;
 
-use grasp_core::{Point3, Vector3};
+use grasp_core::Point3;
 
+use super::longitude_latitude::{longitude_latitude, unit_sphere_derivatives};
 use crate::chart::{ChartDerivatives, SurfaceChart};
 use crate::error::{ContactKinematicsError, all_finite, positive};
 
@@ -38,30 +39,19 @@ impl SurfaceChart for SphereChart {
     }
 
     fn derivatives(&self, xi: &Vector2<f64>) -> Result<ChartDerivatives, ContactKinematicsError> {
-        all_finite("xi", xi.iter())?;
-        let (su, cu) = xi[0].sin_cos();
-        let (sv, cv) = xi[1].sin_cos();
-        if cv.abs() < 1e-9 {
-            return Err(ContactKinematicsError::ChartSingular {
-                chart: "sphere",
-                u: xi[0],
-                v: xi[1],
-                reason: "pole of the longitude-latitude chart (|cos v| < 1e-9)",
-            });
-        }
+        let [p, c_u, c_v, c_uu, c_uv, c_vv] = unit_sphere_derivatives("sphere", xi)?;
         let r = self.radius;
         Ok(ChartDerivatives {
-            point: self.centre + Vector3::new(cv * cu, cv * su, sv) * r,
-            c_u: Vector3::new(-cv * su, cv * cu, 0.0) * r,
-            c_v: Vector3::new(-sv * cu, -sv * su, cv) * r,
-            c_uu: Vector3::new(-cv * cu, -cv * su, 0.0) * r,
-            c_uv: Vector3::new(sv * su, -sv * cu, 0.0) * r,
-            c_vv: Vector3::new(-cv * cu, -cv * su, -sv) * r,
+            point: self.centre + p * r,
+            c_u: c_u * r,
+            c_v: c_v * r,
+            c_uu: c_uu * r,
+            c_uv: c_uv * r,
+            c_vv: c_vv * r,
         })
     }
 
     fn foot_point_guess(&self, p: &Point3) -> Vector2<f64> {
-        let d = p - self.centre;
-        Vector2::new(d.y.atan2(d.x), d.z.atan2(d.x.hypot(d.y)))
+        longitude_latitude(&(p - self.centre))
     }
 }
