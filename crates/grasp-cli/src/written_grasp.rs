@@ -12,7 +12,7 @@ use grasp_pipeline::hand_model::Hand;
 use grasp_pipeline::recon::mesh_export::write_ply;
 use grasp_pipeline::{
     AcceptanceChecks, GraspApproach, GraspIterations, GraspStatus, PipelineError, RejectReason,
-    Stage, StageTimings, VisualGraspParams, grasp_quality, visual_grasp,
+    Stage, StageTimings, VisualGrasp, VisualGraspParams, grasp_quality, visual_grasp,
 };
 use grasp_reports::grasp_picture;
 use serde::Serialize;
@@ -189,6 +189,41 @@ pub fn write_grasp(
         Err(e) => return Err(e),
     };
     std::fs::create_dir_all(out).map_err(io_err(out))?;
+    let file = grasp_file(&g, hand, params, label);
+    write_text(&out.join("grasp.json"), &pretty_json(&file)?)?;
+    if let Ok(t) = &g.trajectory {
+        t.write_json(BufWriter::new(create_file(&out.join("trajectory.json"))?))?;
+        t.write_joint_csv(BufWriter::new(create_file(&out.join("trajectory.csv"))?))?;
+        t.write_fingertip_csv(BufWriter::new(create_file(&out.join("fingertips.csv"))?))?;
+    }
+    write_ply(
+        create_file(&out.join("surface.ply"))?,
+        &g.surface.points,
+        &g.surface.normals,
+        &g.triangles,
+    )?;
+    // The Fig. 3.11 picture from an oblique camera.
+    let (cam, view) = oblique_view(
+        mesh,
+        Vector3::new(0.7, -0.6, 0.8),
+        &params.reconstruction.preshape.scene,
+    )?;
+    save_png(
+        &grasp_picture(
+            &view,
+            &cam,
+            (&g.surface.points, &g.triangles),
+            &g.history,
+            &g.contacts,
+            params.planner.reach.delta_f,
+        ),
+        &out.join("grasp.png"),
+    )?;
+    Ok(file)
+}
+
+/// The content of `grasp.json` for a planned grasp `g`.
+fn grasp_file(g: &VisualGrasp, hand: &Hand, params: &VisualGraspParams, label: &str) -> GraspFile {
     let com = g.surface.centroid().unwrap_or(g.preshape.ellipsoid.center);
     let (cei_deg, eegi_deg) = if g.contacts.len() == 3 {
         let pos: Vec<_> = g.contacts.iter().map(|c| c.0).collect();
@@ -207,7 +242,7 @@ pub fn write_grasp(
     let finger_name = |f: usize| hand.fingers()[f].name.clone();
     let t = g.palm_pose.translation.vector;
     let r = g.palm_pose.rotation;
-    let file = GraspFile {
+    GraspFile {
         label: label.to_string(),
         approach: params.approach,
         status: g.acceptance.status,
@@ -261,35 +296,5 @@ pub fn write_grasp(
                 },
             },
         }),
-    };
-    write_text(&out.join("grasp.json"), &pretty_json(&file)?)?;
-    if let Ok(t) = &g.trajectory {
-        t.write_json(BufWriter::new(create_file(&out.join("trajectory.json"))?))?;
-        t.write_joint_csv(BufWriter::new(create_file(&out.join("trajectory.csv"))?))?;
-        t.write_fingertip_csv(BufWriter::new(create_file(&out.join("fingertips.csv"))?))?;
     }
-    write_ply(
-        create_file(&out.join("surface.ply"))?,
-        &g.surface.points,
-        &g.surface.normals,
-        &g.triangles,
-    )?;
-    // The Fig. 3.11 picture from an oblique camera.
-    let (cam, view) = oblique_view(
-        mesh,
-        Vector3::new(0.7, -0.6, 0.8),
-        &params.reconstruction.preshape.scene,
-    )?;
-    save_png(
-        &grasp_picture(
-            &view,
-            &cam,
-            (&g.surface.points, &g.triangles),
-            &g.history,
-            &g.contacts,
-            params.planner.reach.delta_f,
-        ),
-        &out.join("grasp.png"),
-    )?;
-    Ok(file)
 }

@@ -12,11 +12,12 @@ use grasp_pipeline::recon::{
     point_to_mesh_distances, sample_surface,
 };
 use grasp_pipeline::{
-    PipelineError, ReconstructionTimings, VisualReconstructionParams, check_object_fits, vision,
-    visual_reconstruction,
+    PipelineError, ReconstructionTimings, VisualReconstruction, VisualReconstructionParams,
+    check_object_fits, vision, visual_reconstruction,
 };
 use grasp_reports::reticulum_picture;
 use serde::Serialize;
+use triangle_mesh::TriangleMesh;
 
 use crate::checks::{check_points, create_file, io_err, save_png, write_text};
 use crate::oblique_camera::oblique_view;
@@ -153,24 +154,8 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
     )?;
 
     // Accuracy against the object, and the carved visual hull as the silhouettes' best.
-    let tri_u32 = r.triangles_u32();
     let acc = r.accuracy_against(&mesh, 20_000)?;
-    let pad = Vector3::repeat((hi - lo).norm() * 0.25);
-    let carved = carve_hull(
-        &r.hull as &dyn VisualHull,
-        &(lo - pad),
-        &(hi + pad),
-        args.hull_voxel,
-    )?;
-    let object_samples = sample_surface(&mesh.vertices, &mesh.triangles, 20_000, 11);
-    let (hull_to_obj, hull_to_obj_max) =
-        point_to_mesh_distances(&carved.boundary, &mesh.vertices, &mesh.triangles)?;
-    let (obj_to_hull, obj_to_hull_max) =
-        nearest_point_distances(&object_samples, &carved.boundary)?;
-    let (recon_to_hull, recon_to_hull_max) =
-        nearest_point_distances(&r.surface.points, &carved.boundary)?;
-    let (hull_to_recon, hull_to_recon_max) =
-        point_to_mesh_distances(&carved.boundary, &r.surface.points, &tri_u32)?;
+    let visual_hull = hull_comparison(&r, &mesh, args.hull_voxel)?;
 
     // Pictures: the reticulum over a side view at several times (like Fig. 3.10).
     let (cam, view) = oblique_view(&mesh, Vector3::new(0.7, -0.6, 0.4), &params.preshape.scene)?;
@@ -207,19 +192,42 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
         chamfer_mm: mm(acc.chamfer),
         hausdorff_mm: mm(acc.hausdorff),
         accuracy_sampling: ACCURACY_SAMPLING,
-        visual_hull: HullComparison {
-            voxel_mm: mm(args.hull_voxel),
-            boundary_voxels: carved.boundary.len(),
-            hull_vs_object_chamfer_mm: mm(0.5 * (hull_to_obj + obj_to_hull)),
-            hull_vs_object_hausdorff_mm: mm(hull_to_obj_max.max(obj_to_hull_max)),
-            recon_vs_hull_chamfer_mm: mm(0.5 * (recon_to_hull + hull_to_recon)),
-            recon_vs_hull_hausdorff_mm: mm(recon_to_hull_max.max(hull_to_recon_max)),
-            sampling: HULL_SAMPLING,
-        },
+        visual_hull,
         centroid: [c.x, c.y, c.z],
         pictures,
     };
     let text = pretty_json(&report)?;
     write_text(&args.out.join("report.json"), &text)?;
     Ok(Outcome::done(text))
+}
+
+/// The object and the reconstruction against the visual hull carved at `voxel` (m) over
+/// the object's box padded by a quarter of its diagonal (mm; sampling in [`HULL_SAMPLING`]).
+fn hull_comparison(
+    r: &VisualReconstruction,
+    mesh: &TriangleMesh,
+    voxel: f64,
+) -> Result<HullComparison, PipelineError> {
+    let (lo, hi) = mesh.bounds();
+    let pad = Vector3::repeat((hi - lo).norm() * 0.25);
+    let carved = carve_hull(&r.hull as &dyn VisualHull, &(lo - pad), &(hi + pad), voxel)?;
+    let object_samples = sample_surface(&mesh.vertices, &mesh.triangles, 20_000, 11);
+    let (hull_to_obj, hull_to_obj_max) =
+        point_to_mesh_distances(&carved.boundary, &mesh.vertices, &mesh.triangles)?;
+    let (obj_to_hull, obj_to_hull_max) =
+        nearest_point_distances(&object_samples, &carved.boundary)?;
+    let (recon_to_hull, recon_to_hull_max) =
+        nearest_point_distances(&r.surface.points, &carved.boundary)?;
+    let (hull_to_recon, hull_to_recon_max) =
+        point_to_mesh_distances(&carved.boundary, &r.surface.points, &r.triangles_u32())?;
+    let mm = |m: f64| m * 1e3;
+    Ok(HullComparison {
+        voxel_mm: mm(voxel),
+        boundary_voxels: carved.boundary.len(),
+        hull_vs_object_chamfer_mm: mm(0.5 * (hull_to_obj + obj_to_hull)),
+        hull_vs_object_hausdorff_mm: mm(hull_to_obj_max.max(obj_to_hull_max)),
+        recon_vs_hull_chamfer_mm: mm(0.5 * (recon_to_hull + hull_to_recon)),
+        recon_vs_hull_hausdorff_mm: mm(recon_to_hull_max.max(hull_to_recon_max)),
+        sampling: HULL_SAMPLING,
+    })
 }
