@@ -12,8 +12,9 @@
 //!
 //! ```
 //! use grasp_core::{Camera, Point3, VisualHull};
+//! use triangle_mesh::TriangleMesh;
 //! use vision::{acquisition_stations, extract_silhouette, render_views, CameraModel, SceneParams,
-//!              SilhouetteHull, SilhouetteParams, StationParams, TriangleMesh};
+//!              SilhouetteHull, SilhouetteParams, StationParams};
 //!
 //! let ball = TriangleMesh::uv_sphere(Point3::new(0.0, 0.0, 0.05), 0.05, 24, 48);
 //! let stations = acquisition_stations(&Point3::new(0.0, 0.0, 0.05), &StationParams::default()).unwrap();
