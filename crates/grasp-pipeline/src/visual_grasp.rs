@@ -44,9 +44,45 @@ use crate::grasp_acceptance::{AcceptanceParams, GraspAcceptance, accept_grasp};
 use crate::visual_preshape::{acquire_views, preshape_from_silhouettes, segment_views};
 use crate::visual_reconstruction::{VisualReconstructionParams, wrapped_reconstruction};
 use crate::{
-    FeedMode, FeedPoll, SnapshotFeed, Stage, StageContext, StageRunner, StageTimings,
-    snapshot_link, stage_channel,
+    FeedMode, FeedPoll, SnapshotFeed, SnapshotPublisher, Stage, StageContext, StageRunner,
+    StageTimings, snapshot_link, stage_channel,
 };
+
+/// The recon stage's work (Sec. 3.3): the reticulum, wrapped around the hull from the
+/// preshaped ellipsoid, shrinks onto the visual hull, every snapshot published to the
+/// planner (a failed publication ends the stage with its error).
+fn shrink_and_publish(
+    pre: &PreshapeOut,
+    hull: &SilhouetteHull,
+    recon_params: &recon::ReconParams,
+    publisher: &mut SnapshotPublisher<Arc<SurfaceGrid>>,
+) -> Result<ReconOut, PipelineError> {
+    let (mut recon, _factor) =
+        wrapped_reconstruction(&pre.preshape.ellipsoid, pre.centroid, hull, recon_params)?;
+    let mut failure: Option<PipelineError> = None;
+    let mut publish = |grid: &Arc<SurfaceGrid>, _step: usize| {
+        if failure.is_none()
+            && let Err(e) = publisher.publish(Arc::clone(grid))
+        {
+            failure = Some(e);
+        }
+    };
+    let info = recon.run(
+        hull,
+        Observers {
+            slot: None,
+            callback: Some(&mut publish),
+        },
+    );
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    Ok(ReconOut {
+        surface: recon.surface_grid(),
+        triangles: recon.reticulum().triangles(),
+        info,
+    })
+}
 
 /// The index that drives the parallel planner for `rule` (`None`: the force field).
 fn planner_index(rule: &PlannerRule) -> Option<Arc<dyn GraspQualityIndex>> {
@@ -918,35 +954,7 @@ fn parallel(
                     return Ok(());
                 };
                 ctx.start_work();
-                let (mut recon, _factor) = wrapped_reconstruction(
-                    &pre.preshape.ellipsoid,
-                    pre.centroid,
-                    &hull,
-                    &recon_params,
-                )?;
-                let mut failure: Option<PipelineError> = None;
-                let mut publish = |grid: &Arc<SurfaceGrid>, _step: usize| {
-                    if failure.is_none()
-                        && let Err(e) = publisher.publish(Arc::clone(grid))
-                    {
-                        failure = Some(e);
-                    }
-                };
-                let info = recon.run(
-                    &hull,
-                    Observers {
-                        slot: None,
-                        callback: Some(&mut publish),
-                    },
-                );
-                if let Some(e) = failure {
-                    return Err(e);
-                }
-                *recon_slot = Some(ReconOut {
-                    surface: recon.surface_grid(),
-                    triangles: recon.reticulum().triangles(),
-                    info,
-                });
+                *recon_slot = Some(shrink_and_publish(&pre, &hull, &recon_params, publisher)?);
                 Ok(())
             },
         )
