@@ -141,15 +141,18 @@ pub fn workspace_root() -> PathBuf {
 /// Each workspace crate's non-dev dependencies, by name.
 pub type DependencyGraph = BTreeMap<String, Vec<String>>;
 
-/// Reads the dependency graph of the workspace members from `cargo metadata`.
-pub fn dependency_graph(root: &Path) -> anyhow::Result<DependencyGraph> {
-    let meta = cargo_metadata::MetadataCommand::new()
+/// `cargo metadata` of the workspace at `root` (members only), read once per check.
+pub fn workspace_metadata(root: &Path) -> anyhow::Result<cargo_metadata::Metadata> {
+    cargo_metadata::MetadataCommand::new()
         .manifest_path(root.join("Cargo.toml"))
         .no_deps()
         .exec()
-        .context("running cargo metadata")?;
-    Ok(meta
-        .workspace_packages()
+        .context("running cargo metadata")
+}
+
+/// The dependency graph of the workspace members.
+pub fn dependency_graph(meta: &cargo_metadata::Metadata) -> DependencyGraph {
+    meta.workspace_packages()
         .iter()
         .map(|p| {
             let deps = p
@@ -160,7 +163,7 @@ pub fn dependency_graph(root: &Path) -> anyhow::Result<DependencyGraph> {
                 .collect();
             (p.name.to_string(), deps)
         })
-        .collect())
+        .collect()
 }
 
 /// Rules 1 and 2 on a dependency graph.
@@ -381,12 +384,9 @@ fn reexported_in_braces(ident: &str, text: &str) -> bool {
 
 /// Rule 6 over the workspace (from `cargo metadata`; renamed dependencies by their new
 /// name).
-pub fn check_unused_dependencies(root: &Path) -> anyhow::Result<Vec<Violation>> {
-    let meta = cargo_metadata::MetadataCommand::new()
-        .manifest_path(root.join("Cargo.toml"))
-        .no_deps()
-        .exec()
-        .context("running cargo metadata")?;
+pub fn check_unused_dependencies(
+    meta: &cargo_metadata::Metadata,
+) -> anyhow::Result<Vec<Violation>> {
     let mut out = Vec::new();
     for p in meta.workspace_packages() {
         let dir = p
@@ -532,9 +532,10 @@ pub fn check_links(root: &Path, path: &Path, text: &str) -> Vec<Violation> {
 
 /// Every invariant over the workspace at `root`.
 pub fn check_all(root: &Path) -> anyhow::Result<Vec<Violation>> {
-    let graph = dependency_graph(root)?;
+    let meta = workspace_metadata(root)?;
+    let graph = dependency_graph(&meta);
     let mut out = check_dependencies(&graph);
-    out.extend(check_unused_dependencies(root)?);
+    out.extend(check_unused_dependencies(&meta)?);
     out.extend(check_pipeline_budget(root)?);
     for path in documentation_files(root)? {
         let text = std::fs::read_to_string(&path)

@@ -36,9 +36,18 @@ impl Outcome {
 /// `value` as pretty JSON; a value that cannot be serialised (a non-string map key) is an
 /// internal error.
 pub fn pretty_json(value: &impl Serialize) -> Result<String, PipelineError> {
-    serde_json::to_string_pretty(value).map_err(|e| PipelineError::Internal {
+    serde_json::to_string_pretty(value).map_err(serialisation_error)
+}
+
+/// `value` as one line of JSON (errors as [`pretty_json`]).
+pub fn compact_json(value: &impl Serialize) -> Result<String, PipelineError> {
+    serde_json::to_string(value).map_err(serialisation_error)
+}
+
+fn serialisation_error(e: serde_json::Error) -> PipelineError {
+    PipelineError::Internal {
         what: format!("serialising a report: {e}"),
-    })
+    }
 }
 
 /// Writes `text` and a newline to stdout (nothing for an empty `text`).

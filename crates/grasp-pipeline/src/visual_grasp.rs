@@ -160,11 +160,11 @@ fn plan_on_the_snapshots<'h>(
     Ok((p, last))
 }
 
-/// `start` climbed once more by `r`'s index without the centre-of-grip tolerance; the
+/// `trial` climbed once more by `r`'s index without the centre-of-grip tolerance; the
 /// climb's end when it is reachable at a positive value (an executable grasp off the centre
 /// of mass), else `None`.
 fn climb_without_grip_tolerance<'h>(
-    start: &LocalPlanner<'h>,
+    mut trial: LocalPlanner<'h>,
     last: &SurfaceGrid,
     r: &IndexRefinement,
     approach: Unit<Vector3>,
@@ -173,7 +173,6 @@ fn climb_without_grip_tolerance<'h>(
         grip_tolerance: None,
         ..*r
     };
-    let mut trial = start.clone();
     let info = trial.polish_index_with(
         last,
         &RefinementIndex::new(&free, approach),
@@ -251,7 +250,8 @@ fn refine_on_the_final_surface<'h>(
                 // more climb without it, kept if it reaches a positive value — an
                 // executable grasp off the centre of mass beats none.
                 if best < 0.0 && r.grip_tolerance.is_some() {
-                    if let Some(trial) = climb_without_grip_tolerance(p, last, r, approach)? {
+                    if let Some(trial) = climb_without_grip_tolerance(p.clone(), last, r, approach)?
+                    {
                         *p = trial;
                     }
                 }
@@ -265,7 +265,7 @@ fn refine_on_the_final_surface<'h>(
                 if !contacts_force_closure_3d(&p.grasp().contacts, com, friction)? {
                     let mut tries: Vec<LocalPlanner<'_>> = other.into_iter().collect();
                     let starts = [Some(p.clone()), tries.first().cloned()];
-                    for start in starts.iter().flatten() {
+                    for start in starts.into_iter().flatten() {
                         if let Some(trial) = climb_without_grip_tolerance(start, last, r, approach)?
                         {
                             tries.push(trial);

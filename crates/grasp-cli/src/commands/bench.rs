@@ -9,7 +9,7 @@ use grasp_pipeline::PipelineError;
 use serde::Serialize;
 
 use crate::checks::{io_err, write_text};
-use crate::outcome::Outcome;
+use crate::outcome::{Outcome, compact_json};
 
 /// Arguments of `grasp bench`.
 #[derive(Debug, Args)]
@@ -34,11 +34,7 @@ pub fn run(args: &BenchArgs) -> Result<Outcome, PipelineError> {
     std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
     let path = args.out.join("bench.md");
     write_text(&path, &markdown)?;
-    let line = serde_json::to_string(&Written {
+    Ok(Outcome::done(compact_json(&Written {
         written: path.display().to_string(),
-    })
-    .map_err(|e| PipelineError::Internal {
-        what: format!("serialising a report: {e}"),
-    })?;
-    Ok(Outcome::done(line))
+    })?))
 }

@@ -104,30 +104,16 @@ fn linf_epsilon_dominates_l1_and_volume_matches_planar_hull() {
     let c = disk_grasp(0.0, ContactModel::HardFinger { friction: 0.5 });
     let g = planar(&c);
     let mut ws = QualityWorkspace::new();
+    let linf = WrenchSpace {
+        norm: WrenchSpaceNorm::LInf,
+        ..WrenchSpace::default()
+    };
     let l1 = ferrari_canny_full_hull(&c, &g, &WrenchSpace::default(), &mut ws).unwrap();
-    let li = ferrari_canny_full_hull(
-        &c,
-        &g,
-        &WrenchSpace {
-            norm: WrenchSpaceNorm::LInf,
-            ..WrenchSpace::default()
-        },
-        &mut ws,
-    )
-    .unwrap();
+    let li = ferrari_canny_full_hull(&c, &g, &linf, &mut ws).unwrap();
     assert!(li.epsilon >= l1.epsilon - 1e-12);
     assert!(li.gws_volume.unwrap() > l1.gws_volume.unwrap());
     let l1_fast = ferrari_canny(&c, &g, &WrenchSpace::default(), &mut ws).unwrap();
-    let li_fast = ferrari_canny(
-        &c,
-        &g,
-        &WrenchSpace {
-            norm: WrenchSpaceNorm::LInf,
-            ..WrenchSpace::default()
-        },
-        &mut ws,
-    )
-    .unwrap();
+    let li_fast = ferrari_canny(&c, &g, &linf, &mut ws).unwrap();
     assert!((l1_fast.epsilon - l1.epsilon).abs() < 1e-12);
     assert!((li_fast.epsilon - li.epsilon).abs() < 1e-12);
     // L1 hull volume by an independent decomposition: the hull of the 6 points
