@@ -61,6 +61,7 @@ use hand_model::{FingertipKinematics, Hand, HandOptions};
 use nalgebra::{DMatrix, DVector, Unit};
 
 use crate::error::{ScenarioError, check_non_negative, check_positive};
+use crate::reclosure::{ClosureConstraint, ReclosureBuffers, reclose};
 use clik::ClikError;
 use clik::activation::{BoundSide, Threshold};
 use clik::pose_error;
@@ -994,45 +995,7 @@ impl HandScenario {
             )?;
         }
         x.axpy(dt, &ws.xdot, 1.0);
-        // Re-closure: chord-Newton on est_i(x) = target_i with the step's factorisation
-        // (a fresh one if it stalls), as in scenario 1.
-        let mut residual = f64::INFINITY;
-        let mut fresh = false;
-        for it in 0..12 {
-            self.evaluate(x, ws, false)?;
-            let mut rn: f64 = 0.0;
-            for i in 0..self.fingers.len() {
-                let dp = ws.targets[i].translation.vector - ws.est[i].translation.vector;
-                let dr = (ws.targets[i].rotation * ws.est[i].rotation.inverse()).scaled_axis();
-                let r = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
-                rn = rn.max(r.amax());
-                Self::grasp_transpose_into(&mut ws.rhs, i, &ws.offsets[i], &r);
-            }
-            report.closure_iterations = it;
-            if rn <= self.params.closure_tolerance {
-                residual = rn;
-                break;
-            }
-            let stalled = rn > 0.1 * residual;
-            residual = rn;
-            let inv = match ws.priority.primary_inverse_mut() {
-                Some(inv) if !fresh && !stalled => inv,
-                _ => {
-                    self.evaluate(x, ws, true)?;
-                    ws.newton.factor(&ws.jac, None, &Damping::none())?;
-                    fresh = true;
-                    &mut ws.newton
-                }
-            };
-            inv.solve_into(&ws.rhs, &mut ws.xdot)?;
-            *x += &ws.xdot;
-        }
-        if residual.is_nan() || residual > 1e3 * self.params.closure_tolerance {
-            return Err(ScenarioError::ClosureFailed { t, residual });
-        }
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(ScenarioError::NonFinite { what: "state" });
-        }
+        report.closure_iterations = reclose(self, x, t, ws)?;
         Ok(report)
     }
 
@@ -1177,4 +1140,53 @@ pub fn run_hand_scenario(params: &HandScenarioParams) -> Result<HandScenarioRun,
         with_tasks,
         without_tasks,
     })
+}
+
+/// Re-closure: chord-Newton on `est_i(x) = target_i` (the pose each contact's estimate was
+/// commanded to by the step).
+impl ClosureConstraint for HandScenario {
+    type Workspace = HandStepWorkspace;
+
+    fn closure_residual(
+        &self,
+        x: &DVector<f64>,
+        ws: &mut HandStepWorkspace,
+    ) -> Result<f64, ScenarioError> {
+        self.evaluate(x, ws, false)?;
+        let mut rn: f64 = 0.0;
+        for i in 0..self.fingers.len() {
+            let dp = ws.targets[i].translation.vector - ws.est[i].translation.vector;
+            let dr = (ws.targets[i].rotation * ws.est[i].rotation.inverse()).scaled_axis();
+            let r = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
+            rn = rn.max(r.amax());
+            Self::grasp_transpose_into(&mut ws.rhs, i, &ws.offsets[i], &r);
+        }
+        Ok(rn)
+    }
+
+    fn closure_jacobian(
+        &self,
+        x: &DVector<f64>,
+        ws: &mut HandStepWorkspace,
+    ) -> Result<(), ScenarioError> {
+        self.evaluate(x, ws, true)
+    }
+
+    fn closure_weights(&self) -> Option<&DVector<f64>> {
+        None
+    }
+
+    fn closure_tolerance(&self) -> f64 {
+        self.params.closure_tolerance
+    }
+
+    fn buffers(ws: &mut HandStepWorkspace) -> ReclosureBuffers<'_> {
+        ReclosureBuffers {
+            jacobian: &ws.jac,
+            rhs: &ws.rhs,
+            correction: &mut ws.xdot,
+            priority: &mut ws.priority,
+            fresh: &mut ws.newton,
+        }
+    }
 }

@@ -20,5 +20,6 @@ pub mod hand_object;
 pub mod planar_bimanual;
 pub mod planar_contact;
 pub mod planar_gripper;
+mod reclosure;
 
 pub use error::ScenarioError;

@@ -51,6 +51,7 @@ use super::planar_contact::{
 };
 use super::planar_gripper::{GRIPPER_JOINTS, PlanarGripper};
 use crate::error::{ScenarioError, check_positive};
+use crate::reclosure::{ClosureConstraint, ReclosureBuffers, reclose};
 use clik::activation::{BoundSide, Threshold};
 use clik::path::{Segment, SequencedPath};
 use clik::priority::{PriorityWorkspace, augmented_projection};
@@ -470,6 +471,8 @@ pub struct StepWorkspace {
     newton: RightInverse,
     est: [[f64; 3]; 4],
     gt: [[[f64; 3]; 3]; 4],
+    /// The pose each finger's estimate is commanded to by the step (re-closure target).
+    targets: [[f64; 3]; 4],
 }
 
 impl Default for StepWorkspace {
@@ -487,6 +490,7 @@ impl Default for StepWorkspace {
             newton: RightInverse::new(N_ROWS, N_VARIABLES),
             est: [[0.0; 3]; 4],
             gt: [[[0.0; 3]; 3]; 4],
+            targets: [[0.0; 3]; 4],
         }
     }
 }
@@ -659,9 +663,8 @@ impl PlanarBimanual {
         let k = self.params.gain;
         let (xd, vd) = self.desired(t);
         self.fingers(x, &mut ws.est, &mut ws.gt, Some(&mut ws.jac));
-        let mut targets = [[0.0; 3]; 4];
         let mut err_sum = 0.0;
-        for (i, target) in targets.iter_mut().enumerate() {
+        for (i, target) in ws.targets.iter_mut().enumerate() {
             let e = planar_pose_error(&xd, &ws.est[i]);
             err_sum += (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
             let u = [vd[0] + k * e[0], vd[1] + k * e[1], vd[2] + k * e[2]];
@@ -705,53 +708,7 @@ impl PlanarBimanual {
             )?;
         }
         x.axpy(dt, &ws.xdot, 1.0);
-        // Re-closure: chord-Newton on est_i(x) = targets_i, reusing the step's factorisation
-        // of J̃ (its O(dt) change over the step only slows the quadratic convergence to
-        // linear with ratio ~ dt‖ẋ‖); a fresh factorisation is taken if it stalls.
-        let mut residual = f64::INFINITY;
-        let mut fresh = false;
-        for it in 0..12 {
-            self.fingers(x, &mut ws.est, &mut ws.gt, None);
-            let mut rn: f64 = 0.0;
-            for (i, target) in targets.iter().enumerate() {
-                let r = [
-                    target[0] - ws.est[i][0],
-                    target[1] - ws.est[i][1],
-                    wrap_angle(target[2] - ws.est[i][2]),
-                ];
-                for v in &r {
-                    rn = rn.max(v.abs());
-                }
-                for row in 0..3 {
-                    ws.rhs[3 * i + row] = (0..3).map(|c| ws.gt[i][row][c] * r[c]).sum();
-                }
-            }
-            report.closure_iterations = it;
-            if rn <= self.params.closure_tolerance {
-                residual = rn;
-                break;
-            }
-            let stalled = rn > 0.1 * residual;
-            residual = rn;
-            let inv = match ws.priority.primary_inverse_mut() {
-                Some(inv) if !fresh && !stalled => inv,
-                _ => {
-                    self.fingers(x, &mut ws.est, &mut ws.gt, Some(&mut ws.jac));
-                    ws.newton
-                        .factor(&ws.jac, Some(&self.weights), &Damping::none())?;
-                    fresh = true;
-                    &mut ws.newton
-                }
-            };
-            inv.solve_into(&ws.rhs, &mut ws.xdot)?;
-            *x += &ws.xdot;
-        }
-        if residual.is_nan() || residual > 1e3 * self.params.closure_tolerance {
-            return Err(ScenarioError::ClosureFailed { t, residual });
-        }
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(ScenarioError::NonFinite { what: "state" });
-        }
+        report.closure_iterations = reclose(self, x, t, ws)?;
         Ok(report)
     }
 
@@ -882,4 +839,59 @@ pub fn run_planar_bimanual(params: &PlanarBimanualParams) -> Result<ScenarioRun,
         without_tasks,
         summary,
     })
+}
+
+/// Re-closure: chord-Newton on `est_i(x) = targets_i`, weighted as the step.
+impl ClosureConstraint for PlanarBimanual {
+    type Workspace = StepWorkspace;
+
+    fn closure_residual(
+        &self,
+        x: &DVector<f64>,
+        ws: &mut StepWorkspace,
+    ) -> Result<f64, ScenarioError> {
+        self.fingers(x, &mut ws.est, &mut ws.gt, None);
+        let mut rn: f64 = 0.0;
+        for (i, target) in ws.targets.iter().enumerate() {
+            let r = [
+                target[0] - ws.est[i][0],
+                target[1] - ws.est[i][1],
+                wrap_angle(target[2] - ws.est[i][2]),
+            ];
+            for v in &r {
+                rn = rn.max(v.abs());
+            }
+            for row in 0..3 {
+                ws.rhs[3 * i + row] = (0..3).map(|c| ws.gt[i][row][c] * r[c]).sum();
+            }
+        }
+        Ok(rn)
+    }
+
+    fn closure_jacobian(
+        &self,
+        x: &DVector<f64>,
+        ws: &mut StepWorkspace,
+    ) -> Result<(), ScenarioError> {
+        self.fingers(x, &mut ws.est, &mut ws.gt, Some(&mut ws.jac));
+        Ok(())
+    }
+
+    fn closure_weights(&self) -> Option<&DVector<f64>> {
+        Some(&self.weights)
+    }
+
+    fn closure_tolerance(&self) -> f64 {
+        self.params.closure_tolerance
+    }
+
+    fn buffers(ws: &mut StepWorkspace) -> ReclosureBuffers<'_> {
+        ReclosureBuffers {
+            jacobian: &ws.jac,
+            rhs: &ws.rhs,
+            correction: &mut ws.xdot,
+            priority: &mut ws.priority,
+            fresh: &mut ws.newton,
+        }
+    }
 }

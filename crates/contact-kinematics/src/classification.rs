@@ -57,6 +57,28 @@ pub struct PlanarGraspFinger<'a> {
     pub contact: &'a PlanarContactJacobians,
 }
 
+impl GraspFinger<'_> {
+    fn block(&self) -> Block {
+        Block::new(
+            self.extended.matrix(),
+            &self.contact.j_eta,
+            self.extended.passive_variables(),
+            &self.contact.grasp_matrix,
+        )
+    }
+}
+
+impl PlanarGraspFinger<'_> {
+    fn block(&self) -> Block {
+        Block::new(
+            self.extended.matrix(),
+            &self.contact.j_eta,
+            self.extended.passive_variables(),
+            &self.contact.grasp_matrix,
+        )
+    }
+}
+
 /// The result of [`classify_grasp`] / [`classify_planar_grasp`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct GraspClassification {
@@ -86,17 +108,7 @@ pub fn classify_grasp(
     fingers: &[GraspFinger<'_>],
     params: &ClassificationParams,
 ) -> Result<GraspClassification, ContactKinematicsError> {
-    let blocks: Vec<Block> = fingers
-        .iter()
-        .map(|f| {
-            Block::new(
-                f.extended.matrix(),
-                &f.contact.j_eta,
-                f.extended.passive_variables(),
-                &f.contact.grasp_matrix,
-            )
-        })
-        .collect();
+    let blocks: Vec<Block> = fingers.iter().map(GraspFinger::block).collect();
     classify(6, &blocks, params)
 }
 
@@ -105,17 +117,7 @@ pub fn classify_planar_grasp(
     fingers: &[PlanarGraspFinger<'_>],
     params: &ClassificationParams,
 ) -> Result<GraspClassification, ContactKinematicsError> {
-    let blocks: Vec<Block> = fingers
-        .iter()
-        .map(|f| {
-            Block::new(
-                f.extended.matrix(),
-                &f.contact.j_eta,
-                f.extended.passive_variables(),
-                &f.contact.grasp_matrix,
-            )
-        })
-        .collect();
+    let blocks: Vec<Block> = fingers.iter().map(PlanarGraspFinger::block).collect();
     classify(3, &blocks, params)
 }
 

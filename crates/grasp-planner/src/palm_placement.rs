@@ -177,6 +177,75 @@ pub fn place_palm(
     q_start: &[f64],
     params: &PalmPlacementParams,
 ) -> Result<PalmPlacement, PlannerError> {
+    check_inputs(hand, fingers, targets, q_start)?;
+    let mut q = q_start.to_vec();
+    let n = fingers.len();
+    let mut pose = initial_palm_pose(hand, fingers, targets, approach, &q, params)?;
+    let dofs = used_dofs(hand, fingers)?;
+    let mut step = PalmStep::new(hand, &dofs, &q, 3 * n + 1);
+    let palm_bounds = match params.table_height {
+        Some(_) => hand.shape_bounds(hand.palm_link()),
+        None => &[],
+    };
+    let mut kin = FingertipKinematics::new(hand);
+    let mut jac_a = nalgebra::Matrix6xX::<f64>::zeros(0);
+    let mut residuals = vec![f64::INFINITY; n];
+    let mut rounds = 0;
+    // The worst residual of recent rounds: an unreachable assignment stops once it has
+    // improved by less than 1 % of itself plus 10 µm in `STALL` rounds, instead of running
+    // all `max_rounds`.
+    const STALL: usize = 8;
+    let mut history: Vec<f64> = Vec::with_capacity(params.max_rounds.max(1));
+    for _ in 0..params.max_rounds.max(1) {
+        rounds += 1;
+        hand.fingertip_kinematics(&q, &mut kin)?;
+        step.fingertip_rows(
+            hand,
+            fingers,
+            targets,
+            &pose,
+            &kin,
+            &mut jac_a,
+            &mut residuals,
+        )?;
+        if let Some(h) = params.table_height {
+            step.table_row(n, h, &pose, palm_bounds);
+        }
+        let reached =
+            residuals.iter().all(|x| *x <= params.reach_tolerance) && step.r[3 * n] <= 0.0;
+        let worst = residuals.iter().copied().fold(0.0, f64::max);
+        if !reached && history.len() >= STALL {
+            let before = history[history.len() - STALL];
+            if before - worst < 0.01 * before + 1e-5 {
+                break;
+            }
+        }
+        history.push(worst);
+        step.solve(hand, &q)?;
+        let m = step.dx.len();
+        // Reached, and the joints have settled toward mid-range in the null space.
+        if reached && step.dx.rows(6, m - 6).amax() < 2e-3 {
+            break;
+        }
+        step.apply(hand, &mut pose, &mut q);
+    }
+    let reachable = residuals.iter().all(|r| *r <= params.reach_tolerance);
+    Ok(PalmPlacement {
+        palm_pose: pose,
+        q,
+        residuals,
+        rounds,
+        reachable,
+    })
+}
+
+/// The input checks of [`place_palm`].
+fn check_inputs(
+    hand: &Hand,
+    fingers: &[usize],
+    targets: &[Point3],
+    q_start: &[f64],
+) -> Result<(), PlannerError> {
     if fingers.len() != targets.len() || fingers.is_empty() {
         return Err(PlannerError::LengthMismatch {
             what: "targets per finger",
@@ -196,16 +265,25 @@ pub fn place_palm(
         });
     }
     hand.check_configuration(q_start)?;
-    let mut q = q_start.to_vec();
+    Ok(())
+}
+
+/// The palm pose the iteration starts from: the weighted rigid fit of the tips at `q` (and
+/// the palm origin) onto the targets (and a stand-off point above their centre, along the
+/// grasp plane's normal toward `approach`, at the tips' mean height in front of the palm).
+fn initial_palm_pose(
+    hand: &Hand,
+    fingers: &[usize],
+    targets: &[Point3],
+    approach: &Unit<Vector3>,
+    q: &[f64],
+    params: &PalmPlacementParams,
+) -> Result<Isometry3, PlannerError> {
     let n = fingers.len();
-    let tips = |q: &[f64]| -> Result<Vec<Point3>, PlannerError> {
-        fingers
-            .iter()
-            .map(|&f| Ok(Point3::from(hand.fingertip_pose(f, q)?.translation.vector)))
-            .collect()
-    };
-    let src = tips(&q)?;
-    // Reference stand-off: the mean height of the reference tips in front of the palm.
+    let mut src: Vec<Point3> = fingers
+        .iter()
+        .map(|&f| Ok(Point3::from(hand.fingertip_pose(f, q)?.translation.vector)))
+        .collect::<Result<_, PlannerError>>()?;
     let h = src.iter().map(|p| p.z).sum::<f64>() / n as f64;
     let normal = plane_normal_toward(targets, approach);
     let centre = targets.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / n as f64;
@@ -214,17 +292,13 @@ pub fn place_palm(
     dst.push(palm_target);
     let mut weights = vec![1.0; n];
     weights.push(params.stand_off_weight);
-    let mut pose = rigid_fit(
-        &{
-            let mut s2 = src.clone();
-            s2.push(Point3::origin());
-            s2
-        },
-        &dst,
-        &weights,
-    )
-    .ok_or(PlannerError::NonFinite { what: "palm fit" })?;
-    // Actuated DOFs of the used fingers (mimic-coupled joints follow their leaders).
+    src.push(Point3::origin());
+    rigid_fit(&src, &dst, &weights).ok_or(PlannerError::NonFinite { what: "palm fit" })
+}
+
+/// The actuated DOFs of the used fingers, in finger order (mimic-coupled joints follow
+/// their leaders).
+fn used_dofs(hand: &Hand, fingers: &[usize]) -> Result<Vec<usize>, PlannerError> {
     let mut dofs: Vec<usize> = Vec::new();
     for &f in fingers {
         for &a in &hand.finger(f)?.actuated {
@@ -234,150 +308,186 @@ pub fn place_palm(
             }
         }
     }
-    let m = 6 + dofs.len();
-    // Fingertip rows, plus the palm's table row (all zero while it is inactive).
-    let rows = 3 * n + 1;
-    let palm_bounds = match params.table_height {
-        Some(_) => hand.shape_bounds(hand.palm_link()),
-        None => &[],
-    };
-    let mut kin = FingertipKinematics::new(hand);
-    let mut jac_a = nalgebra::Matrix6xX::<f64>::zeros(0);
-    let mut jm = DMatrix::<f64>::zeros(rows, m);
-    let mut r = DVector::<f64>::zeros(rows);
-    let mut residuals = vec![f64::INFINITY; n];
-    let mut rounds = 0;
-    let (mid, range): (Vec<f64>, Vec<f64>) = dofs
-        .iter()
-        .map(|&d| {
-            let l = hand.dof_joint(d).limits;
-            if l.is_bounded() {
-                (0.5 * (l.lower + l.upper), (l.upper - l.lower).max(1e-9))
-            } else {
-                (q[d], 1.0)
-            }
-        })
-        .unzip();
-    // The worst residual of recent rounds: an unreachable assignment stops once it has
-    // improved by less than 1 % of itself plus 10 µm in `STALL` rounds, instead of running
-    // all `max_rounds`.
-    const STALL: usize = 8;
-    let mut history: Vec<f64> = Vec::with_capacity(params.max_rounds.max(1));
-    // The step's buffers: J with locked columns, its transpose, J Jᵀ + λ²I (its storage
-    // goes through the Cholesky factor and back), the step, the secondary task, and two
-    // solves' right-hand sides.
-    let mut locked = vec![false; dofs.len()];
-    let mut ja = DMatrix::<f64>::zeros(rows, m);
-    let mut jat = DMatrix::<f64>::zeros(m, rows);
-    let mut jjt = DMatrix::<f64>::zeros(rows, rows);
-    let mut dx = DVector::<f64>::zeros(m);
-    let mut z = DVector::<f64>::zeros(m);
-    let mut back = DVector::<f64>::zeros(m);
-    let mut sol = DVector::<f64>::zeros(rows);
-    for _ in 0..params.max_rounds.max(1) {
-        rounds += 1;
-        hand.fingertip_kinematics(&q, &mut kin)?;
-        jm.fill(0.0);
+    Ok(dofs)
+}
+
+/// One round's linear system over `x = (v, ω, q_dofs)` (palm twist in `world`, then the
+/// used DOFs): the fingertip rows, the palm's table row (all zero while it is inactive),
+/// and the buffers of its solve, allocated once per placement.
+struct PalmStep {
+    dofs: Vec<usize>,
+    /// Mid-range and range of each DOF (an unbounded one: its start value and 1).
+    mid: Vec<f64>,
+    range: Vec<f64>,
+    /// The Jacobian `∂r/∂x` and the residual `r` (m).
+    jm: DMatrix<f64>,
+    r: DVector<f64>,
+    /// DOFs locked at a limit for this round's step.
+    locked: Vec<bool>,
+    /// J with locked columns, its transpose, J Jᵀ + λ²I (its storage goes through the
+    /// Cholesky factor and back), the step, the secondary task, and two solves'
+    /// right-hand sides.
+    ja: DMatrix<f64>,
+    jat: DMatrix<f64>,
+    jjt: DMatrix<f64>,
+    dx: DVector<f64>,
+    z: DVector<f64>,
+    back: DVector<f64>,
+    sol: DVector<f64>,
+}
+
+impl PalmStep {
+    fn new(hand: &Hand, dofs: &[usize], q: &[f64], rows: usize) -> Self {
+        let m = 6 + dofs.len();
+        let (mid, range): (Vec<f64>, Vec<f64>) = dofs
+            .iter()
+            .map(|&d| {
+                let l = hand.dof_joint(d).limits;
+                if l.is_bounded() {
+                    (0.5 * (l.lower + l.upper), (l.upper - l.lower).max(1e-9))
+                } else {
+                    (q[d], 1.0)
+                }
+            })
+            .unzip();
+        Self {
+            dofs: dofs.to_vec(),
+            mid,
+            range,
+            jm: DMatrix::zeros(rows, m),
+            r: DVector::zeros(rows),
+            locked: vec![false; dofs.len()],
+            ja: DMatrix::zeros(rows, m),
+            jat: DMatrix::zeros(m, rows),
+            jjt: DMatrix::zeros(rows, rows),
+            dx: DVector::zeros(m),
+            z: DVector::zeros(m),
+            back: DVector::zeros(m),
+            sol: DVector::zeros(rows),
+        }
+    }
+
+    /// The fingertip rows `e_k = target_k − T·p_k(q)` and their Jacobian; writes each
+    /// finger's residual norm. Clears the table row.
+    #[allow(clippy::too_many_arguments)]
+    fn fingertip_rows(
+        &mut self,
+        hand: &Hand,
+        fingers: &[usize],
+        targets: &[Point3],
+        pose: &Isometry3,
+        kin: &FingertipKinematics,
+        jac_a: &mut nalgebra::Matrix6xX<f64>,
+        residuals: &mut [f64],
+    ) -> Result<(), PlannerError> {
+        self.jm.fill(0.0);
         let rot = pose.rotation.to_rotation_matrix().into_inner();
         for (k, &f) in fingers.iter().enumerate() {
             let tip = pose * kin.tip_position(f);
             let e = targets[k] - tip;
             residuals[k] = e.norm();
             for i in 0..3 {
-                r[3 * k + i] = e[i];
-                jm[(3 * k + i, i)] = 1.0;
+                self.r[3 * k + i] = e[i];
+                self.jm[(3 * k + i, i)] = 1.0;
             }
             // ω × p = −[p]× ω (left perturbation of the palm pose in `world`).
             let sk = grasp_core::skew(&tip.coords);
             for i in 0..3 {
                 for j in 0..3 {
-                    jm[(3 * k + i, 3 + j)] = -sk[(i, j)];
+                    self.jm[(3 * k + i, 3 + j)] = -sk[(i, j)];
                 }
             }
             let finger = hand.finger(f)?;
-            kin.actuated_jacobian(finger, f, &mut jac_a);
+            kin.actuated_jacobian(finger, f, jac_a);
             let jw = rot * jac_a.fixed_rows::<3>(0);
             for (c, &a) in finger.actuated.iter().enumerate() {
                 let d = hand.actuated_joints()[a];
-                let col = 6 + dofs.iter().position(|&x| x == d).unwrap_or(0);
+                let col = 6 + self.dofs.iter().position(|&x| x == d).unwrap_or(0);
                 for i in 0..3 {
-                    jm[(3 * k + i, col)] += jw[(i, c)];
+                    self.jm[(3 * k + i, col)] += jw[(i, c)];
                 }
             }
         }
-        r[3 * n] = 0.0;
-        if let Some(h) = params.table_height
-            && let Some((p, radius)) = palm_bounds
-                .iter()
-                .map(|b| b.placed(&pose).lowest_along(&Vector3::z()))
-                .min_by(|a, b| (a.0.z - a.1).total_cmp(&(b.0.z - b.1)))
-        {
-            let lift = h + TABLE_CLEARANCE - (p.z - radius);
-            if lift > 0.0 {
-                // d(p_z) = v_z + (ω × p)_z = v_z + ω_x p_y − ω_y p_x.
-                r[3 * n] = lift;
-                jm[(3 * n, 2)] = 1.0;
-                jm[(3 * n, 3)] = p.y;
-                jm[(3 * n, 4)] = -p.x;
-            }
+        self.r[3 * fingers.len()] = 0.0;
+        Ok(())
+    }
+
+    /// The table row (row `3 n`): while the palm's lowest point is less than
+    /// [`TABLE_CLEARANCE`] above `table_height`, the lift it needs and its Jacobian.
+    fn table_row(
+        &mut self,
+        n: usize,
+        table_height: f64,
+        pose: &Isometry3,
+        palm_bounds: &[hand_model::SweptSphereBound],
+    ) {
+        let Some((p, radius)) = palm_bounds
+            .iter()
+            .map(|b| b.placed(pose).lowest_along(&Vector3::z()))
+            .min_by(|a, b| (a.0.z - a.1).total_cmp(&(b.0.z - b.1)))
+        else {
+            return;
+        };
+        let lift = table_height + TABLE_CLEARANCE - (p.z - radius);
+        if lift > 0.0 {
+            // d(p_z) = v_z + (ω × p)_z = v_z + ω_x p_y − ω_y p_x.
+            self.r[3 * n] = lift;
+            self.jm[(3 * n, 2)] = 1.0;
+            self.jm[(3 * n, 3)] = p.y;
+            self.jm[(3 * n, 4)] = -p.x;
         }
-        let reached = residuals.iter().all(|x| *x <= params.reach_tolerance) && r[3 * n] <= 0.0;
-        let worst = residuals.iter().copied().fold(0.0, f64::max);
-        if !reached && history.len() >= STALL {
-            let before = history[history.len() - STALL];
-            if before - worst < 0.01 * before + 1e-5 {
-                break;
-            }
-        }
-        history.push(worst);
-        // Damped least squares with a joint-centring secondary task in the null space:
-        // Δx = Jᵀ(JJᵀ + λ²I)⁻¹ r + (I − J⁺J) z, z = −k ∂/∂q Σ((q − q_mid)/range)².
-        // Joints at a limit whose step points outward are locked (their columns removed)
-        // and the step is solved again: a small active set. The buffers are the solve's
-        // (allocated once per placement); the products are nalgebra's, as with temporaries.
-        locked.fill(false);
-        for _ in 0..=dofs.len() {
-            ja.copy_from(&jm);
-            for (c, l) in locked.iter().enumerate() {
+    }
+
+    /// The step `dx` at `q`: damped least squares with a joint-centring secondary task in
+    /// the null space, Δx = Jᵀ(JJᵀ + λ²I)⁻¹ r + (I − J⁺J) z, z = −k ∂/∂q Σ((q − q_mid)/range)².
+    /// Joints at a limit whose step points outward are locked (their columns removed) and
+    /// the step is solved again: a small active set. The products are nalgebra's, into the
+    /// buffers.
+    fn solve(&mut self, hand: &Hand, q: &[f64]) -> Result<(), PlannerError> {
+        let (rows, m) = self.jm.shape();
+        self.locked.fill(false);
+        for _ in 0..=self.dofs.len() {
+            self.ja.copy_from(&self.jm);
+            for (c, l) in self.locked.iter().enumerate() {
                 if *l {
-                    ja.column_mut(6 + c).fill(0.0);
+                    self.ja.column_mut(6 + c).fill(0.0);
                 }
             }
-            ja.transpose_to(&mut jat);
-            ja.mul_to(&jat, &mut jjt);
+            self.ja.transpose_to(&mut self.jat);
+            self.ja.mul_to(&self.jat, &mut self.jjt);
             for i in 0..rows {
-                jjt[(i, i)] += 1e-6;
+                self.jjt[(i, i)] += 1e-6;
             }
             let Some(chol) =
-                nalgebra::Cholesky::new(std::mem::replace(&mut jjt, DMatrix::zeros(0, 0)))
+                nalgebra::Cholesky::new(std::mem::replace(&mut self.jjt, DMatrix::zeros(0, 0)))
             else {
                 return Err(PlannerError::NonFinite {
                     what: "palm placement Jacobian",
                 });
             };
-            sol.copy_from(&r);
-            chol.solve_mut(&mut sol);
-            jat.mul_to(&sol, &mut dx);
-            z.fill(0.0);
-            for (c, &d) in dofs.iter().enumerate() {
-                if !locked[c] {
-                    z[6 + c] = -(q[d] - mid[c]) / (range[c] * range[c]) * 0.5;
+            self.sol.copy_from(&self.r);
+            chol.solve_mut(&mut self.sol);
+            self.jat.mul_to(&self.sol, &mut self.dx);
+            self.z.fill(0.0);
+            for (c, &d) in self.dofs.iter().enumerate() {
+                if !self.locked[c] {
+                    self.z[6 + c] = -(q[d] - self.mid[c]) / (self.range[c] * self.range[c]) * 0.5;
                 }
             }
-            ja.mul_to(&z, &mut sol);
-            chol.solve_mut(&mut sol);
-            jat.mul_to(&sol, &mut back);
+            self.ja.mul_to(&self.z, &mut self.sol);
+            chol.solve_mut(&mut self.sol);
+            self.jat.mul_to(&self.sol, &mut self.back);
             for i in 0..m {
-                dx[i] += z[i] - back[i];
+                self.dx[i] += self.z[i] - self.back[i];
             }
-            jjt = chol.unpack_dirty();
+            self.jjt = chol.unpack_dirty();
             let mut changed = false;
-            for (c, &d) in dofs.iter().enumerate() {
+            for (c, &d) in self.dofs.iter().enumerate() {
                 let l = hand.dof_joint(d).limits;
-                let out = (q[d] <= l.lower + 1e-9 && dx[6 + c] < 0.0)
-                    || (q[d] >= l.upper - 1e-9 && dx[6 + c] > 0.0);
-                if out && !locked[c] {
-                    locked[c] = true;
+                let out = (q[d] <= l.lower + 1e-9 && self.dx[6 + c] < 0.0)
+                    || (q[d] >= l.upper - 1e-9 && self.dx[6 + c] > 0.0);
+                if out && !self.locked[c] {
+                    self.locked[c] = true;
                     changed = true;
                 }
             }
@@ -385,16 +495,20 @@ pub fn place_palm(
                 break;
             }
         }
-        for (c, l) in locked.iter().enumerate() {
+        for (c, l) in self.locked.iter().enumerate() {
             if *l {
-                dx[6 + c] = 0.0;
+                self.dx[6 + c] = 0.0;
             }
         }
-        // Reached, and the joints have settled toward mid-range in the null space.
-        if reached && dx.rows(6, m - 6).amax() < 2e-3 {
-            break;
-        }
-        // Step caps: 2 cm and 0.2 rad for the palm, 0.2 rad per joint.
+        Ok(())
+    }
+
+    /// Takes the step, capped at 2 cm and 0.2 rad for the palm and 0.2 rad per joint: the
+    /// palm by a left perturbation in `world` (T ← (R_δ, v) · T), the joints clamped to
+    /// their limits, mimic joints following.
+    fn apply(&mut self, hand: &Hand, pose: &mut Isometry3, q: &mut [f64]) {
+        let m = self.dx.len();
+        let dx = &mut self.dx;
         let tn = dx.fixed_rows::<3>(0).norm();
         let wn = dx.fixed_rows::<3>(3).norm();
         let qn = dx.rows(6, m - 6).amax();
@@ -402,29 +516,20 @@ pub fn place_palm(
             .min(0.02 / tn.max(1e-300))
             .min(0.2 / wn.max(1e-300))
             .min(0.2 / qn.max(1e-300));
-        dx *= scale;
+        *dx *= scale;
         let v = Vector3::new(dx[0], dx[1], dx[2]);
         let w = Vector3::new(dx[3], dx[4], dx[5]);
         let dr = UnitQuaternion::from_scaled_axis(w);
-        // Left perturbation in `world`: T ← (R_δ, v) · T.
-        pose = Isometry3::from_parts(
+        *pose = Isometry3::from_parts(
             Translation3::from(dr * pose.translation.vector + v),
             dr * pose.rotation,
         );
-        for (c, &d) in dofs.iter().enumerate() {
+        for (c, &d) in self.dofs.iter().enumerate() {
             let l = hand.dof_joint(d).limits;
             q[d] = (q[d] + dx[6 + c]).clamp(l.lower, l.upper);
         }
-        hand.apply_mimic(&mut q);
+        hand.apply_mimic(q);
     }
-    let reachable = residuals.iter().all(|r| *r <= params.reach_tolerance);
-    Ok(PalmPlacement {
-        palm_pose: pose,
-        q,
-        residuals,
-        rounds,
-        reachable,
-    })
 }
 
 #[cfg(test)]

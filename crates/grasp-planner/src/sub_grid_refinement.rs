@@ -23,6 +23,7 @@
 
 use grasp_core::{MongePatch, Point3, SurfaceGrid, Unit, Vector3};
 use grasp_quality::{ForceFieldInput, ForceFieldOutput, ForceFieldParams, evaluate_force_field};
+use nalgebra::{DMatrix, DVector};
 
 use crate::contour::rings_of;
 use crate::error::PlannerError;
@@ -169,6 +170,62 @@ pub fn refine_force_field(
     length_unit: f64,
     params: &SubGridParams,
 ) -> Result<SubGridGrasp, PlannerError> {
+    check_inputs(grid, targets, frozen, field, length_unit, params)?;
+    let unit = 1.0 / length_unit;
+    let problem = SubGridProblem {
+        grid,
+        targets,
+        field,
+        center_of_mass: center_of_mass * unit,
+        unit,
+        params,
+    };
+    let mut lm = LevenbergMarquardt::at_grid_points(&problem, frozen)?;
+    let residual_before = max_tangential(&lm.out);
+    let mut info = SubGridInfo {
+        steps: 0,
+        accepted: 0,
+        residual_before,
+        residual: residual_before,
+        stop: SubGridStop::StepCap,
+        frozen: frozen.iter().filter(|&&f| f).count(),
+    };
+    // The moving contacts start on their patches (a patch need not pass exactly through its
+    // centre point, nor share its normal): every point the refinement compares lies on the
+    // same surface model.
+    if lm.project_onto_patches(&problem, frozen).is_err() {
+        info.stop = SubGridStop::StepFloor;
+        return Ok(problem.unrefined(info));
+    }
+    info.stop = if lm.active.is_empty() {
+        SubGridStop::StepFloor
+    } else {
+        lm.iterate(&problem, &mut info)?
+    };
+    if info.stop == SubGridStop::StepCap && max_tangential(&lm.out) <= field.sigma_f {
+        info.stop = SubGridStop::AtRest;
+    }
+    info.residual = max_tangential(&lm.out);
+    if info.accepted == 0 {
+        info.residual = residual_before;
+        return Ok(problem.unrefined(info));
+    }
+    Ok(SubGridGrasp {
+        contacts: lm.contacts.iter().map(|c| (c.point, c.normal)).collect(),
+        anchors: lm.contacts.iter().map(|c| c.anchor).collect(),
+        info,
+    })
+}
+
+/// The input checks of [`refine_force_field`].
+fn check_inputs(
+    grid: &SurfaceGrid,
+    targets: &[usize],
+    frozen: &[bool],
+    field: &ForceFieldParams,
+    length_unit: f64,
+    params: &SubGridParams,
+) -> Result<(), PlannerError> {
     params.validate()?;
     field.validate()?;
     if !(length_unit.is_finite() && length_unit > 0.0) {
@@ -204,99 +261,60 @@ pub fn refine_force_field(
             ),
         });
     }
-    let mut ring = Vec::new();
-    let fit = |anchor: usize, ring: &mut Vec<usize>| -> Result<MongePatch, PlannerError> {
-        rings_of(grid, anchor, params.patch_rings, ring);
+    Ok(())
+}
+
+/// What the refinement holds fixed: the surface, the discrete rest point and the field.
+/// Positions handed to the field are in `length_unit`s (`unit` = 1 / `length_unit`).
+struct SubGridProblem<'a> {
+    grid: &'a SurfaceGrid,
+    targets: &'a [usize],
+    field: &'a ForceFieldParams,
+    /// The centre of mass in field units.
+    center_of_mass: Point3,
+    unit: f64,
+    params: &'a SubGridParams,
+}
+
+impl SubGridProblem<'_> {
+    /// The quadric patch of grid point `anchor`, fitted to its `patch_rings` rings.
+    fn fit(&self, anchor: usize, ring: &mut Vec<usize>) -> Result<MongePatch, PlannerError> {
+        rings_of(self.grid, anchor, self.params.patch_rings, ring);
         ring.push(anchor);
-        MongePatch::fit(grid, anchor, ring).map_err(PlannerError::from)
-    };
-    let mut contacts: Vec<PatchContact> = Vec::with_capacity(n);
-    let mut spacing = Vec::with_capacity(n);
-    for &t in targets {
-        let nb = &grid.neighbours[t];
-        let h = if nb.is_empty() {
-            0.0
-        } else {
-            nb.iter()
-                .map(|&j| (grid.points[j] - grid.points[t]).norm())
-                .sum::<f64>()
-                / nb.len() as f64
-        };
-        spacing.push(h);
-        contacts.push(PatchContact {
-            anchor: t,
-            patch: fit(t, &mut ring)?,
-            point: grid.points[t],
-            normal: grid.normals[t],
-        });
+        MongePatch::fit(self.grid, anchor, ring).map_err(PlannerError::from)
     }
-    let unit = 1.0 / length_unit;
-    let mut positions: Vec<Point3> = contacts.iter().map(|c| c.point * unit).collect();
-    let mut normals: Vec<Unit<Vector3>> = contacts.iter().map(|c| c.normal).collect();
-    let mut out = ForceFieldOutput::with_fingers(n);
-    let mut trial = ForceFieldOutput::with_fingers(n);
-    let evaluate = |positions: &[Point3],
-                    normals: &[Unit<Vector3>],
-                    out: &mut ForceFieldOutput|
-     -> Result<f64, PlannerError> {
+
+    /// The barrier-free field of eq. (3.2) at `positions` (field units) into `out`; returns
+    /// the merit Σ_i ‖f'_i‖².
+    fn evaluate(
+        &self,
+        positions: &[Point3],
+        normals: &[Unit<Vector3>],
+        out: &mut ForceFieldOutput,
+    ) -> Result<f64, PlannerError> {
         evaluate_force_field(
-            field,
+            self.field,
             &ForceFieldInput {
                 positions,
                 normals,
-                center_of_mass: center_of_mass * unit,
+                center_of_mass: self.center_of_mass,
                 contours: &[],
             },
             &grasp_quality::NoBarrier,
             out,
         )?;
         Ok(out.tangential.iter().map(|t| t.norm_squared()).sum::<f64>())
-    };
-    let max_tangential = |out: &ForceFieldOutput| {
-        out.tangential
-            .iter()
-            .map(|t| t.norm())
-            .fold(0.0f64, f64::max)
-    };
-    evaluate(&positions, &normals, &mut out)?;
-    let residual_before = max_tangential(&out);
-    let mut info = SubGridInfo {
-        steps: 0,
-        accepted: 0,
-        residual_before,
-        residual: residual_before,
-        stop: SubGridStop::StepCap,
-        frozen: frozen.iter().filter(|&&f| f).count(),
-    };
-    // The grid points themselves, returned when no step is kept.
-    let unrefined = |info: SubGridInfo| SubGridGrasp {
-        contacts: targets
-            .iter()
-            .map(|&t| (grid.points[t], grid.normals[t]))
-            .collect(),
-        anchors: targets.to_vec(),
-        info,
-    };
-    // The moving contacts start on their patches (a patch need not pass exactly through its
-    // centre point, nor share its normal): every point the refinement compares lies on the
-    // same surface model.
-    for (k, c) in contacts.iter_mut().enumerate() {
-        if !frozen[k] {
-            (c.point, c.normal) = c.patch.project(&c.point);
-            positions[k] = c.point * unit;
-            normals[k] = c.normal;
-        }
     }
-    let Ok(mut merit) = evaluate(&positions, &normals, &mut out) else {
-        info.stop = SubGridStop::StepFloor;
-        return Ok(unrefined(info));
-    };
-    // A point near finger k's contact moved onto the patch of the grid point nearest to it
-    // in the anchor's 1-ring.
-    let project = |x: &Point3,
-                   from: &PatchContact,
-                   ring: &mut Vec<usize>|
-     -> Result<PatchContact, PlannerError> {
+
+    /// A point near `from`'s contact moved onto the patch of the grid point nearest to it
+    /// in the anchor's 1-ring.
+    fn project(
+        &self,
+        x: &Point3,
+        from: &PatchContact,
+        ring: &mut Vec<usize>,
+    ) -> Result<PatchContact, PlannerError> {
+        let grid = self.grid;
         let mut anchor = from.anchor;
         let mut patch = from.patch;
         let (mut p, mut nrm) = patch.project(x);
@@ -311,7 +329,7 @@ pub fn refine_force_field(
             .unwrap_or(anchor);
         if nearest != anchor {
             anchor = nearest;
-            patch = fit(anchor, ring)?;
+            patch = self.fit(anchor, ring)?;
             (p, nrm) = patch.project(x);
         }
         Ok(PatchContact {
@@ -320,159 +338,299 @@ pub fn refine_force_field(
             point: p,
             normal: nrm,
         })
-    };
-    // Levenberg–Marquardt on the tangential forces: unknowns the active fingers' tangent
-    // displacements (2 each, in the basis (t₁, t₂) at the current contact), residuals the
-    // 2 n_f tangential force components, Jacobian by forward differences.
-    let active: Vec<usize> = (0..n).filter(|&k| !frozen[k]).collect();
-    let (rows, cols) = (2 * n, 2 * active.len());
-    let mut residual = nalgebra::DVector::<f64>::zeros(rows);
-    let mut jacobian = nalgebra::DMatrix::<f64>::zeros(rows, cols);
-    let mut bases: Vec<(Vector3, Vector3)> = vec![(Vector3::zeros(), Vector3::zeros()); n];
-    let fd = 1e-3
-        * spacing
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min)
-            .max(1e-9);
-    let mut lambda = 1e-3;
-    let mut reset = false;
-    let components =
-        |out: &ForceFieldOutput, bases: &[(Vector3, Vector3)], r: &mut nalgebra::DVector<f64>| {
-            for (k, (t1, t2)) in bases.iter().enumerate() {
-                r[2 * k] = out.tangential[k].dot(t1);
-                r[2 * k + 1] = out.tangential[k].dot(t2);
+    }
+
+    /// The grid points themselves, returned when no step is kept.
+    fn unrefined(&self, info: SubGridInfo) -> SubGridGrasp {
+        SubGridGrasp {
+            contacts: self
+                .targets
+                .iter()
+                .map(|&t| (self.grid.points[t], self.grid.normals[t]))
+                .collect(),
+            anchors: self.targets.to_vec(),
+            info,
+        }
+    }
+
+    /// Mean distance from grid point `t` to its reticulum neighbours (0 without any).
+    fn spacing(&self, t: usize) -> f64 {
+        let nb = &self.grid.neighbours[t];
+        if nb.is_empty() {
+            return 0.0;
+        }
+        nb.iter()
+            .map(|&j| (self.grid.points[j] - self.grid.points[t]).norm())
+            .sum::<f64>()
+            / nb.len() as f64
+    }
+}
+
+/// max_i ‖f'_i‖ (N).
+fn max_tangential(out: &ForceFieldOutput) -> f64 {
+    out.tangential
+        .iter()
+        .map(|t| t.norm())
+        .fold(0.0f64, f64::max)
+}
+
+/// The 2 n_f residual components: each f'_i in its contact's tangent basis.
+fn tangential_components(
+    out: &ForceFieldOutput,
+    bases: &[(Vector3, Vector3)],
+    r: &mut DVector<f64>,
+) {
+    for (k, (t1, t2)) in bases.iter().enumerate() {
+        r[2 * k] = out.tangential[k].dot(t1);
+        r[2 * k + 1] = out.tangential[k].dot(t2);
+    }
+}
+
+/// Levenberg–Marquardt on the tangential forces: unknowns the active fingers' tangent
+/// displacements (2 each, in the basis (t₁, t₂) at the current contact), residuals the
+/// 2 n_f tangential force components, Jacobian by forward differences.
+struct LevenbergMarquardt {
+    contacts: Vec<PatchContact>,
+    /// Per finger, the grid step at its discrete rest point (m).
+    spacing: Vec<f64>,
+    /// The fingers that may move.
+    active: Vec<usize>,
+    /// The contacts in field units, as the field is evaluated.
+    positions: Vec<Point3>,
+    normals: Vec<Unit<Vector3>>,
+    /// The field at `contacts`, and scratch for a trial.
+    out: ForceFieldOutput,
+    trial: ForceFieldOutput,
+    /// Σ_i ‖f'_i‖² at `contacts`.
+    merit: f64,
+    residual: DVector<f64>,
+    jacobian: DMatrix<f64>,
+    column: DVector<f64>,
+    bases: Vec<(Vector3, Vector3)>,
+    /// A trial step's contacts, kept if the step is.
+    moved: Vec<Option<PatchContact>>,
+    /// The forward-difference step (m).
+    fd: f64,
+    lambda: f64,
+    ring: Vec<usize>,
+}
+
+/// The damping a refinement starts (and restarts once) from.
+const INITIAL_DAMPING: f64 = 1e-3;
+
+impl LevenbergMarquardt {
+    /// The state at the discrete rest point, with the field evaluated there.
+    fn at_grid_points(problem: &SubGridProblem<'_>, frozen: &[bool]) -> Result<Self, PlannerError> {
+        let grid = problem.grid;
+        let n = problem.targets.len();
+        let mut ring = Vec::new();
+        let mut contacts = Vec::with_capacity(n);
+        let mut spacing = Vec::with_capacity(n);
+        for &t in problem.targets {
+            spacing.push(problem.spacing(t));
+            contacts.push(PatchContact {
+                anchor: t,
+                patch: problem.fit(t, &mut ring)?,
+                point: grid.points[t],
+                normal: grid.normals[t],
+            });
+        }
+        let positions: Vec<Point3> = contacts.iter().map(|c| c.point * problem.unit).collect();
+        let normals: Vec<Unit<Vector3>> = contacts.iter().map(|c| c.normal).collect();
+        let mut out = ForceFieldOutput::with_fingers(n);
+        problem.evaluate(&positions, &normals, &mut out)?;
+        let active: Vec<usize> = (0..n).filter(|&k| !frozen[k]).collect();
+        let (rows, cols) = (2 * n, 2 * active.len());
+        let fd = 1e-3
+            * spacing
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min)
+                .max(1e-9);
+        Ok(Self {
+            contacts,
+            spacing,
+            active,
+            positions,
+            normals,
+            out,
+            trial: ForceFieldOutput::with_fingers(n),
+            merit: f64::INFINITY,
+            residual: DVector::zeros(rows),
+            jacobian: DMatrix::zeros(rows, cols),
+            column: DVector::zeros(rows),
+            bases: vec![(Vector3::zeros(), Vector3::zeros()); n],
+            moved: (0..n).map(|_| None).collect(),
+            fd,
+            lambda: INITIAL_DAMPING,
+            ring,
+        })
+    }
+
+    /// Moves the fingers not `frozen` onto their patches and evaluates the merit there.
+    fn project_onto_patches(
+        &mut self,
+        problem: &SubGridProblem<'_>,
+        frozen: &[bool],
+    ) -> Result<(), PlannerError> {
+        for (k, c) in self.contacts.iter_mut().enumerate() {
+            if !frozen[k] {
+                (c.point, c.normal) = c.patch.project(&c.point);
+                self.positions[k] = c.point * problem.unit;
+                self.normals[k] = c.normal;
             }
-        };
-    let mut column = nalgebra::DVector::<f64>::zeros(rows);
-    let mut moved: Vec<Option<PatchContact>> = (0..n).map(|_| None).collect();
-    if !active.is_empty() {
-        for _ in 0..params.max_steps {
-            if max_tangential(&out) <= field.sigma_f {
-                info.stop = SubGridStop::AtRest;
-                break;
+        }
+        self.merit = problem.evaluate(&self.positions, &self.normals, &mut self.out)?;
+        Ok(())
+    }
+
+    /// Iterates to rest, the step floor or the step cap; returns why it stopped.
+    fn iterate(
+        &mut self,
+        problem: &SubGridProblem<'_>,
+        info: &mut SubGridInfo,
+    ) -> Result<SubGridStop, PlannerError> {
+        let mut reset = false;
+        for _ in 0..problem.params.max_steps {
+            if max_tangential(&self.out) <= problem.field.sigma_f {
+                return Ok(SubGridStop::AtRest);
             }
             info.steps += 1;
-            for (k, b) in bases.iter_mut().enumerate() {
-                *b = crate::local_planner::plane_basis(&contacts[k].normal);
-            }
-            components(&out, &bases, &mut residual);
-            for (col, &k) in active.iter().enumerate() {
-                for a in 0..2 {
-                    // On the contact's own patch (no re-anchoring inside a difference); a
-                    // layout where the field is undefined leaves a zero column.
-                    let t = if a == 0 { bases[k].0 } else { bases[k].1 };
-                    let (p, nrm) = contacts[k].patch.project(&(contacts[k].point + t * fd));
-                    positions[k] = p * unit;
-                    normals[k] = nrm;
-                    if evaluate(&positions, &normals, &mut trial).is_ok() {
-                        components(&trial, &bases, &mut column);
-                        jacobian.set_column(2 * col + a, &((&column - &residual) / fd));
-                    } else {
-                        jacobian.column_mut(2 * col + a).fill(0.0);
-                    }
-                }
-                positions[k] = contacts[k].point * unit;
-                normals[k] = contacts[k].normal;
-            }
-            let jtj = jacobian.transpose() * &jacobian;
-            let jtr = jacobian.transpose() * &residual;
-            // Damped steps until one lowers Σ‖f'_i‖² (or the damping gives up).
-            let mut accepted = false;
-            while lambda < 1e12 {
-                let mut a = jtj.clone();
-                for i in 0..cols {
-                    a[(i, i)] += lambda * (jtj[(i, i)] + 1e-12);
-                }
-                let Some(chol) = a.cholesky() else {
-                    lambda *= 4.0;
-                    continue;
-                };
-                let mut delta = -chol.solve(&jtr);
-                // At most half a grid step per finger and step.
-                let mut scale: f64 = 1.0;
-                for (col, &k) in active.iter().enumerate() {
-                    let len = delta[2 * col].hypot(delta[2 * col + 1]);
-                    if len > 0.5 * spacing[k] {
-                        scale = scale.min(0.5 * spacing[k] / len);
-                    }
-                }
-                delta *= scale;
-                let longest = (0..active.len())
-                    .map(|c| delta[2 * c].hypot(delta[2 * c + 1]))
-                    .fold(0.0f64, f64::max);
-                if longest < params.min_step {
-                    break;
-                }
-                let mut inside = true;
-                for (col, &k) in active.iter().enumerate() {
-                    let (t1, t2) = bases[k];
-                    let x = contacts[k].point + t1 * delta[2 * col] + t2 * delta[2 * col + 1];
-                    // A patch that cannot be fitted at the new anchor rejects the step.
-                    let Ok(c) = project(&x, &contacts[k], &mut ring) else {
-                        inside = false;
-                        break;
-                    };
-                    inside &= (c.point - grid.points[targets[k]]).norm()
-                        <= params.trust_steps * spacing[k]
-                        && c.point.iter().all(|v| v.is_finite());
-                    positions[k] = c.point * unit;
-                    normals[k] = c.normal;
-                    moved[k] = Some(c);
-                }
-                let trial_merit = if inside {
-                    evaluate(&positions, &normals, &mut trial).ok()
-                } else {
-                    None
-                };
-                if let Some(m) = trial_merit
-                    && m < merit
-                {
-                    merit = m;
-                    std::mem::swap(&mut out, &mut trial);
-                    for (c, m) in contacts.iter_mut().zip(moved.iter_mut()) {
-                        if let Some(m) = m.take() {
-                            *c = m;
-                        }
-                    }
-                    lambda = (lambda / 3.0).max(1e-9);
-                    info.accepted += 1;
-                    accepted = true;
-                    break;
-                }
-                for k in 0..n {
-                    moved[k] = None;
-                    positions[k] = contacts[k].point * unit;
-                    normals[k] = contacts[k].normal;
-                }
-                lambda *= 4.0;
-            }
-            if accepted {
+            self.forward_difference_jacobian(problem);
+            if self.damped_step(problem) {
+                info.accepted += 1;
                 reset = false;
             } else if !reset {
                 // Large damping left over from a hard step may hide a good one: once more
                 // from the initial damping before giving up.
                 reset = true;
-                lambda = 1e-3;
+                self.lambda = INITIAL_DAMPING;
             } else {
-                info.stop = SubGridStop::StepFloor;
-                break;
+                return Ok(SubGridStop::StepFloor);
             }
         }
-    } else {
-        info.stop = SubGridStop::StepFloor;
+        Ok(SubGridStop::StepCap)
     }
-    if info.stop == SubGridStop::StepCap && max_tangential(&out) <= field.sigma_f {
-        info.stop = SubGridStop::AtRest;
+
+    /// The tangent bases at the current contacts, the residual and its forward-difference
+    /// Jacobian. Each difference stays on the contact's own patch (no re-anchoring inside
+    /// a difference); a layout where the field is undefined leaves a zero column.
+    fn forward_difference_jacobian(&mut self, problem: &SubGridProblem<'_>) {
+        for (k, b) in self.bases.iter_mut().enumerate() {
+            *b = crate::local_planner::plane_basis(&self.contacts[k].normal);
+        }
+        tangential_components(&self.out, &self.bases, &mut self.residual);
+        let fd = self.fd;
+        for (col, &k) in self.active.iter().enumerate() {
+            for a in 0..2 {
+                let t = if a == 0 {
+                    self.bases[k].0
+                } else {
+                    self.bases[k].1
+                };
+                let c = &self.contacts[k];
+                let (p, nrm) = c.patch.project(&(c.point + t * fd));
+                self.positions[k] = p * problem.unit;
+                self.normals[k] = nrm;
+                if problem
+                    .evaluate(&self.positions, &self.normals, &mut self.trial)
+                    .is_ok()
+                {
+                    tangential_components(&self.trial, &self.bases, &mut self.column);
+                    self.jacobian
+                        .set_column(2 * col + a, &((&self.column - &self.residual) / fd));
+                } else {
+                    self.jacobian.column_mut(2 * col + a).fill(0.0);
+                }
+            }
+            self.positions[k] = self.contacts[k].point * problem.unit;
+            self.normals[k] = self.contacts[k].normal;
+        }
     }
-    info.residual = max_tangential(&out);
-    if info.accepted == 0 {
-        info.residual = residual_before;
-        return Ok(unrefined(info));
+
+    /// Damped steps until one lowers Σ‖f'_i‖² inside the trust region (kept, damping ÷ 3)
+    /// or the damping gives up (×4 each failure, up to 1e12) or the step falls below
+    /// `min_step`. Returns whether a step was kept.
+    fn damped_step(&mut self, problem: &SubGridProblem<'_>) -> bool {
+        let jtj = self.jacobian.transpose() * &self.jacobian;
+        let jtr = self.jacobian.transpose() * &self.residual;
+        while self.lambda < 1e12 {
+            let mut a = jtj.clone();
+            for i in 0..jtj.ncols() {
+                a[(i, i)] += self.lambda * (jtj[(i, i)] + 1e-12);
+            }
+            let Some(chol) = a.cholesky() else {
+                self.lambda *= 4.0;
+                continue;
+            };
+            let mut delta = -chol.solve(&jtr);
+            delta *= self.half_step_scale(&delta);
+            let longest = (0..self.active.len())
+                .map(|c| delta[2 * c].hypot(delta[2 * c + 1]))
+                .fold(0.0f64, f64::max);
+            if longest < problem.params.min_step {
+                return false;
+            }
+            let trial_merit = if self.move_trial(problem, &delta) {
+                problem
+                    .evaluate(&self.positions, &self.normals, &mut self.trial)
+                    .ok()
+            } else {
+                None
+            };
+            if let Some(m) = trial_merit
+                && m < self.merit
+            {
+                self.merit = m;
+                std::mem::swap(&mut self.out, &mut self.trial);
+                for (c, m) in self.contacts.iter_mut().zip(self.moved.iter_mut()) {
+                    if let Some(m) = m.take() {
+                        *c = m;
+                    }
+                }
+                self.lambda = (self.lambda / 3.0).max(1e-9);
+                return true;
+            }
+            for k in 0..self.contacts.len() {
+                self.moved[k] = None;
+                self.positions[k] = self.contacts[k].point * problem.unit;
+                self.normals[k] = self.contacts[k].normal;
+            }
+            self.lambda *= 4.0;
+        }
+        false
     }
-    Ok(SubGridGrasp {
-        contacts: contacts.iter().map(|c| (c.point, c.normal)).collect(),
-        anchors: contacts.iter().map(|c| c.anchor).collect(),
-        info,
-    })
+
+    /// The factor (≤ 1) that limits every finger's step to half its grid step.
+    fn half_step_scale(&self, delta: &DVector<f64>) -> f64 {
+        let mut scale: f64 = 1.0;
+        for (col, &k) in self.active.iter().enumerate() {
+            let len = delta[2 * col].hypot(delta[2 * col + 1]);
+            if len > 0.5 * self.spacing[k] {
+                scale = scale.min(0.5 * self.spacing[k] / len);
+            }
+        }
+        scale
+    }
+
+    /// Moves the active contacts by `delta` onto their (possibly re-anchored) patches into
+    /// `moved` and the field inputs. False when a contact leaves its trust region, is not
+    /// finite, or lands where no patch can be fitted.
+    fn move_trial(&mut self, problem: &SubGridProblem<'_>, delta: &DVector<f64>) -> bool {
+        let mut inside = true;
+        for (col, &k) in self.active.iter().enumerate() {
+            let (t1, t2) = self.bases[k];
+            let x = self.contacts[k].point + t1 * delta[2 * col] + t2 * delta[2 * col + 1];
+            let Ok(c) = problem.project(&x, &self.contacts[k], &mut self.ring) else {
+                return false;
+            };
+            let home = problem.grid.points[problem.targets[k]];
+            inside &= (c.point - home).norm() <= problem.params.trust_steps * self.spacing[k]
+                && c.point.iter().all(|v| v.is_finite());
+            self.positions[k] = c.point * problem.unit;
+            self.normals[k] = c.normal;
+            self.moved[k] = Some(c);
+        }
+        inside
+    }
 }

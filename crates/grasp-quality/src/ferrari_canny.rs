@@ -63,6 +63,17 @@ impl Default for WrenchSpace {
     }
 }
 
+impl WrenchSpace {
+    /// The L1 grasp wrench space (the thesis' Q3) with these contacts and cone edges.
+    pub fn l1(model_override: Option<ContactModel>, cone_edges: usize) -> Self {
+        Self {
+            model_override,
+            cone_edges,
+            norm: WrenchSpaceNorm::L1,
+        }
+    }
+}
+
 /// Q3 of one grasp with the facet it is attained on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EpsilonQuality {
@@ -139,12 +150,6 @@ fn wrench_space_points(
         cone_edges,
         norm,
     } = *space;
-    if contacts.is_empty() {
-        return Err(QualityError::InvalidInput {
-            field: "contacts".into(),
-            reason: "no contacts".into(),
-        });
-    }
     primitive_wrenches(
         contacts,
         geometry,
@@ -175,11 +180,7 @@ pub fn epsilon_l1(
     Ok(ferrari_canny(
         contacts,
         geometry,
-        &WrenchSpace {
-            model_override,
-            cone_edges,
-            norm: WrenchSpaceNorm::L1,
-        },
+        &WrenchSpace::l1(model_override, cone_edges),
         ws,
     )?
     .epsilon)
@@ -196,11 +197,7 @@ pub fn gws_volume(
     let d = wrench_space_points(
         contacts,
         geometry,
-        &WrenchSpace {
-            model_override,
-            cone_edges,
-            norm: WrenchSpaceNorm::L1,
-        },
+        &WrenchSpace::l1(model_override, cone_edges),
         ws,
     )?;
     Ok(match ws.hull.compute(d, &ws.wrenches)? {

@@ -80,12 +80,6 @@ pub fn force_closure(
     cone_edges: usize,
     ws: &mut QualityWorkspace,
 ) -> Result<ForceClosure, QualityError> {
-    if contacts.is_empty() {
-        return Err(QualityError::InvalidInput {
-            field: "contacts".into(),
-            reason: "no contacts".into(),
-        });
-    }
     primitive_wrenches(
         contacts,
         geometry,
@@ -159,12 +153,24 @@ pub(crate) fn wrenches_span(dim: usize, wrenches: &[[f64; MAX_DIM]]) -> bool {
 
 /// The LP `max t  s.t.  Σ λⱼ wⱼ = 0, Σ λⱼ = 1, λⱼ ≥ t` over `x = (λ, t)`.
 fn closure_lp(dim: usize, wrenches: &[[f64; MAX_DIM]]) -> ConicProblem {
-    let k = wrenches.len();
+    convex_combination_lp(dim, wrenches, &[0.0; MAX_DIM], 1.0)
+}
+
+/// The LP `max s  s.t.  Σ λⱼ pⱼ = s·c, Σ λⱼ = 1, λⱼ ≥ β s` over `x = (λ, s)`: how far along
+/// `c` (or, with `c = 0` and `β = 1`, how deep inside) a convex combination of `points`
+/// reaches. The first `dim` entries of each point and of `c` count.
+fn convex_combination_lp(
+    dim: usize,
+    points: &[[f64; MAX_DIM]],
+    c: &[f64],
+    beta: f64,
+) -> ConicProblem {
+    let k = points.len();
     let mut lp = ConicProblem::new(k + 1);
     lp.q[k] = -1.0;
     for r in 0..dim {
-        let mut a: Vec<f64> = wrenches.iter().map(|w| w[r]).collect();
-        a.push(0.0);
+        let mut a: Vec<f64> = points.iter().map(|w| w[r]).collect();
+        a.push(0.0 - c[r]);
         lp.row(a, 0.0);
     }
     let mut a = vec![1.0; k];
@@ -173,7 +179,7 @@ fn closure_lp(dim: usize, wrenches: &[[f64; MAX_DIM]]) -> ConicProblem {
     for j in 0..k {
         let mut a = vec![0.0; k + 1];
         a[j] = -1.0;
-        a[k] = 1.0;
+        a[k] = beta;
         lp.row(a, 0.0);
     }
     lp.cones = vec![ZeroConeT(dim + 1), NonnegativeConeT(k)];
@@ -276,22 +282,7 @@ pub fn ray_exit_distance(
     u: &[f64],
 ) -> Result<Option<f64>, QualityError> {
     let k = points.len();
-    let mut lp = ConicProblem::new(k + 1);
-    lp.q[k] = -1.0;
-    for r in 0..dim {
-        let mut a: Vec<f64> = points.iter().map(|w| w[r]).collect();
-        a.push(-u[r]);
-        lp.row(a, 0.0);
-    }
-    let mut a = vec![1.0; k];
-    a.push(0.0);
-    lp.row(a, 1.0);
-    for j in 0..k {
-        let mut a = vec![0.0; k + 1];
-        a[j] = -1.0;
-        lp.row(a, 0.0);
-    }
-    lp.cones = vec![ZeroConeT(dim + 1), NonnegativeConeT(k)];
+    let lp = convex_combination_lp(dim, points, u, 0.0);
     let sol = lp.solve(1e-12)?;
     if solved(sol.status) {
         Ok(Some(sol.x[k]))

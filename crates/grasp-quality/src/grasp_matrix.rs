@@ -211,7 +211,8 @@ pub fn basis_columns(
 /// Canny): per contact the edges `−n + μ(cos θⱼ t₁ + sin θⱼ t₂)`, θⱼ = 2πj/m, j < m, with
 /// `t₁` the motion-equivariant tangent of `cone_tangents` (`cone_edges` = m ≥ 3; planar: the two edges `−n ± μ t`); frictionless or μ = 0: `−n`
 /// alone; soft finger additionally the two torsion edges `−n` with a normal moment `±γ n`.
-/// Each edge has unit normal component (unit normal force).
+/// Each edge has unit normal component (unit normal force). Errors on no contacts (the
+/// wrench space of an empty grasp is empty) and on `cone_edges < 3`.
 pub fn primitive_wrenches(
     contacts: &[Contact],
     geometry: &GraspGeometry,
@@ -219,6 +220,12 @@ pub fn primitive_wrenches(
     cone_edges: usize,
     out: &mut Vec<[f64; MAX_DIM]>,
 ) -> Result<(), QualityError> {
+    if contacts.is_empty() {
+        return Err(QualityError::InvalidInput {
+            field: "contacts".into(),
+            reason: "no contacts".into(),
+        });
+    }
     if cone_edges < 3 {
         return Err(QualityError::InvalidInput {
             field: "cone_edges".into(),
@@ -230,7 +237,7 @@ pub fn primitive_wrenches(
     let centroid = contacts
         .iter()
         .fold(Vector3::zeros(), |a, c| a + c.position.coords)
-        / contacts.len().max(1) as f64;
+        / contacts.len() as f64;
     for (i, c) in contacts.iter().enumerate() {
         let model = model_override.unwrap_or(c.model);
         model.validate()?;

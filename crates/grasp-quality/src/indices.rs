@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use grasp_core::{ContactModel, CoreError, GraspQualityIndex, GraspQuery, Unit, Vector3};
 
 use crate::error::QualityError;
-use crate::ferrari_canny::{WrenchSpaceNorm, ferrari_canny};
+use crate::ferrari_canny::ferrari_canny;
 use crate::grasp_matrix::{DEFAULT_CONE_EDGES, GraspGeometry, PlanarFrame};
 use crate::li_sastry::li_sastry_measures;
 use crate::workspace::QualityWorkspace;
@@ -126,10 +126,6 @@ classic_index!(
     /// Q3 = Ferrari–Canny epsilon of the L1 grasp wrench space, see [`crate::ferrari_canny`].
     FerrariCannyEpsilon,
     "q3_epsilon",
-    |cfg, q, g, ws| Ok(ferrari_canny(q.contacts, &g, &WrenchSpace {
-model_override: cfg.contact_model,
-cone_edges: cfg.cone_edges,
-norm: WrenchSpaceNorm::L1,
-}, ws)?
+    |cfg, q, g, ws| Ok(ferrari_canny(q.contacts, &g, &WrenchSpace::l1(cfg.contact_model, cfg.cone_edges), ws)?
     .epsilon)
 );
