@@ -443,223 +443,18 @@ impl HandScenario {
     /// number of independent (non-mimic) joints; validates the parameters and finds the
     /// initial grasp.
     pub fn with_hand(hand: Hand, params: HandScenarioParams) -> Result<Self, ScenarioError> {
-        check_positive("dt", params.dt)?;
-        check_positive("gain", params.gain)?;
-        check_positive("segment_duration", params.segment_duration)?;
-        check_non_negative("pause", params.pause)?;
-        check_positive("joint_limit_activation", params.joint_limit_activation)?;
-        check_positive("joint_limit_full", params.joint_limit_full)?;
-        check_positive("joint_limit_gain", params.joint_limit_gain)?;
-        check_non_negative("manipulability_gain", params.manipulability_gain)?;
-        check_positive("manipulability_target", params.manipulability_target)?;
-        check_positive("closure_tolerance", params.closure_tolerance)?;
-        check_positive("manipulability_period", params.manipulability_period as f64)?;
-        params.damping.validate()?;
-        if params.joint_limit_full >= params.joint_limit_activation {
-            return Err(ScenarioError::InvalidParameter {
-                name: "joint_limit_full",
-                value: params.joint_limit_full,
-                expected: "< joint_limit_activation",
-            });
-        }
-        if !(3..=4).contains(&params.fingers.len()) {
-            return Err(ScenarioError::InvalidParameter {
-                name: "fingers (count)",
-                value: params.fingers.len() as f64,
-                expected: "3 or 4 grasping fingers",
-            });
-        }
-        for v in params.object_position.iter().chain(&params.translation) {
-            if !v.is_finite() {
-                return Err(ScenarioError::NonFinite {
-                    what: "object position or translation",
-                });
-            }
-        }
-        let segment = QuinticTimeLaw::new(params.segment_duration)?;
-        let mut motion = vec![(
-            Motion::Translate(Vector3::from(params.translation)),
-            segment,
-        )];
-        for r in &params.rotations {
-            let a = Vector3::from(r.axis);
-            if !(a.iter().all(|v| v.is_finite()) && r.angle.is_finite()) {
-                return Err(ScenarioError::NonFinite {
-                    what: "rotation axis or angle",
-                });
-            }
-            let n = a.norm();
-            if n < 1e-12 {
-                return Err(ScenarioError::InvalidParameter {
-                    name: "rotation axis norm",
-                    value: n,
-                    expected: "non-zero",
-                });
-            }
-            motion.push((Motion::Rotate(Unit::new_normalize(a), r.angle), segment));
-        }
+        params.validate()?;
+        let motion = params.motion()?;
         let chart = params.object.chart()?;
-        // Fingers: names, chains, columns.
-        let mut fingers = Vec::new();
-        let mut offset = 0;
-        let mut variable_names = Vec::new();
-        let mut joint_columns = Vec::new();
-        for (i, name) in params.fingers.iter().enumerate() {
-            let f = hand
-                .finger_index(name)
-                .ok_or_else(|| ScenarioError::Finger {
-                    finger: name.clone(),
-                    reason: format!(
-                        "not a finger of the hand (it has {})",
-                        hand.fingers()
-                            .iter()
-                            .map(|f| f.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                })?;
-            if fingers.iter().any(|g: &GraspFinger| g.hand_index == f) {
-                return Err(ScenarioError::Finger {
-                    finger: name.clone(),
-                    reason: format!("listed twice (position {i} of `fingers`)"),
-                });
-            }
-            let finger = hand.finger(f)?;
-            let mut dofs = Vec::new();
-            for &j in &finger.joints {
-                let joint = &hand.joints()[j];
-                let dof = joint.dof.ok_or_else(|| ScenarioError::Finger {
-                    finger: name.clone(),
-                    reason: format!(
-                        "joint `{}` of its chain has no degree of freedom",
-                        joint.name
-                    ),
-                })?;
-                if joint.mimic.is_some() {
-                    return Err(ScenarioError::Finger {
-                        finger: name.clone(),
-                        reason: format!(
-                            "joint `{}` is coupled (mimic); the scenario needs independent joints",
-                            joint.name
-                        ),
-                    });
-                }
-                joint_columns.push((offset + dofs.len(), joint.limits.lower, joint.limits.upper));
-                variable_names.push(joint.name.clone());
-                dofs.push(dof);
-            }
-            for k in 1..=3 {
-                variable_names.push(format!("theta_{name}_{k}"));
-            }
-            let n_joints = dofs.len();
-            fingers.push(GraspFinger {
-                hand_index: f,
-                dofs,
-                offset,
-                n_joints,
-                xi: nalgebra::Vector2::zeros(),
-                point: Vector3::zeros(),
-                frame: Matrix3::identity(),
-                gauss: GaussFrame::new(&*chart, &nalgebra::Vector2::zeros())?,
-            });
-            offset += n_joints + 3;
-        }
-        let n_vars = offset;
-        // Initial grasp.
-        let centre = Vector3::from(params.object_position);
-        let pose0 = Isometry3::from_parts(Translation3::from(centre), UnitQuaternion::identity());
-        let mut q = hand.mid_configuration();
-        let mut kin = FingertipKinematics::new(&hand);
-        let margin = params.joint_limit_full;
-        let mut x0 = DVector::zeros(n_vars);
-        for g in fingers.iter_mut() {
-            let mut residual = f64::INFINITY;
-            for _ in 0..GRASP_ITERATIONS {
-                hand.fingertip_kinematics(&q, &mut kin)?;
-                let p = kin.tip_position(g.hand_index).coords - centre;
-                let (f, grad) = params.object.level(&p);
-                residual = f.abs();
-                if residual <= 1e-13 {
-                    break;
-                }
-                let j = kin.jacobian(g.hand_index);
-                let row: Vec<f64> = (0..g.n_joints)
-                    .map(|c| (0..3).map(|r| grad[r] * j[(r, c)]).sum())
-                    .collect();
-                let nn: f64 = row.iter().map(|v| v * v).sum();
-                if nn < 1e-24 {
-                    break;
-                }
-                let big = row.iter().map(|v| (v * f / nn).abs()).fold(0.0, f64::max);
-                let scale = if big > 0.2 { 0.2 / big } else { 1.0 };
-                for (c, &d) in g.dofs.iter().enumerate() {
-                    let l = hand.dof_joint(d).limits;
-                    let v = q[d] - scale * row[c] * f / nn;
-                    q[d] = v.clamp(l.lower + margin, l.upper - margin);
-                }
-            }
-            if residual > 1e-9 {
-                return Err(ScenarioError::InvalidParameter {
-                    name: "initial grasp: finger cannot reach the object (surface distance)",
-                    value: residual,
-                    expected: "an object within reach of every grasping finger",
-                });
-            }
-            let tip = hand.fingertip_pose(g.hand_index, &q)?;
-            let (eta, _) = contact_closure(&*chart, &pose0, &tip, None, &ClosureParams::default())?;
-            let gauss = GaussFrame::new(&*chart, &eta.xi)?;
-            g.xi = eta.xi;
-            g.point = gauss.point.coords;
-            g.frame = gauss.rotation;
-            g.gauss = gauss;
-            for (k, &d) in g.dofs.iter().enumerate() {
-                x0[g.offset + k] = q[d];
-            }
-            for k in 0..3 {
-                x0[g.offset + g.n_joints + k] = eta.theta[k];
-            }
-        }
-        // Tasks.
-        let mut limits = Vec::new();
-        let mut task_names = Vec::new();
-        let (a, f, k0) = (
-            params.joint_limit_activation,
-            params.joint_limit_full,
-            params.joint_limit_gain,
-        );
-        for &(col, lo, up) in &joint_columns {
-            let name = &variable_names[col];
-            if up.is_finite() {
-                limits.push(JointLimitTask {
-                    name: format!("upper_{name}"),
-                    index: col,
-                    threshold: Threshold {
-                        side: BoundSide::Upper,
-                        bound: up,
-                        activate: up - a,
-                        full: up - f,
-                        gain: k0,
-                    },
-                });
-            }
-            if lo.is_finite() {
-                limits.push(JointLimitTask {
-                    name: format!("lower_{name}"),
-                    index: col,
-                    threshold: Threshold {
-                        side: BoundSide::Lower,
-                        bound: lo,
-                        activate: lo + a,
-                        full: lo + f,
-                        gain: k0,
-                    },
-                });
-            }
-        }
-        for l in &limits {
-            l.threshold.validate()?;
-            task_names.push(l.name.clone());
-        }
+        let FingerLayout {
+            mut fingers,
+            n_vars,
+            variable_names,
+            joint_columns,
+        } = FingerLayout::new(&hand, &params.fingers, &*chart)?;
+        let (q, x0) = initial_grasp(&hand, &params, &*chart, &mut fingers, n_vars)?;
+        let limits = joint_limit_tasks(&params, &joint_columns, &variable_names)?;
+        let task_names = limits.iter().map(|l| l.name.clone()).collect();
         let mut scenario = Self {
             params,
             hand,
@@ -1140,6 +935,275 @@ pub fn run_hand_scenario(params: &HandScenarioParams) -> Result<HandScenarioRun,
         with_tasks,
         without_tasks,
     })
+}
+
+impl HandScenarioParams {
+    /// Checks every parameter: positive steps, gains and tolerances, a joint-limit band with
+    /// `joint_limit_full < joint_limit_activation`, 3 or 4 fingers, finite positions and
+    /// translations (the rotations are checked by [`HandScenarioParams::motion`]).
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        check_positive("dt", self.dt)?;
+        check_positive("gain", self.gain)?;
+        check_positive("segment_duration", self.segment_duration)?;
+        check_non_negative("pause", self.pause)?;
+        check_positive("joint_limit_activation", self.joint_limit_activation)?;
+        check_positive("joint_limit_full", self.joint_limit_full)?;
+        check_positive("joint_limit_gain", self.joint_limit_gain)?;
+        check_non_negative("manipulability_gain", self.manipulability_gain)?;
+        check_positive("manipulability_target", self.manipulability_target)?;
+        check_positive("closure_tolerance", self.closure_tolerance)?;
+        check_positive("manipulability_period", self.manipulability_period as f64)?;
+        self.damping.validate()?;
+        if self.joint_limit_full >= self.joint_limit_activation {
+            return Err(ScenarioError::InvalidParameter {
+                name: "joint_limit_full",
+                value: self.joint_limit_full,
+                expected: "< joint_limit_activation",
+            });
+        }
+        if !(3..=4).contains(&self.fingers.len()) {
+            return Err(ScenarioError::InvalidParameter {
+                name: "fingers (count)",
+                value: self.fingers.len() as f64,
+                expected: "3 or 4 grasping fingers",
+            });
+        }
+        for v in self.object_position.iter().chain(&self.translation) {
+            if !v.is_finite() {
+                return Err(ScenarioError::NonFinite {
+                    what: "object position or translation",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The object's motion: the translation, then each rotation, one quintic segment each.
+    fn motion(&self) -> Result<Vec<(Motion, QuinticTimeLaw)>, ScenarioError> {
+        let segment = QuinticTimeLaw::new(self.segment_duration)?;
+        let mut motion = vec![(Motion::Translate(Vector3::from(self.translation)), segment)];
+        for r in &self.rotations {
+            let a = Vector3::from(r.axis);
+            if !(a.iter().all(|v| v.is_finite()) && r.angle.is_finite()) {
+                return Err(ScenarioError::NonFinite {
+                    what: "rotation axis or angle",
+                });
+            }
+            let n = a.norm();
+            if n < 1e-12 {
+                return Err(ScenarioError::InvalidParameter {
+                    name: "rotation axis norm",
+                    value: n,
+                    expected: "non-zero",
+                });
+            }
+            motion.push((Motion::Rotate(Unit::new_normalize(a), r.angle), segment));
+        }
+        Ok(motion)
+    }
+}
+
+/// The grasping fingers' blocks of the state `x = (q_1, θ_1, …, q_n, θ_n)`, with each
+/// variable's name and each joint column's limits.
+struct FingerLayout {
+    fingers: Vec<GraspFinger>,
+    n_vars: usize,
+    variable_names: Vec<String>,
+    /// `(column of x, lower, upper)` per finger joint (rad).
+    joint_columns: Vec<(usize, f64, f64)>,
+}
+
+impl FingerLayout {
+    /// The layout of the fingers `names` of `hand`; errors on a name that is not a finger,
+    /// a finger listed twice, and a chain joint that is fixed or coupled (mimic).
+    fn new(hand: &Hand, names: &[String], chart: &dyn SurfaceChart) -> Result<Self, ScenarioError> {
+        let mut fingers = Vec::new();
+        let mut offset = 0;
+        let mut variable_names = Vec::new();
+        let mut joint_columns = Vec::new();
+        for (i, name) in names.iter().enumerate() {
+            let f = hand
+                .finger_index(name)
+                .ok_or_else(|| ScenarioError::Finger {
+                    finger: name.clone(),
+                    reason: format!(
+                        "not a finger of the hand (it has {})",
+                        hand.fingers()
+                            .iter()
+                            .map(|f| f.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                })?;
+            if fingers.iter().any(|g: &GraspFinger| g.hand_index == f) {
+                return Err(ScenarioError::Finger {
+                    finger: name.clone(),
+                    reason: format!("listed twice (position {i} of `fingers`)"),
+                });
+            }
+            let finger = hand.finger(f)?;
+            let mut dofs = Vec::new();
+            for &j in &finger.joints {
+                let joint = &hand.joints()[j];
+                let dof = joint.dof.ok_or_else(|| ScenarioError::Finger {
+                    finger: name.clone(),
+                    reason: format!(
+                        "joint `{}` of its chain has no degree of freedom",
+                        joint.name
+                    ),
+                })?;
+                if joint.mimic.is_some() {
+                    return Err(ScenarioError::Finger {
+                        finger: name.clone(),
+                        reason: format!(
+                            "joint `{}` is coupled (mimic); the scenario needs independent joints",
+                            joint.name
+                        ),
+                    });
+                }
+                joint_columns.push((offset + dofs.len(), joint.limits.lower, joint.limits.upper));
+                variable_names.push(joint.name.clone());
+                dofs.push(dof);
+            }
+            for k in 1..=3 {
+                variable_names.push(format!("theta_{name}_{k}"));
+            }
+            let n_joints = dofs.len();
+            fingers.push(GraspFinger {
+                hand_index: f,
+                dofs,
+                offset,
+                n_joints,
+                xi: nalgebra::Vector2::zeros(),
+                point: Vector3::zeros(),
+                frame: Matrix3::identity(),
+                gauss: GaussFrame::new(chart, &nalgebra::Vector2::zeros())?,
+            });
+            offset += n_joints + 3;
+        }
+        Ok(Self {
+            fingers,
+            n_vars: offset,
+            variable_names,
+            joint_columns,
+        })
+    }
+}
+
+/// The initial grasp: from the hand's mid configuration, each finger's joints are moved
+/// (Newton on the object's level function, steps capped at 0.2 rad, joints kept
+/// `joint_limit_full` inside their limits) until its tip touches the surface; the contact
+/// closure then gives each finger's contact coordinates ξ_i and angles θ_i. Returns the
+/// hand configuration and the state `x0`; errors when a finger cannot reach the object.
+fn initial_grasp(
+    hand: &Hand,
+    params: &HandScenarioParams,
+    chart: &dyn SurfaceChart,
+    fingers: &mut [GraspFinger],
+    n_vars: usize,
+) -> Result<(Vec<f64>, DVector<f64>), ScenarioError> {
+    let centre = Vector3::from(params.object_position);
+    let pose0 = Isometry3::from_parts(Translation3::from(centre), UnitQuaternion::identity());
+    let mut q = hand.mid_configuration();
+    let mut kin = FingertipKinematics::new(hand);
+    let margin = params.joint_limit_full;
+    let mut x0 = DVector::zeros(n_vars);
+    for g in fingers.iter_mut() {
+        let mut residual = f64::INFINITY;
+        for _ in 0..GRASP_ITERATIONS {
+            hand.fingertip_kinematics(&q, &mut kin)?;
+            let p = kin.tip_position(g.hand_index).coords - centre;
+            let (f, grad) = params.object.level(&p);
+            residual = f.abs();
+            if residual <= 1e-13 {
+                break;
+            }
+            let j = kin.jacobian(g.hand_index);
+            let row: Vec<f64> = (0..g.n_joints)
+                .map(|c| (0..3).map(|r| grad[r] * j[(r, c)]).sum())
+                .collect();
+            let nn: f64 = row.iter().map(|v| v * v).sum();
+            if nn < 1e-24 {
+                break;
+            }
+            let big = row.iter().map(|v| (v * f / nn).abs()).fold(0.0, f64::max);
+            let scale = if big > 0.2 { 0.2 / big } else { 1.0 };
+            for (c, &d) in g.dofs.iter().enumerate() {
+                let l = hand.dof_joint(d).limits;
+                let v = q[d] - scale * row[c] * f / nn;
+                q[d] = v.clamp(l.lower + margin, l.upper - margin);
+            }
+        }
+        if residual > 1e-9 {
+            return Err(ScenarioError::InvalidParameter {
+                name: "initial grasp: finger cannot reach the object (surface distance)",
+                value: residual,
+                expected: "an object within reach of every grasping finger",
+            });
+        }
+        let tip = hand.fingertip_pose(g.hand_index, &q)?;
+        let (eta, _) = contact_closure(chart, &pose0, &tip, None, &ClosureParams::default())?;
+        let gauss = GaussFrame::new(chart, &eta.xi)?;
+        g.xi = eta.xi;
+        g.point = gauss.point.coords;
+        g.frame = gauss.rotation;
+        g.gauss = gauss;
+        for (k, &d) in g.dofs.iter().enumerate() {
+            x0[g.offset + k] = q[d];
+        }
+        for k in 0..3 {
+            x0[g.offset + g.n_joints + k] = eta.theta[k];
+        }
+    }
+    Ok((q, x0))
+}
+
+/// One joint-limit task (eq. (4.14)) per finite bound of every finger joint, activating
+/// `joint_limit_activation` inside the bound and fully on at `joint_limit_full`.
+fn joint_limit_tasks(
+    params: &HandScenarioParams,
+    joint_columns: &[(usize, f64, f64)],
+    variable_names: &[String],
+) -> Result<Vec<JointLimitTask>, ScenarioError> {
+    let mut limits = Vec::new();
+    let (a, f, k0) = (
+        params.joint_limit_activation,
+        params.joint_limit_full,
+        params.joint_limit_gain,
+    );
+    for &(col, lo, up) in joint_columns {
+        let name = &variable_names[col];
+        if up.is_finite() {
+            limits.push(JointLimitTask {
+                name: format!("upper_{name}"),
+                index: col,
+                threshold: Threshold {
+                    side: BoundSide::Upper,
+                    bound: up,
+                    activate: up - a,
+                    full: up - f,
+                    gain: k0,
+                },
+            });
+        }
+        if lo.is_finite() {
+            limits.push(JointLimitTask {
+                name: format!("lower_{name}"),
+                index: col,
+                threshold: Threshold {
+                    side: BoundSide::Lower,
+                    bound: lo,
+                    activate: lo + a,
+                    full: lo + f,
+                    gain: k0,
+                },
+            });
+        }
+    }
+    for l in &limits {
+        l.threshold.validate()?;
+    }
+    Ok(limits)
 }
 
 /// Re-closure: chord-Newton on `est_i(x) = target_i` (the pose each contact's estimate was
