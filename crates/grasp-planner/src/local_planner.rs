@@ -349,101 +349,11 @@ impl<'h> LocalPlanner<'h> {
         initial: &[Point3],
         params: LocalPlannerParams,
     ) -> Result<Self, PlannerError> {
-        params.reach.validate()?;
-        if let Some(sub_grid) = &params.sub_grid {
-            sub_grid.validate()?;
-        }
-        if let Some(search) = &params.iterated_search {
-            search.validate()?;
-        }
-        if params.contour_rings == 0 {
-            return Err(PlannerError::InvalidParameter {
-                name: "contour_rings",
-                value: 0.0,
-                expected: ">= 1",
-            });
-        }
-        if !(params.length_unit.is_finite() && params.length_unit > 0.0) {
-            return Err(PlannerError::InvalidParameter {
-                name: "length_unit",
-                value: params.length_unit,
-                expected: "finite and > 0",
-            });
-        }
-        let sigma = params.force_field.sigma_f;
-        if !(sigma.is_finite() && sigma >= 0.0) {
-            return Err(PlannerError::InvalidParameter {
-                name: "sigma_f",
-                value: sigma,
-                expected: "finite and >= 0",
-            });
-        }
-        if fingers.len() < 2 || fingers.len() > hand.fingers().len() {
-            return Err(PlannerError::FingerCount {
-                requested: fingers.len(),
-                available: hand.fingers().len(),
-            });
-        }
-        if initial.len() != fingers.len() {
-            return Err(PlannerError::LengthMismatch {
-                what: "initial points per finger",
-                expected: fingers.len(),
-                found: initial.len(),
-            });
-        }
-        if grid.points.len() < 2 * fingers.len() {
-            return Err(PlannerError::Surface {
-                reason: format!("{} points for {} fingers", grid.points.len(), fingers.len()),
-            });
-        }
+        check_start(hand, fingers, grid, initial, &params)?;
         let fingers = &crate::palm_placement::polygon_order(hand, fingers)?[..];
-        // Nearest distinct reticulum points, ordered counter-clockwise about the plane normal.
-        let mut idx: Vec<usize> = Vec::with_capacity(initial.len());
-        for p in initial {
-            let best = (0..grid.points.len())
-                .filter(|i| !idx.contains(i))
-                .min_by(|&a, &b| {
-                    (grid.points[a] - p)
-                        .norm_squared()
-                        .total_cmp(&(grid.points[b] - p).norm_squared())
-                })
-                .unwrap_or(0);
-            idx.push(best);
-        }
-        let pts: Vec<Point3> = idx.iter().map(|&i| grid.points[i]).collect();
-        let normal = plane_normal_toward(&pts, &params.approach);
-        let centre = pts.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / pts.len() as f64;
-        let (u, v) = plane_basis(&normal);
-        let angle = |p: &Point3| {
-            let d = p.coords - centre;
-            d.dot(&v).atan2(d.dot(&u))
-        };
-        idx.sort_by(|&a, &b| angle(&grid.points[a]).total_cmp(&angle(&grid.points[b])));
+        let idx = counter_clockwise_grid_points(grid, initial, &params.approach);
         let n = fingers.len();
-        let mut best: Option<(f64, Vec<usize>, Isometry3, Vec<f64>)> = None;
-        // Idle fingers parked open, out of the grasping fingers' way.
-        let q0 = hand.grasp_start_configuration(fingers);
-        for shift in 0..n {
-            let assigned: Vec<usize> = (0..n).map(|k| idx[(k + shift) % n]).collect();
-            let points = placement_points(hand, fingers, &params.reach, &assigned, grid);
-            let fit = place_palm(hand, fingers, &points, &params.approach, &q0, &params.palm)?;
-            let worst = fit.residuals.iter().copied().fold(0.0, f64::max);
-            if best.as_ref().is_none_or(|b| worst < b.0) {
-                best = Some((worst, assigned, fit.palm_pose, fit.q));
-            }
-        }
-        let (worst, targets, palm_pose, q) = best.expect("n >= 2 shifts");
-        // Far beyond the barrier's reach: the object does not fit the hand.
-        let limit = 0.25 * params.reach.delta_f.max(0.01);
-        if worst > limit {
-            return Err(PlannerError::Unreachable {
-                reason: format!(
-                    "the initial grasp of {n} fingers cannot be reached from any palm placement \
-                     (object too big or too small for the hand?)"
-                ),
-                best_residual_m: worst,
-            });
-        }
+        let (targets, palm_pose, q) = best_cyclic_assignment(hand, fingers, grid, &idx, &params)?;
         let history = targets
             .iter()
             .map(|&i| {
@@ -858,6 +768,135 @@ enum RuleStep {
     AtRest,
     /// Moves `(finger, index into its contour)` to take, in order.
     Moves(Vec<(usize, usize)>),
+}
+
+/// The checks of [`LocalPlanner::new`]: the parameters, the finger count, one initial point
+/// per finger, and a surface with at least two points per finger.
+fn check_start(
+    hand: &Hand,
+    fingers: &[usize],
+    grid: &SurfaceGrid,
+    initial: &[Point3],
+    params: &LocalPlannerParams,
+) -> Result<(), PlannerError> {
+    params.reach.validate()?;
+    if let Some(sub_grid) = &params.sub_grid {
+        sub_grid.validate()?;
+    }
+    if let Some(search) = &params.iterated_search {
+        search.validate()?;
+    }
+    if params.contour_rings == 0 {
+        return Err(PlannerError::InvalidParameter {
+            name: "contour_rings",
+            value: 0.0,
+            expected: ">= 1",
+        });
+    }
+    if !(params.length_unit.is_finite() && params.length_unit > 0.0) {
+        return Err(PlannerError::InvalidParameter {
+            name: "length_unit",
+            value: params.length_unit,
+            expected: "finite and > 0",
+        });
+    }
+    let sigma = params.force_field.sigma_f;
+    if !(sigma.is_finite() && sigma >= 0.0) {
+        return Err(PlannerError::InvalidParameter {
+            name: "sigma_f",
+            value: sigma,
+            expected: "finite and >= 0",
+        });
+    }
+    if fingers.len() < 2 || fingers.len() > hand.fingers().len() {
+        return Err(PlannerError::FingerCount {
+            requested: fingers.len(),
+            available: hand.fingers().len(),
+        });
+    }
+    if initial.len() != fingers.len() {
+        return Err(PlannerError::LengthMismatch {
+            what: "initial points per finger",
+            expected: fingers.len(),
+            found: initial.len(),
+        });
+    }
+    if grid.points.len() < 2 * fingers.len() {
+        return Err(PlannerError::Surface {
+            reason: format!("{} points for {} fingers", grid.points.len(), fingers.len()),
+        });
+    }
+    Ok(())
+}
+
+/// The reticulum points nearest to `initial` (distinct, in order of `initial`), sorted
+/// counter-clockwise about their plane's normal toward `approach`.
+fn counter_clockwise_grid_points(
+    grid: &SurfaceGrid,
+    initial: &[Point3],
+    approach: &Unit<Vector3>,
+) -> Vec<usize> {
+    let mut idx: Vec<usize> = Vec::with_capacity(initial.len());
+    for p in initial {
+        let best = (0..grid.points.len())
+            .filter(|i| !idx.contains(i))
+            .min_by(|&a, &b| {
+                (grid.points[a] - p)
+                    .norm_squared()
+                    .total_cmp(&(grid.points[b] - p).norm_squared())
+            })
+            .unwrap_or(0);
+        idx.push(best);
+    }
+    let pts: Vec<Point3> = idx.iter().map(|&i| grid.points[i]).collect();
+    let normal = plane_normal_toward(&pts, approach);
+    let centre = pts.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / pts.len() as f64;
+    let (u, v) = plane_basis(&normal);
+    let angle = |p: &Point3| {
+        let d = p.coords - centre;
+        d.dot(&v).atan2(d.dot(&u))
+    };
+    idx.sort_by(|&a, &b| angle(&grid.points[a]).total_cmp(&angle(&grid.points[b])));
+    idx
+}
+
+/// The cyclic assignment of the grid points `idx` to the (polygon-ordered) `fingers` that
+/// the hand reaches best (smallest worst palm-placement residual), with its palm pose and
+/// configuration. Errors with [`PlannerError::Unreachable`] when even that one is far beyond
+/// the barrier's reach.
+fn best_cyclic_assignment(
+    hand: &Hand,
+    fingers: &[usize],
+    grid: &SurfaceGrid,
+    idx: &[usize],
+    params: &LocalPlannerParams,
+) -> Result<(Vec<usize>, Isometry3, Vec<f64>), PlannerError> {
+    let n = fingers.len();
+    let mut best: Option<(f64, Vec<usize>, Isometry3, Vec<f64>)> = None;
+    // Idle fingers parked open, out of the grasping fingers' way.
+    let q0 = hand.grasp_start_configuration(fingers);
+    for shift in 0..n {
+        let assigned: Vec<usize> = (0..n).map(|k| idx[(k + shift) % n]).collect();
+        let points = placement_points(hand, fingers, &params.reach, &assigned, grid);
+        let fit = place_palm(hand, fingers, &points, &params.approach, &q0, &params.palm)?;
+        let worst = fit.residuals.iter().copied().fold(0.0, f64::max);
+        if best.as_ref().is_none_or(|b| worst < b.0) {
+            best = Some((worst, assigned, fit.palm_pose, fit.q));
+        }
+    }
+    let (worst, targets, palm_pose, q) = best.expect("n >= 2 shifts");
+    // Far beyond the barrier's reach: the object does not fit the hand.
+    let limit = 0.25 * params.reach.delta_f.max(0.01);
+    if worst > limit {
+        return Err(PlannerError::Unreachable {
+            reason: format!(
+                "the initial grasp of {n} fingers cannot be reached from any palm placement \
+                     (object too big or too small for the hand?)"
+            ),
+            best_residual_m: worst,
+        });
+    }
+    Ok((targets, palm_pose, q))
 }
 
 /// An orthonormal basis (u, v) of the plane with unit normal `n`, with u × v = n.

@@ -4,6 +4,13 @@
 
 use super::*;
 
+/// A single-finger move scored by the index: `(index value, finger, contour index)`.
+type ScoredMove = (f64, usize, usize);
+
+/// Per finger, the index value of each of its evaluable single moves:
+/// `(value, contour index)`.
+type SingleMoveValues = Vec<Vec<(f64, usize)>>;
+
 impl<'h> LocalPlanner<'h> {
     /// One iteration of an index rule (steepest ascent): the best improving single move,
     /// else the best improving pair; at rest when neither exists, with `index_wanted` the
@@ -16,100 +23,26 @@ impl<'h> LocalPlanner<'h> {
         info: &mut SnapshotInfo,
         index_wanted: &mut Vec<(usize, usize)>,
     ) -> Result<RuleStep, PlannerError> {
-        let n = self.fingers.len();
         let current = self.index_value(grid, com, index, &self.targets)?;
         info.residual = -current;
-        let mut moves = Vec::new();
         let mut trial = self.targets.clone();
+        let (single, mut single_values) =
+            self.best_single_move(grid, com, index, current, &mut trial);
+        let pair_candidates = self.pair_candidates(&mut single_values);
+        let mut moves = Vec::new();
         let mut value = current;
-        // Steepest ascent: over every finger's reachable contour points, the
-        // one single move that raises the index most (ties: the first finger,
-        // then the first contour point).
-        let mut best: Option<(f64, usize, usize)> = None;
-        // Per finger, the single-move values of its candidates (for a
-        // pair scan restricted to the best of them).
-        let mut single: Vec<Vec<(f64, usize)>> = vec![Vec::new(); n];
-        for k in 0..n {
-            for (c, &j) in self.contours[k].iter().enumerate() {
-                if !self.candidates[k][c].reachable || trial.contains(&j) {
-                    continue;
-                }
-                let keep = trial[k];
-                trial[k] = j;
-                let v = self.index_value(grid, com, index, &trial);
-                trial[k] = keep;
-                if let Ok(v) = v {
-                    single[k].push((v, c));
-                    if raises(v, current) && best.is_none_or(|b| v > b.0) {
-                        best = Some((v, k, c));
-                    }
-                }
-            }
-        }
-        let pair_candidates: Option<Vec<Vec<usize>>> = match self.params.pair_moves {
-            PairMoves::WhenSingleMovesStop => Some(
-                (0..n)
-                    .map(|k| (0..self.contours[k].len()).collect())
-                    .collect(),
-            ),
-            PairMoves::BestSingleMoves(m) => Some(
-                single
-                    .iter_mut()
-                    .map(|v| {
-                        // Best first; ties by contour order (deterministic).
-                        v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-                        let mut c: Vec<usize> = v.iter().take(m).map(|x| x.1).collect();
-                        c.sort_unstable();
-                        c
-                    })
-                    .collect(),
-            ),
-            PairMoves::Never => None,
-        };
-        if let Some((v, k, c)) = best {
+        if let Some((v, k, c)) = single {
             value = v;
             moves.push((k, c));
         }
         if moves.is_empty()
             && let Some(pair_candidates) = &pair_candidates
+            && let Some((v, a, ca, b, cb)) =
+                self.best_pair_move(grid, com, index, value, pair_candidates, &mut trial)
         {
-            // No single finger improves the index: try two fingers moving
-            // together (the best improving pair of reachable contour points).
-            let mut best: Option<(f64, usize, usize, usize, usize)> = None;
-            for a in 0..n {
-                for b in a + 1..n {
-                    for &ca in &pair_candidates[a] {
-                        let ja = self.contours[a][ca];
-                        if !self.candidates[a][ca].reachable || trial.contains(&ja) {
-                            continue;
-                        }
-                        for &cb in &pair_candidates[b] {
-                            let jb = self.contours[b][cb];
-                            if !self.candidates[b][cb].reachable || jb == ja || trial.contains(&jb)
-                            {
-                                continue;
-                            }
-                            let (ka, kb) = (trial[a], trial[b]);
-                            trial[a] = ja;
-                            trial[b] = jb;
-                            let v = self.index_value(grid, com, index, &trial);
-                            trial[a] = ka;
-                            trial[b] = kb;
-                            if let Ok(v) = v
-                                && raises(v, value)
-                                && best.is_none_or(|x| v > x.0)
-                            {
-                                best = Some((v, a, ca, b, cb));
-                            }
-                        }
-                    }
-                }
-            }
-            if let Some((v, a, ca, b, cb)) = best {
-                value = v;
-                moves.push((a, ca));
-                moves.push((b, cb));
-            }
+            value = v;
+            moves.push((a, ca));
+            moves.push((b, cb));
         }
         if moves.is_empty() {
             // A local maximum for this palm: the improving single-finger
@@ -120,6 +53,112 @@ impl<'h> LocalPlanner<'h> {
         }
         info.residual = -value;
         Ok(RuleStep::Moves(moves))
+    }
+
+    /// Steepest ascent: over every finger's reachable contour points, the one single move
+    /// that raises the index above `current` most, as `(value, finger, contour index)`
+    /// (ties: the first finger, then the first contour point); and per finger the values of
+    /// all its evaluable single moves, `(value, contour index)`. `trial` holds the current
+    /// targets and is restored.
+    fn best_single_move(
+        &self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        index: &dyn GraspQualityIndex,
+        current: f64,
+        trial: &mut [usize],
+    ) -> (Option<ScoredMove>, SingleMoveValues) {
+        let n = self.fingers.len();
+        let mut best: Option<ScoredMove> = None;
+        let mut single: SingleMoveValues = vec![Vec::new(); n];
+        for k in 0..n {
+            for (c, &j) in self.contours[k].iter().enumerate() {
+                if !self.candidates[k][c].reachable || trial.contains(&j) {
+                    continue;
+                }
+                let keep = trial[k];
+                trial[k] = j;
+                let v = self.index_value(grid, com, index, trial);
+                trial[k] = keep;
+                if let Ok(v) = v {
+                    single[k].push((v, c));
+                    if raises(v, current) && best.is_none_or(|b| v > b.0) {
+                        best = Some((v, k, c));
+                    }
+                }
+            }
+        }
+        (best, single)
+    }
+
+    /// The contour points each finger may take in a pair move ([`PairMoves`]): all of
+    /// them, the best `m` single moves of `single` (sorted here, best first, ties by
+    /// contour order), or none.
+    fn pair_candidates(&self, single: &mut [Vec<(f64, usize)>]) -> Option<Vec<Vec<usize>>> {
+        match self.params.pair_moves {
+            PairMoves::WhenSingleMovesStop => Some(
+                (0..self.fingers.len())
+                    .map(|k| (0..self.contours[k].len()).collect())
+                    .collect(),
+            ),
+            PairMoves::BestSingleMoves(m) => Some(
+                single
+                    .iter_mut()
+                    .map(|v| {
+                        v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+                        let mut c: Vec<usize> = v.iter().take(m).map(|x| x.1).collect();
+                        c.sort_unstable();
+                        c
+                    })
+                    .collect(),
+            ),
+            PairMoves::Never => None,
+        }
+    }
+
+    /// No single finger improves the index: the best pair of reachable contour points of
+    /// two fingers moving together that raises it above `value`, as
+    /// `(value, finger a, contour a, finger b, contour b)`. `trial` is restored.
+    fn best_pair_move(
+        &self,
+        grid: &SurfaceGrid,
+        com: Point3,
+        index: &dyn GraspQualityIndex,
+        value: f64,
+        pair_candidates: &[Vec<usize>],
+        trial: &mut [usize],
+    ) -> Option<(f64, usize, usize, usize, usize)> {
+        let n = self.fingers.len();
+        let mut best: Option<(f64, usize, usize, usize, usize)> = None;
+        for a in 0..n {
+            for b in a + 1..n {
+                for &ca in &pair_candidates[a] {
+                    let ja = self.contours[a][ca];
+                    if !self.candidates[a][ca].reachable || trial.contains(&ja) {
+                        continue;
+                    }
+                    for &cb in &pair_candidates[b] {
+                        let jb = self.contours[b][cb];
+                        if !self.candidates[b][cb].reachable || jb == ja || trial.contains(&jb) {
+                            continue;
+                        }
+                        let (ka, kb) = (trial[a], trial[b]);
+                        trial[a] = ja;
+                        trial[b] = jb;
+                        let v = self.index_value(grid, com, index, trial);
+                        trial[a] = ka;
+                        trial[b] = kb;
+                        if let Ok(v) = v
+                            && raises(v, value)
+                            && best.is_none_or(|x| v > x.0)
+                        {
+                            best = Some((v, a, ca, b, cb));
+                        }
+                    }
+                }
+            }
+        }
+        best
     }
 
     /// The single-finger moves that raise `index` above `value` (the current targets'),

@@ -2,6 +2,7 @@
 //! (beyond the thesis; `sub_grid_refinement`), guarded against losing force closure.
 
 use super::*;
+use crate::sub_grid_refinement::SubGridGrasp;
 
 impl<'h> LocalPlanner<'h> {
     /// Refines the force field's rest point on `grid` (the last snapshot, already
@@ -57,41 +58,15 @@ impl<'h> LocalPlanner<'h> {
             )
         };
         // The barrier magnitudes at the grid points, the bar a refined contact must keep.
-        let mut at_grid = Vec::with_capacity(n);
-        {
-            let mut reach = self.hand_reach()?;
-            for (k, &t) in self.targets.iter().enumerate() {
-                at_grid.push(
-                    reach
-                        .evaluate(k, &grid.points[t], &grid.normals[t])?
-                        .total(),
-                );
-            }
-        }
+        let at_grid = self.barriers_at_grid_points(grid)?;
         // Trust regions of the full and half radius; then the fingers still missed are
         // frozen and the sequence starts again (at most n_f + 1 times).
         loop {
             let mut missed = vec![false; n];
             for scale in [1.0, 0.5] {
                 let refined = run(&self.targets, &frozen, scale)?;
-                let mut reach = self.hand_reach()?;
-                missed.fill(false);
-                for (k, (p, nrm)) in refined.contacts.iter().enumerate() {
-                    if frozen[k] {
-                        continue;
-                    }
-                    // Reached, collision-free, and no closer to the hand's limits than at
-                    // the grid point (barrier magnitudes at most 10 % + 0.01 N larger).
-                    let c = reach.evaluate(k, p, nrm)?;
-                    if c.reachable
-                        && c.collision.is_finite()
-                        && c.total() <= 1.1 * at_grid[k] + 0.01
-                    {
-                        reach.commit(k, &c)?;
-                    } else {
-                        missed[k] = true;
-                    }
-                }
+                let reach =
+                    self.check_refined_contacts(&refined, &frozen, &at_grid, &mut missed)?;
                 if missed.iter().any(|&m| m) {
                     continue;
                 }
@@ -110,23 +85,7 @@ impl<'h> LocalPlanner<'h> {
                     self.sub_grid = Some(info);
                     return Ok(Some(info));
                 }
-                self.q = reach.configuration().to_vec();
-                let snapshot = self.snapshots - 1;
-                for (k, (&(p, nrm), &anchor)) in
-                    refined.contacts.iter().zip(&refined.anchors).enumerate()
-                {
-                    if frozen[k] || p == grid.points[self.targets[k]] {
-                        continue;
-                    }
-                    self.targets[k] = anchor;
-                    self.history[k].push(TargetVisit {
-                        snapshot,
-                        index: anchor,
-                        position: p,
-                        normal: nrm,
-                    });
-                }
-                self.last_contacts = refined.contacts;
+                self.adopt_refinement(grid, &refined, &frozen, reach.configuration());
                 self.sub_grid = Some(refined.info);
                 return Ok(Some(refined.info));
             }
@@ -141,6 +100,74 @@ impl<'h> LocalPlanner<'h> {
                 return Ok(Some(info));
             }
         }
+    }
+
+    /// Each finger's barrier magnitude (f_j + f_s + f_c) at its grid point.
+    fn barriers_at_grid_points(&self, grid: &SurfaceGrid) -> Result<Vec<f64>, PlannerError> {
+        let mut reach = self.hand_reach()?;
+        let mut at_grid = Vec::with_capacity(self.targets.len());
+        for (k, &t) in self.targets.iter().enumerate() {
+            at_grid.push(
+                reach
+                    .evaluate(k, &grid.points[t], &grid.normals[t])?
+                    .total(),
+            );
+        }
+        Ok(at_grid)
+    }
+
+    /// Marks in `missed` the fingers not `frozen` whose refined contact is not reached,
+    /// collides, or comes closer to the hand's limits than its grid point (barrier
+    /// magnitudes more than 10 % + 0.01 N above `at_grid`); returns the reach with the
+    /// others committed.
+    fn check_refined_contacts(
+        &self,
+        refined: &SubGridGrasp,
+        frozen: &[bool],
+        at_grid: &[f64],
+        missed: &mut [bool],
+    ) -> Result<HandReach<'h>, PlannerError> {
+        let mut reach = self.hand_reach()?;
+        missed.fill(false);
+        for (k, (p, nrm)) in refined.contacts.iter().enumerate() {
+            if frozen[k] {
+                continue;
+            }
+            let c = reach.evaluate(k, p, nrm)?;
+            if c.reachable && c.collision.is_finite() && c.total() <= 1.1 * at_grid[k] + 0.01 {
+                reach.commit(k, &c)?;
+            } else {
+                missed[k] = true;
+            }
+        }
+        Ok(reach)
+    }
+
+    /// Makes the refined contacts the grasp's: the joints `q` reaching them, each moved
+    /// finger's target the grid point whose patch holds its contact (recorded in the
+    /// history on the last snapshot).
+    fn adopt_refinement(
+        &mut self,
+        grid: &SurfaceGrid,
+        refined: &SubGridGrasp,
+        frozen: &[bool],
+        q: &[f64],
+    ) {
+        self.q = q.to_vec();
+        let snapshot = self.snapshots - 1;
+        for (k, (&(p, nrm), &anchor)) in refined.contacts.iter().zip(&refined.anchors).enumerate() {
+            if frozen[k] || p == grid.points[self.targets[k]] {
+                continue;
+            }
+            self.targets[k] = anchor;
+            self.history[k].push(TargetVisit {
+                snapshot,
+                index: anchor,
+                position: p,
+                normal: nrm,
+            });
+        }
+        self.last_contacts = refined.contacts.clone();
     }
 }
 
