@@ -83,6 +83,7 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
             "clik-scenarios",
             "grasp-pipeline",
             "grasp-reports",
+            "repo-fixtures",
         ],
     ),
     (
@@ -95,6 +96,8 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
         ],
     ),
     ("xtask", &[]),
+    // The committed test data's locations (tests, benches and the bench report).
+    ("repo-fixtures", &[]),
     // A user's index crate: the vocabulary, and the pipeline to run it.
     ("custom-quality-index", &["grasp-core", "grasp-pipeline"]),
 ];

@@ -591,11 +591,8 @@ fn the_hand_scenario_takes_any_hand_and_any_number_of_joints_per_finger() {
     assert!(summary.max_pose_error < 1e-4, "{summary:?}");
     assert!(summary.max_closure_residual < 1e-9, "{summary:?}");
 
-    let coupled = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../fixtures/hands/dexmart_like_coupled.urdf"),
-    )
-    .unwrap();
+    let coupled =
+        std::fs::read_to_string(repo_fixtures::fixture("hands/dexmart_like_coupled.urdf")).unwrap();
     let hand = Hand::from_urdf_str(&coupled, &HandOptions::default()).unwrap();
     match HandScenario::with_hand(hand, HandScenarioParams::sphere(3)) {
         Err(ScenarioError::Finger { finger, reason }) => {

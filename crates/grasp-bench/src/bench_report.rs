@@ -86,9 +86,7 @@ const THESIS_RECON_S: f64 = 0.080;
 const KOALA_SIZES: [f64; 3] = [0.2, 0.15, 0.12];
 
 fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/third_party")
-        .join(name)
+    repo_fixtures::fixture("third_party").join(name)
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PipelineError + '_ {

@@ -32,7 +32,7 @@ fn lock_step(fingers: usize) -> VisualGraspParams {
 fn bottle_local_and_global(k_cm: f64, index: TableIndex) -> (f64, f64) {
     use grasp_pipeline::grasp_planner::{GlobalPlannerParams, PlaneFamily, global_search};
     let hand = hand();
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
+    let root = repo_fixtures::fixture("");
     let mesh = TriangleMesh::load(&root.join("third_party/ycb_006_mustard_bottle.obj")).unwrap();
     let mut params = lock_step(4);
     params.planner.force_field.k_cm = k_cm;

@@ -24,8 +24,7 @@ fn hand() -> Hand {
 #[test]
 fn low_and_spiky_objects_are_grasped_or_honestly_refused() {
     let hand = hand();
-    let fixtures =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/third_party");
+    let fixtures = repo_fixtures::fixture("third_party");
     let set = unseen_object_set(&fixtures).unwrap();
     let mesh = |name: &str| &set.iter().find(|(n, _)| n == name).unwrap().1;
     let scorpion = mesh("scorpion");

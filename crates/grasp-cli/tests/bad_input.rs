@@ -1,6 +1,7 @@
 //! Bad input through the `grasp` binary: every case gives a clear error with exit code 2
 //! (or the documented behaviour), never a panic, an abort, a hang or unbounded memory.
 
+use repo_fixtures::fixture_arg as fixture;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -26,14 +27,6 @@ fn refused(args: &[&str], words: &[&str]) {
     for w in words {
         assert!(stderr.contains(w), "{args:?}: `{w}` not in {stderr}");
     }
-}
-
-fn fixture(rel: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-        .display()
-        .to_string()
 }
 
 fn scratch(name: &str) -> PathBuf {

@@ -1,8 +1,8 @@
 //! End-to-end tests of the `grasp` binary.
 
-use std::path::PathBuf;
 use std::process::Command;
 
+use repo_fixtures::fixture_arg as fixture;
 use serde_json::Value;
 
 fn grasp(args: &[&str]) -> (bool, String, String) {
@@ -15,14 +15,6 @@ fn grasp(args: &[&str]) -> (bool, String, String) {
         String::from_utf8_lossy(&out.stdout).into_owned(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
-}
-
-fn fixture(rel: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-        .display()
-        .to_string()
 }
 
 #[test]

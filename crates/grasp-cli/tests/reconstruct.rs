@@ -1,15 +1,9 @@
 //! `grasp reconstruct` end to end: the surface files, the report's numbers and the pictures.
 
-use std::path::PathBuf;
 use std::process::Command;
 
+use repo_fixtures::fixture;
 use serde_json::Value;
-
-fn fixture(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-}
 
 #[test]
 fn reconstruct_writes_the_surface_report_and_pictures() {

@@ -4,7 +4,6 @@
 //! Run: `cargo bench -p grasp-pipeline --bench reconstruction`.
 
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use grasp_pipeline::recon::{self, Observers, ReconParams, Reconstruction, Reticulum};
@@ -13,8 +12,7 @@ use grasp_pipeline::vision::SilhouetteHull;
 use grasp_pipeline::{VisualPreshapeParams, visual_preshape, wrapped_reconstruction};
 
 fn bench(c: &mut Criterion) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/third_party/ycb_006_mustard_bottle.obj");
+    let path = repo_fixtures::fixture("third_party/ycb_006_mustard_bottle.obj");
     let mesh = TriangleMesh::load(&path).unwrap();
     let (lo, _) = mesh.bounds();
     let pre = visual_preshape(&mesh, lo.z, &VisualPreshapeParams::default()).unwrap();

@@ -4,7 +4,6 @@
 //! Run: `cargo bench -p grasp-pipeline --bench visual_preshape`.
 
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use grasp_pipeline::triangle_mesh::TriangleMesh;
@@ -12,8 +11,7 @@ use grasp_pipeline::vision::{self, SilhouetteParams};
 use grasp_pipeline::{VisualPreshapeParams, preshape_from_silhouettes, visual_preshape};
 
 fn bench(c: &mut Criterion) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/third_party/ycb_006_mustard_bottle.obj");
+    let path = repo_fixtures::fixture("third_party/ycb_006_mustard_bottle.obj");
     let mesh = TriangleMesh::load(&path).unwrap();
     let (lo, _) = mesh.bounds();
     let r = visual_preshape(&mesh, lo.z, &VisualPreshapeParams::default()).unwrap();

@@ -3,22 +3,8 @@
 //! targets' own checks: a report of finite numbers whose Q3 > 0 exactly when force closure,
 //! or an error; a batch answers every input line.
 
-use std::path::PathBuf;
-
 use grasp_quality::{QualityRequest, QualityWorkspace, evaluate_batch};
-
-fn corpus(target: &str) -> Vec<Vec<u8>> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fuzz/corpus")
-        .join(target);
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .collect();
-    paths.sort();
-    assert!(!paths.is_empty(), "{target}: empty corpus");
-    paths.iter().map(|p| std::fs::read(p).unwrap()).collect()
-}
+use repo_fixtures::fuzz_corpus as corpus;
 
 #[test]
 fn the_quality_request_corpus_reports_or_errors() {

@@ -4,13 +4,12 @@
 //! Run: `cargo bench -p hand-model --bench kinematics`.
 
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hand_model::{FingertipKinematics, Hand, HandOptions, IkParams, IkWorkspace};
 
-fn urdf_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/hands/dexmart_like.urdf")
+fn urdf_path() -> std::path::PathBuf {
+    repo_fixtures::fixture("hands/dexmart_like.urdf")
 }
 
 fn bench(c: &mut Criterion) {

@@ -2,7 +2,6 @@
 //! DEXMART-like hands and the real third-party URDFs in `fixtures/third_party/`.
 
 use std::collections::HashMap;
-use std::path::PathBuf;
 
 use grasp_core::{Matrix3, Point3, Vector3};
 use hand_model::{
@@ -12,12 +11,7 @@ use hand_model::{
 use nalgebra::Matrix6xX;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-fn fixture(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-}
+use repo_fixtures::fixture;
 
 fn load(rel: &str) -> Hand {
     Hand::from_urdf_file(fixture(rel), &HandOptions::default())

@@ -2,22 +2,8 @@
 //! header); the committed fuzz corpora of the OBJ and STL parsers parse or give a
 //! `MeshError`, never a panic.
 
-use std::path::PathBuf;
-
+use repo_fixtures::fuzz_corpus as corpus;
 use triangle_mesh::{MAX_MESH_TRIANGLES, MeshError, MeshFormat, TriangleMesh};
-
-fn corpus(target: &str) -> Vec<Vec<u8>> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fuzz/corpus")
-        .join(target);
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .collect();
-    paths.sort();
-    assert!(!paths.is_empty(), "{target}: empty corpus");
-    paths.iter().map(|p| std::fs::read(p).unwrap()).collect()
-}
 
 #[test]
 fn the_mesh_fuzz_corpora_parse_or_error() {

@@ -4,7 +4,6 @@
 //! Run: `cargo bench -p vision --bench vision`.
 
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use grasp_core::{Camera, Point3, VisualHull};
@@ -15,8 +14,7 @@ use vision::{
 };
 
 fn bench(c: &mut Criterion) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/third_party/ycb_006_mustard_bottle.obj");
+    let path = repo_fixtures::fixture("third_party/ycb_006_mustard_bottle.obj");
     let mesh = TriangleMesh::load(&path).unwrap();
     let (lo, hi) = mesh.bounds();
     let center = nalgebra::center(&lo, &hi);

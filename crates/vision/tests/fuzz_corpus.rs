@@ -2,22 +2,10 @@
 //! camera_info_yaml}`, minimised by cargo-fuzz) under `cargo test`: every input parses or
 //! gives a `VisionError`, never a panic. (The mesh corpora are replayed by triangle-mesh.)
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use repo_fixtures::fuzz_corpus as corpus;
 use vision::{CameraModel, load_views_from_str};
-
-fn corpus(target: &str) -> Vec<Vec<u8>> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fuzz/corpus")
-        .join(target);
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .collect();
-    paths.sort();
-    assert!(!paths.is_empty(), "{target}: empty corpus");
-    paths.iter().map(|p| std::fs::read(p).unwrap()).collect()
-}
 
 #[test]
 fn the_camera_fuzz_corpora_parse_or_error() {

@@ -2,24 +2,17 @@
 //! shadow, centre triangulation, hull membership against an exact point-in-mesh test, and
 //! the bad-input errors.
 
-use std::path::PathBuf;
-
 use grasp_core::{Camera, Ellipsoid, Matrix3, Point3, Rotation3, Vector3, VisualHull};
 use image::{GrayImage, Luma};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use repo_fixtures::fixture;
 use triangle_mesh::TriangleMesh;
 use vision::{
     CameraModel, Distortion, SceneParams, Shadow, SilhouetteHull, SilhouetteParams, StationParams,
     VisionError, acquisition_stations, centroid_ray, extract_silhouette, mask_iou, render_mask,
     render_views, triangulate_rays,
 };
-
-fn fixture(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-}
 
 fn cameras_around(center: &Point3, params: &StationParams) -> Vec<CameraModel> {
     acquisition_stations(center, params)

@@ -1,17 +1,10 @@
 //! The reconstruction through the real vision path: the accuracy bars of the thesis-level
 //! bars (sphere ≤ 1 mm, YCB bottle ≤ 3 mm, koala at 15 cm ≤ 5 mm Chamfer) and determinism.
 
-use std::path::PathBuf;
-
 use grasp_pipeline::grasp_core::Point3;
 use grasp_pipeline::triangle_mesh::TriangleMesh;
 use grasp_pipeline::{VisualReconstructionParams, visual_reconstruction};
-
-fn fixture(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-}
+use repo_fixtures::fixture;
 
 fn chamfer_mm(mesh: &TriangleMesh) -> (f64, bool) {
     let (lo, _) = mesh.bounds();

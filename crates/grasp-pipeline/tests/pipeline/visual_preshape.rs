@@ -1,17 +1,10 @@
 //! The visual preshape through the real vision path: rendered views of the real meshes and
 //! of analytic shapes, segmented, triangulated and preshaped.
 
-use std::path::PathBuf;
-
 use grasp_pipeline::grasp_core::{Ellipsoid, Matrix3, Point3, Rotation3, Vector3};
 use grasp_pipeline::triangle_mesh::TriangleMesh;
 use grasp_pipeline::{VisualPreshapeParams, fraction_inside, visual_preshape};
-
-fn fixture(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-}
+use repo_fixtures::fixture;
 
 #[test]
 fn the_polyhedron_and_the_ellipsoid_contain_the_real_meshes() {
