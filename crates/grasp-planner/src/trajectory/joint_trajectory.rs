@@ -247,7 +247,89 @@ pub fn plan_trajectory(
 ) -> Result<HandTrajectory, PlannerError> {
     params.validate()?;
     hand.check_limits(q_start)?;
-    let palm_world = world_palm.inverse();
+    let paths = fingertip_paths(hand, world_palm, q_start, requests, params)?;
+    let phases = phase_samples(&paths, params)?;
+    let samples = phases.samples;
+    let mut fingertips: Vec<FingertipTrajectory> = paths
+        .into_iter()
+        .zip(requests)
+        .map(|((name, path), req)| FingertipTrajectory {
+            finger: req.finger,
+            name,
+            path,
+            positions: Vec::with_capacity(samples),
+            velocities: Vec::with_capacity(samples),
+        })
+        .collect();
+    let mut info = TrajectoryInfo {
+        transfer_duration: phases.timing.transfer.duration(),
+        approach_duration: phases.timing.approach.duration(),
+        samples,
+        ik_iterations: 0,
+        max_ik_residual: 0.0,
+        max_tracking_error: 0.0,
+        max_tip_speed: 0.0,
+        min_limit_distance: f64::INFINITY,
+        min_finger_finger_distance: None,
+        min_finger_palm_distance: None,
+    };
+    // A kinematics failure is reported after the collision check of the samples before
+    // it, so the earliest problem is the one reported.
+    let (positions, failure) = kinematics_pass(
+        hand,
+        world_palm,
+        q_start,
+        &phases,
+        &mut fingertips,
+        params,
+        &mut info,
+    );
+    if params.check_collisions {
+        check_collisions(
+            hand,
+            &positions,
+            &phases.times,
+            &fingertips,
+            params,
+            &mut info,
+        )?;
+    }
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    if fingertips.is_empty() {
+        info.min_limit_distance = 1.0_f64.min(
+            (0..hand.fingers().len())
+                .map(|f| hand.finger_limit_distance(f, q_start))
+                .collect::<Result<Vec<_>, _>>()?
+                .into_iter()
+                .fold(f64::INFINITY, f64::min),
+        );
+    }
+    let velocities = central_difference_velocities(&positions, hand.dof(), samples, params);
+
+    Ok(HandTrajectory {
+        joint_names: hand.joint_names().into_iter().map(String::from).collect(),
+        times: phases.times,
+        positions,
+        velocities,
+        fingertips,
+        world_palm: *world_palm,
+        base_frame: hand.links()[hand.palm_link()].name.clone(),
+        info,
+    })
+}
+
+/// Each request's fingertip path (palm frame, m) from its tip at `q_start`, after checking
+/// the request: a finger of the hand, not repeated, with at least one finite target whose
+/// normal is not zero.
+fn fingertip_paths(
+    hand: &Hand,
+    world_palm: &Pose,
+    q_start: &[f64],
+    requests: &[FingerTargets],
+    params: &TrajectoryParams,
+) -> Result<Vec<(String, FingertipPath)>, PlannerError> {
     let mut paths = Vec::with_capacity(requests.len());
     for (r, req) in requests.iter().enumerate() {
         let finger = hand.finger(req.finger)?;
@@ -280,8 +362,24 @@ pub fn plan_trajectory(
             world_palm * Point3::from(hand.fingertip_pose(req.finger, q_start)?.translation.vector);
         paths.push((name, FingertipPath::new(start, &req.targets, params)?));
     }
+    Ok(paths)
+}
 
-    // Common phase timing, rounded up to whole sample periods.
+/// The common phase timing of all fingers and its sample times.
+struct PhaseSamples {
+    /// Transfer and approach laws, each lasting whole sample periods.
+    timing: PhaseTiming,
+    /// `k · dt`, k = 0 … samples − 1 (s).
+    times: Vec<f64>,
+    samples: usize,
+}
+
+/// The transfer and approach durations every path allows (at most `max_tip_speed`, at
+/// least the parameters' minima), rounded up to whole sample periods.
+fn phase_samples(
+    paths: &[(String, FingertipPath)],
+    params: &TrajectoryParams,
+) -> Result<PhaseSamples, PlannerError> {
     let dt = params.sample_period;
     let round_up = |t: f64| {
         let n = (t / dt - 1e-9).ceil().max(0.0);
@@ -303,42 +401,35 @@ pub fn plan_trajectory(
     };
     let samples = n_transfer + n_approach + 1;
     let times: Vec<f64> = (0..samples).map(|k| k as f64 * dt).collect();
-
-    let mut fingertips: Vec<FingertipTrajectory> = paths
-        .into_iter()
-        .zip(requests)
-        .map(|((name, path), req)| FingertipTrajectory {
-            finger: req.finger,
-            name,
-            path,
-            positions: Vec::with_capacity(samples),
-            velocities: Vec::with_capacity(samples),
-        })
-        .collect();
-
-    let mut info = TrajectoryInfo {
-        transfer_duration: t_transfer,
-        approach_duration: t_approach,
+    Ok(PhaseSamples {
+        timing,
+        times,
         samples,
-        ik_iterations: 0,
-        max_ik_residual: 0.0,
-        max_tracking_error: 0.0,
-        max_tip_speed: 0.0,
-        min_limit_distance: f64::INFINITY,
-        min_finger_finger_distance: None,
-        min_finger_palm_distance: None,
-    };
+    })
+}
+
+/// The kinematics, sample by sample: each fingertip's sample, the IK from the previous
+/// sample's solution, the joint limits, the tracking error and the limit distance into
+/// `info`. Returns the joint samples up to the first failure, and that failure.
+fn kinematics_pass(
+    hand: &Hand,
+    world_palm: &Pose,
+    q_start: &[f64],
+    phases: &PhaseSamples,
+    fingertips: &mut [FingertipTrajectory],
+    params: &TrajectoryParams,
+    info: &mut TrajectoryInfo,
+) -> (Vec<Vec<f64>>, Option<PlannerError>) {
+    let PhaseSamples { timing, times, .. } = phases;
+    let palm_world = world_palm.inverse();
     let mut ws = IkWorkspace::new(hand);
     let mut q = q_start.to_vec();
-    let mut positions = Vec::with_capacity(samples);
-    // The kinematics, sample by sample (the IK warm-starts from the previous sample); a
-    // failure stops the pass and is reported after the collision check of the samples before
-    // it, so the earliest problem is the one reported.
+    let mut positions = Vec::with_capacity(times.len());
     let mut failure: Option<PlannerError> = None;
-    for &t in &times {
+    for &t in times {
         let step = (|| -> Result<(), PlannerError> {
             for ft in fingertips.iter_mut() {
-                let (p, v) = ft.path.sample(t, &timing);
+                let (p, v) = ft.path.sample(t, timing);
                 info.max_tip_speed = info.max_tip_speed.max(v.norm());
                 let target = palm_world * p;
                 let ik =
@@ -357,7 +448,7 @@ pub fn plan_trajectory(
                 ft.velocities.push(v);
             }
             hand.check_limits(&q)?;
-            for ft in &fingertips {
+            for ft in fingertips.iter() {
                 let tip = world_palm
                     * Point3::from(hand.fingertip_pose(ft.finger, &q)?.translation.vector);
                 let planned = ft.positions.last().expect("pushed above");
@@ -376,79 +467,77 @@ pub fn plan_trajectory(
             }
         }
     }
-    if params.check_collisions {
-        let moving: Vec<(usize, &str)> = fingertips
-            .iter()
-            .map(|ft| (ft.finger, ft.name.as_str()))
-            .collect();
-        // The last sample first (the closed grasp: fingers nearest each other), for its
-        // minima only: every query of the pass below is bounded by them, so pairs farther
-        // apart cost no parry query. Then in blocks, in time order, each block
-        // data-parallel: a path that collides early is rejected without checking the rest.
-        const BLOCK: usize = 32;
-        let mut found = SampleCollisions::default();
-        if let Some(last) = positions.len().checked_sub(1) {
-            let last = sample_collisions(
-                hand,
-                &positions[last..],
-                &times[last..=last],
-                &moving,
-                params.min_clearance,
-                (None, None),
-            )?;
-            found.palm = last.palm;
-            found.fingers = last.fingers;
-        }
-        let mut start = 0;
-        while start < positions.len() {
-            let end = (start + BLOCK).min(positions.len());
-            let here = sample_collisions(
-                hand,
-                &positions[start..end],
-                &times[start..end],
-                &moving,
-                params.min_clearance,
-                (found.palm, found.fingers),
-            )?;
-            start = end;
-            found = found.merge(here);
-            if let Some((_, e)) = found.first {
-                return Err(e);
-            }
-        }
-        info.min_finger_palm_distance = found.palm;
-        info.min_finger_finger_distance = found.fingers;
-    }
-    if let Some(e) = failure {
-        return Err(e);
-    }
-    if fingertips.is_empty() {
-        info.min_limit_distance = 1.0_f64.min(
-            (0..hand.fingers().len())
-                .map(|f| hand.finger_limit_distance(f, q_start))
-                .collect::<Result<Vec<_>, _>>()?
-                .into_iter()
-                .fold(f64::INFINITY, f64::min),
-        );
-    }
+    (positions, failure)
+}
 
-    // Central-difference velocities, zero at both ends (the law is at rest there).
-    let dof = hand.dof();
+/// The collision check of the joint samples (the moving fingers against each other and
+/// the palm, clearance `min_clearance`); the minimum distances into `info`.
+fn check_collisions(
+    hand: &Hand,
+    positions: &[Vec<f64>],
+    times: &[f64],
+    fingertips: &[FingertipTrajectory],
+    params: &TrajectoryParams,
+    info: &mut TrajectoryInfo,
+) -> Result<(), PlannerError> {
+    let moving: Vec<(usize, &str)> = fingertips
+        .iter()
+        .map(|ft| (ft.finger, ft.name.as_str()))
+        .collect();
+    // The last sample first (the closed grasp: fingers nearest each other), for its
+    // minima only: every query of the pass below is bounded by them, so pairs farther
+    // apart cost no parry query. Then in blocks, in time order, each block
+    // data-parallel: a path that collides early is rejected without checking the rest.
+    const BLOCK: usize = 32;
+    let mut found = SampleCollisions::default();
+    if let Some(last) = positions.len().checked_sub(1) {
+        let last = sample_collisions(
+            hand,
+            &positions[last..],
+            &times[last..=last],
+            &moving,
+            params.min_clearance,
+            (None, None),
+        )?;
+        found.palm = last.palm;
+        found.fingers = last.fingers;
+    }
+    let mut start = 0;
+    while start < positions.len() {
+        let end = (start + BLOCK).min(positions.len());
+        let here = sample_collisions(
+            hand,
+            &positions[start..end],
+            &times[start..end],
+            &moving,
+            params.min_clearance,
+            (found.palm, found.fingers),
+        )?;
+        start = end;
+        found = found.merge(here);
+        if let Some((_, e)) = found.first {
+            return Err(e);
+        }
+    }
+    info.min_finger_palm_distance = found.palm;
+    info.min_finger_finger_distance = found.fingers;
+    Ok(())
+}
+
+/// Central-difference joint velocities (rad/s), zero at both ends (the law is at rest
+/// there).
+fn central_difference_velocities(
+    positions: &[Vec<f64>],
+    dof: usize,
+    samples: usize,
+    params: &TrajectoryParams,
+) -> Vec<Vec<f64>> {
+    let dt = params.sample_period;
     let mut velocities = vec![vec![0.0; dof]; samples];
     for k in 1..samples.saturating_sub(1) {
         for j in 0..dof {
             velocities[k][j] = (positions[k + 1][j] - positions[k - 1][j]) / (2.0 * dt);
         }
     }
-
-    Ok(HandTrajectory {
-        joint_names: hand.joint_names().into_iter().map(String::from).collect(),
-        times,
-        positions,
-        velocities,
-        fingertips,
-        world_palm: *world_palm,
-        base_frame: hand.links()[hand.palm_link()].name.clone(),
-        info,
-    })
+    velocities
 }
