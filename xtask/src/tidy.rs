@@ -12,8 +12,8 @@
 //! 5. Only `grasp-cli` (the `grasp` binary), the example programs (`examples/*/src/main.rs`)
 //!    and `xtask` print to stdout; only `grasp-pipeline` and `xtask` spawn threads.
 //! 6. No crate declares a dependency it does not use ([`check_unused`]); clap and
-//!    tracing-subscriber only in `grasp-cli`, plotters only in `grasp-reports`, image only in
-//!    `vision`, `grasp-reports` and `grasp-cli` ([`RESTRICTED`]).
+//!    tracing-subscriber only in `grasp-cli`, plotters and gltf only in `grasp-reports`, image
+//!    only in `vision`, `grasp-reports` and `grasp-cli` ([`RESTRICTED`]).
 //! 7. `grasp-pipeline/src` stays within [`PIPELINE_CODE_LINE_BUDGET`] code lines.
 //! 8. The documentation is self-contained ([`check_links`]): no pointer to a file outside
 //!    the repository or to an issue number, and every relative Markdown link resolves inside
@@ -112,6 +112,8 @@ pub const RESTRICTED: &[(&str, &[&str])] = &[
     ("tracing-subscriber", &["grasp-cli"]),
     ("plotters", &["grasp-reports"]),
     ("image", &["vision", "grasp-reports", "grasp-cli"]),
+    // The 3-D scene file is a report.
+    ("gltf", &["grasp-reports"]),
 ];
 
 /// The most code lines (not blank, not a `//` comment, not in a `#[cfg(test)]` module)

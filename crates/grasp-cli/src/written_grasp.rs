@@ -1,7 +1,8 @@
 //! One planned (or refused) grasp written as files, shared by `grasp plan` and `grasp run`:
 //! `grasp.json` ([`GraspFile`]) with its `status` and `reasons` — also when planning found
 //! no grasp at all — and, for a planned grasp, `trajectory.json`, `trajectory.csv`,
-//! `fingertips.csv`, `surface.ply` and `grasp.png` (like Fig. 3.11).
+//! `fingertips.csv`, `surface.ply`, `grasp.png` (like Fig. 3.11) and `scene.glb` (the grasp
+//! as a glTF 2.0 scene).
 
 use std::io::BufWriter;
 use std::path::Path;
@@ -14,7 +15,7 @@ use grasp_pipeline::{
     AcceptanceChecks, GraspApproach, GraspIterations, GraspStatus, PipelineError, RejectReason,
     Stage, StageTimings, VisualGrasp, VisualGraspParams, grasp_quality, visual_grasp,
 };
-use grasp_reports::grasp_picture;
+use grasp_reports::{GraspScene, SceneError, SceneFinger, grasp_picture, write_scene_glb};
 use serde::Serialize;
 
 use crate::checks::{create_file, io_err, save_png, write_text};
@@ -219,7 +220,56 @@ pub fn write_grasp(
         ),
         &out.join("grasp.png"),
     )?;
+    write_scene(&g, hand, params, &out.join("scene.glb"))?;
     Ok(file)
+}
+
+/// `scene.glb`: the grasp as a glTF 2.0 scene (`grasp_reports::scene_glb`).
+fn write_scene(
+    g: &VisualGrasp,
+    hand: &Hand,
+    params: &VisualGraspParams,
+    path: &Path,
+) -> Result<(), PipelineError> {
+    let paths = |f: usize| -> &[grasp_pipeline::grasp_core::Point3] {
+        g.trajectory
+            .as_ref()
+            .ok()
+            .and_then(|t| t.fingertips.iter().find(|ft| ft.finger == f))
+            .map_or(&[], |ft| ft.positions.as_slice())
+    };
+    let no_visits = Vec::new();
+    let fingers: Vec<SceneFinger> = g
+        .fingers
+        .iter()
+        .enumerate()
+        .map(|(k, &f)| SceneFinger {
+            name: hand.fingers()[f].name.as_str(),
+            visits: g.history.get(k).unwrap_or(&no_visits),
+            contact: g.contacts[k],
+            path: paths(f),
+        })
+        .collect();
+    write_scene_glb(
+        &GraspScene {
+            surface_points: &g.surface.points,
+            surface_normals: &g.surface.normals,
+            surface_triangles: &g.triangles,
+            fingers: &fingers,
+            delta_f: params.planner.reach.delta_f,
+            hand,
+            q: &g.q,
+            palm_pose: g.palm_pose,
+        },
+        path,
+    )
+    .map_err(|e| match e {
+        SceneError::Io { path, source } => PipelineError::Io { path, source },
+        SceneError::Hand(e) => PipelineError::Hand(e),
+        other => PipelineError::Internal {
+            what: format!("the grasp's scene: {other}"),
+        },
+    })
 }
 
 /// The content of `grasp.json` for a planned grasp `g`.

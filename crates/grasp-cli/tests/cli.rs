@@ -197,6 +197,19 @@ fn plan_with_an_index_rule_writes_a_reachable_grasp_and_rejects_unknown_rules() 
         search["value"].as_f64().unwrap(),
     );
     assert!(to >= from, "{search}");
+    // scene.glb: a valid glTF 2.0 binary with the grasp's nodes, one contact per finger.
+    let glb = std::fs::read(dir.join("scene.glb")).unwrap();
+    let doc = gltf::Gltf::from_slice(&glb).unwrap();
+    let names: Vec<String> = doc
+        .nodes()
+        .filter_map(|n| n.name().map(str::to_string))
+        .collect();
+    for finger in written["fingers"].as_array().unwrap() {
+        let finger = finger.as_str().unwrap();
+        assert!(names.contains(&format!("contact_{finger}")), "{names:?}");
+        assert!(names.contains(&format!("path_{finger}")), "{names:?}");
+    }
+    assert!(names.iter().any(|n| n == "surface") && names.iter().any(|n| n == "hand"));
     let (ok, _, stderr) = grasp(&["plan", "--object", &object, "--rule", "bogus", "--out", out]);
     assert!(
         !ok && stderr.contains("invalid value 'bogus' for '--rule")

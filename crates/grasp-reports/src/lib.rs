@@ -9,6 +9,8 @@
 //!   (Fig. 3.10), a planned grasp with the floating points the fingertips visited
 //!   (Fig. 3.11);
 //! - [`LinePlot`]: time-series PNG plots (Figs. 4.5–4.7);
+//! - [`scene_glb`]: a planned grasp as a glTF 2.0 binary scene (`scene.glb`: surface,
+//!   floating points, paths, contacts, the hand at its final configuration);
 //! - [`HandReport`]: the `grasp hand` JSON report (docs/conventions.md, File contracts);
 //! - [`run_manipulation`]: a Chapter 4 manipulation scenario run and written as
 //!   `history.csv`, `summary.json` and plots.
@@ -22,11 +24,16 @@
 //! assert_eq!(report.fingers[1].jacobian.len(), 6); // six rows: linear then angular
 //! ```
 
+mod grasp_scene;
 mod hand_report;
 mod manipulation_report;
 pub mod pictures;
 mod plots;
 
+pub use grasp_scene::{
+    CONTACT_NORMAL_LENGTH, GraspScene, ROOT_NODE, SceneError, SceneFinger, scene_glb,
+    write_scene_glb,
+};
 pub use hand_report::{FingerReport, HandReport};
 pub use manipulation_report::{
     ManipulationReport, ManipulationScenario, ManipulationSummary, run_manipulation,

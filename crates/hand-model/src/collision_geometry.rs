@@ -9,8 +9,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::parry_bridge::{parry, to_parry_vector};
-use grasp_core::{Pose, UnitQuaternion, Vector3};
+use crate::parry_bridge::{from_parry_point, parry, to_parry_vector};
+use grasp_core::{Point3, Pose, UnitQuaternion, Vector3};
 use parry::shape::SharedShape;
 
 use crate::error::HandError;
@@ -67,6 +67,39 @@ pub struct CollisionShape {
     pub shape: SharedShape,
     /// What it was built from.
     pub source: ShapeSource,
+}
+
+/// Subdivisions of the round shapes' boundary meshes ([`CollisionShape::boundary_mesh`]):
+/// around the axis, and from pole to pole.
+const ROUND_SUBDIVISIONS: (u32, u32) = (24, 12);
+
+impl CollisionShape {
+    /// The shape's boundary as a triangle mesh in the *shape* frame (place it with
+    /// `link pose · origin`): vertices (m) and counter-clockwise triangles seen from
+    /// outside. Boxes and mesh hulls are exact; spheres, cylinders and capsules are
+    /// tessellated with 24 segments around and 12 from pole to pole. `None` for a shape
+    /// kind hand-model does not build.
+    pub fn boundary_mesh(&self) -> Option<(Vec<Point3>, Vec<[u32; 3]>)> {
+        let (around, poles) = ROUND_SUBDIVISIONS;
+        let shape = &*self.shape;
+        let (vertices, triangles) = if let Some(b) = shape.as_ball() {
+            b.to_trimesh(around, poles)
+        } else if let Some(c) = shape.as_cuboid() {
+            c.to_trimesh()
+        } else if let Some(c) = shape.as_cylinder() {
+            c.to_trimesh(around)
+        } else if let Some(c) = shape.as_capsule() {
+            c.to_trimesh(around, poles)
+        } else if let Some(c) = shape.as_convex_polyhedron() {
+            c.to_trimesh()
+        } else {
+            return None;
+        };
+        Some((
+            vertices.into_iter().map(from_parry_point).collect(),
+            triangles,
+        ))
+    }
 }
 
 impl std::fmt::Debug for CollisionShape {

@@ -1348,3 +1348,46 @@ fn fingertip_jacobians_agree_with_the_k_crate() {
         }
     }
 }
+
+/// Each collision shape's boundary mesh has the shape's extent in its own frame: a box's
+/// vertices at ± half its sides, a sphere's on its radius, a cylinder's and a capsule's
+/// within their radius of the axis, and every triangle facing outward.
+#[test]
+fn collision_shapes_have_boundary_meshes_of_their_size() {
+    use hand_model::ShapeSource;
+    let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default()).unwrap();
+    let mut checked = 0;
+    for link in hand.links() {
+        for shape in &link.collision {
+            let (v, t) = shape.boundary_mesh().expect("every built shape has a mesh");
+            assert!(!v.is_empty() && !t.is_empty());
+            let centre = v.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / v.len() as f64;
+            for tri in &t {
+                let [a, b, c] = tri.map(|i| v[i as usize]);
+                let outward = (b - a).cross(&(c - a)).dot(&(a.coords - centre));
+                assert!(outward >= -1e-12, "{}: an inward triangle", link.name);
+            }
+            match &shape.source {
+                ShapeSource::Box { size } => {
+                    for k in 0..3 {
+                        let far = v.iter().map(|p| p[k].abs()).fold(0.0, f64::max);
+                        assert!((far - size[k] / 2.0).abs() < 1e-12, "{}", link.name);
+                    }
+                }
+                ShapeSource::Sphere { radius } => {
+                    for p in &v {
+                        assert!((p.coords.norm() - radius).abs() < 1e-9, "{}", link.name);
+                    }
+                }
+                ShapeSource::Cylinder { radius, .. } | ShapeSource::Capsule { radius, .. } => {
+                    // parry's round shapes are along their frame's y.
+                    let off_axis = v.iter().map(|p| p.x.hypot(p.z)).fold(0.0, f64::max);
+                    assert!(off_axis <= radius + 1e-9, "{}", link.name);
+                }
+                _ => {}
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 10, "{checked} shapes");
+}
