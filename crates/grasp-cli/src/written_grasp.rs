@@ -12,8 +12,9 @@ use grasp_pipeline::grasp_planner::{IteratedSearchInfo, SubGridInfo};
 use grasp_pipeline::hand_model::Hand;
 use grasp_pipeline::recon::mesh_export::write_ply;
 use grasp_pipeline::{
-    AcceptanceChecks, GraspApproach, GraspIterations, GraspStatus, PipelineError, RejectReason,
-    Stage, StageTimings, VisualGrasp, VisualGraspParams, grasp_quality, visual_grasp,
+    AcceptanceChecks, Acquisition, GraspApproach, GraspIterations, GraspStatus, PipelineError,
+    RejectReason, Stage, StageTimings, VisualGrasp, VisualGraspParams, grasp_quality, visual_grasp,
+    visual_grasp_from_acquisition,
 };
 use grasp_reports::{GraspScene, SceneError, SceneFinger, grasp_picture, write_scene_glb};
 use serde::Serialize;
@@ -160,18 +161,29 @@ fn is_planning_failure(e: &PipelineError) -> bool {
     }
 }
 
-/// Plans the grasp of `mesh` (on the table at its lowest point) and writes its files into
-/// `out`. Input errors are errors; a run that plans no grasp is a [`GraspFile`] with status
-/// `failed`.
+/// What a grasp is planned from.
+#[derive(Debug, Clone, Copy)]
+pub enum GraspSource<'a> {
+    /// A mesh, rendered by the simulated eye-in-hand camera, on the table at its lowest point.
+    Mesh(&'a triangle_mesh::TriangleMesh),
+    /// Photos with their calibrated cameras (`grasp plan --views`), the table at z = 0.
+    Photos(&'a Acquisition),
+}
+
+/// Plans the grasp of `source` and writes its files into `out`. Input errors are errors; a
+/// run that plans no grasp is a [`GraspFile`] with status `failed`.
 pub fn write_grasp(
-    mesh: &triangle_mesh::TriangleMesh,
+    source: GraspSource<'_>,
     hand: &Hand,
     params: &VisualGraspParams,
     out: &Path,
     label: &str,
 ) -> Result<GraspFile, PipelineError> {
-    let (lo, _) = mesh.bounds();
-    let g = match visual_grasp(mesh, lo.z, hand, params) {
+    let planned = match source {
+        GraspSource::Mesh(mesh) => visual_grasp(mesh, mesh.bounds().0.z, hand, params),
+        GraspSource::Photos(acq) => visual_grasp_from_acquisition(acq, 0.0, hand, params),
+    };
+    let g = match planned {
         Ok(g) => g,
         Err(e) if is_planning_failure(&e) => {
             let file = GraspFile {
@@ -203,12 +215,15 @@ pub fn write_grasp(
         &g.surface.normals,
         &g.triangles,
     )?;
-    // The Fig. 3.11 picture from an oblique camera.
-    let (cam, view) = oblique_view(
-        mesh,
-        Vector3::new(0.7, -0.6, 0.8),
-        &params.reconstruction.preshape.scene,
-    )?;
+    // The Fig. 3.11 picture: from an oblique camera over a mesh, over the first photo.
+    let (cam, view) = match source {
+        GraspSource::Mesh(mesh) => oblique_view(
+            mesh,
+            Vector3::new(0.7, -0.6, 0.8),
+            &params.reconstruction.preshape.scene,
+        )?,
+        GraspSource::Photos(acq) => (acq.cameras[0], acq.views[0].image.clone()),
+    };
     save_png(
         &grasp_picture(
             &view,

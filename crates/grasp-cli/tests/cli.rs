@@ -119,10 +119,24 @@ fn views_writes_pictures_and_the_preshape_json() {
         dir.to_str().unwrap(),
         "--fingers",
         "4",
+        "--save-views",
+        dir.join("photos").to_str().unwrap(),
     ]);
     assert!(ok, "{stderr}");
     let summary: Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(summary["views"], 13);
+    // The photo set loads back: 13 views with their cameras, the same intrinsics.
+    let photos = grasp_pipeline::vision::load_views(&dir.join("photos/cameras.toml")).unwrap();
+    assert_eq!(photos.len(), 13);
+    assert!(dir.join("photos/camera_info.yaml").is_file());
+    for p in &photos {
+        assert_eq!((p.image.width(), p.image.height()), (640, 480));
+        assert_eq!(p.camera.pinhole.fx, 525.0);
+        assert!(
+            p.camera.center().z > 0.1,
+            "cameras above the table at z = 0"
+        );
+    }
     let v: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("preshape.json")).unwrap()).unwrap();
     for key in [
@@ -386,5 +400,54 @@ fn run_prints_a_summary_and_exits_0_when_every_grasp_is_accepted() {
         assert!(g["reasons"].as_array().unwrap().is_empty());
         assert_eq!(g["acceptance"]["force_closure_3d"], true);
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The photo path: `grasp plan --views` on the committed photo set (cameras.toml, a ROS
+/// camera_info, 13 JPEGs; no mesh) plans an accepted grasp and writes its scene; a missing
+/// camera file and `--object` beside `--views` are usage errors.
+#[test]
+fn plan_from_photos_gets_an_accepted_grasp() {
+    let dir = std::env::temp_dir().join(format!("grasp_cli_photos_{}", std::process::id()));
+    let views = fixture("views/ycb_mustard_bottle/cameras.toml");
+    let out = dir.to_str().unwrap();
+    let (ok, stdout, stderr) = grasp(&[
+        "plan",
+        "--views",
+        &views,
+        "--feed",
+        "lock-step",
+        "--out",
+        out,
+    ]);
+    assert!(ok, "{stderr}");
+    let report: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(report["status"], "ok", "{report}");
+    assert_eq!(report["label"], Value::String(views.clone()));
+    assert_eq!(report["contacts"].as_array().unwrap().len(), 3);
+    let q3 = report["quality"]["q3_epsilon"].as_f64().unwrap();
+    assert!(q3 > 0.3, "{q3}");
+    // The contacts are on the object that stands on the table at z = 0 (about 19 cm tall).
+    for c in report["contacts"].as_array().unwrap() {
+        let z = c["position"][2].as_f64().unwrap();
+        assert!(z > 0.0 && z < 0.2, "{c}");
+    }
+    for f in [
+        "grasp.json",
+        "grasp.png",
+        "scene.glb",
+        "trajectory.json",
+        "surface.ply",
+    ] {
+        assert!(dir.join(f).is_file(), "{f}");
+    }
+    let (ok, _, stderr) = grasp(&["plan", "--views", "/nonexistent/cameras.toml", "--out", out]);
+    assert!(
+        !ok && stderr.contains("/nonexistent/cameras.toml"),
+        "{stderr}"
+    );
+    let object = fixture("third_party/ycb_006_mustard_bottle.obj");
+    let (ok, _, stderr) = grasp(&["plan", "--views", &views, "--object", &object, "--out", out]);
+    assert!(!ok && stderr.contains("cannot be used with"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -48,12 +48,12 @@ pub use stage_runner::{Receiver, RunInfo, Sender, StageContext, StageRunner, sta
 pub use stage_timings::{StageSpan, StageTimings};
 pub use visual_grasp::{
     GraspApproach, GraspIterations, IndexRefinement, PlannerRule, SecondClimb, VisualGrasp,
-    VisualGraspParams, grasp_trajectory, visual_grasp,
+    VisualGraspParams, grasp_trajectory, visual_grasp, visual_grasp_from_acquisition,
 };
 pub use visual_preshape::{
     Acquisition, CameraIntrinsics, MIN_OBJECT_SIZE, PreshapeTimings, ViewSummary, VisualPreshape,
-    VisualPreshapeParams, acquire_views, check_object_fits, fraction_inside,
-    preshape_from_silhouettes, segment_views, visual_preshape,
+    VisualPreshapeParams, acquire_views, acquisition_from_views, check_object_fits,
+    fraction_inside, preshape_from_silhouettes, segment_views, visual_preshape,
 };
 pub use visual_reconstruction::{
     ReconstructionTimings, VisualReconstruction, VisualReconstructionParams, visual_reconstruction,

@@ -811,6 +811,18 @@ fn level_start<'h>(
     }
 }
 
+/// 2 ..= the hand's fingers, checked before any view is rendered.
+fn check_finger_count(fingers: usize, hand: &Hand) -> Result<(), PipelineError> {
+    if fingers < 2 || fingers > hand.fingers().len() {
+        return Err(PlannerError::FingerCount {
+            requested: fingers,
+            available: hand.fingers().len(),
+        }
+        .into());
+    }
+    Ok(())
+}
+
 /// Runs the visual grasp of `mesh` (table at `z = table_height`) with `hand`, parallel or
 /// serial (module doc).
 pub fn visual_grasp(
@@ -819,12 +831,25 @@ pub fn visual_grasp(
     hand: &Hand,
     params: &VisualGraspParams,
 ) -> Result<VisualGrasp, PipelineError> {
-    if params.fingers < 2 || params.fingers > hand.fingers().len() {
-        return Err(PlannerError::FingerCount {
-            requested: params.fingers,
-            available: hand.fingers().len(),
-        }
-        .into());
+    check_finger_count(params.fingers, hand)?;
+    let acq = acquire_views(mesh, table_height, &params.reconstruction.preshape)?;
+    visual_grasp_from_acquisition(&acq, table_height, hand, params)
+}
+
+/// The visual grasp from an acquisition already made: rendered views of a mesh
+/// ([`acquire_views`]) or real photos ([`crate::acquisition_from_views`]), with the table at
+/// `z = table_height`. Everything after the acquisition is [`visual_grasp`]'s.
+pub fn visual_grasp_from_acquisition(
+    acq: &crate::Acquisition,
+    table_height: f64,
+    hand: &Hand,
+    params: &VisualGraspParams,
+) -> Result<VisualGrasp, PipelineError> {
+    check_finger_count(params.fingers, hand)?;
+    if !table_height.is_finite() {
+        return Err(PipelineError::Usage {
+            message: format!("the table height must be finite, got {table_height}"),
+        });
     }
     // The table is known: the planner's ground-plane barrier keeps the fingertips above it
     // and the palm placements (local and global) keep the palm above it, unless the caller
@@ -855,11 +880,9 @@ pub fn visual_grasp(
         .ground_height
         .get_or_insert(table_height);
     let params = &with_ground;
-    let pre_params = &params.reconstruction.preshape;
-    let acq = acquire_views(mesh, table_height, pre_params)?;
     let mut grasp = match params.approach {
-        GraspApproach::Parallel { feed } => parallel(&acq, hand, params, feed),
-        GraspApproach::Serial { index } => serial(&acq, hand, params, index),
+        GraspApproach::Parallel { feed } => parallel(acq, hand, params, feed),
+        GraspApproach::Serial { index } => serial(acq, hand, params, index),
     }?;
     grasp.acceptance = accept_grasp(&grasp, hand, table_height, &params.acceptance)?;
     Ok(grasp)

@@ -282,6 +282,47 @@ pub fn acquire_views(
     })
 }
 
+/// The acquisition of real photos (`vision::load_views`): their calibrated cameras and
+/// images, with the table at `z = 0` of `world`. A photo has no ground truth: each view's
+/// `mask` is empty (0 × 0 pixels). `detected_table_point` is where the cameras' optical
+/// axes meet (least squares), dropped onto the table. Errors on fewer than 3 or more than
+/// [`vision::MAX_VIEWS`] views, and on optical axes that do not meet (all parallel).
+pub fn acquisition_from_views(
+    views: Vec<vision::LoadedView>,
+) -> Result<Acquisition, PipelineError> {
+    if !(3..=vision::MAX_VIEWS).contains(&views.len()) {
+        return Err(PipelineError::Usage {
+            message: format!(
+                "{} views in the camera file; the preshape needs 3 ..= {} views from around the \
+                 object (13 in the thesis)",
+                views.len(),
+                vision::MAX_VIEWS
+            ),
+        });
+    }
+    let axes: Vec<_> = views
+        .iter()
+        .map(|v| {
+            let pose = v.camera.pinhole.pose;
+            (
+                v.camera.center(),
+                grasp_core::Unit::new_normalize(pose.rotation * Vector3::z()),
+            )
+        })
+        .collect();
+    let aim = vision::triangulate_rays(&axes)?.point;
+    let (cameras, views) = views
+        .into_iter()
+        .map(|v| (v.camera, RenderedView::photo(v.image)))
+        .unzip();
+    Ok(Acquisition {
+        cameras,
+        views,
+        detected_table_point: Point3::new(aim.x, aim.y, 0.0),
+        render_ms: 0.0,
+    })
+}
+
 /// The vision stage (Sec. 3.2.2): silhouettes of the views (extracted in parallel) and the
 /// least-squares centre of their centroid rays.
 pub fn segment_views(

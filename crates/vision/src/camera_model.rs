@@ -173,6 +173,41 @@ impl CameraModel {
         })
     }
 
+    /// The intrinsics and distortion as a ROS `camera_info` YAML text (the fields
+    /// [`CameraModel::from_camera_info_yaml`] reads, plus the identity rectification and the
+    /// projection matrix ROS tools expect); `camera_name` names the camera. The pose is not
+    /// part of a `camera_info`.
+    pub fn to_camera_info_yaml(&self, camera_name: &str) -> String {
+        let c = &self.pinhole;
+        let (model, d) = match self.distortion {
+            Distortion::None => ("plumb_bob", [0.0; 5]),
+            Distortion::RadialTangential { k1, k2, p1, p2, k3 } => {
+                ("plumb_bob", [k1, k2, p1, p2, k3])
+            }
+        };
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        format!(
+            "image_width: {w}\nimage_height: {h}\ncamera_name: {camera_name}\n\
+             camera_matrix:\n  rows: 3\n  cols: 3\n  data: [{k}]\n\
+             distortion_model: {model}\n\
+             distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [{d}]\n\
+             rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]\n\
+             projection_matrix:\n  rows: 3\n  cols: 4\n  data: [{p}]\n",
+            w = c.width,
+            h = c.height,
+            k = list(&[c.fx, 0.0, c.cx, 0.0, c.fy, c.cy, 0.0, 0.0, 1.0]),
+            d = list(&d),
+            p = list(&[
+                c.fx, 0.0, c.cx, 0.0, 0.0, c.fy, c.cy, 0.0, 0.0, 0.0, 1.0, 0.0
+            ]),
+        )
+    }
+
     /// [`CameraModel::from_camera_info_file`] on YAML text.
     pub fn from_camera_info_yaml(yaml: &str, pose: Pose) -> Result<Self, VisionError> {
         #[derive(Deserialize)]

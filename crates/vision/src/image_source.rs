@@ -56,6 +56,47 @@ struct CameraFile {
     view: Vec<ViewEntry>,
 }
 
+/// The camera file (TOML, module docs) of `views` taken with one camera: `[camera]` reads
+/// `camera_info` when given (a ROS `camera_info` YAML beside the file, e.g. written by
+/// [`CameraModel::to_camera_info_yaml`]), else `camera`'s intrinsics inline; one `[[view]]`
+/// per `(image file, T_world_camera)`, the quaternion `[x, y, z, w]` of `R_world_camera` in
+/// the optical frame (z forward, x right, y down), positions to the micrometre and
+/// quaternions to 9 decimals (re-normalised on reading). [`load_views`] reads it back.
+pub fn camera_file_toml(
+    camera: &CameraModel,
+    camera_info: Option<&str>,
+    views: &[(String, Pose)],
+) -> String {
+    let c = &camera.pinhole;
+    let mut out = String::from(
+        "# floatgrasp camera file: world = the table frame (z up, the table at z = 0), metres\n",
+    );
+    out.push_str("[camera]\n");
+    match camera_info {
+        Some(info) => out.push_str(&format!("camera_info = {info:?}\n")),
+        None => {
+            out.push_str(&format!(
+                "fx = {:?}\nfy = {:?}\ncx = {:?}\ncy = {:?}\nwidth = {}\nheight = {}\n",
+                c.fx, c.fy, c.cx, c.cy, c.width, c.height
+            ));
+            if let Distortion::RadialTangential { k1, k2, p1, p2, k3 } = camera.distortion {
+                out.push_str(&format!(
+                    "distortion = [{k1:?}, {k2:?}, {p1:?}, {p2:?}, {k3:?}]\n"
+                ));
+            }
+        }
+    }
+    for (image, pose) in views {
+        let t = pose.translation.vector;
+        let q = pose.rotation.quaternion();
+        out.push_str(&format!(
+            "\n[[view]]\nimage = {image:?}\nposition = [{:.6}, {:.6}, {:.6}]\nquaternion = [{:.9}, {:.9}, {:.9}, {:.9}]\n",
+            t.x, t.y, t.z, q.i, q.j, q.k, q.w
+        ));
+    }
+    out
+}
+
 /// One loaded view: its calibrated camera and grayscale image.
 #[derive(Debug, Clone)]
 pub struct LoadedView {

@@ -49,7 +49,12 @@ mod view_geometry;
 pub use camera_model::{CameraModel, Distortion};
 pub use detection::{Detection, center_over, detect_object};
 pub use error::VisionError;
-pub use image_source::{LoadedView, MAX_CAMERA_FILE_BYTES, load_views, load_views_from_str};
+/// The image type of every view (8-bit grey), re-exported so a caller builds views without
+/// naming the `image` crate.
+pub use image::GrayImage;
+pub use image_source::{
+    LoadedView, MAX_CAMERA_FILE_BYTES, camera_file_toml, load_views, load_views_from_str,
+};
 pub use renderer::{RenderedView, SceneParams, Shadow, render_mask, render_views};
 pub use silhouette::{
     BoundingBox, Polarity, Silhouette, SilhouetteParams, extract_silhouette, mask_iou,

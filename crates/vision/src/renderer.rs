@@ -132,6 +132,21 @@ pub struct RenderedView {
     pub mask: GrayImage,
 }
 
+impl RenderedView {
+    /// A view with no ground truth, such as a photo: its `mask` is empty (0 × 0 pixels).
+    pub fn photo(image: GrayImage) -> Self {
+        Self {
+            image,
+            mask: GrayImage::new(0, 0),
+        }
+    }
+
+    /// Whether the view has its exact object mask (a render) or not (a photo).
+    pub fn has_mask(&self) -> bool {
+        self.mask.width() > 0
+    }
+}
+
 /// Rasterises `triangles` (given by camera-frame vertices) into `depth` (1/z buffer) and
 /// calls `shade(triangle index, pixel index)` for each pixel a triangle wins.
 fn rasterize(

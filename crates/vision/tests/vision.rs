@@ -773,3 +773,68 @@ fn view_counts_and_image_sizes_are_bounded() {
     ));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A camera file and its ROS `camera_info` written by `camera_file_toml` and
+/// `to_camera_info_yaml` load back to the same cameras (intrinsics, distortion, poses) and
+/// images; the inline-intrinsics variant too.
+#[test]
+fn written_camera_files_load_back() {
+    use grasp_core::{Camera, pose_from_xyz_rpy};
+    use vision::{CameraModel, Distortion, camera_file_toml, load_views};
+    let dir = std::env::temp_dir().join(format!("vision_camera_file_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = CameraModel {
+        pinhole: Camera::new(
+            300.0,
+            310.0,
+            40.5,
+            30.25,
+            80,
+            60,
+            grasp_core::Pose::identity(),
+        )
+        .unwrap(),
+        distortion: Distortion::RadialTangential {
+            k1: 0.1,
+            k2: -0.02,
+            p1: 0.001,
+            p2: -0.0005,
+            k3: 0.0,
+        },
+    };
+    let poses: Vec<_> = (0..3)
+        .map(|i| pose_from_xyz_rpy([0.1 * i as f64, -0.2, 0.4], [3.0, 0.1 * i as f64, 0.7]))
+        .collect();
+    let mut views = Vec::new();
+    for (i, pose) in poses.iter().enumerate() {
+        let name = format!("view_{i:02}.png");
+        let img = image::GrayImage::from_fn(80, 60, |x, y| image::Luma([(x + y + i as u32) as u8]));
+        img.save(dir.join(&name)).unwrap();
+        views.push((name, *pose));
+    }
+    std::fs::write(
+        dir.join("camera_info.yaml"),
+        base.to_camera_info_yaml("eye"),
+    )
+    .unwrap();
+    for (file, info) in [
+        ("with_info.toml", Some("camera_info.yaml")),
+        ("inline.toml", None),
+    ] {
+        std::fs::write(dir.join(file), camera_file_toml(&base, info, &views)).unwrap();
+        let loaded = load_views(&dir.join(file)).unwrap();
+        assert_eq!(loaded.len(), 3);
+        for (l, pose) in loaded.iter().zip(&poses) {
+            let p = &l.camera.pinhole;
+            assert_eq!(
+                (p.fx, p.fy, p.cx, p.cy, p.width, p.height),
+                (300.0, 310.0, 40.5, 30.25, 80, 60)
+            );
+            assert_eq!(l.camera.distortion, base.distortion);
+            assert!((p.pose.translation.vector - pose.translation.vector).norm() < 1e-6);
+            assert!(p.pose.rotation.angle_to(&pose.rotation) < 1e-8);
+        }
+        assert_eq!(loaded[2].image.get_pixel(5, 7)[0], 14);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

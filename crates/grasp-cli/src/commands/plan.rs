@@ -1,4 +1,5 @@
-//! `grasp plan --object MESH --out DIR`: the visual grasp of a mesh (thesis Sec. 3.1–3.6),
+//! `grasp plan --object MESH --out DIR` or `grasp plan --views CAMERA_FILE --out DIR`: the
+//! visual grasp of a mesh or of photos (thesis Sec. 3.1–3.6),
 //! parallel (the thesis' approach) or serial, written by [`write_grasp`]. Exit code 3 when
 //! the grasp is not accepted.
 
@@ -13,7 +14,7 @@ use grasp_pipeline::{
 
 use crate::checks::{check_fingers, check_points, check_writable, load_hand};
 use crate::outcome::{Outcome, pretty_json};
-use crate::written_grasp::write_grasp;
+use crate::written_grasp::{GraspSource, write_grasp};
 
 /// What moves the fingertips in the parallel approach (`--rule`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -64,11 +65,18 @@ pub enum FeedArg {
 /// Arguments of `grasp plan`.
 #[derive(Debug, Args)]
 pub struct PlanArgs {
-    /// Object mesh (OBJ or STL), placed in its own frame (z up; the table at its lowest z).
-    #[arg(long)]
-    object: PathBuf,
+    /// Object mesh (OBJ or STL), placed in its own frame (z up; the table at its lowest z),
+    /// seen by the simulated eye-in-hand camera.
+    #[arg(long, required_unless_present = "views", conflicts_with = "views")]
+    object: Option<PathBuf>,
+    /// Photos instead of a mesh: a camera file (TOML: `[camera]` intrinsics or `camera_info =
+    /// "…yaml"`, one `[[view]]` per photo with `image`, `position`, `quaternion` [x, y, z, w]
+    /// of R_world_camera in the optical frame; world = the table frame, z up, the table at
+    /// z = 0). `grasp views --save-views DIR` writes one.
+    #[arg(long, value_name = "CAMERA_FILE")]
+    views: Option<PathBuf>,
     /// Scale the mesh about its origin so its largest bounding-box side is this many metres.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "views")]
     fit_size: Option<f64>,
     /// Hand URDF (default: the bundled DEXMART-like hand).
     #[arg(long)]
@@ -162,6 +170,46 @@ pub fn approach(approach: ApproachArg, feed: FeedArg) -> GraspApproach {
     }
 }
 
+/// The object of `grasp plan`: a mesh, or photos with their cameras; with what `grasp.json`
+/// calls it (the file given).
+enum GraspInput {
+    Mesh(triangle_mesh::TriangleMesh, String),
+    Photos(grasp_pipeline::Acquisition, String),
+}
+
+impl GraspInput {
+    fn load(args: &PlanArgs) -> Result<Self, PipelineError> {
+        if let Some(views) = &args.views {
+            let loaded = grasp_pipeline::vision::load_views(views)?;
+            return Ok(Self::Photos(
+                grasp_pipeline::acquisition_from_views(loaded)?,
+                views.display().to_string(),
+            ));
+        }
+        let object = args.object.as_ref().ok_or(PipelineError::Usage {
+            message: "give the object: --object MESH or --views CAMERA_FILE".into(),
+        })?;
+        let mut mesh = triangle_mesh::TriangleMesh::load(object)?;
+        if let Some(s) = args.fit_size {
+            mesh.fit_size(s)?;
+        }
+        Ok(Self::Mesh(mesh, object.display().to_string()))
+    }
+
+    fn source(&self) -> GraspSource<'_> {
+        match self {
+            Self::Mesh(mesh, _) => GraspSource::Mesh(mesh),
+            Self::Photos(photos, _) => GraspSource::Photos(photos),
+        }
+    }
+
+    fn label(&self) -> &str {
+        match self {
+            Self::Mesh(_, label) | Self::Photos(_, label) => label,
+        }
+    }
+}
+
 /// Checks the arguments, plans, writes and prints `grasp.json`.
 pub fn run(args: &PlanArgs) -> Result<Outcome, PipelineError> {
     let hand = load_hand(args.hand.as_deref())?;
@@ -173,10 +221,7 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, PipelineError> {
     }
     check_points(args.points)?;
     check_writable(&args.out)?;
-    let mut mesh = triangle_mesh::TriangleMesh::load(&args.object)?;
-    if let Some(s) = args.fit_size {
-        mesh.fit_size(s)?;
-    }
+    let input = GraspInput::load(args)?;
     let mut params = VisualGraspParams {
         fingers: args.fingers,
         approach: approach(args.approach, args.feed),
@@ -186,13 +231,7 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, PipelineError> {
     };
     params.planner.force_field.k_cm = args.kcm;
     params.reconstruction.recon.n_points = args.points;
-    let file = write_grasp(
-        &mesh,
-        &hand,
-        &params,
-        &args.out,
-        &args.object.display().to_string(),
-    )?;
+    let file = write_grasp(input.source(), &hand, &params, &args.out, input.label())?;
     Ok(Outcome {
         stdout: pretty_json(&file)?,
         rejected: (!file.accepted()).then(|| {

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::checks::{check_writable, load_hand, write_text};
 use crate::outcome::{Outcome, pretty_json};
-use crate::written_grasp::{GraspFile, write_grasp};
+use crate::written_grasp::{GraspFile, GraspSource, write_grasp};
 
 /// Arguments of `grasp run`.
 #[derive(Debug, Args)]
@@ -45,7 +45,7 @@ pub fn run(args: &RunArgs) -> Result<Outcome, PipelineError> {
         let out = args.out.join(format!("grasp_{fingers}_fingers"));
         check_writable(&out)?;
         let file = write_grasp(
-            &mesh,
+            GraspSource::Mesh(&mesh),
             &hand,
             &params,
             &out,

@@ -1,12 +1,14 @@
 //! `grasp views --object MESH --out DIR`: the acquisition views rendered, segmented and
 //! preshaped (thesis Sec. 3.2); writes `view_NN.png`, `silhouette_NN.png`,
-//! `ellipsoid_NN.png` and `preshape.json` ([`PreshapeFile`]).
+//! `ellipsoid_NN.png` and `preshape.json` ([`PreshapeFile`]); with `--save-views DIR`, also
+//! the views as a photo set that `grasp plan --views` reads.
 
 use std::path::PathBuf;
 
 use clap::Args;
 use grasp_pipeline::grasp_core::{Ellipsoid, Point3};
 use grasp_pipeline::preshape::EnlargementInfo;
+use grasp_pipeline::vision;
 use grasp_pipeline::{
     PipelineError, PreshapeTimings, ViewSummary, VisualPreshapeParams, fraction_inside, preshape,
     visual_preshape,
@@ -35,6 +37,11 @@ pub struct ViewsArgs {
     /// Noise seed of the rendered views.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Also write the acquisition views as a photo set that `grasp plan --views` reads:
+    /// `cameras.toml`, `camera_info.yaml` (ROS) and `view_NN.jpg`, the world moved so that
+    /// the table is at z = 0.
+    #[arg(long)]
+    save_views: Option<PathBuf>,
 }
 
 /// An ellipsoid in `world` (m): centre, principal axes as rows (unit vectors), semi-axes.
@@ -105,6 +112,51 @@ fn p3(p: &Point3) -> [f64; 3] {
     [p.x, p.y, p.z]
 }
 
+/// JPEG quality of a saved photo set.
+const PHOTO_JPEG_QUALITY: u8 = 92;
+
+/// Writes `views` taken by `cameras` as a photo set in `dir` (`cameras.toml`,
+/// `camera_info.yaml`, `view_NN.jpg`), with `world` moved down by `table_height` so that the
+/// table is at z = 0, as the camera file's convention says.
+fn save_photo_set(
+    dir: &std::path::Path,
+    cameras: &[vision::CameraModel],
+    views: &[vision::RenderedView],
+    table_height: f64,
+) -> Result<(), PipelineError> {
+    std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+    let mut entries = Vec::with_capacity(views.len());
+    for (i, (v, cam)) in views.iter().zip(cameras).enumerate() {
+        let name = format!("view_{i:02}.jpg");
+        let path = dir.join(&name);
+        let file = crate::checks::create_file(&path)?;
+        image::codecs::jpeg::JpegEncoder::new_with_quality(
+            std::io::BufWriter::new(file),
+            PHOTO_JPEG_QUALITY,
+        )
+        .encode_image(&v.image)
+        .map_err(|e| PipelineError::Io {
+            path: path.clone(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
+        let mut pose = cam.pinhole.pose;
+        pose.translation.vector.z -= table_height;
+        entries.push((name, pose));
+    }
+    let camera = cameras.first().ok_or(PipelineError::Usage {
+        message: "no views to save".into(),
+    })?;
+    write_text(
+        &dir.join("camera_info.yaml"),
+        &camera.to_camera_info_yaml("floatgrasp_eye_in_hand"),
+    )?;
+    write_text(
+        &dir.join("cameras.toml"),
+        &vision::camera_file_toml(camera, Some("camera_info.yaml"), &entries),
+    )?;
+    Ok(())
+}
+
 /// Renders, segments and preshapes; writes the pictures and `preshape.json`.
 pub fn run(args: &ViewsArgs) -> Result<Outcome, PipelineError> {
     let mut mesh = triangle_mesh::TriangleMesh::load(&args.object)?;
@@ -138,6 +190,9 @@ pub fn run(args: &ViewsArgs) -> Result<Outcome, PipelineError> {
             &ellipsoid_overlay(&v.image, cam, s, &result.preshape.ellipsoid),
             &args.out.join(format!("ellipsoid_{i:02}.png")),
         )?;
+    }
+    if let Some(dir) = &args.save_views {
+        save_photo_set(dir, &result.cameras, &result.views, lo.z)?;
     }
     let e = &result.preshape.ellipsoid;
     let inside_polyhedron = mesh

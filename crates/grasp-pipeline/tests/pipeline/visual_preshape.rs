@@ -66,3 +66,59 @@ fn an_ellipsoidal_object_gives_aligned_axes() {
     assert!(angle < 5.0, "major axis off by {angle:.2}°");
     assert!(fraction_inside(&e, &mesh.vertices) == 1.0);
 }
+
+/// Photos become an acquisition: the views keep their cameras and images (no ground-truth
+/// mask), the table point is where the optical axes meet; too few views, or axes that never
+/// meet, are errors that say so.
+#[test]
+fn photos_become_an_acquisition() {
+    use grasp_pipeline::acquisition_from_views;
+    use grasp_pipeline::grasp_core::{Camera, Point3};
+    use grasp_pipeline::vision::{CameraModel, LoadedView, look_at};
+    let target = Point3::new(0.02, -0.01, 0.0);
+    let view = |eye: Point3| LoadedView {
+        camera: CameraModel::pinhole(
+            Camera::new(
+                525.0,
+                525.0,
+                320.0,
+                240.0,
+                640,
+                480,
+                look_at(&eye, &target).unwrap(),
+            )
+            .unwrap(),
+        ),
+        image: grasp_pipeline::vision::GrayImage::new(640, 480),
+    };
+    let eyes = [
+        Point3::new(0.3, 0.0, 0.3),
+        Point3::new(-0.2, 0.25, 0.35),
+        Point3::new(0.0, -0.3, 0.25),
+        Point3::new(0.02, -0.01, 0.5),
+    ];
+    let acq = acquisition_from_views(eyes.iter().map(|e| view(*e)).collect()).unwrap();
+    assert_eq!(acq.cameras.len(), 4);
+    assert!(
+        acq.views
+            .iter()
+            .all(|v| !v.has_mask() && v.image.width() == 640)
+    );
+    assert!((acq.detected_table_point - target).norm() < 1e-9);
+    let two = acquisition_from_views(eyes[..2].iter().map(|e| view(*e)).collect());
+    assert!(
+        matches!(two, Err(grasp_pipeline::PipelineError::Usage { message }) if message.contains("2 views"))
+    );
+    // Three cameras side by side looking the same way: their axes never meet.
+    let parallel: Vec<LoadedView> = (0..3)
+        .map(|i| {
+            let eye = Point3::new(0.1 * i as f64, 0.0, 0.5);
+            let mut v = view(eye);
+            v.camera = v
+                .camera
+                .with_pose(look_at(&eye, &Point3::new(eye.x, 0.0, 0.0)).unwrap());
+            v
+        })
+        .collect();
+    assert!(acquisition_from_views(parallel).is_err());
+}
