@@ -262,6 +262,7 @@ impl<'env> StageRunner<'env> {
                     .spawn_scoped(scope, move || {
                         let span = tracing::info_span!(parent: &parent, "stage", stage = %stage);
                         let _entered = span.enter();
+                        tracing::info!(%stage, "stage started");
                         body(ctx, run);
                     });
                 match spawned {
@@ -348,7 +349,9 @@ impl RunState {
             end_ms: ms(end),
         });
         match outcome {
-            Ok(Ok(())) => tracing::debug!(%stage, "stage finished"),
+            Ok(Ok(())) => {
+                tracing::info!(%stage, ms = ms(end) - ms(started), "stage finished");
+            }
             Ok(Err(PipelineError::Cancelled)) => {
                 tracing::debug!(%stage, "stage cancelled");
                 self.consequence(PipelineError::Cancelled);

@@ -40,4 +40,4 @@ pub use manipulation_report::{
     write_hand_scenario, write_planar_bimanual, write_planar_bimanual_plots,
 };
 pub use pictures::{ellipsoid_overlay, grasp_picture, reticulum_picture, silhouette_picture};
-pub use plots::{LinePlot, PlotSeries};
+pub use plots::{LineDash, LinePlot, PlotSeries};

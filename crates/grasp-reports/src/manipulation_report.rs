@@ -38,7 +38,7 @@ use clik_scenarios::planar_bimanual::{
 };
 use serde::Serialize;
 
-use crate::plots::{BLUE_RGB, GREEN_RGB, LinePlot, ORANGE_RGB, PlotSeries, RED_RGB};
+use crate::plots::{BLUE_RGB, GREEN_RGB, LineDash, LinePlot, ORANGE_RGB, PlotSeries, RED_RGB};
 use grasp_pipeline::PipelineError;
 
 /// Width and height (pixels) of the Chapter 4 plots.
@@ -159,6 +159,7 @@ fn series(
             .map(|(i, r)| (r.t, f(i)))
             .collect(),
         rgb,
+        dash: LineDash::Solid,
     }
 }
 
@@ -173,12 +174,19 @@ pub fn write_planar_bimanual_plots(
 ) -> Result<Vec<PathBuf>, PipelineError> {
     fs::create_dir_all(dir).map_err(io_err(dir))?;
     let (w, wo) = (&run.with_tasks, &run.without_tasks);
+    // The run without the tasks first, the run with them dashed on top: where the two are
+    // equal (the tasks act in the null space of the pose task) both stay visible.
     let both = |label: &str, f: &dyn Fn(&History, usize) -> f64| {
         vec![
-            series(&format!("{label}, with tasks"), w, BLUE_RGB, |i| f(w, i)),
             series(&format!("{label}, without tasks"), wo, ORANGE_RGB, |i| {
                 f(wo, i)
             }),
+            PlotSeries {
+                dash: LineDash::Dashed,
+                ..series(&format!("{label}, with tasks (dashed)"), w, BLUE_RGB, |i| {
+                    f(w, i)
+                })
+            },
         ]
     };
     let midpoint = |h: &History, i: usize| {
@@ -276,6 +284,7 @@ fn hand_series(
         label: label.to_string(),
         points: h.rows.iter().map(|r| (r.t, f(r))).collect(),
         rgb,
+        dash: LineDash::Solid,
     }
 }
 
@@ -310,8 +319,11 @@ pub fn write_hand_scenario(
                 x_label: "t (s)".into(),
                 y_label: "max ‖e_oi‖ (m, rad)".into(),
                 series: vec![
-                    hand_series("with tasks", w, BLUE_RGB, |r| r.pose_error),
                     hand_series("without tasks", wo, ORANGE_RGB, |r| r.pose_error),
+                    PlotSeries {
+                        dash: LineDash::Dashed,
+                        ..hand_series("with tasks (dashed)", w, BLUE_RGB, |r| r.pose_error)
+                    },
                 ],
                 reference_lines: vec![],
             },

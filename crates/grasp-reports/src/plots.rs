@@ -9,6 +9,7 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
@@ -20,8 +21,19 @@ const FONT: &[u8] = include_bytes!("../../../fixtures/fonts/DejaVuSans.ttf");
 /// Most points drawn per series (longer series are decimated evenly; the last point is kept).
 const MAX_POINTS: usize = 2000;
 
-/// One series of a [`LinePlot`]: `(x, y)` points in the plot's units, a legend label and a
-/// colour as 8-bit RGB.
+/// How a series' line is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LineDash {
+    /// A continuous line.
+    #[default]
+    Solid,
+    /// 10-pixel dashes with 6-pixel gaps: a series drawn over another it may equal stays
+    /// visible (say so in its label).
+    Dashed,
+}
+
+/// One series of a [`LinePlot`]: `(x, y)` points in the plot's units, a legend label, a
+/// colour as 8-bit RGB and the line's dash.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlotSeries {
     /// Legend label.
@@ -30,6 +42,8 @@ pub struct PlotSeries {
     pub points: Vec<(f64, f64)>,
     /// Colour (8-bit RGB).
     pub rgb: (u8, u8, u8),
+    /// Solid or dashed.
+    pub dash: LineDash,
 }
 
 /// A line chart: title, axis labels, series and horizontal reference lines `(y, label)`.
@@ -87,6 +101,33 @@ fn io_error(path: &Path, message: String) -> PipelineError {
     }
 }
 
+/// The fraction of the data's `y` span added above it so that a legend of `entries` lines
+/// (about 20 px each at font size 15, plus its border) fits above every curve in a chart
+/// `height` pixels tall.
+fn legend_headroom(entries: usize, height: u32) -> f64 {
+    if entries == 0 {
+        return 0.0;
+    }
+    // The plotting area: the image minus caption, margins and the x labels.
+    let area = (f64::from(height) - 100.0).max(100.0);
+    let band = ((entries as f64 * 20.0 + 16.0) / area).min(0.6);
+    band / (1.0 - band)
+}
+
+/// A `y` tick label readable at the chart's `span`: scientific notation for spans below
+/// 1e-2 or above 1e5, else as many decimals as the span needs (so ticks 1e-7 apart never all
+/// read "0.0").
+fn tick_label(v: f64, span: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    if !(1e-2..=1e5).contains(&span) {
+        return format!("{v:.1e}");
+    }
+    let decimals = (2.0 - span.log10().floor()).clamp(0.0, 4.0) as usize;
+    format!("{v:.decimals$}")
+}
+
 impl LinePlot {
     /// The data range `(x_min, x_max, y_min, y_max)` over every finite point and reference
     /// line, padded by 5 % in `y` (and widened when flat); `None` when there is no finite point.
@@ -136,6 +177,10 @@ impl LinePlot {
         })?;
         register().map_err(|m| io_error(path, m))?;
         let err = |e: &dyn std::fmt::Display| io_error(path, format!("plotting: {e}"));
+        // A band above the data for the legend (upper right), so it covers no curve.
+        let entries = self.series.len() + self.reference_lines.len();
+        let y1 = y1 + legend_headroom(entries, height) * (y1 - y0);
+        let span = y1 - y0;
         let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let mut chart = ChartBuilder::on(&root)
@@ -149,6 +194,7 @@ impl LinePlot {
             .configure_mesh()
             .x_desc(self.x_label.as_str())
             .y_desc(self.y_label.as_str())
+            .y_label_formatter(&|v| tick_label(*v, span))
             .label_style(("sans-serif", 15))
             .draw()
             .map_err(|e| err(&e))?;
@@ -171,13 +217,22 @@ impl LinePlot {
                 .into_iter()
                 .filter(|(x, y)| x.is_finite() && y.is_finite())
                 .collect();
-            chart
-                .draw_series(LineSeries::new(points, colour.stroke_width(2)))
-                .map_err(|e| err(&e))?
-                .label(s.label.as_str())
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
+            let style = colour.stroke_width(2);
+            let drawn = match s.dash {
+                LineDash::Solid => chart.draw_series(LineSeries::new(points, style)),
+                LineDash::Dashed => chart.draw_series(DashedLineSeries::new(points, 10, 6, style)),
+            };
+            let legend = drawn.map_err(|e| err(&e))?.label(s.label.as_str());
+            match s.dash {
+                LineDash::Solid => {
+                    legend.legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+                }
+                LineDash::Dashed => {
+                    legend.legend(move |(x, y)| {
+                        DashedPathElement::new([(x, y), (x + 20, y)], 6, 3, style)
+                    });
+                }
+            }
         }
         chart
             .configure_series_labels()
@@ -203,6 +258,7 @@ mod tests {
                 label: "a".into(),
                 points: vec![(0.0, 1.0), (2.0, 3.0), (1.0, f64::NAN)],
                 rgb: BLUE_RGB,
+                dash: LineDash::Solid,
             }],
             reference_lines: vec![(5.0, "bound".into())],
             ..LinePlot::default()
@@ -237,6 +293,7 @@ mod tests {
                     .map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin()))
                     .collect(),
                 rgb: RED_RGB,
+                dash: LineDash::Dashed,
             }],
             reference_lines: vec![(0.5, "half".into())],
         };

@@ -4,15 +4,19 @@
 //! **JSON** ([`JointTrajectoryMsg`]): `header.{stamp.{sec, nanosec}, frame_id}` (the palm
 //! link, the hand's `base` frame; stamp 0 = "start now"), `joint_names` (hand-model's full
 //! configuration order), and `points[]` with `positions` (rad or m), `velocities` (rad/s or
-//! m/s), `accelerations` and `effort` (empty: not specified, as ROS allows) and
+//! m/s), `accelerations` (rad/s² or m/s²), `effort` (empty: not specified, as ROS allows) and
 //! `time_from_start` as ROS 2's `builtin_interfaces/Duration` `{sec, nanosec}` (ROS 1
 //! spelled it `{secs, nsecs}`; we follow ROS 2).
 //!
-//! **CSV** (comma-separated, a header line, one row per sample, Rust's shortest round-trip
-//! float formatting): [`HandTrajectory::write_joint_csv`] writes `t` then one column per
+//! **CSV** (comma-separated, `#` comment lines naming the frame and units, a header line,
+//! one row per sample): [`HandTrajectory::write_joint_csv`] writes `t` then one column per
 //! joint name; [`HandTrajectory::write_fingertip_csv`] writes `t` then, per moving finger
 //! `<f>`, `<f>_x,<f>_y,<f>_z,<f>_vx,<f>_vy,<f>_vz` (planned fingertip position and velocity,
 //! `world` frame, m and m/s).
+//!
+//! **Numbers** in both: 10 significant digits ([`SIGNIFICANT_DIGITS`]; 0.1 nm at 1 m, far
+//! below the IK tolerance), the shortest text of that rounded value (in the CSV, scientific
+//! notation below 1e-4), and no negative zero.
 
 use std::io::Write;
 
@@ -20,6 +24,31 @@ use serde::{Deserialize, Serialize};
 
 use super::joint_trajectory::HandTrajectory;
 use crate::error::PlannerError;
+
+/// Significant digits of every number the exports write.
+pub const SIGNIFICANT_DIGITS: i32 = 10;
+
+/// `x` rounded to [`SIGNIFICANT_DIGITS`] significant digits, `-0` as `0`.
+pub fn significant(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { 0.0 } else { x };
+    }
+    let magnitude = x.abs().log10().floor() as i32;
+    let scale = 10f64.powi(SIGNIFICANT_DIGITS - 1 - magnitude);
+    let r = (x * scale).round() / scale;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+/// `x` to [`SIGNIFICANT_DIGITS`] as CSV text: plain decimals, scientific notation below 1e-4
+/// and from 1e15 (so no number is a long run of zeros).
+fn csv_number(x: f64) -> String {
+    let r = significant(x);
+    if r != 0.0 && (r.abs() < 1e-4 || r.abs() >= 1e15) {
+        format!("{r:e}")
+    } else {
+        format!("{r}")
+    }
+}
 
 /// ROS 2 `builtin_interfaces/Time` (s + ns).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -71,7 +100,7 @@ pub struct JointTrajectoryPoint {
     pub positions: Vec<f64>,
     /// Joint velocities (rad/s or m/s).
     pub velocities: Vec<f64>,
-    /// Joint accelerations (empty: not specified).
+    /// Joint accelerations (rad/s² or m/s²).
     pub accelerations: Vec<f64>,
     /// Joint efforts (empty: not specified).
     pub effort: Vec<f64>,
@@ -103,10 +132,11 @@ impl HandTrajectory {
                 .times
                 .iter()
                 .zip(self.positions.iter().zip(&self.velocities))
-                .map(|(&t, (p, v))| JointTrajectoryPoint {
-                    positions: p.clone(),
-                    velocities: v.clone(),
-                    accelerations: Vec::new(),
+                .zip(&self.accelerations)
+                .map(|((&t, (p, v)), a)| JointTrajectoryPoint {
+                    positions: p.iter().map(|&x| significant(x)).collect(),
+                    velocities: v.iter().map(|&x| significant(x)).collect(),
+                    accelerations: a.iter().map(|&x| significant(x)).collect(),
                     effort: Vec::new(),
                     time_from_start: RosDuration::from_secs_f64(t),
                 })
@@ -123,15 +153,19 @@ impl HandTrajectory {
 
     /// Writes `t,<joint names…>` and one row of joint positions per sample.
     pub fn write_joint_csv<W: Write>(&self, mut w: W) -> Result<(), PlannerError> {
+        writeln!(
+            w,
+            "# joint positions (rad; m for prismatic joints) over time t (s); hand-model's joint order"
+        )?;
         write!(w, "t")?;
         for n in &self.joint_names {
             write!(w, ",{n}")?;
         }
         writeln!(w)?;
         for (t, q) in self.times.iter().zip(&self.positions) {
-            write!(w, "{t}")?;
+            write!(w, "{}", csv_number(*t))?;
             for v in q {
-                write!(w, ",{v}")?;
+                write!(w, ",{}", csv_number(*v))?;
             }
             writeln!(w)?;
         }
@@ -141,6 +175,10 @@ impl HandTrajectory {
     /// Writes `t` and, per moving finger, its planned fingertip position and velocity
     /// (`world`): `<f>_x,<f>_y,<f>_z,<f>_vx,<f>_vy,<f>_vz`.
     pub fn write_fingertip_csv<W: Write>(&self, mut w: W) -> Result<(), PlannerError> {
+        writeln!(
+            w,
+            "# planned fingertip positions (m) and velocities (m/s) in world (the table frame, z up) over time t (s)"
+        )?;
         write!(w, "t")?;
         for f in &self.fingertips {
             for c in ["x", "y", "z", "vx", "vy", "vz"] {
@@ -149,10 +187,12 @@ impl HandTrajectory {
         }
         writeln!(w)?;
         for (k, t) in self.times.iter().enumerate() {
-            write!(w, "{t}")?;
+            write!(w, "{}", csv_number(*t))?;
             for f in &self.fingertips {
                 let (p, v) = (f.positions[k], f.velocities[k]);
-                write!(w, ",{},{},{},{},{},{}", p.x, p.y, p.z, v.x, v.y, v.z)?;
+                for x in [p.x, p.y, p.z, v.x, v.y, v.z] {
+                    write!(w, ",{}", csv_number(x))?;
+                }
             }
             writeln!(w)?;
         }
@@ -163,6 +203,19 @@ impl HandTrajectory {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_keep_ten_significant_digits_and_no_negative_zero() {
+        assert_eq!(significant(0.1 + 0.2), 0.3);
+        assert_eq!(significant(-1e-30 * 0.0), 0.0);
+        assert!(significant(-0.0).is_sign_positive());
+        assert_eq!(significant(123456.78901234), 123456.789);
+        assert_eq!(significant(-2.718281828459045e-7), -2.718281828e-7);
+        assert_eq!(format!("{}", significant(1.0 / 3.0)), "0.3333333333");
+        assert_eq!(csv_number(1.234567890123e-17), "1.23456789e-17");
+        assert_eq!(csv_number(-0.0), "0");
+        assert_eq!(csv_number(0.25), "0.25");
+    }
 
     #[test]
     fn durations() {

@@ -104,8 +104,13 @@ pub struct HandTrajectory {
     pub times: Vec<f64>,
     /// Full joint configuration at each sample (rad or m).
     pub positions: Vec<Vec<f64>>,
-    /// Joint velocities at each sample (rad/s or m/s).
+    /// Joint velocities at each sample (rad/s or m/s): central differences, zero at both
+    /// ends.
     pub velocities: Vec<Vec<f64>>,
+    /// Joint accelerations at each sample (rad/s² or m/s²): second central differences,
+    /// zero at both ends (the quintic time law starts and ends at rest with zero
+    /// acceleration).
+    pub accelerations: Vec<Vec<f64>>,
     /// The moving fingers' Cartesian samples, in the order of the request.
     pub fingertips: Vec<FingertipTrajectory>,
     /// The palm pose used, `T_world_palm`.
@@ -307,12 +312,14 @@ pub fn plan_trajectory(
         );
     }
     let velocities = central_difference_velocities(&positions, hand.dof(), samples, params);
+    let accelerations = central_difference_accelerations(&positions, hand.dof(), samples, params);
 
     Ok(HandTrajectory {
         joint_names: hand.joint_names().into_iter().map(String::from).collect(),
         times: phases.times,
         positions,
         velocities,
+        accelerations,
         fingertips,
         world_palm: *world_palm,
         base_frame: hand.links()[hand.palm_link()].name.clone(),
@@ -522,6 +529,24 @@ fn check_collisions(
     info.min_finger_palm_distance = found.palm;
     info.min_finger_finger_distance = found.fingers;
     Ok(())
+}
+
+/// Second-central-difference joint accelerations (rad/s²), zero at both ends.
+fn central_difference_accelerations(
+    positions: &[Vec<f64>],
+    dof: usize,
+    samples: usize,
+    params: &TrajectoryParams,
+) -> Vec<Vec<f64>> {
+    let dt2 = params.sample_period * params.sample_period;
+    let mut accelerations = vec![vec![0.0; dof]; samples];
+    for k in 1..samples.saturating_sub(1) {
+        for j in 0..dof {
+            accelerations[k][j] =
+                (positions[k + 1][j] - 2.0 * positions[k][j] + positions[k - 1][j]) / dt2;
+        }
+    }
+    accelerations
 }
 
 /// Central-difference joint velocities (rad/s), zero at both ends (the law is at rest

@@ -352,16 +352,45 @@ fn json_and_csv_exports() {
     assert_eq!(msg.points.len(), traj.times.len());
     for (a, b) in msg.points.iter().zip(&orig.points) {
         assert_eq!(a.time_from_start, b.time_from_start);
-        assert!(a.accelerations.is_empty() && a.effort.is_empty());
+        assert!(a.effort.is_empty());
+        assert_eq!(a.accelerations.len(), 20);
         for (x, y) in a
             .positions
             .iter()
             .chain(&a.velocities)
-            .zip(b.positions.iter().chain(&b.velocities))
+            .chain(&a.accelerations)
+            .zip(
+                b.positions
+                    .iter()
+                    .chain(&b.velocities)
+                    .chain(&b.accelerations),
+            )
         {
             assert!((x - y).abs() <= 1e-15 * (1.0 + y.abs()), "{x} vs {y}");
         }
     }
+    // The exported numbers are the trajectory's to 10 significant digits, and the
+    // accelerations its second differences: zero at both ends, (q₊ − 2q + q₋)/dt² inside.
+    let dt = traj.times[1] - traj.times[0];
+    for (k, p) in orig.points.iter().enumerate() {
+        for j in 0..20 {
+            let q = traj.positions[k][j];
+            assert!(
+                (p.positions[j] - q).abs() <= 1e-9 * q.abs().max(1e-300),
+                "{q}"
+            );
+            let a = if k == 0 || k + 1 == traj.times.len() {
+                0.0
+            } else {
+                (traj.positions[k + 1][j] - 2.0 * q + traj.positions[k - 1][j]) / (dt * dt)
+            };
+            assert!(
+                (p.accelerations[j] - a).abs() <= 1e-9 * a.abs() + 1e-12,
+                "{a}"
+            );
+        }
+    }
+    assert!(orig.points[0].accelerations.iter().all(|a| *a == 0.0));
     // ROS 2 field names.
     let v: serde_json::Value = serde_json::from_slice(&buf).unwrap();
     assert_eq!(v["joint_names"].as_array().unwrap().len(), 20);
@@ -379,20 +408,42 @@ fn json_and_csv_exports() {
     traj.write_joint_csv(&mut csv).unwrap();
     let text = String::from_utf8(csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines[0], format!("t,{}", traj.joint_names.join(",")));
-    assert_eq!(lines.len(), traj.times.len() + 1);
-    let row: Vec<f64> = lines[5].split(',').map(|x| x.parse().unwrap()).collect();
-    assert_eq!(row[0], traj.times[4]);
-    assert_eq!(&row[1..], &traj.positions[4][..]);
+    assert!(
+        lines[0].starts_with("# joint positions (rad"),
+        "{}",
+        lines[0]
+    );
+    assert_eq!(lines[1], format!("t,{}", traj.joint_names.join(",")));
+    assert_eq!(lines.len(), traj.times.len() + 2);
+    let row: Vec<f64> = lines[6].split(',').map(|x| x.parse().unwrap()).collect();
+    assert!((row[0] - traj.times[4]).abs() < 1e-12);
+    for (x, q) in row[1..].iter().zip(&traj.positions[4]) {
+        assert!((x - q).abs() <= 1e-9 * q.abs(), "{x} vs {q}");
+    }
+    // Fixed significant digits: no 17-digit decimals, no negative zero.
+    assert!(
+        lines[2..]
+            .iter()
+            .flat_map(|l| l.split(','))
+            .all(|x| x.len() <= 17 && x != "-0"),
+        "{}",
+        lines[6]
+    );
     let mut csv = Vec::new();
     traj.write_fingertip_csv(&mut csv).unwrap();
     let text = String::from_utf8(csv).unwrap();
-    let header = text.lines().next().unwrap();
+    let mut lines = text.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .contains("in world (the table frame, z up)")
+    );
     assert_eq!(
-        header,
+        lines.next().unwrap(),
         "t,index_x,index_y,index_z,index_vx,index_vy,index_vz,ring_x,ring_y,ring_z,ring_vx,ring_vy,ring_vz"
     );
-    assert_eq!(text.lines().count(), traj.times.len() + 1);
+    assert_eq!(text.lines().count(), traj.times.len() + 2);
 }
 
 #[test]
