@@ -592,7 +592,7 @@ fn the_hand_scenario_takes_any_hand_and_any_number_of_joints_per_finger() {
     assert!(summary.max_closure_residual < 1e-9, "{summary:?}");
 
     let coupled =
-        std::fs::read_to_string(repo_fixtures::fixture("hands/dexmart_like_coupled.urdf")).unwrap();
+        std::fs::read_to_string(repo_fixtures::bundled_hand("dexmart_like_coupled.urdf")).unwrap();
     let hand = Hand::from_urdf_str(&coupled, &HandOptions::default()).unwrap();
     match HandScenario::with_hand(hand, HandScenarioParams::sphere(3)) {
         Err(ScenarioError::Finger { finger, reason }) => {

@@ -13,7 +13,18 @@ pub fn oblique_view(
     direction: Vector3,
     scene: &SceneParams,
 ) -> Result<(CameraModel, image::GrayImage), PipelineError> {
-    let (lo, hi) = mesh.bounds();
+    oblique_view_framing(mesh, mesh.bounds(), direction, scene)
+}
+
+/// [`oblique_view`] framing the box `(lo, hi)` (`world`, m) instead of the mesh's: e.g. the
+/// mesh and the larger preshaped ellipsoid, so the first reticulum pictures are not
+/// clipped.
+pub fn oblique_view_framing(
+    mesh: &TriangleMesh,
+    (lo, hi): (Point3, Point3),
+    direction: Vector3,
+    scene: &SceneParams,
+) -> Result<(CameraModel, image::GrayImage), PipelineError> {
     let mid: Point3 = nalgebra::center(&lo, &hi);
     let reach = 1.6 * (hi - lo).norm();
     let pose = vision::look_at(&(mid + direction.normalize() * reach), &mid)?;

@@ -26,7 +26,9 @@ fn hand_json_has_the_contract_fields_and_true_values() {
     let (ok, stdout, stderr) = grasp(&[
         "hand",
         "--urdf",
-        &fixture("hands/dexmart_like.urdf"),
+        &repo_fixtures::bundled_hand("dexmart_like.urdf")
+            .display()
+            .to_string(),
         "--q",
         qfile.to_str().unwrap(),
     ]);

@@ -39,5 +39,7 @@ pub use manipulation_report::{
     ManipulationReport, ManipulationScenario, ManipulationSummary, run_manipulation,
     write_hand_scenario, write_planar_bimanual, write_planar_bimanual_plots,
 };
-pub use pictures::{ellipsoid_overlay, grasp_picture, reticulum_picture, silhouette_picture};
+pub use pictures::{
+    caption_picture, ellipsoid_overlay, grasp_picture, reticulum_picture, silhouette_picture,
+};
 pub use plots::{LineDash, LinePlot, PlotSeries};

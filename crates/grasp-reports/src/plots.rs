@@ -2,7 +2,7 @@
 //! 4.5–4.7) and the bench report: one chart per file, several time series, optional
 //! horizontal reference lines (thresholds such as `q₃ = π/2` or `d₁₃ = 0.3 m`).
 //!
-//! Text is drawn with DejaVu Sans compiled into the crate (`fixtures/fonts/`, Bitstream Vera
+//! Text is drawn with DejaVu Sans compiled into the crate (`fonts/`, Bitstream Vera
 //! licence), registered once with plotters as the `sans-serif` family, so no system font is
 //! needed.
 
@@ -15,8 +15,8 @@ use plotters::style::{FontStyle, register_font};
 
 use grasp_pipeline::PipelineError;
 
-/// DejaVu Sans (see `fixtures/fonts/README.md`).
-const FONT: &[u8] = include_bytes!("../../../fixtures/fonts/DejaVuSans.ttf");
+/// DejaVu Sans (see `crates/grasp-reports/fonts/README.md`).
+pub(crate) const FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
 
 /// Most points drawn per series (longer series are decimated evenly; the last point is kept).
 const MAX_POINTS: usize = 2000;

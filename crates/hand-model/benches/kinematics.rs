@@ -9,7 +9,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use hand_model::{FingertipKinematics, Hand, HandOptions, IkParams, IkWorkspace};
 
 fn urdf_path() -> std::path::PathBuf {
-    repo_fixtures::fixture("hands/dexmart_like.urdf")
+    repo_fixtures::bundled_hand("dexmart_like.urdf")
 }
 
 fn bench(c: &mut Criterion) {

@@ -61,17 +61,11 @@ pub use swept_sphere_bound::{SweptSphereBound, segment_distance};
 pub use urdf_loader::{HandOptions, MAX_MIMIC_COEFFICIENT};
 pub use urdf_structure::{MAX_URDF_BYTES, MAX_URDF_DEPTH};
 
-/// The bundled DEXMART-like hand (`fixtures/hands/dexmart_like.urdf`): five fingers of one
+/// The bundled DEXMART-like hand (`crates/hand-model/hands/dexmart_like.urdf`): five fingers of one
 /// abduction and three flexion joints each, primitive collision shapes, a `palm_camera`
-/// frame. See `fixtures/hands/README.md` for its geometry.
-pub const DEXMART_LIKE_URDF: &str = include_str!(concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../fixtures/hands/dexmart_like.urdf"
-));
+/// frame. See `crates/hand-model/hands/README.md` for its geometry.
+pub const DEXMART_LIKE_URDF: &str = include_str!("../hands/dexmart_like.urdf");
 
 /// The bundled DEXMART-like hand with each finger's distal (DIP) joint following its PIP
-/// joint through `<mimic>` (`fixtures/hands/dexmart_like_coupled.urdf`).
-pub const DEXMART_LIKE_COUPLED_URDF: &str = include_str!(concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../fixtures/hands/dexmart_like_coupled.urdf"
-));
+/// joint through `<mimic>` (`crates/hand-model/hands/dexmart_like_coupled.urdf`).
+pub const DEXMART_LIKE_COUPLED_URDF: &str = include_str!("../hands/dexmart_like_coupled.urdf");

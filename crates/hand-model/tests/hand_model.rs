@@ -13,6 +13,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use repo_fixtures::fixture;
 
+/// A bundled hand (`crates/hand-model/hands/<file>`).
+fn load_bundled(file: &str) -> Hand {
+    Hand::from_urdf_file(repo_fixtures::bundled_hand(file), &HandOptions::default())
+        .unwrap_or_else(|e| panic!("{file}: {e}"))
+}
+
 fn load(rel: &str) -> Hand {
     Hand::from_urdf_file(fixture(rel), &HandOptions::default())
         .unwrap_or_else(|e| panic!("{rel}: {e}"))
@@ -20,10 +26,10 @@ fn load(rel: &str) -> Hand {
 
 fn all_hands() -> Vec<(&'static str, Hand)> {
     vec![
-        ("dexmart_like", load("hands/dexmart_like.urdf")),
+        ("dexmart_like", load_bundled("dexmart_like.urdf")),
         (
             "dexmart_like_coupled",
-            load("hands/dexmart_like_coupled.urdf"),
+            load_bundled("dexmart_like_coupled.urdf"),
         ),
         ("allegro", load("third_party/allegro_hand_right.urdf")),
         ("schunk_svh", load("third_party/schunk_svh_hand_right.urdf")),
@@ -215,7 +221,7 @@ fn actuated_jacobian_matches_differences_through_the_couplings() {
 
 #[test]
 fn mimic_joints_follow_multiplier_and_offset() {
-    let hand = load("hands/dexmart_like_coupled.urdf");
+    let hand = load_bundled("dexmart_like_coupled.urdf");
     assert_eq!(hand.dof(), 20);
     assert_eq!(hand.actuated_joints().len(), 15);
     let names = hand.joint_names();
@@ -352,7 +358,7 @@ fn link_poses_agree_with_the_fingertip_kernel() {
 
 #[test]
 fn dexmart_like_geometry_is_as_documented() {
-    let hand = load("hands/dexmart_like.urdf");
+    let hand = load_bundled("dexmart_like.urdf");
     let names: Vec<&str> = hand.fingers().iter().map(|f| f.name.as_str()).collect();
     assert_eq!(names, ["thumb", "index", "middle", "ring", "little"]);
     assert_eq!(hand.dof(), 20);
@@ -402,7 +408,7 @@ fn dexmart_like_geometry_is_as_documented() {
 fn the_thumb_opposes_every_finger() {
     // For a 10 × 10 grid of MCP/PIP flexions of each finger, IK drives the thumb tip onto that
     // finger's tip: a pinch must be possible with each of the four fingers.
-    let hand = load("hands/dexmart_like.urdf");
+    let hand = load_bundled("dexmart_like.urdf");
     let thumb = hand.finger_index("thumb").unwrap();
     let names = hand.joint_names();
     let mut ws = IkWorkspace::new(&hand);
@@ -442,8 +448,8 @@ fn the_thumb_opposes_every_finger() {
 #[test]
 fn ik_reaches_random_reachable_targets() {
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
-    for rel in ["hands/dexmart_like.urdf", "hands/dexmart_like_coupled.urdf"] {
-        let hand = load(rel);
+    for file in ["dexmart_like.urdf", "dexmart_like_coupled.urdf"] {
+        let hand = load_bundled(file);
         let mut ws = IkWorkspace::new(&hand);
         let params = IkParams::default();
         let (mut reached, mut total, mut iters) = (0, 0, 0);
@@ -468,7 +474,7 @@ fn ik_reaches_random_reachable_targets() {
         }
         assert!(
             reached as f64 >= 0.99 * total as f64,
-            "{rel}: reached {reached}/{total}, mean iterations {}",
+            "{file}: reached {reached}/{total}, mean iterations {}",
             iters / total
         );
     }
@@ -486,8 +492,8 @@ fn ik_gives_up_on_targets_out_of_reach_and_never_on_reachable_ones() {
         ..IkParams::default()
     };
     let mut rng = ChaCha8Rng::seed_from_u64(77);
-    for rel in ["hands/dexmart_like.urdf", "hands/dexmart_like_coupled.urdf"].repeat(ROUNDS) {
-        let hand = load(rel);
+    for file in ["dexmart_like.urdf", "dexmart_like_coupled.urdf"].repeat(ROUNDS) {
+        let hand = load_bundled(file);
         let mut ws = IkWorkspace::new(&hand);
         let (mut out_of_reach, mut saved, mut total) = (0usize, 0usize, 0usize);
         for i in 0..400 {
@@ -516,10 +522,10 @@ fn ik_gives_up_on_targets_out_of_reach_and_never_on_reachable_ones() {
             if full.residual <= 1e-4 {
                 assert!(
                     quit.residual <= 1e-4,
-                    "{rel} finger {f}: gave up on a reachable target at {:e} m",
+                    "{file} finger {f}: gave up on a reachable target at {:e} m",
                     quit.residual
                 );
-                assert_eq!(q_full, q_quit, "{rel}: a reachable solve changed");
+                assert_eq!(q_full, q_quit, "{file}: a reachable solve changed");
             } else {
                 out_of_reach += 1;
                 // Never a false "reached", never below the full solve's best.
@@ -532,15 +538,15 @@ fn ik_gives_up_on_targets_out_of_reach_and_never_on_reachable_ones() {
         }
         assert!(
             out_of_reach >= 50,
-            "{rel}: only {out_of_reach}/{total} out of reach"
+            "{file}: only {out_of_reach}/{total} out of reach"
         );
         assert!(
             saved >= 5 * out_of_reach,
-            "{rel}: {saved} iterations saved over {out_of_reach} targets out of reach"
+            "{file}: {saved} iterations saved over {out_of_reach} targets out of reach"
         );
     }
     // Bad give-up parameters are errors.
-    let hand = load("hands/dexmart_like.urdf");
+    let hand = load_bundled("dexmart_like.urdf");
     let f = hand.finger_index("index").unwrap();
     let mut q = hand.mid_configuration();
     let mut ws = IkWorkspace::new(&hand);
@@ -586,7 +592,7 @@ fn ik_gives_up_on_targets_out_of_reach_and_never_on_reachable_ones() {
 
 #[test]
 fn ik_on_an_unreachable_target_reports_the_closest_point() {
-    let hand = load("hands/dexmart_like.urdf");
+    let hand = load_bundled("dexmart_like.urdf");
     let f = hand.finger_index("index").unwrap();
     let mut ws = IkWorkspace::new(&hand);
     let target = Point3::new(0.027, 1.0, 0.0); // a metre away, along the finger's direction
@@ -644,7 +650,7 @@ fn ik_on_an_unreachable_target_reports_the_closest_point() {
 #[test]
 fn collision_distances_are_geometric() {
     use hand_model::parry_bridge::parry::shape::Ball;
-    let hand = load("hands/dexmart_like.urdf");
+    let hand = load_bundled("dexmart_like.urdf");
     let q = vec![0.0; 20];
     let poses = hand.link_poses(&q).unwrap();
     let index = hand.finger_index("index").unwrap();
@@ -694,7 +700,7 @@ fn collision_distances_are_geometric() {
 fn links_touching_at_rest_are_not_collisions() {
     // The DEXMART-like thumb's proximal link is sunk in the palm box at mid-range: that one
     // pair touches by construction and is skipped, so the thumb is clear of the palm there.
-    let hand = load("hands/dexmart_like.urdf");
+    let hand = load_bundled("dexmart_like.urdf");
     assert_eq!(rest_pair_names(&hand), [("palm", "thumb_proximal")]);
     let q = hand.mid_configuration();
     let poses = hand.link_poses(&q).unwrap();
@@ -741,7 +747,7 @@ fn rest_pair_names(hand: &Hand) -> Vec<(&str, &str)> {
 
 #[test]
 fn grasp_start_parks_idle_fingers_open_and_bounded_queries_agree() {
-    let hand = load("hands/dexmart_like.urdf");
+    let hand = load_bundled("dexmart_like.urdf");
     let index = hand.finger_index("index").unwrap();
     let middle = hand.finger_index("middle").unwrap();
     let q = hand.grasp_start_configuration(&[index]);
@@ -798,7 +804,7 @@ fn grasp_start_parks_idle_fingers_open_and_bounded_queries_agree() {
 
 #[test]
 fn configuration_maps_and_checks() {
-    let hand = load("hands/dexmart_like_coupled.urdf");
+    let hand = load_bundled("dexmart_like_coupled.urdf");
     let mut map = HashMap::new();
     map.insert("index_pip".to_string(), 0.85);
     let q = hand.configuration_from_map(&map).unwrap();
@@ -1027,7 +1033,8 @@ fn malformed_urdfs_give_the_right_error() {
 /// mimic whose master's range maps outside its own limits loads with a warning.
 #[test]
 fn a_floating_mount_is_fixed_with_a_warning() {
-    let dexmart = std::fs::read_to_string(fixture("hands/dexmart_like.urdf")).unwrap();
+    let dexmart =
+        std::fs::read_to_string(repo_fixtures::bundled_hand("dexmart_like.urdf")).unwrap();
     let plain = parse(&dexmart).unwrap();
     let root = plain.links()[plain.root_link()].name.clone();
     for kind in ["floating", "planar"] {
@@ -1113,7 +1120,8 @@ fn a_floating_mount_is_fixed_with_a_warning() {
 /// on another's chain, is an error naming both.
 #[test]
 fn overlapping_tip_links_are_refused() {
-    let dexmart = std::fs::read_to_string(fixture("hands/dexmart_like.urdf")).unwrap();
+    let dexmart =
+        std::fs::read_to_string(repo_fixtures::bundled_hand("dexmart_like.urdf")).unwrap();
     let plain = parse(&dexmart).unwrap();
     let tip = |f: usize| {
         plain.links()[*plain.fingers()[f].links.last().unwrap()]
@@ -1314,8 +1322,8 @@ mod properties {
 #[test]
 fn fingertip_jacobians_agree_with_the_k_crate() {
     // An independent implementation (openrr's `k`) on the same URDF.
-    let path = fixture("hands/dexmart_like.urdf");
-    let hand = load("hands/dexmart_like.urdf");
+    let path = repo_fixtures::bundled_hand("dexmart_like.urdf");
+    let hand = load_bundled("dexmart_like.urdf");
     let chain = k::Chain::<f64>::from_urdf_file(&path).unwrap();
     let names = hand.joint_names();
     let mut rng = ChaCha8Rng::seed_from_u64(5);

@@ -5,6 +5,7 @@
 //!
 //! - [`fixture`]: a file under `fixtures/` — the bundled scenes, the photo set, and
 //!   `fixtures/third_party/` (real hands and objects, each with its attribution);
+//! - [`bundled_hand`]: a hand hand-model compiles in (`crates/hand-model/hands/`);
 //! - [`fuzz_corpus`]: the minimised inputs of one cargo-fuzz target under `fuzz/corpus/`,
 //!   which the crates' tests replay on stable.
 //!
@@ -21,6 +22,12 @@ pub fn repo_root() -> PathBuf {
 /// `fixtures/<rel>` (the path is returned whether or not the file exists).
 pub fn fixture(rel: &str) -> PathBuf {
     repo_root().join("fixtures").join(rel)
+}
+
+/// One of the hands hand-model bundles, `crates/hand-model/hands/<file>` (the DEXMART-like
+/// hands; they live in that crate because it compiles them in).
+pub fn bundled_hand(file: &str) -> PathBuf {
+    repo_root().join("crates/hand-model/hands").join(file)
 }
 
 /// `fixtures/<rel>` as a string, for a command line.
@@ -57,6 +64,7 @@ mod tests {
     #[test]
     fn the_fixtures_and_corpora_are_found() {
         assert!(fixture("third_party").is_dir());
+        assert!(bundled_hand("dexmart_like.urdf").is_file());
         assert!(repo_root().join("Cargo.toml").is_file());
         assert!(!fuzz_corpus("urdf").is_empty());
     }

@@ -15,12 +15,12 @@ use grasp_pipeline::{
     PipelineError, ReconstructionTimings, VisualReconstruction, VisualReconstructionParams,
     check_object_fits, vision, visual_reconstruction,
 };
-use grasp_reports::reticulum_picture;
+use grasp_reports::{caption_picture, reticulum_picture};
 use serde::Serialize;
 use triangle_mesh::TriangleMesh;
 
 use crate::checks::{check_points, create_file, io_err, save_png, write_text};
-use crate::oblique_camera::oblique_view;
+use crate::oblique_camera::oblique_view_framing;
 use crate::outcome::{Outcome, pretty_json};
 
 /// Arguments of `grasp reconstruct`.
@@ -158,7 +158,22 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
     let visual_hull = hull_comparison(&r, &mesh, args.hull_voxel)?;
 
     // Pictures: the reticulum over a side view at several times (like Fig. 3.10).
-    let (cam, view) = oblique_view(&mesh, Vector3::new(0.7, -0.6, 0.4), &params.preshape.scene)?;
+    // Framing the object and the first (largest) snapshot, the enlarged ellipsoid.
+    let (mut lo_box, mut hi_box) = mesh.bounds();
+    for p in r
+        .snapshots
+        .first()
+        .map_or(&[][..], |(_, pts)| pts.as_slice())
+    {
+        lo_box = lo_box.inf(p);
+        hi_box = hi_box.sup(p);
+    }
+    let (cam, view) = oblique_view_framing(
+        &mesh,
+        (lo_box, hi_box),
+        Vector3::new(0.7, -0.6, 0.4),
+        &params.preshape.scene,
+    )?;
     let picks = 6.min(r.snapshots.len());
     let mut pictures = Vec::new();
     for k in 0..picks {
@@ -169,10 +184,17 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
         };
         let (step, pts) = &r.snapshots[idx];
         let name = format!("reticulum_step_{step:05}.png");
-        save_png(
-            &reticulum_picture(&view, &cam, pts, &r.triangles),
-            &args.out.join(&name),
-        )?;
+        let mut picture = reticulum_picture(&view, &cam, pts, &r.triangles);
+        caption_picture(
+            &mut picture,
+            &[&format!(
+                "step {step} of {}, t = {:.3} s (simulated, dt = {:.2e} s)",
+                r.info.iterations,
+                *step as f64 * r.info.dt,
+                r.info.dt
+            )],
+        );
+        save_png(&picture, &args.out.join(&name))?;
         pictures.push(name);
     }
 

@@ -7,4 +7,4 @@ mod reconstruction_pictures;
 
 pub use grasp_picture::grasp_picture;
 pub use preshape_pictures::{ellipsoid_overlay, silhouette_picture};
-pub use reconstruction_pictures::reticulum_picture;
+pub use reconstruction_pictures::{caption_picture, reticulum_picture};
