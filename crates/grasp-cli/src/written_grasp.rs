@@ -7,7 +7,7 @@
 use std::io::BufWriter;
 use std::path::Path;
 
-use grasp_pipeline::grasp_core::Vector3;
+use grasp_pipeline::grasp_core::{Point3, Vector3};
 use grasp_pipeline::grasp_planner::{IteratedSearchInfo, SubGridInfo};
 use grasp_pipeline::hand_model::Hand;
 use grasp_pipeline::recon::mesh_export::write_ply;
@@ -16,7 +16,10 @@ use grasp_pipeline::{
     RejectReason, Stage, StageTimings, VisualGrasp, VisualGraspParams, grasp_quality, visual_grasp,
     visual_grasp_from_acquisition,
 };
-use grasp_reports::{GraspScene, SceneError, SceneFinger, grasp_picture, write_scene_glb};
+use grasp_reports::{
+    GraspAnnotations, GraspScene, SceneError, SceneFinger, annotate_grasp_picture, grasp_picture,
+    write_scene_glb,
+};
 use serde::Serialize;
 
 use crate::checks::{create_file, io_err, save_png, write_text};
@@ -222,21 +225,89 @@ pub fn write_grasp(
             Vector3::new(0.7, -0.6, 0.8),
             &params.reconstruction.preshape.scene,
         )?,
-        GraspSource::Photos(acq) => (acq.cameras[0], acq.views[0].image.clone()),
+        GraspSource::Photos(acq) => {
+            let k = oblique_photo(acq);
+            (acq.cameras[k], acq.views[k].image.clone())
+        }
     };
-    save_png(
-        &grasp_picture(
-            &view,
-            &cam,
-            (&g.surface.points, &g.triangles),
-            &g.history,
-            &g.contacts,
-            params.planner.reach.delta_f,
+    let mut picture = grasp_picture(
+        &view,
+        &cam,
+        (&g.surface.points, &g.triangles),
+        &g.history,
+        &g.contacts,
+        params.planner.reach.delta_f,
+    );
+    let names: Vec<&str> = g
+        .fingers
+        .iter()
+        .map(|&f| hand.fingers()[f].name.as_str())
+        .collect();
+    let eye = cam.center();
+    let view_note = match source {
+        GraspSource::Mesh(_) => format!(
+            "view from ({:.2}, {:.2}, {:.2}) m toward the object (world, z up)",
+            eye.x, eye.y, eye.z
         ),
-        &out.join("grasp.png"),
-    )?;
+        GraspSource::Photos(acq) => format!(
+            "photo {}, camera at ({:.2}, {:.2}, {:.2}) m (world, z up)",
+            oblique_photo(acq),
+            eye.x,
+            eye.y,
+            eye.z
+        ),
+    };
+    annotate_grasp_picture(
+        &mut picture,
+        &cam,
+        &g.contacts,
+        &GraspAnnotations {
+            finger_names: &names,
+            hand_skeleton: &hand_skeleton(hand, &g.q, &g.palm_pose)?,
+            scale_at: g.surface.centroid().unwrap_or(g.preshape.ellipsoid.center),
+            view: &view_note,
+        },
+    );
+    save_png(&picture, &out.join("grasp.png"))?;
     write_scene(&g, hand, params, &out.join("scene.glb"))?;
     Ok(file)
+}
+
+/// The photo the grasp picture is drawn over: the one whose optical axis is nearest to 45°
+/// below the horizon (a view that shows the object's side and top, as the oblique render).
+fn oblique_photo(acq: &Acquisition) -> usize {
+    let tilt = |c: &grasp_pipeline::vision::CameraModel| {
+        let axis = c.pinhole.pose.rotation * Vector3::z();
+        let below = (-axis.z).clamp(-1.0, 1.0).asin();
+        (below - std::f64::consts::FRAC_PI_4).abs()
+    };
+    (0..acq.cameras.len())
+        .min_by(|&a, &b| tilt(&acq.cameras[a]).total_cmp(&tilt(&acq.cameras[b])))
+        .unwrap_or(0)
+}
+
+/// The hand at `q` with its palm at `palm_pose`, as `world` segments: each joint's parent
+/// link origin to its child's, and each finger's last link to its tip.
+fn hand_skeleton(
+    hand: &Hand,
+    q: &[f64],
+    palm_pose: &grasp_pipeline::grasp_core::Isometry3,
+) -> Result<Vec<(Point3, Point3)>, PipelineError> {
+    let poses = hand.link_poses(q)?;
+    let place = *palm_pose * poses[hand.palm_link()].inverse();
+    let origin = |l: usize| place * Point3::from(poses[l].translation.vector);
+    let mut segments: Vec<(Point3, Point3)> = hand
+        .joints()
+        .iter()
+        .map(|j| (origin(j.parent), origin(j.child)))
+        .collect();
+    for (f, finger) in hand.fingers().iter().enumerate() {
+        if let Some(&last) = finger.links.last() {
+            let tip = place * Point3::from(hand.fingertip_pose(f, q)?.translation.vector);
+            segments.push((origin(last), tip));
+        }
+    }
+    Ok(segments)
 }
 
 /// `scene.glb`: the grasp as a glTF 2.0 scene (`grasp_reports::scene_glb`).

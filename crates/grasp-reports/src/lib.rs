@@ -40,6 +40,7 @@ pub use manipulation_report::{
     write_hand_scenario, write_planar_bimanual, write_planar_bimanual_plots,
 };
 pub use pictures::{
-    caption_picture, ellipsoid_overlay, grasp_picture, reticulum_picture, silhouette_picture,
+    GraspAnnotations, SCALE_BAR_M, annotate_grasp_picture, caption_picture, ellipsoid_overlay,
+    grasp_picture, reticulum_picture, silhouette_picture,
 };
 pub use plots::{LineDash, LinePlot, PlotSeries};
