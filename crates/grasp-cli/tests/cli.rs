@@ -443,6 +443,35 @@ fn plan_from_photos_gets_an_accepted_grasp() {
     ] {
         assert!(dir.join(f).is_file(), "{f}");
     }
+    // With the user's own masks (here the renders' exact masks) instead of segmenting.
+    let masks = fixture("views/ycb_mustard_bottle/masks");
+    let (ok, stdout, stderr) = grasp(&[
+        "plan",
+        "--views",
+        &views,
+        "--mask-dir",
+        &masks,
+        "--feed",
+        "lock-step",
+        "--out",
+        out,
+    ]);
+    assert!(ok, "{stderr}");
+    let report: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(report["status"], "ok", "{report}");
+    let (ok, _, stderr) = grasp(&[
+        "plan",
+        "--views",
+        &views,
+        "--mask-dir",
+        "/nonexistent",
+        "--out",
+        out,
+    ]);
+    assert!(
+        !ok && stderr.contains("/nonexistent/view_00.png"),
+        "{stderr}"
+    );
     let (ok, _, stderr) = grasp(&["plan", "--views", "/nonexistent/cameras.toml", "--out", out]);
     assert!(
         !ok && stderr.contains("/nonexistent/cameras.toml"),
@@ -451,5 +480,18 @@ fn plan_from_photos_gets_an_accepted_grasp() {
     let object = fixture("third_party/ycb_006_mustard_bottle.obj");
     let (ok, _, stderr) = grasp(&["plan", "--views", &views, "--object", &object, "--out", out]);
     assert!(!ok && stderr.contains("cannot be used with"), "{stderr}");
+    let (ok, _, stderr) = grasp(&[
+        "plan",
+        "--object",
+        &object,
+        "--mask-dir",
+        &masks,
+        "--out",
+        out,
+    ]);
+    assert!(
+        !ok && stderr.contains("--mask-dir goes with --views"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -51,8 +51,8 @@ pub use visual_grasp::{
     VisualGraspParams, grasp_trajectory, visual_grasp, visual_grasp_from_acquisition,
 };
 pub use visual_preshape::{
-    Acquisition, CameraIntrinsics, MIN_OBJECT_SIZE, PreshapeTimings, ViewSummary, VisualPreshape,
-    VisualPreshapeParams, acquire_views, acquisition_from_views, check_object_fits,
+    Acquisition, CameraIntrinsics, MIN_OBJECT_SIZE, PreshapeTimings, ViewSegmentation, ViewSummary,
+    VisualPreshape, VisualPreshapeParams, acquire_views, acquisition_from_views, check_object_fits,
     fraction_inside, preshape_from_silhouettes, segment_views, visual_preshape,
 };
 pub use visual_reconstruction::{

@@ -41,7 +41,7 @@ use vision::SilhouetteHull;
 use crate::error::PipelineError;
 use crate::grasp_acceptance::contacts_force_closure_3d;
 use crate::grasp_acceptance::{AcceptanceParams, GraspAcceptance, accept_grasp};
-use crate::visual_preshape::{acquire_views, preshape_from_silhouettes, segment_views};
+use crate::visual_preshape::{acquire_views, preshape_from_silhouettes};
 use crate::visual_reconstruction::{VisualReconstructionParams, wrapped_reconstruction};
 use crate::{
     FeedMode, FeedPoll, SnapshotFeed, SnapshotPublisher, Stage, StageContext, StageRunner,
@@ -945,8 +945,7 @@ fn parallel(
     let info = runner
         .stage_with(Stage::Vision, (vis_tx, hull_tx), |ctx, (tx, hull_tx)| {
             ctx.start_work();
-            let (silhouettes, centroid) =
-                segment_views(&acq.cameras, &acq.views, &params.reconstruction.preshape)?;
+            let (silhouettes, centroid) = acq.segment(&params.reconstruction.preshape)?;
             let silhouettes = Arc::new(silhouettes);
             ctx.send(tx, (Arc::clone(&silhouettes), centroid))?;
             let hull = SilhouetteHull::new(&acq.cameras, &silhouettes)?;
@@ -1082,9 +1081,9 @@ fn serial(
         source: Box::new(e),
     };
     let t0 = Instant::now();
-    let (silhouettes, centroid) =
-        segment_views(&acq.cameras, &acq.views, &params.reconstruction.preshape)
-            .map_err(|e| stage(Stage::Vision, e))?;
+    let (silhouettes, centroid) = acq
+        .segment(&params.reconstruction.preshape)
+        .map_err(|e| stage(Stage::Vision, e))?;
     let hull = SilhouetteHull::new(&acq.cameras, &silhouettes)
         .map_err(|e| stage(Stage::Vision, e.into()))?;
     let vision_ms = t0.elapsed().as_secs_f64() * 1e3;

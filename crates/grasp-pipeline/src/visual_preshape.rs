@@ -140,18 +140,77 @@ fn camera_at(
     ))
 }
 
-/// The acquisition of a synthetic scene: where detection put the object, the station
-/// cameras, and their rendered views.
+/// Where the silhouettes of an [`Acquisition`] come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ViewSegmentation {
+    /// Extracted from each view's image (`vision::extract_silhouette`); a rendered view's
+    /// exact mask is ground truth and never used.
+    #[default]
+    FromImages,
+    /// The user's own masks, in each view's `mask` ([`Acquisition::with_masks`]).
+    GivenMasks,
+}
+
+/// The acquisition of a synthetic scene or of photos: the cameras, their views, where the
+/// object stands on the table, and where the silhouettes come from.
 #[derive(Debug, Clone)]
 pub struct Acquisition {
     /// The acquisition cameras.
     pub cameras: Vec<CameraModel>,
-    /// Their rendered views.
+    /// Their views (rendered, or photos with an empty or given mask).
     pub views: Vec<RenderedView>,
     /// Where detection put the object on the table.
     pub detected_table_point: Point3,
     /// Rendering time (ms; not part of the vision budget).
     pub render_ms: f64,
+    /// Where the silhouettes come from.
+    pub segmentation: ViewSegmentation,
+}
+
+impl Acquisition {
+    /// The acquisition with the user's masks (one per view, the view's size, object 255)
+    /// as its silhouettes' source instead of the images. Errors on a count or size that
+    /// differs from the views'.
+    pub fn with_masks(mut self, masks: Vec<vision::GrayImage>) -> Result<Self, PipelineError> {
+        if masks.len() != self.views.len() {
+            return Err(PipelineError::Usage {
+                message: format!(
+                    "{} masks for {} views: one mask per view",
+                    masks.len(),
+                    self.views.len()
+                ),
+            });
+        }
+        for (i, (v, m)) in self.views.iter_mut().zip(masks).enumerate() {
+            if m.dimensions() != v.image.dimensions() {
+                return Err(PipelineError::Usage {
+                    message: format!(
+                        "the mask of view {i} is {}x{} pixels, its image {}x{}",
+                        m.width(),
+                        m.height(),
+                        v.image.width(),
+                        v.image.height()
+                    ),
+                });
+            }
+            v.mask = m;
+        }
+        self.segmentation = ViewSegmentation::GivenMasks;
+        Ok(self)
+    }
+
+    /// The vision stage on this acquisition: [`segment_views`] on the images, or on the
+    /// given masks.
+    pub fn segment(
+        &self,
+        params: &VisualPreshapeParams,
+    ) -> Result<(Vec<Silhouette>, Triangulation), PipelineError> {
+        let images: Vec<&vision::GrayImage> = match self.segmentation {
+            ViewSegmentation::FromImages => self.views.iter().map(|v| &v.image).collect(),
+            ViewSegmentation::GivenMasks => self.views.iter().map(|v| &v.mask).collect(),
+        };
+        segment_images(&self.cameras, &images, params)
+    }
 }
 
 /// Smallest largest-side (m) of an object the camera stations and the hand can work with.
@@ -279,6 +338,7 @@ pub fn acquire_views(
         views,
         detected_table_point: detection.table_point,
         render_ms: t0.elapsed().as_secs_f64() * 1e3,
+        segmentation: ViewSegmentation::FromImages,
     })
 }
 
@@ -320,6 +380,7 @@ pub fn acquisition_from_views(
         views,
         detected_table_point: Point3::new(aim.x, aim.y, 0.0),
         render_ms: 0.0,
+        segmentation: ViewSegmentation::FromImages,
     })
 }
 
@@ -330,12 +391,22 @@ pub fn segment_views(
     views: &[RenderedView],
     params: &VisualPreshapeParams,
 ) -> Result<(Vec<Silhouette>, Triangulation), PipelineError> {
+    let images: Vec<&vision::GrayImage> = views.iter().map(|v| &v.image).collect();
+    segment_images(cameras, &images, params)
+}
+
+/// [`segment_views`] on any images (views or masks), one per camera.
+fn segment_images(
+    cameras: &[CameraModel],
+    images: &[&vision::GrayImage],
+    params: &VisualPreshapeParams,
+) -> Result<(Vec<Silhouette>, Triangulation), PipelineError> {
     // The views are independent: extracted in parallel (rayon), collected in view order, so
     // the result does not depend on the thread count.
-    let silhouettes = views
+    let silhouettes = images
         .par_iter()
         .enumerate()
-        .map(|(i, v)| vision::extract_silhouette(&v.image, i, &params.silhouette))
+        .map(|(i, img)| vision::extract_silhouette(img, i, &params.silhouette))
         .collect::<Result<Vec<_>, _>>()?;
     let rays: Vec<_> = cameras
         .iter()
@@ -356,7 +427,7 @@ pub fn visual_preshape(
 ) -> Result<VisualPreshape, PipelineError> {
     let acq = acquire_views(mesh, table_height, params)?;
     let t1 = Instant::now();
-    let (silhouettes, centroid) = segment_views(&acq.cameras, &acq.views, params)?;
+    let (silhouettes, centroid) = acq.segment(params)?;
     let vision_ms = t1.elapsed().as_secs_f64() * 1e3;
     let t2 = Instant::now();
     let preshape = preshape_from_silhouettes(&acq.cameras, &silhouettes, params)?;

@@ -104,6 +104,55 @@ pub struct LoadedView {
     pub camera: CameraModel,
     /// The image, converted to 8-bit gray.
     pub image: GrayImage,
+    /// The file it was read from.
+    pub image_path: PathBuf,
+}
+
+/// The object masks a user's own segmentation made for `views`: `dir/<image stem>.png`
+/// for each view (e.g. `masks/view_00.png` for `view_00.jpg`), of the image's size, the
+/// object bright (> 127) on a dark background; returned as 0 / 255. Errors name the file:
+/// a missing or unreadable mask, one of another size, and one with no object pixel or
+/// nothing but object.
+pub fn load_masks(views: &[LoadedView], dir: &Path) -> Result<Vec<GrayImage>, VisionError> {
+    views
+        .iter()
+        .enumerate()
+        .map(|(view, v)| {
+            let stem = v
+                .image_path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| format!("view_{view:02}"));
+            let path = dir.join(format!("{stem}.png"));
+            let image_err = |message: String| VisionError::Image {
+                path: path.clone(),
+                message,
+            };
+            let mask = image::open(&path)
+                .map_err(|e| image_err(format!("{e} (the mask of view {view})")))?
+                .to_luma8();
+            if mask.dimensions() != v.image.dimensions() {
+                return Err(VisionError::ImageSize {
+                    view,
+                    width: v.image.width(),
+                    height: v.image.height(),
+                    found_width: mask.width(),
+                    found_height: mask.height(),
+                });
+            }
+            let binary = GrayImage::from_fn(mask.width(), mask.height(), |x, y| {
+                image::Luma([if mask.get_pixel(x, y)[0] > 127 { 255 } else { 0 }])
+            });
+            let object = binary.pixels().filter(|p| p[0] == 255).count();
+            if object == 0 || object == binary.pixels().len() {
+                return Err(image_err(format!(
+                    "the mask of view {view} is {}: a mask marks the object bright (> 127) on a dark background",
+                    if object == 0 { "all dark (no object)" } else { "all bright (no background)" }
+                )));
+            }
+            Ok(binary)
+        })
+        .collect()
 }
 
 /// Loads every view listed in a camera file (see the module docs). Errors on unreadable
@@ -265,7 +314,11 @@ pub fn load_views_from_str(
                 found_height: img.height(),
             });
         }
-        out.push(LoadedView { camera, image: img });
+        out.push(LoadedView {
+            camera,
+            image: img,
+            image_path: path,
+        });
     }
     Ok(out)
 }

@@ -53,7 +53,8 @@ pub use error::VisionError;
 /// naming the `image` crate.
 pub use image::GrayImage;
 pub use image_source::{
-    LoadedView, MAX_CAMERA_FILE_BYTES, camera_file_toml, load_views, load_views_from_str,
+    LoadedView, MAX_CAMERA_FILE_BYTES, camera_file_toml, load_masks, load_views,
+    load_views_from_str,
 };
 pub use renderer::{RenderedView, SceneParams, Shadow, render_mask, render_views};
 pub use silhouette::{

@@ -838,3 +838,40 @@ fn written_camera_files_load_back() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A user's masks load per view by the image's stem, binarised; a missing mask, one of
+/// another size, an all-dark and an all-bright mask are errors naming the file.
+#[test]
+fn user_masks_load_by_image_name_and_bad_masks_are_errors() {
+    use vision::{VisionError, load_masks, load_views};
+    let set = fixture("views/ycb_mustard_bottle");
+    let views = load_views(&set.join("cameras.toml")).unwrap();
+    let masks = load_masks(&views, &set.join("masks")).unwrap();
+    assert_eq!(masks.len(), 13);
+    assert!(
+        masks
+            .iter()
+            .all(|m| m.pixels().all(|p| p[0] == 0 || p[0] == 255))
+    );
+    let dir = std::env::temp_dir().join(format!("vision_masks_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let one = &views[..1];
+    assert!(
+        matches!(load_masks(one, &dir), Err(VisionError::Image { path, .. }) if path.ends_with("view_00.png"))
+    );
+    GrayImage::new(10, 10)
+        .save(dir.join("view_00.png"))
+        .unwrap();
+    assert!(matches!(
+        load_masks(one, &dir),
+        Err(VisionError::ImageSize { view: 0, .. })
+    ));
+    for (value, says) in [(0u8, "all dark"), (255u8, "all bright")] {
+        GrayImage::from_pixel(640, 480, Luma([value]))
+            .save(dir.join("view_00.png"))
+            .unwrap();
+        let e = load_masks(one, &dir).unwrap_err().to_string();
+        assert!(e.contains(says) && e.contains("view_00.png"), "{e}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

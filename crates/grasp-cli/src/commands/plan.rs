@@ -75,6 +75,11 @@ pub struct PlanArgs {
     /// z = 0). `grasp views --save-views DIR` writes one.
     #[arg(long, value_name = "CAMERA_FILE")]
     views: Option<PathBuf>,
+    /// With --views: the object masks of a segmentation of your own, one PNG per photo
+    /// named after it (`DIR/view_00.png` for `view_00.jpg`), the object bright on a dark
+    /// background; used instead of segmenting the photos.
+    #[arg(long)]
+    mask_dir: Option<PathBuf>,
     /// Scale the mesh about its origin so its largest bounding-box side is this many metres.
     #[arg(long, conflicts_with = "views")]
     fit_size: Option<f64>,
@@ -181,10 +186,22 @@ impl GraspInput {
     fn load(args: &PlanArgs) -> Result<Self, PipelineError> {
         if let Some(views) = &args.views {
             let loaded = grasp_pipeline::vision::load_views(views)?;
-            return Ok(Self::Photos(
-                grasp_pipeline::acquisition_from_views(loaded)?,
-                views.display().to_string(),
-            ));
+            let masks = match &args.mask_dir {
+                Some(dir) => Some(grasp_pipeline::vision::load_masks(&loaded, dir)?),
+                None => None,
+            };
+            let mut photos = grasp_pipeline::acquisition_from_views(loaded)?;
+            if let Some(masks) = masks {
+                photos = photos.with_masks(masks)?;
+            }
+            return Ok(Self::Photos(photos, views.display().to_string()));
+        }
+        if args.mask_dir.is_some() {
+            return Err(PipelineError::Usage {
+                message: "--mask-dir goes with --views (the masks of the photos); a mesh \
+                          is segmented from its own renders"
+                    .into(),
+            });
         }
         let object = args.object.as_ref().ok_or(PipelineError::Usage {
             message: "give the object: --object MESH or --views CAMERA_FILE".into(),

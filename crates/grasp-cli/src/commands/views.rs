@@ -38,8 +38,8 @@ pub struct ViewsArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Also write the acquisition views as a photo set that `grasp plan --views` reads:
-    /// `cameras.toml`, `camera_info.yaml` (ROS) and `view_NN.jpg`, the world moved so that
-    /// the table is at z = 0.
+    /// `cameras.toml`, `camera_info.yaml` (ROS), `view_NN.jpg`, and the exact object masks
+    /// `masks/view_NN.png` (for `--mask-dir`), the world moved so that the table is at z = 0.
     #[arg(long)]
     save_views: Option<PathBuf>,
 }
@@ -116,7 +116,7 @@ fn p3(p: &Point3) -> [f64; 3] {
 const PHOTO_JPEG_QUALITY: u8 = 92;
 
 /// Writes `views` taken by `cameras` as a photo set in `dir` (`cameras.toml`,
-/// `camera_info.yaml`, `view_NN.jpg`), with `world` moved down by `table_height` so that the
+/// `camera_info.yaml`, `view_NN.jpg`, `masks/view_NN.png`), with `world` moved down by `table_height` so that the
 /// table is at z = 0, as the camera file's convention says.
 fn save_photo_set(
     dir: &std::path::Path,
@@ -142,6 +142,13 @@ fn save_photo_set(
         let mut pose = cam.pinhole.pose;
         pose.translation.vector.z -= table_height;
         entries.push((name, pose));
+        let masks = dir.join("masks");
+        std::fs::create_dir_all(&masks).map_err(io_err(&masks))?;
+        let mask = masks.join(format!("view_{i:02}.png"));
+        v.mask.save(&mask).map_err(|e| PipelineError::Io {
+            path: mask.clone(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
     }
     let camera = cameras.first().ok_or(PipelineError::Usage {
         message: "no views to save".into(),

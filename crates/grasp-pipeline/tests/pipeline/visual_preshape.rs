@@ -90,6 +90,7 @@ fn photos_become_an_acquisition() {
             .unwrap(),
         ),
         image: grasp_pipeline::vision::GrayImage::new(640, 480),
+        image_path: "view.png".into(),
     };
     let eyes = [
         Point3::new(0.3, 0.0, 0.3),
