@@ -218,16 +218,29 @@ pub fn write_grasp(
         &g.surface.normals,
         &g.triangles,
     )?;
-    // The Fig. 3.11 picture: from an oblique camera over a mesh, over the first photo.
-    let (cam, view) = match source {
-        GraspSource::Mesh(mesh) => oblique_view(
-            mesh,
-            Vector3::new(0.7, -0.6, 0.8),
-            &params.reconstruction.preshape.scene,
-        )?,
+    // The Fig. 3.11 picture: from an oblique camera over a mesh, over the most oblique photo.
+    let (cam, view, view_note) = match source {
+        GraspSource::Mesh(mesh) => {
+            let (cam, view) = oblique_view(
+                mesh,
+                Vector3::new(0.7, -0.6, 0.8),
+                &params.reconstruction.preshape.scene,
+            )?;
+            let eye = cam.center();
+            let note = format!(
+                "view from ({:.2}, {:.2}, {:.2}) m toward the object (world, z up)",
+                eye.x, eye.y, eye.z
+            );
+            (cam, view, note)
+        }
         GraspSource::Photos(acq) => {
             let k = oblique_photo(acq);
-            (acq.cameras[k], acq.views[k].image.clone())
+            let eye = acq.cameras[k].center();
+            let note = format!(
+                "photo {k}, camera at ({:.2}, {:.2}, {:.2}) m (world, z up)",
+                eye.x, eye.y, eye.z
+            );
+            (acq.cameras[k], acq.views[k].image.clone(), note)
         }
     };
     let mut picture = grasp_picture(
@@ -243,20 +256,6 @@ pub fn write_grasp(
         .iter()
         .map(|&f| hand.fingers()[f].name.as_str())
         .collect();
-    let eye = cam.center();
-    let view_note = match source {
-        GraspSource::Mesh(_) => format!(
-            "view from ({:.2}, {:.2}, {:.2}) m toward the object (world, z up)",
-            eye.x, eye.y, eye.z
-        ),
-        GraspSource::Photos(acq) => format!(
-            "photo {}, camera at ({:.2}, {:.2}, {:.2}) m (world, z up)",
-            oblique_photo(acq),
-            eye.x,
-            eye.y,
-            eye.z
-        ),
-    };
     annotate_grasp_picture(
         &mut picture,
         &cam,
@@ -294,7 +293,7 @@ fn hand_skeleton(
     palm_pose: &grasp_pipeline::grasp_core::Isometry3,
 ) -> Result<Vec<(Point3, Point3)>, PipelineError> {
     let poses = hand.link_poses(q)?;
-    let place = *palm_pose * poses[hand.palm_link()].inverse();
+    let place = hand.base_in_world(&poses, palm_pose);
     let origin = |l: usize| place * Point3::from(poses[l].translation.vector);
     let mut segments: Vec<(Point3, Point3)> = hand
         .joints()

@@ -321,9 +321,9 @@ fn lowest_link_point(grasp: &VisualGrasp, hand: &Hand) -> Result<f64, PipelineEr
     for q in samples {
         let mut poses = hand.link_poses(q)?;
         // Link poses are in the root link's frame; the palm pose places the palm link.
-        let root_to_palm = poses[hand.palm_link()].inverse();
+        let base = hand.base_in_world(&poses, &grasp.palm_pose);
         for p in &mut poses {
-            *p = grasp.palm_pose * root_to_palm * *p;
+            *p = base * *p;
         }
         for bounds in hand.placed_bounds(&poses) {
             for b in bounds {

@@ -197,7 +197,7 @@ fn hand_node(
 ) -> Result<json::Index<json::Node>, SceneError> {
     let hand = scene.hand;
     let poses = hand.link_poses(scene.q)?;
-    let root = scene.palm_pose * poses[hand.palm_link()].inverse();
+    let root = hand.base_in_world(&poses, &scene.palm_pose);
     let mut links = Vec::new();
     for (l, link) in hand.links().iter().enumerate() {
         let mut shapes = Vec::new();

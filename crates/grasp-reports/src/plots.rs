@@ -16,7 +16,13 @@ use plotters::style::{FontStyle, register_font};
 use grasp_pipeline::PipelineError;
 
 /// DejaVu Sans (see `crates/grasp-reports/fonts/README.md`).
-pub(crate) const FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+const FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+
+/// The compiled-in DejaVu Sans for the pictures' text (`imageproc`); `None` only if the
+/// embedded file were corrupt, in which case a picture goes without its text.
+pub(crate) fn picture_font() -> Option<ab_glyph::FontRef<'static>> {
+    ab_glyph::FontRef::try_from_slice(FONT).ok()
+}
 
 /// Most points drawn per series (longer series are decimated evenly; the last point is kept).
 const MAX_POINTS: usize = 2000;

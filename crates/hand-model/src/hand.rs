@@ -385,6 +385,13 @@ impl Hand {
         Ok(q)
     }
 
+    /// `T_world_base`: where the root link's frame (`base`, the frame of
+    /// [`Hand::link_poses`]) stands when the palm link is at `world_palm`, given the link
+    /// poses of one configuration. A link's pose in `world` is `T_world_base · link_pose`.
+    pub fn base_in_world(&self, link_poses: &[Pose], world_palm: &Pose) -> Pose {
+        world_palm * link_poses[self.palm].inverse()
+    }
+
     /// The pose of every link in `base` (URDF order), for the full configuration `q`.
     pub fn link_poses(&self, q: &[f64]) -> Result<Vec<Pose>, HandError> {
         self.check_configuration(q)?;

@@ -1399,3 +1399,24 @@ fn collision_shapes_have_boundary_meshes_of_their_size() {
     }
     assert!(checked > 10, "{checked} shapes");
 }
+
+/// `base_in_world` places the root link so that the palm link lands at the given palm pose,
+/// for a hand whose palm is not its root as for one whose palm is.
+#[test]
+fn base_in_world_puts_the_palm_at_the_palm_pose() {
+    use grasp_core::pose_from_xyz_rpy;
+    let world_palm = pose_from_xyz_rpy([0.1, -0.2, 0.3], [0.4, -0.5, 1.6]);
+    for (name, hand) in all_hands() {
+        let q = hand.mid_configuration();
+        let poses = hand.link_poses(&q).unwrap();
+        let placed = hand.base_in_world(&poses, &world_palm) * poses[hand.palm_link()];
+        assert!(
+            (placed.translation.vector - world_palm.translation.vector).norm() < 1e-12,
+            "{name}"
+        );
+        assert!(
+            placed.rotation.angle_to(&world_palm.rotation) < 1e-12,
+            "{name}"
+        );
+    }
+}

@@ -124,7 +124,11 @@ fn save_photo_set(
     views: &[vision::RenderedView],
     table_height: f64,
 ) -> Result<(), PipelineError> {
-    std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+    let camera = cameras.first().ok_or(PipelineError::Usage {
+        message: "no views to save".into(),
+    })?;
+    let masks = dir.join("masks");
+    std::fs::create_dir_all(&masks).map_err(io_err(&masks))?;
     let mut entries = Vec::with_capacity(views.len());
     for (i, (v, cam)) in views.iter().zip(cameras).enumerate() {
         let name = format!("view_{i:02}.jpg");
@@ -142,17 +146,12 @@ fn save_photo_set(
         let mut pose = cam.pinhole.pose;
         pose.translation.vector.z -= table_height;
         entries.push((name, pose));
-        let masks = dir.join("masks");
-        std::fs::create_dir_all(&masks).map_err(io_err(&masks))?;
         let mask = masks.join(format!("view_{i:02}.png"));
         v.mask.save(&mask).map_err(|e| PipelineError::Io {
             path: mask.clone(),
             source: std::io::Error::other(e.to_string()),
         })?;
     }
-    let camera = cameras.first().ok_or(PipelineError::Usage {
-        message: "no views to save".into(),
-    })?;
     write_text(
         &dir.join("camera_info.yaml"),
         &camera.to_camera_info_yaml("floatgrasp_eye_in_hand"),

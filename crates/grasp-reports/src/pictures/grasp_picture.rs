@@ -3,7 +3,7 @@
 //! the final contacts (red) labelled with their fingers, the hand's final pose as a skeleton
 //! (blue), a 5 cm scale bar and a legend that says where the view is from.
 
-use ab_glyph::{FontRef, PxScale};
+use ab_glyph::PxScale;
 use grasp_core::{Point3, Unit, Vector3};
 use grasp_planner::TargetVisit;
 use image::{GrayImage, Rgb, RgbImage};
@@ -11,7 +11,7 @@ use imageproc::drawing::{draw_filled_circle_mut, draw_line_segment_mut, draw_tex
 use vision::CameraModel;
 
 use crate::pictures::caption_picture;
-use crate::plots::FONT;
+use crate::plots::picture_font;
 
 /// Length of the scale bar (m).
 pub const SCALE_BAR_M: f64 = 0.05;
@@ -56,7 +56,7 @@ pub fn annotate_grasp_picture(
             draw_filled_circle_mut(img, (b.0 as i32, b.1 as i32), 4, Rgb([230, 30, 30]));
         }
     }
-    let font = FontRef::try_from_slice(FONT).ok();
+    let font = picture_font();
     if let Some(font) = &font {
         for ((p, _), name) in contacts.iter().zip(notes.finger_names) {
             if let Some((u, v)) = project(p) {

@@ -1,14 +1,14 @@
 //! Pictures of the reconstruction (like the thesis' Fig. 3.10): the reticulum drawn over the
 //! object from a fixed viewpoint at several times.
 
-use ab_glyph::{FontRef, PxScale};
+use ab_glyph::PxScale;
 use grasp_core::Point3;
 use image::{GrayImage, Rgb, RgbImage};
 use imageproc::drawing::{draw_filled_rect_mut, draw_line_segment_mut, draw_text_mut};
 use imageproc::rect::Rect;
 use vision::CameraModel;
 
-use crate::plots::FONT;
+use crate::plots::picture_font;
 
 /// Text height of [`caption_picture`] (pixels).
 const CAPTION_PX: f32 = 18.0;
@@ -16,8 +16,8 @@ const CAPTION_PX: f32 = 18.0;
 /// Writes `lines` in the picture's top-left corner, black on a white band (DejaVu Sans,
 /// 18 px), e.g. the reconstruction step and time of a reticulum picture.
 pub fn caption_picture(img: &mut RgbImage, lines: &[&str]) {
-    let Ok(font) = FontRef::try_from_slice(FONT) else {
-        return; // the compiled-in font always parses; a caption is decoration
+    let Some(font) = picture_font() else {
+        return;
     };
     let line_px = CAPTION_PX as i32 + 4;
     let width = lines
