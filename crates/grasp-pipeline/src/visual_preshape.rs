@@ -143,8 +143,8 @@ fn camera_at(
 /// Where the silhouettes of an [`Acquisition`] come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ViewSegmentation {
-    /// Extracted from each view's image (`vision::extract_silhouette`); a rendered view's
-    /// exact mask is ground truth and never used.
+    /// Extracted from each view's image (`vision::view_silhouette`: in colour when the view
+    /// has colour); a rendered view's exact mask is ground truth and never used.
     #[default]
     FromImages,
     /// The user's own masks, in each view's `mask` ([`Acquisition::with_masks`]).
@@ -205,11 +205,17 @@ impl Acquisition {
         &self,
         params: &VisualPreshapeParams,
     ) -> Result<(Vec<Silhouette>, Triangulation), PipelineError> {
-        let images: Vec<&vision::GrayImage> = match self.segmentation {
-            ViewSegmentation::FromImages => self.views.iter().map(|v| &v.image).collect(),
-            ViewSegmentation::GivenMasks => self.views.iter().map(|v| &v.mask).collect(),
+        let views: Vec<RenderedView> = match self.segmentation {
+            ViewSegmentation::FromImages => {
+                return segment_views(&self.cameras, &self.views, params);
+            }
+            ViewSegmentation::GivenMasks => self
+                .views
+                .iter()
+                .map(|v| RenderedView::photo(v.mask.clone()))
+                .collect(),
         };
-        segment_images(&self.cameras, &images, params)
+        segment_views(&self.cameras, &views, params)
     }
 }
 
@@ -319,12 +325,8 @@ pub fn acquire_views(
     )?;
     let top_cam = camera_at(&params.camera, top)?;
     let top_view = vision::render_views(mesh, &[top_cam], &scene)?;
-    let detection = vision::detect_object(
-        &top_view[0].image,
-        &top_cam,
-        table_height,
-        &params.silhouette,
-    )?;
+    let detection =
+        vision::detect_object(&top_view[0], &top_cam, table_height, &params.silhouette)?;
     let aim = detection.table_point + Vector3::z() * params.aim_height;
     let stations = vision::acquisition_stations(&aim, &params.stations)?;
     let cameras = stations
@@ -373,7 +375,13 @@ pub fn acquisition_from_views(
     let aim = vision::triangulate_rays(&axes)?.point;
     let (cameras, views) = views
         .into_iter()
-        .map(|v| (v.camera, RenderedView::photo(v.image)))
+        .map(|v| {
+            let view = match v.colour {
+                Some(colour) => RenderedView::colour_photo(colour, v.empty_table),
+                None => RenderedView::photo(v.image),
+            };
+            (v.camera, view)
+        })
         .unzip();
     Ok(Acquisition {
         cameras,
@@ -384,29 +392,20 @@ pub fn acquisition_from_views(
     })
 }
 
-/// The vision stage (Sec. 3.2.2): silhouettes of the views (extracted in parallel) and the
-/// least-squares centre of their centroid rays.
+/// The vision stage (Sec. 3.2.2): silhouettes of the views (extracted in parallel,
+/// `vision::view_silhouette`: colour views against the table's colours, grey ones by Otsu's
+/// threshold) and the least-squares centre of their centroid rays.
 pub fn segment_views(
     cameras: &[CameraModel],
     views: &[RenderedView],
     params: &VisualPreshapeParams,
 ) -> Result<(Vec<Silhouette>, Triangulation), PipelineError> {
-    let images: Vec<&vision::GrayImage> = views.iter().map(|v| &v.image).collect();
-    segment_images(cameras, &images, params)
-}
-
-/// [`segment_views`] on any images (views or masks), one per camera.
-fn segment_images(
-    cameras: &[CameraModel],
-    images: &[&vision::GrayImage],
-    params: &VisualPreshapeParams,
-) -> Result<(Vec<Silhouette>, Triangulation), PipelineError> {
     // The views are independent: extracted in parallel (rayon), collected in view order, so
     // the result does not depend on the thread count.
-    let silhouettes = images
+    let silhouettes = views
         .par_iter()
         .enumerate()
-        .map(|(i, img)| vision::extract_silhouette(img, i, &params.silhouette))
+        .map(|(i, v)| vision::view_silhouette(v, i, &params.silhouette))
         .collect::<Result<Vec<_>, _>>()?;
     let rays: Vec<_> = cameras
         .iter()

@@ -1,12 +1,12 @@
 //! Detection (thesis Sec. 3.2): blob analysis on a top view finds the object; the camera is
 //! then centred over the blob's centroid before the acquisition circles start.
 
-use grasp_core::{Point3, Pose, Translation3};
-use image::GrayImage;
-
 use crate::camera_model::CameraModel;
+use crate::colour_silhouette::view_silhouette;
 use crate::error::VisionError;
-use crate::silhouette::{Silhouette, SilhouetteParams, extract_silhouette};
+use crate::renderer::RenderedView;
+use crate::silhouette::{Silhouette, SilhouetteParams};
+use grasp_core::{Point3, Pose, Translation3};
 
 /// What the top view found.
 #[derive(Debug, Clone)]
@@ -17,15 +17,15 @@ pub struct Detection {
     pub table_point: Point3,
 }
 
-/// Finds the object in a top view and locates its blob centroid on the table plane
-/// `z = table_height`.
+/// Finds the object in a top view (grey or colour, [`view_silhouette`]) and locates its
+/// blob centroid on the table plane `z = table_height`.
 pub fn detect_object(
-    image: &GrayImage,
+    view: &RenderedView,
     camera: &CameraModel,
     table_height: f64,
     params: &SilhouetteParams,
 ) -> Result<Detection, VisionError> {
-    let silhouette = extract_silhouette(image, 0, params)?;
+    let silhouette = view_silhouette(view, 0, params)?;
     let (o, d) = camera.ray(silhouette.centroid.0, silhouette.centroid.1);
     if d.z.abs() < 1e-9 {
         return Err(VisionError::InvalidParameter {

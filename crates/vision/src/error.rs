@@ -94,6 +94,19 @@ pub enum VisionError {
         /// How many image borders the foreground touches (3 or 4).
         sides: u8,
     },
+    /// The colour segmentation's "not the table" pixels reach three or four image borders:
+    /// the table's colours, learned from `reference`, do not describe the background.
+    #[error(
+        "view {view}: the pixels unlike the table reach {sides} of the 4 image borders, so the table's colours (from {reference}) do not describe the background: the light changes across the table more than a shadow does, the object fills the view, or the border is not table; an empty-table photo from the same pose (`background` in the camera file) or the user's own masks (--mask-dir) avoid this"
+    )]
+    TableNotSeparated {
+        /// View index.
+        view: usize,
+        /// How many image borders the object's pixels touch (3 or 4).
+        sides: u8,
+        /// What the table's colours were learned from.
+        reference: &'static str,
+    },
     /// The object is not in front of a camera (the camera looks away).
     #[error("view {view}: the object is not in front of the camera (it looks away)")]
     ObjectNotInView {

@@ -17,12 +17,19 @@
 //! image = "view_00.png"
 //! position = [0.0, 0.0, 0.5]               # camera centre in world (m)
 //! quaternion = [1.0, 0.0, 0.0, 0.0]        # x y z w of R_world_camera (optical frame)
+//! background = "empty/view_00.png"         # optional: the empty table from the same pose
 //! ```
+//!
+//! A colour image (one whose channels differ somewhere by more than a few levels) is kept
+//! in colour and segmented against the table's colours
+//! ([`extract_colour_silhouette`](crate::extract_colour_silhouette)); a grey one by Otsu's
+//! threshold. With `background`, both images are segmented in colour, the empty table
+//! pixel by pixel.
 
 use std::path::{Path, PathBuf};
 
 use grasp_core::{Camera, Pose, Quaternion, Translation3, UnitQuaternion};
-use image::GrayImage;
+use image::{GrayImage, RgbImage};
 use serde::Deserialize;
 
 use crate::camera_model::{CameraModel, Distortion};
@@ -47,6 +54,7 @@ struct ViewEntry {
     image: PathBuf,
     position: [f64; 3],
     quaternion: [f64; 4],
+    background: Option<PathBuf>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -56,16 +64,28 @@ struct CameraFile {
     view: Vec<ViewEntry>,
 }
 
+/// One `[[view]]` of a camera file: the image, the optional empty-table image from the same
+/// pose (paths relative to the camera file) and `T_world_camera`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CameraFileView {
+    /// The image file.
+    pub image: String,
+    /// The empty-table image file, if any.
+    pub background: Option<String>,
+    /// The camera's pose, `T_world_camera` (optical frame), world = the table frame.
+    pub pose: Pose,
+}
+
 /// The camera file (TOML, module docs) of `views` taken with one camera: `[camera]` reads
 /// `camera_info` when given (a ROS `camera_info` YAML beside the file, e.g. written by
 /// [`CameraModel::to_camera_info_yaml`]), else `camera`'s intrinsics inline; one `[[view]]`
-/// per `(image file, T_world_camera)`, the quaternion `[x, y, z, w]` of `R_world_camera` in
-/// the optical frame (z forward, x right, y down), positions to the micrometre and
-/// quaternions to 9 decimals (re-normalised on reading). [`load_views`] reads it back.
+/// per view, the quaternion `[x, y, z, w]` of `R_world_camera` in the optical frame (z
+/// forward, x right, y down), positions to the micrometre and quaternions to 9 decimals
+/// (re-normalised on reading). [`load_views`] reads it back.
 pub fn camera_file_toml(
     camera: &CameraModel,
     camera_info: Option<&str>,
-    views: &[(String, Pose)],
+    views: &[CameraFileView],
 ) -> String {
     let c = &camera.pinhole;
     let mut out = String::from(
@@ -86,26 +106,46 @@ pub fn camera_file_toml(
             }
         }
     }
-    for (image, pose) in views {
-        let t = pose.translation.vector;
-        let q = pose.rotation.quaternion();
+    for view in views {
+        let t = view.pose.translation.vector;
+        let q = view.pose.rotation.quaternion();
         out.push_str(&format!(
-            "\n[[view]]\nimage = {image:?}\nposition = [{:.6}, {:.6}, {:.6}]\nquaternion = [{:.9}, {:.9}, {:.9}, {:.9}]\n",
-            t.x, t.y, t.z, q.i, q.j, q.k, q.w
+            "\n[[view]]\nimage = {:?}\nposition = [{:.6}, {:.6}, {:.6}]\nquaternion = [{:.9}, {:.9}, {:.9}, {:.9}]\n",
+            view.image, t.x, t.y, t.z, q.i, q.j, q.k, q.w
         ));
+        if let Some(background) = &view.background {
+            out.push_str(&format!("background = {background:?}\n"));
+        }
     }
     out
 }
 
-/// One loaded view: its calibrated camera and grayscale image.
+/// One loaded view: its calibrated camera and images.
 #[derive(Debug, Clone)]
 pub struct LoadedView {
     /// The camera (intrinsics + pose).
     pub camera: CameraModel,
     /// The image, converted to 8-bit gray.
     pub image: GrayImage,
+    /// The image in colour, when it has colour or a `background` (module docs).
+    pub colour: Option<RgbImage>,
+    /// The empty-table image from the same pose (`background`), in colour.
+    pub empty_table: Option<RgbImage>,
     /// The file it was read from.
     pub image_path: PathBuf,
+}
+
+/// Whether an RGB image has colour: at least 0.1 % of its pixels have two channels more
+/// than 8 levels apart (a grey photo stored as RGB has none).
+fn has_colour(image: &RgbImage) -> bool {
+    let coloured = image
+        .pixels()
+        .filter(|p| {
+            let [r, g, b] = p.0.map(i16::from);
+            (r - g).abs().max((g - b).abs()).max((r - b).abs()) > 8
+        })
+        .count();
+    coloured * 1000 >= image.pixels().len().max(1)
 }
 
 /// The object masks a user's own segmentation made for `views`: `dir/<image stem>.png`
@@ -271,28 +311,14 @@ pub fn load_views_from_str(
             UnitQuaternion::new_normalize(q),
         );
         let path = dir.join(&entry.image);
-        let image_err = |e: &dyn std::fmt::Display| VisionError::Image {
-            path: path.clone(),
-            message: e.to_string(),
+        let img = read_image(&path, view, &base)?;
+        let empty_table = match &entry.background {
+            Some(b) => Some(read_image(&dir.join(b), view, &base)?.to_rgb8()),
+            None => None,
         };
-        // The header first: an image of another size than the intrinsics' is refused
-        // before anything is decoded (a forged header cannot make it allocate).
-        let (found_width, found_height) = image::ImageReader::open(&path)
-            .map_err(|e| image_err(&e))?
-            .with_guessed_format()
-            .map_err(|e| image_err(&e))?
-            .into_dimensions()
-            .map_err(|e| image_err(&e))?;
-        if (found_width, found_height) != (base.pinhole.width, base.pinhole.height) {
-            return Err(VisionError::ImageSize {
-                view,
-                width: base.pinhole.width,
-                height: base.pinhole.height,
-                found_width,
-                found_height,
-            });
-        }
-        let img = image::open(&path).map_err(|e| image_err(&e))?.to_luma8();
+        let rgb = img.to_rgb8();
+        let colour = (empty_table.is_some() || has_colour(&rgb)).then_some(rgb);
+        let img = img.to_luma8();
         let camera = CameraModel {
             pinhole: Camera::new(
                 base.pinhole.fx,
@@ -317,8 +343,39 @@ pub fn load_views_from_str(
         out.push(LoadedView {
             camera,
             image: img,
+            colour,
+            empty_table,
             image_path: path,
         });
     }
     Ok(out)
+}
+
+/// Reads the image at `path` for view `view`, its header checked against `base`'s size
+/// before it is decoded (a forged header cannot make it allocate).
+fn read_image(
+    path: &Path,
+    view: usize,
+    base: &CameraModel,
+) -> Result<image::DynamicImage, VisionError> {
+    let image_err = |e: &dyn std::fmt::Display| VisionError::Image {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let (found_width, found_height) = image::ImageReader::open(path)
+        .map_err(|e| image_err(&e))?
+        .with_guessed_format()
+        .map_err(|e| image_err(&e))?
+        .into_dimensions()
+        .map_err(|e| image_err(&e))?;
+    if (found_width, found_height) != (base.pinhole.width, base.pinhole.height) {
+        return Err(VisionError::ImageSize {
+            view,
+            width: base.pinhole.width,
+            height: base.pinhole.height,
+            found_width,
+            found_height,
+        });
+    }
+    image::open(path).map_err(|e| image_err(&e))
 }

@@ -2,7 +2,8 @@
 //!
 //! Thesis Sec. 3.2.1–3.2.2: the eye-in-hand camera's acquisition stations (one top view and
 //! two circles, n_img = 13), images (synthetic renders of a mesh, or real photos with a
-//! camera file), silhouettes by a self-tuned threshold and dilation/erosion, bounding boxes,
+//! camera file), silhouettes by a self-tuned threshold (grey) or against the table's colours
+//! (photos), dilation/erosion, bounding boxes,
 //! the least-squares triangulation of the object's centre, and the visual-hull membership
 //! oracle ([`SilhouetteHull`], a [`grasp_core::VisualHull`]) that drives the reconstruction.
 //!
@@ -34,10 +35,13 @@
 //! ```
 
 mod binary_morphology;
+mod calibration_error;
 mod camera_model;
+mod colour_silhouette;
 mod detection;
 mod error;
 mod image_source;
+mod photo_look;
 mod renderer;
 mod run_components;
 mod silhouette;
@@ -46,17 +50,20 @@ mod stations;
 mod triangulation;
 mod view_geometry;
 
+pub use calibration_error::CalibrationError;
 pub use camera_model::{CameraModel, Distortion};
+pub use colour_silhouette::{ColourSegmentation, extract_colour_silhouette, view_silhouette};
 pub use detection::{Detection, center_over, detect_object};
 pub use error::VisionError;
-/// The image type of every view (8-bit grey), re-exported so a caller builds views without
-/// naming the `image` crate.
-pub use image::GrayImage;
+/// The image types of the views (8-bit grey, and 8-bit sRGB colour), re-exported so a caller
+/// builds views without naming the `image` crate.
+pub use image::{GrayImage, RgbImage};
 pub use image_source::{
-    LoadedView, MAX_CAMERA_FILE_BYTES, camera_file_toml, load_masks, load_views,
+    CameraFileView, LoadedView, MAX_CAMERA_FILE_BYTES, camera_file_toml, load_masks, load_views,
     load_views_from_str,
 };
-pub use renderer::{RenderedView, SceneParams, Shadow, render_mask, render_views};
+pub use photo_look::PhotoLook;
+pub use renderer::{RenderedView, SceneLook, SceneParams, Shadow, render_mask, render_views};
 pub use silhouette::{
     BoundingBox, Polarity, Silhouette, SilhouetteParams, extract_silhouette, mask_iou,
 };

@@ -10,13 +10,14 @@
 //! returned as well.
 
 use grasp_core::{Point3, Vector3};
-use image::GrayImage;
+use image::{GrayImage, RgbImage};
 use rand::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 
 use crate::camera_model::CameraModel;
 use crate::error::VisionError;
+use crate::photo_look::{PhotoLook, render_photo};
 use triangle_mesh::TriangleMesh;
 
 /// The darker region cast by the object.
@@ -60,6 +61,21 @@ pub struct SceneParams {
     pub blur_sigma: f64,
     /// Noise seed (default 1).
     pub seed: u64,
+    /// What the views look like (default [`SceneLook::Grey`], the thesis' renders).
+    pub look: SceneLook,
+}
+
+/// What a rendered view looks like.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum SceneLook {
+    /// The grey renders of the module docs: a Lambert-shaded object on a textured gradient,
+    /// a hard shadow `darkening` grey levels deep.
+    Grey,
+    /// Colour views made to look like photos (a textured wooden table, uneven light, a
+    /// soft shadow, noise, blur, JPEG artefacts; [`PhotoLook`]), with the same view of
+    /// the empty table beside each.
+    Photo(PhotoLook),
 }
 
 impl Default for SceneParams {
@@ -79,6 +95,7 @@ impl Default for SceneParams {
             noise_sigma: 4.0,
             blur_sigma: 0.7,
             seed: 1,
+            look: SceneLook::Grey,
         }
     }
 }
@@ -119,25 +136,51 @@ impl SceneParams {
                 expected: "a finite non-zero vector",
             });
         }
+        if let SceneLook::Photo(look) = &self.look {
+            look.validate()?;
+        }
         Ok(())
     }
 }
 
-/// One rendered view.
+/// One view: rendered, or a photo.
 #[derive(Debug, Clone)]
 pub struct RenderedView {
-    /// The grayscale image (object, background, shadow, noise, blur).
+    /// The grayscale image (object, background, shadow, noise, blur); for a colour view,
+    /// its luma (ITU-R BT.601 weights, the `image` crate's).
     pub image: GrayImage,
-    /// The exact object mask (255 object, 0 elsewhere), before noise and blur.
+    /// The exact object mask (255 object, 0 elsewhere), before noise and blur; empty (0 × 0
+    /// pixels) for a photo, which has no ground truth.
     pub mask: GrayImage,
+    /// The colour image (sRGB, 8 bits a channel), when the view has one: a photo in colour,
+    /// or a [`SceneLook::Photo`] render. Segmentation then works on colour
+    /// ([`view_silhouette`](crate::view_silhouette)).
+    pub colour: Option<RgbImage>,
+    /// The same view of the table without the object (a photo taken from the same camera
+    /// pose before the object was set down), when there is one: segmentation then compares
+    /// each pixel with it instead of with the image border's colours.
+    pub empty_table: Option<RgbImage>,
 }
 
 impl RenderedView {
-    /// A view with no ground truth, such as a photo: its `mask` is empty (0 × 0 pixels).
+    /// A grey view with no ground truth, such as a grey photo: its `mask` is empty.
     pub fn photo(image: GrayImage) -> Self {
         Self {
             image,
             mask: GrayImage::new(0, 0),
+            colour: None,
+            empty_table: None,
+        }
+    }
+
+    /// A colour photo (no ground truth), with the photo of the empty table from the same
+    /// pose when there is one.
+    pub fn colour_photo(colour: RgbImage, empty_table: Option<RgbImage>) -> Self {
+        Self {
+            image: image::DynamicImage::ImageRgb8(colour.clone()).to_luma8(),
+            mask: GrayImage::new(0, 0),
+            colour: Some(colour),
+            empty_table,
         }
     }
 
@@ -149,7 +192,7 @@ impl RenderedView {
 
 /// Rasterises `triangles` (given by camera-frame vertices) into `depth` (1/z buffer) and
 /// calls `shade(triangle index, pixel index)` for each pixel a triangle wins.
-fn rasterize(
+pub(crate) fn rasterize(
     camera: &CameraModel,
     cam_vertices: &[Point3],
     pixels: &[Option<(f64, f64)>],
@@ -204,7 +247,7 @@ fn rasterize(
     }
 }
 
-fn project_all(
+pub(crate) fn project_all(
     camera: &CameraModel,
     vertices: &[Point3],
 ) -> (Vec<Point3>, Vec<Option<(f64, f64)>>) {
@@ -265,78 +308,134 @@ pub fn render_views(
             params.object_ambient + params.object_diffuse * lambert
         })
         .collect();
-    // The shadow: the convex hull of the vertices slid along the light onto the plane
-    // (exact for convex objects, the shadow's outline otherwise), as a triangle fan.
     let shadow: Option<(TriangleMesh, f64)> = match params.shadow {
-        Shadow::OnPlane { height, darkening } if light.z.abs() > 1e-6 => {
-            let slid: Vec<(f64, f64)> = mesh
-                .vertices
-                .iter()
-                .map(|v| {
-                    let t = (v.z - height) / light.z;
-                    (v.x - t * light.x, v.y - t * light.y)
-                })
-                .collect();
-            // imageproc's hull compares cross products in i32: on a grid of 2¹⁴ cells across
-            // the shadow's extent (18 µm for a 30 cm shadow) they stay below 2²⁹ at any scale
-            // of the object (a fixed 0.1 mm grid overflowed them from a few metres on).
-            let (mut lo, mut hi) = (
-                (f64::INFINITY, f64::INFINITY),
-                (f64::NEG_INFINITY, f64::NEG_INFINITY),
-            );
-            for &(x, y) in &slid {
-                lo = (lo.0.min(x), lo.1.min(y));
-                hi = (hi.0.max(x), hi.1.max(y));
-            }
-            let extent = (hi.0 - lo.0).max(hi.1 - lo.1);
-            let cell = extent.max(f64::MIN_POSITIVE) / f64::from(1u32 << 14);
-            let grid_ok = extent.is_finite() && cell.is_finite() && cell > 0.0;
-            let pts: Vec<imageproc::point::Point<i64>> = if grid_ok {
-                slid.iter()
-                    .map(|(x, y)| {
-                        imageproc::point::Point::new(
-                            ((x - lo.0) / cell).round() as i64,
-                            ((y - lo.1) / cell).round() as i64,
-                        )
-                    })
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            // Exact duplicates break imageproc's hull ordering: remove them first.
-            let mut pts = pts;
-            pts.sort_unstable_by_key(|p| (p.x, p.y));
-            pts.dedup();
-            let hull = if pts.len() >= 3 {
-                imageproc::geometry::convex_hull(pts)
-            } else {
-                Vec::new()
-            };
-            let vertices: Vec<Point3> = hull
-                .iter()
-                .map(|p| Point3::new(lo.0 + p.x as f64 * cell, lo.1 + p.y as f64 * cell, height))
-                .collect();
-            let triangles: Vec<[u32; 3]> = (1..vertices.len().saturating_sub(1))
-                .map(|k| [0, k as u32, k as u32 + 1])
-                .collect();
-            (!triangles.is_empty()).then_some((
-                TriangleMesh {
-                    vertices,
-                    triangles,
-                },
-                darkening,
-            ))
+        Shadow::OnPlane { height, darkening } => {
+            shadow_polygon(mesh, &light, height).map(|m| (m, darkening))
         }
-        _ => None,
+        Shadow::None => None,
     };
 
     // Views are independent: render them in parallel (deterministic: each view has its own
     // seeded noise stream).
-    cameras
-        .par_iter()
-        .enumerate()
-        .map(|(view, camera)| render_one(mesh, view, camera, params, &face_gray, shadow.as_ref()))
-        .collect()
+    match &params.look {
+        SceneLook::Grey => cameras
+            .par_iter()
+            .enumerate()
+            .map(|(view, camera)| {
+                render_one(mesh, view, camera, params, &face_gray, shadow.as_ref())
+            })
+            .collect(),
+        SceneLook::Photo(look) => {
+            // The table is the shadow's plane, or the plane under the object's lowest point.
+            let table_height = match params.shadow {
+                Shadow::OnPlane { height, .. } => height,
+                Shadow::None => mesh.bounds().0.z,
+            };
+            let shadow = shadow.map(|(m, _)| m);
+            cameras
+                .par_iter()
+                .enumerate()
+                .map(|(view, camera)| {
+                    render_photo(
+                        mesh,
+                        view,
+                        camera,
+                        params,
+                        look,
+                        table_height,
+                        shadow.as_ref(),
+                    )
+                })
+                .collect()
+        }
+    }
+}
+
+/// The object's shadow on the plane `z = height` (`world`) under the light toward `light`:
+/// the convex hull of the vertices slid along the light onto the plane (exact for convex
+/// objects, the shadow's outline otherwise), as a triangle fan; `None` under a light
+/// parallel to the plane.
+pub(crate) fn shadow_polygon(
+    mesh: &TriangleMesh,
+    light: &Vector3,
+    height: f64,
+) -> Option<TriangleMesh> {
+    if light.z.abs() <= 1e-6 {
+        return None;
+    }
+    let slid: Vec<(f64, f64)> = mesh
+        .vertices
+        .iter()
+        .map(|v| {
+            let t = (v.z - height) / light.z;
+            (v.x - t * light.x, v.y - t * light.y)
+        })
+        .collect();
+    // imageproc's hull compares cross products in i32: on a grid of 2¹⁴ cells across
+    // the shadow's extent (18 µm for a 30 cm shadow) they stay below 2²⁹ at any scale
+    // of the object (a fixed 0.1 mm grid overflowed them from a few metres on).
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for &(x, y) in &slid {
+        lo = (lo.0.min(x), lo.1.min(y));
+        hi = (hi.0.max(x), hi.1.max(y));
+    }
+    let extent = (hi.0 - lo.0).max(hi.1 - lo.1);
+    let cell = extent.max(f64::MIN_POSITIVE) / f64::from(1u32 << 14);
+    let grid_ok = extent.is_finite() && cell.is_finite() && cell > 0.0;
+    let pts: Vec<imageproc::point::Point<i64>> = if grid_ok {
+        slid.iter()
+            .map(|(x, y)| {
+                imageproc::point::Point::new(
+                    ((x - lo.0) / cell).round() as i64,
+                    ((y - lo.1) / cell).round() as i64,
+                )
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    // Exact duplicates break imageproc's hull ordering: remove them first.
+    let mut pts = pts;
+    pts.sort_unstable_by_key(|p| (p.x, p.y));
+    pts.dedup();
+    let hull = if pts.len() >= 3 {
+        imageproc::geometry::convex_hull(pts)
+    } else {
+        Vec::new()
+    };
+    let vertices: Vec<Point3> = hull
+        .iter()
+        .map(|p| Point3::new(lo.0 + p.x as f64 * cell, lo.1 + p.y as f64 * cell, height))
+        .collect();
+    let triangles: Vec<[u32; 3]> = (1..vertices.len().saturating_sub(1))
+        .map(|k| [0, k as u32, k as u32 + 1])
+        .collect();
+    (!triangles.is_empty()).then_some(TriangleMesh {
+        vertices,
+        triangles,
+    })
+}
+
+/// Adds triangular noise of standard deviation `sigma` (the sum of two uniforms on
+/// [−√6σ/2, √6σ/2]) to `values`, from the xoshiro256++ stream of `(seed, stream)`.
+pub(crate) fn add_noise(values: &mut [f32], sigma: f64, seed: u64, stream: u64) {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(
+        seed.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            .wrapping_add(stream),
+    );
+    let half = (6.0f64.sqrt() * sigma / 2.0) as f32;
+    let scale = 2.0 * half / 65535.0;
+    for chunk in values.chunks_mut(2) {
+        let r = rng.next_u64();
+        for (j, g) in chunk.iter_mut().enumerate() {
+            let a = ((r >> (32 * j)) & 0xFFFF) as f32;
+            let b = ((r >> (32 * j + 16)) & 0xFFFF) as f32;
+            *g += (a + b) * scale - 2.0 * half;
+        }
+    }
 }
 
 fn render_one(
@@ -400,23 +499,7 @@ fn render_one(
         });
     }
     if params.noise_sigma > 0.0 {
-        // Triangular noise (sum of two uniforms on [−√6σ/2, √6σ/2]) has std σ.
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(
-            params
-                .seed
-                .wrapping_mul(0x9E37_79B9_7F4A_7C15)
-                .wrapping_add(view as u64),
-        );
-        let half = (6.0f64.sqrt() * params.noise_sigma / 2.0) as f32;
-        let scale = 2.0 * half / 65535.0;
-        for chunk in gray.chunks_mut(2) {
-            let r = rng.next_u64();
-            for (j, g) in chunk.iter_mut().enumerate() {
-                let a = ((r >> (32 * j)) & 0xFFFF) as f32;
-                let b = ((r >> (32 * j + 16)) & 0xFFFF) as f32;
-                *g += (a + b) * scale - 2.0 * half;
-            }
-        }
+        add_noise(&mut gray, params.noise_sigma, params.seed, view as u64);
     }
     let bytes: Vec<u8> = gray
         .iter()
@@ -426,5 +509,10 @@ fn render_one(
     if params.blur_sigma > 0.0 {
         image = imageproc::filter::gaussian_blur_f32(&image, params.blur_sigma as f32);
     }
-    Ok(RenderedView { image, mask })
+    Ok(RenderedView {
+        image,
+        mask,
+        colour: None,
+        empty_table: None,
+    })
 }

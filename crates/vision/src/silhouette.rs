@@ -23,6 +23,7 @@
 use image::GrayImage;
 
 use crate::binary_morphology;
+use crate::colour_silhouette::ColourSegmentation;
 use crate::error::VisionError;
 use crate::run_components::{self, Adjacency, Run};
 
@@ -43,6 +44,11 @@ pub struct SilhouetteParams {
     /// spots, dark labels; default 0.01); larger ones are real background seen through the
     /// object and are kept.
     pub max_hole_fraction: f64,
+    /// How a colour view is told from its table ([`extract_colour_silhouette`]); grey
+    /// views use Otsu's threshold (module docs).
+    ///
+    /// [`extract_colour_silhouette`]: crate::extract_colour_silhouette
+    pub colour: ColourSegmentation,
 }
 
 impl Default for SilhouetteParams {
@@ -53,6 +59,7 @@ impl Default for SilhouetteParams {
             min_area_fraction: 1e-4,
             max_area_fraction: 0.9,
             max_hole_fraction: 0.01,
+            colour: ColourSegmentation::default(),
         }
     }
 }
@@ -113,9 +120,10 @@ pub struct Silhouette {
     pub area: usize,
     /// Centroid in continuous pixel coordinates (pixel centres at `i + 0.5`).
     pub centroid: (f64, f64),
-    /// Otsu threshold used.
+    /// Otsu threshold used (grey views); 127 on the binary "not the table" mask of a colour
+    /// view.
     pub threshold: u8,
-    /// Which class the object was.
+    /// Which class the object was (always `Bright` for a colour view's mask).
     pub polarity: Polarity,
     /// Whether the silhouette touches the image border (the hull is then truncated).
     pub touches_border: bool,
@@ -204,7 +212,7 @@ fn border_polarity(image: &GrayImage, t: u8) -> Polarity {
 
 /// Steps 3–5 of the module doc at level `t` with `polarity`: the silhouette and the number
 /// of image borders it reaches.
-fn silhouette_at(
+pub(crate) fn silhouette_at(
     image: &GrayImage,
     view: usize,
     params: &SilhouetteParams,

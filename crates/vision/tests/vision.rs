@@ -499,7 +499,7 @@ fn detection_centres_the_top_camera_over_the_object() {
             ..SceneParams::default()
         };
         let views = render_views(&mesh, std::slice::from_ref(cam), &scene).unwrap();
-        vision::detect_object(&views[0].image, cam, 0.0, &SilhouetteParams::default()).unwrap()
+        vision::detect_object(&views[0], cam, 0.0, &SilhouetteParams::default()).unwrap()
     };
     let d = detect(&cam);
     // Off-axis, the ray through the blob centroid meets the table beyond the object (the
@@ -810,7 +810,11 @@ fn written_camera_files_load_back() {
         let name = format!("view_{i:02}.png");
         let img = image::GrayImage::from_fn(80, 60, |x, y| image::Luma([(x + y + i as u32) as u8]));
         img.save(dir.join(&name)).unwrap();
-        views.push((name, *pose));
+        views.push(vision::CameraFileView {
+            image: name,
+            background: None,
+            pose: *pose,
+        });
     }
     std::fs::write(
         dir.join("camera_info.yaml"),

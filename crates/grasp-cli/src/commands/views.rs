@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 use grasp_pipeline::grasp_core::{Ellipsoid, Point3};
 use grasp_pipeline::preshape::EnlargementInfo;
 use grasp_pipeline::vision;
@@ -39,9 +39,37 @@ pub struct ViewsArgs {
     seed: u64,
     /// Also write the acquisition views as a photo set that `grasp plan --views` reads:
     /// `cameras.toml`, `camera_info.yaml` (ROS), `view_NN.jpg`, and the exact object masks
-    /// `masks/view_NN.png` (for `--mask-dir`), the world moved so that the table is at z = 0.
+    /// `masks/view_NN.png` (for `--mask-dir`), the world moved so that the table is at z = 0;
+    /// with `--look photo`, also the empty-table photos `empty/view_NN.jpg` (`background` in
+    /// the camera file).
     #[arg(long)]
     save_views: Option<PathBuf>,
+    /// What the views look like: `grey`, the thesis' renders; `photo`, colour photos of a
+    /// blue object on a striped wooden table (uneven light, soft shadow, noise, blur, JPEG),
+    /// segmented by colour.
+    #[arg(long, value_enum, default_value_t = Look::Grey)]
+    look: Look,
+    /// The object's colour in `--look photo`: three reflectances in [0, 1], red, green,
+    /// blue (default 0.10,0.25,0.75, blue).
+    #[arg(long, value_delimiter = ',', value_name = "R,G,B")]
+    object_colour: Option<Vec<f64>>,
+    /// The saved camera file's poses carry a calibration error of this many millimetres
+    /// (each pose moved this far in a seeded random direction); the views are rendered from
+    /// the true poses.
+    #[arg(long, default_value_t = 0.0)]
+    pose_error_mm: f64,
+    /// ... and turned by this many degrees about a seeded random axis.
+    #[arg(long, default_value_t = 0.0)]
+    pose_error_deg: f64,
+}
+
+/// What the rendered views look like.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Look {
+    /// The thesis' grey renders.
+    Grey,
+    /// Photo-like colour views (`vision::PhotoLook::default()`).
+    Photo,
 }
 
 /// An ellipsoid in `world` (m): centre, principal axes as rows (unit vectors), semi-axes.
@@ -115,14 +143,37 @@ fn p3(p: &Point3) -> [f64; 3] {
 /// JPEG quality of a saved photo set.
 const PHOTO_JPEG_QUALITY: u8 = 92;
 
+/// Writes `image` as a JPEG of [`PHOTO_JPEG_QUALITY`].
+fn save_jpeg<I>(
+    image: &image::ImageBuffer<I, Vec<u8>>,
+    path: &std::path::Path,
+) -> Result<(), PipelineError>
+where
+    I: image::PixelWithColorType + image::Pixel<Subpixel = u8>,
+{
+    let file = crate::checks::create_file(path)?;
+    image::codecs::jpeg::JpegEncoder::new_with_quality(
+        std::io::BufWriter::new(file),
+        PHOTO_JPEG_QUALITY,
+    )
+    .encode(image.as_raw(), image.width(), image.height(), I::COLOR_TYPE)
+    .map_err(|e| PipelineError::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    })
+}
+
 /// Writes `views` taken by `cameras` as a photo set in `dir` (`cameras.toml`,
-/// `camera_info.yaml`, `view_NN.jpg`, `masks/view_NN.png`), with `world` moved down by `table_height` so that the
-/// table is at z = 0, as the camera file's convention says.
+/// `camera_info.yaml`, `view_NN.jpg`, `masks/view_NN.png`, `empty/view_NN.jpg` for colour
+/// views with an empty-table twin), with `world` moved down by `table_height` so that the
+/// table is at z = 0, as the camera file's convention says, and each pose as `error`
+/// reports it.
 fn save_photo_set(
     dir: &std::path::Path,
     cameras: &[vision::CameraModel],
     views: &[vision::RenderedView],
     table_height: f64,
+    error: &vision::CalibrationError,
 ) -> Result<(), PipelineError> {
     let camera = cameras.first().ok_or(PipelineError::Usage {
         message: "no views to save".into(),
@@ -132,20 +183,26 @@ fn save_photo_set(
     let mut entries = Vec::with_capacity(views.len());
     for (i, (v, cam)) in views.iter().zip(cameras).enumerate() {
         let name = format!("view_{i:02}.jpg");
-        let path = dir.join(&name);
-        let file = crate::checks::create_file(&path)?;
-        image::codecs::jpeg::JpegEncoder::new_with_quality(
-            std::io::BufWriter::new(file),
-            PHOTO_JPEG_QUALITY,
-        )
-        .encode_image(&v.image)
-        .map_err(|e| PipelineError::Io {
-            path: path.clone(),
-            source: std::io::Error::other(e.to_string()),
-        })?;
-        let mut pose = cam.pinhole.pose;
+        match &v.colour {
+            Some(colour) => save_jpeg(colour, &dir.join(&name))?,
+            None => save_jpeg(&v.image, &dir.join(&name))?,
+        }
+        let background = match &v.empty_table {
+            Some(empty) => {
+                let empty_dir = dir.join("empty");
+                std::fs::create_dir_all(&empty_dir).map_err(io_err(&empty_dir))?;
+                save_jpeg(empty, &empty_dir.join(&name))?;
+                Some(format!("empty/{name}"))
+            }
+            None => None,
+        };
+        let mut pose = error.apply(&cam.pinhole.pose, i)?;
         pose.translation.vector.z -= table_height;
-        entries.push((name, pose));
+        entries.push(vision::CameraFileView {
+            image: name,
+            background,
+            pose,
+        });
         let mask = masks.join(format!("view_{i:02}.png"));
         v.mask.save(&mask).map_err(|e| PipelineError::Io {
             path: mask.clone(),
@@ -173,6 +230,37 @@ pub fn run(args: &ViewsArgs) -> Result<Outcome, PipelineError> {
     let (lo, _) = mesh.bounds();
     let mut params = VisualPreshapeParams::default();
     params.scene.seed = args.seed;
+    match (args.look, &args.object_colour) {
+        (Look::Photo, colour) => {
+            let mut look = vision::PhotoLook::default();
+            match colour.as_deref() {
+                Some(&[r, g, b]) => look.object_albedo = [r, g, b],
+                Some(other) => {
+                    return Err(PipelineError::Usage {
+                        message: format!(
+                            "--object-colour takes three reflectances R,G,B in [0, 1], got {} value(s)",
+                            other.len()
+                        ),
+                    });
+                }
+                None => {}
+            }
+            params.scene.look = vision::SceneLook::Photo(look);
+        }
+        (Look::Grey, Some(_)) => {
+            return Err(PipelineError::Usage {
+                message: "--object-colour goes with --look photo".into(),
+            });
+        }
+        (Look::Grey, None) => {}
+    }
+    let error = vision::CalibrationError {
+        translation: args.pose_error_mm * 1e-3,
+        rotation: args.pose_error_deg.to_radians(),
+        seed: args.seed,
+    };
+    // Checked before anything is rendered.
+    error.apply(&grasp_pipeline::grasp_core::Pose::identity(), 0)?;
     let result = visual_preshape(&mesh, lo.z, &params)?;
     let grasp = preshape::initial_grasp(&result.preshape.ellipsoid, args.fingers)?;
     std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
@@ -184,7 +272,11 @@ pub fn run(args: &ViewsArgs) -> Result<Outcome, PipelineError> {
         .enumerate()
     {
         let p = args.out.join(format!("view_{i:02}.png"));
-        v.image.save(&p).map_err(|e| PipelineError::Io {
+        match &v.colour {
+            Some(colour) => colour.save(&p),
+            None => v.image.save(&p),
+        }
+        .map_err(|e| PipelineError::Io {
             path: p.clone(),
             source: std::io::Error::other(e.to_string()),
         })?;
@@ -198,7 +290,7 @@ pub fn run(args: &ViewsArgs) -> Result<Outcome, PipelineError> {
         )?;
     }
     if let Some(dir) = &args.save_views {
-        save_photo_set(dir, &result.cameras, &result.views, lo.z)?;
+        save_photo_set(dir, &result.cameras, &result.views, lo.z, &error)?;
     }
     let e = &result.preshape.ellipsoid;
     let inside_polyhedron = mesh

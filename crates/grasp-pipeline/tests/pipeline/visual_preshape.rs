@@ -90,6 +90,8 @@ fn photos_become_an_acquisition() {
             .unwrap(),
         ),
         image: grasp_pipeline::vision::GrayImage::new(640, 480),
+        colour: None,
+        empty_table: None,
         image_path: "view.png".into(),
     };
     let eyes = [
