@@ -46,7 +46,7 @@ use clik_scenarios::planar_bimanual::{PlanarBimanualParams, RunSummary, run_plan
 
 use grasp_pipeline::{
     FeedMode, GraspApproach, GraspStatus, PipelineError, PlannerRule, StageTimings, VisualGrasp,
-    VisualGraspParams, visual_grasp,
+    VisualGraspParams, report_progress, visual_grasp,
 };
 use grasp_reports::write_planar_bimanual_plots;
 
@@ -797,11 +797,18 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     }
 
     let bottle = TriangleMesh::load(&fixture("ycb_006_mustard_bottle.obj"))?;
+    let task = "benchmark sections";
+    report_progress(task, 0, 5);
     table_3_1_section(&mut md, &hand, &bottle, opts)?;
+    report_progress(task, 1, 5);
     app_a3_section(&mut md, &hand)?;
+    report_progress(task, 2, 5);
     write_unseen_objects(&mut md, &hand, opts.quick)?;
+    report_progress(task, 3, 5);
     timing_section(&mut md, &hand, &bottle, opts)?;
+    report_progress(task, 4, 5);
     chapter_4_section(&mut md, &fig_dir, opts)?;
+    report_progress(task, 5, 5);
     let _ = writeln!(
         md,
         "\n---\nReport computed in {:.1} s.",

@@ -180,12 +180,13 @@ pub fn unseen_objects_benchmark(
         ..parallel.clone()
     };
     let mut out = Vec::with_capacity(set.len());
-    for (name, mesh) in set {
+    for (k, (name, mesh)) in set.iter().enumerate() {
         let serial_run = run_once(mesh, hand, &serial)?;
         let mut par = Vec::with_capacity(runs);
         for _ in 0..runs {
             par.push(run_once(mesh, hand, &parallel)?);
         }
+        grasp_pipeline::report_progress("unseen objects", k + 1, set.len());
         out.push(UnseenObject {
             name: name.clone(),
             parallel: par,

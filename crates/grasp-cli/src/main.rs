@@ -14,10 +14,17 @@ mod checks;
 mod commands;
 mod oblique_camera;
 mod outcome;
+mod photo_input;
+mod progress_display;
 mod written_grasp;
 
 use commands::{bench, hand, manipulate, plan, quality, reconstruct, run, views};
 use outcome::{EXIT_INPUT_ERROR, EXIT_NO_GRASP, write_stdout};
+use progress_display::{ProgressDisplay, ProgressStyleKind};
+use tracing_subscriber::Layer;
+use tracing_subscriber::filter::{FilterExt, filter_fn};
+use tracing_subscriber::layer::SubscriberExt;
+use tracing_subscriber::util::SubscriberInitExt;
 
 /// floatgrasp: visual grasp planning and manipulation with a multi-fingered hand.
 #[derive(Debug, Parser)]
@@ -70,14 +77,25 @@ enum Command {
 
 fn main() -> ExitCode {
     // Colour only on a terminal, and never with NO_COLOR set (https://no-color.org).
-    let colour = std::io::IsTerminal::is_terminal(&std::io::stderr())
-        && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
-    tracing_subscriber::fmt()
-        .with_writer(std::io::stderr)
-        .with_ansi(colour)
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()),
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let colour = terminal && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+    // Log lines as RUST_LOG says (default: warnings), progress events to the progress display.
+    let progress = ProgressDisplay::new(if terminal {
+        ProgressStyleKind::Bars
+    } else {
+        ProgressStyleKind::Lines
+    });
+    let is_progress = |m: &tracing::Metadata<'_>| m.target() == grasp_pipeline::PROGRESS_TARGET;
+    let log_filter =
+        tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into());
+    tracing_subscriber::registry()
+        .with(
+            tracing_subscriber::fmt::layer()
+                .with_writer(progress.log_writer())
+                .with_ansi(colour)
+                .with_filter(log_filter.and(filter_fn(move |m| !is_progress(m)))),
         )
+        .with(progress.with_filter(filter_fn(is_progress)))
         .init();
     let cli = Cli::parse();
     let default = Command::Run(run::RunArgs {

@@ -37,3 +37,16 @@ pub fn oblique_view_framing(
     })?;
     Ok((cam, view.image))
 }
+
+/// The photo the grasp picture is drawn over: the one whose optical axis is nearest to 45°
+/// below the horizon (a view that shows the object's side and top, as the oblique render).
+pub fn oblique_photo(cameras: &[CameraModel]) -> usize {
+    let tilt = |c: &CameraModel| {
+        let axis = c.pinhole.pose.rotation * Vector3::z();
+        let below = (-axis.z).clamp(-1.0, 1.0).asin();
+        (below - std::f64::consts::FRAC_PI_4).abs()
+    };
+    (0..cameras.len())
+        .min_by(|&a, &b| tilt(&cameras[a]).total_cmp(&tilt(&cameras[b])))
+        .unwrap_or(0)
+}

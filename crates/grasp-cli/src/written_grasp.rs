@@ -23,7 +23,7 @@ use grasp_reports::{
 use serde::Serialize;
 
 use crate::checks::{create_file, io_err, save_png, write_text};
-use crate::oblique_camera::oblique_view;
+use crate::oblique_camera::{oblique_photo, oblique_view};
 use crate::outcome::pretty_json;
 
 /// One reason a grasp was not accepted: a failed check's code (docs/conventions.md) or
@@ -234,7 +234,7 @@ pub fn write_grasp(
             (cam, view, note)
         }
         GraspSource::Photos(acq) => {
-            let k = oblique_photo(acq);
+            let k = oblique_photo(&acq.cameras);
             let eye = acq.cameras[k].center();
             let note = format!(
                 "photo {k}, camera at ({:.2}, {:.2}, {:.2}) m (world, z up)",
@@ -270,19 +270,6 @@ pub fn write_grasp(
     save_png(&picture, &out.join("grasp.png"))?;
     write_scene(&g, hand, params, &out.join("scene.glb"))?;
     Ok(file)
-}
-
-/// The photo the grasp picture is drawn over: the one whose optical axis is nearest to 45°
-/// below the horizon (a view that shows the object's side and top, as the oblique render).
-fn oblique_photo(acq: &Acquisition) -> usize {
-    let tilt = |c: &grasp_pipeline::vision::CameraModel| {
-        let axis = c.pinhole.pose.rotation * Vector3::z();
-        let below = (-axis.z).clamp(-1.0, 1.0).asin();
-        (below - std::f64::consts::FRAC_PI_4).abs()
-    };
-    (0..acq.cameras.len())
-        .min_by(|&a, &b| tilt(&acq.cameras[a]).total_cmp(&tilt(&acq.cameras[b])))
-        .unwrap_or(0)
 }
 
 /// The hand at `q` with its palm at `palm_pose`, as `world` segments: each joint's parent

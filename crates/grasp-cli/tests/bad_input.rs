@@ -100,12 +100,17 @@ fn counts_a_flag_can_make_large_are_bounded_before_any_work() {
             &cube,
             "--fit-size",
             "0.1",
-            "--views",
+            "--view-count",
             "100000",
             "--out",
             &out,
         ],
-        &["--views 100000", "at most 64"],
+        &["--view-count 100000", "at most 64"],
+    );
+    // `--views` is a camera file; a count there is told where it goes.
+    refused(
+        &["reconstruct", "--views", "9", "--out", &out],
+        &["--views takes a camera file", "--view-count 9"],
     );
     refused(
         &[

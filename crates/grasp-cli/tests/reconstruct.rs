@@ -21,7 +21,7 @@ fn reconstruct_writes_the_surface_report_and_pictures() {
             dir.to_str().unwrap(),
             "--points",
             "1000",
-            "--views",
+            "--view-count",
             "9",
             "--hull-voxel",
             "0.002",
@@ -68,7 +68,7 @@ fn reconstruct_writes_the_surface_report_and_pictures() {
             "x.obj",
             "--out",
             "/tmp/y",
-            "--views",
+            "--view-count",
             "2",
         ])
         .output()
@@ -76,4 +76,46 @@ fn reconstruct_writes_the_surface_report_and_pictures() {
     assert!(
         !bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("at least 3 views")
     );
+}
+
+/// From photos (the committed photo set, no mesh): the surface and pictures are written,
+/// and the report says there is no ground truth instead of reporting accuracy.
+#[test]
+fn reconstruct_from_photos_reports_no_accuracy() {
+    let dir = std::env::temp_dir().join(format!("grasp_recon_photos_{}", std::process::id()));
+    let views = fixture("views/ycb_mustard_bottle/cameras.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
+        .args(["reconstruct", "--views", views.to_str().unwrap()])
+        .args(["--out", dir.to_str().unwrap(), "--points", "800"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(v["views"], 13);
+    assert_eq!(v["converged"], true);
+    for key in ["chamfer_mm", "hausdorff_mm", "visual_hull"] {
+        assert!(v[key].is_null(), "{key}: {}", v[key]);
+    }
+    assert!(
+        v["accuracy_sampling"]
+            .as_str()
+            .unwrap()
+            .starts_with("no ground truth")
+    );
+    // The surface stands on the table at z = 0 around the bottle's axis (about 19 cm tall).
+    let c = &v["centroid"];
+    let z = c[2].as_f64().unwrap();
+    assert!(z > 0.05 && z < 0.14, "{c}");
+    let ply = std::fs::read_to_string(dir.join("surface.ply")).unwrap();
+    assert!(ply.starts_with("ply"));
+    assert!(!v["pictures"].as_array().unwrap().is_empty());
+    for p in v["pictures"].as_array().unwrap() {
+        assert!(dir.join(p.as_str().unwrap()).is_file(), "{p}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

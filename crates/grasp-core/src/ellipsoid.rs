@@ -85,6 +85,15 @@ impl Ellipsoid {
         self.normalized_radius(p) <= 1.0
     }
 
+    /// The fraction of `points` inside the ellipsoid (1 for no points): a ground-truth check
+    /// of a preshape when the object's mesh is known.
+    pub fn fraction_inside(&self, points: &[Point3]) -> f64 {
+        if points.is_empty() {
+            return 1.0;
+        }
+        points.iter().filter(|p| self.contains(p)).count() as f64 / points.len() as f64
+    }
+
     /// The same ellipsoid scaled about its centre by `factor` (> 0).
     pub fn scaled(&self, factor: f64) -> Result<Self, CoreError> {
         finite("scale factor", factor)?;

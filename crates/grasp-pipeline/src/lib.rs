@@ -26,6 +26,7 @@
 mod cancellation;
 mod error;
 mod grasp_acceptance;
+mod progress;
 mod snapshot_feed;
 mod stage;
 mod stage_runner;
@@ -40,6 +41,7 @@ pub use grasp_acceptance::{
     AcceptanceChecks, AcceptanceParams, GraspAcceptance, GraspStatus, ReasonCode, RejectReason,
     accept_grasp,
 };
+pub use progress::{PROGRESS_TARGET, report_progress};
 pub use snapshot_feed::{
     FeedMode, FeedPoll, FeedStats, SnapshotFeed, SnapshotPublisher, snapshot_link,
 };
@@ -51,13 +53,13 @@ pub use visual_grasp::{
     VisualGraspParams, grasp_trajectory, visual_grasp, visual_grasp_from_acquisition,
 };
 pub use visual_preshape::{
-    Acquisition, CameraIntrinsics, MIN_OBJECT_SIZE, PreshapeTimings, ViewSegmentation, ViewSummary,
+    Acquisition, CameraIntrinsics, MIN_OBJECT_SIZE, PreshapeTimings, ViewSegmentation,
     VisualPreshape, VisualPreshapeParams, acquire_views, acquisition_from_views, check_object_fits,
-    fraction_inside, preshape_from_silhouettes, segment_views, visual_preshape,
+    preshape_from_acquisition, preshape_from_silhouettes, segment_views, visual_preshape,
 };
 pub use visual_reconstruction::{
-    ReconstructionTimings, VisualReconstruction, VisualReconstructionParams, visual_reconstruction,
-    wrapped_reconstruction,
+    ReconstructionTimings, VisualReconstruction, VisualReconstructionParams,
+    reconstruction_from_preshape, visual_reconstruction, wrapped_reconstruction,
 };
 
 /// The stage crates, re-exported by the facade (the only crate allowed to).

@@ -1110,17 +1110,15 @@ fn serial(
     let triangles = recon.reticulum().triangles();
     let recon_ms = t2.elapsed().as_secs_f64() * 1e3;
     let t3 = Instant::now();
-    let fingers: Vec<usize> = (0..hand.fingers().len()).collect();
     let chosen =
         choose_fingers(hand, &surface, &pre.initial, params).map_err(|e| stage(Stage::Plan, e))?;
-    let _ = fingers;
     let search = global_search(
         hand,
         &chosen,
         &surface,
         &[&index],
         &params.global,
-        &|_, _| {},
+        &|done, total| crate::report_progress("global grasp search", done, total),
     )
     .map_err(|e| stage(Stage::Plan, e.into()))?;
     let best = &search.best[0];

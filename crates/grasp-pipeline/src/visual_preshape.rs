@@ -6,13 +6,13 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use grasp_core::{Camera, Ellipsoid, Point3, Vector3};
+use grasp_core::{Camera, Point3, Vector3};
 use preshape::{Preshape, PreshapeParams, ViewCone};
 use serde::Serialize;
 use triangle_mesh::TriangleMesh;
 use vision::{
-    BoundingBox, CameraModel, RenderedView, SceneParams, Shadow, Silhouette, SilhouetteParams,
-    StationParams, Triangulation,
+    CameraModel, RenderedView, SceneParams, Shadow, Silhouette, SilhouetteParams, StationParams,
+    Triangulation,
 };
 
 use crate::error::PipelineError;
@@ -73,19 +73,6 @@ impl Default for VisualPreshapeParams {
             bbox_margin_px: 1.5,
         }
     }
-}
-
-/// Per-view figures of a [`VisualPreshape`].
-#[derive(Debug, Clone, Serialize)]
-pub struct ViewSummary {
-    /// Bounding box of the silhouette.
-    pub bbox: BoundingBox,
-    /// Silhouette area (pixels).
-    pub area: usize,
-    /// Otsu threshold.
-    pub threshold: u8,
-    /// Whether the silhouette touches the image border.
-    pub touches_border: bool,
 }
 
 /// Wall-clock timings (ms).
@@ -362,27 +349,15 @@ pub fn acquisition_from_views(
             ),
         });
     }
-    let axes: Vec<_> = views
-        .iter()
-        .map(|v| {
-            let pose = v.camera.pinhole.pose;
-            (
-                v.camera.center(),
-                grasp_core::Unit::new_normalize(pose.rotation * Vector3::z()),
-            )
+    let cameras: Vec<CameraModel> = views.iter().map(|v| v.camera).collect();
+    let aim = vision::optical_axes_meeting(&cameras)?.point;
+    let views = views
+        .into_iter()
+        .map(|v| match v.colour {
+            Some(colour) => RenderedView::colour_photo(colour, v.empty_table),
+            None => RenderedView::photo(v.image),
         })
         .collect();
-    let aim = vision::triangulate_rays(&axes)?.point;
-    let (cameras, views) = views
-        .into_iter()
-        .map(|v| {
-            let view = match v.colour {
-                Some(colour) => RenderedView::colour_photo(colour, v.empty_table),
-                None => RenderedView::photo(v.image),
-            };
-            (v.camera, view)
-        })
-        .unzip();
     Ok(Acquisition {
         cameras,
         views,
@@ -424,7 +399,15 @@ pub fn visual_preshape(
     table_height: f64,
     params: &VisualPreshapeParams,
 ) -> Result<VisualPreshape, PipelineError> {
-    let acq = acquire_views(mesh, table_height, params)?;
+    preshape_from_acquisition(acquire_views(mesh, table_height, params)?, params)
+}
+
+/// The visual preshape of an acquisition made already (rendered views, or photos with
+/// [`acquisition_from_views`]): [`Acquisition::segment`], then [`preshape_from_silhouettes`].
+pub fn preshape_from_acquisition(
+    acq: Acquisition,
+    params: &VisualPreshapeParams,
+) -> Result<VisualPreshape, PipelineError> {
     let t1 = Instant::now();
     let (silhouettes, centroid) = acq.segment(params)?;
     let vision_ms = t1.elapsed().as_secs_f64() * 1e3;
@@ -473,12 +456,4 @@ pub fn preshape_from_silhouettes(
         .flat_map(|(c, s)| vision::boundary_rays(c, s))
         .collect();
     Ok(preshape::preshape(&cones, &boundary, &params.preshape)?)
-}
-
-/// The fraction of `points` inside `ellipsoid` (a ground-truth check when the mesh is known).
-pub fn fraction_inside(ellipsoid: &Ellipsoid, points: &[Point3]) -> f64 {
-    if points.is_empty() {
-        return 1.0;
-    }
-    points.iter().filter(|p| ellipsoid.contains(p)).count() as f64 / points.len() as f64
 }

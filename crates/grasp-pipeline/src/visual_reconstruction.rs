@@ -111,7 +111,19 @@ pub fn visual_reconstruction(
     table_height: f64,
     params: &VisualReconstructionParams,
 ) -> Result<VisualReconstruction, PipelineError> {
-    let pre = visual_preshape(mesh, table_height, &params.preshape)?;
+    reconstruction_from_preshape(
+        visual_preshape(mesh, table_height, &params.preshape)?,
+        params,
+    )
+}
+
+/// The reconstruction (Sec. 3.3) on a visual preshape made already (of rendered views or
+/// of photos, [`crate::preshape_from_acquisition`]): the silhouettes' hull, the wrapped
+/// ellipsoid's reticulum shrunk onto it, snapshots every `recon.snapshot_every` steps.
+pub fn reconstruction_from_preshape(
+    pre: VisualPreshape,
+    params: &VisualReconstructionParams,
+) -> Result<VisualReconstruction, PipelineError> {
     let t0 = Instant::now();
     let hull = SilhouetteHull::new(&pre.cameras, &pre.silhouettes)?;
     let (mut recon, wrap_factor) = wrapped_reconstruction(
@@ -122,6 +134,7 @@ pub fn visual_reconstruction(
     )?;
     let mut snapshots: Vec<(usize, Vec<Point3>)> = vec![(0, recon.positions().to_vec())];
     let mut keep = |grid: &std::sync::Arc<SurfaceGrid>, step: usize| {
+        crate::report_progress("reticulum steps", step, 0);
         snapshots.push((step, grid.points.clone()))
     };
     let info = recon.run(
@@ -131,6 +144,7 @@ pub fn visual_reconstruction(
             callback: Some(&mut keep),
         },
     );
+    crate::report_progress("reticulum steps", info.iterations, info.iterations);
     let surface = recon.surface_grid();
     let triangles = recon.reticulum().triangles();
     let recon_ms = t0.elapsed().as_secs_f64() * 1e3;

@@ -10,8 +10,9 @@
 //! cargo run --release -p vision --example photo_segmentation -- fixtures/third_party/*.obj
 //! ```
 //!
-//! Prints one line per object (the worst and median view IoU of each method) and the worst
-//! over all.
+//! Prints one line per object and colour (the worst and median view IoU of each method over
+//! 3 seeds × 13 views), then the worst IoU over all and the worst share of an object's
+//! pixels that its silhouette holds.
 
 use grasp_core::{Camera, Point3, Vector3};
 use triangle_mesh::TriangleMesh;
@@ -20,13 +21,27 @@ use vision::{
     StationParams, acquisition_stations, extract_colour_silhouette, extract_silhouette, mask_iou,
 };
 
+/// IoU with the exact mask, and the share of the object's pixels the silhouette holds
+/// (0 and 0 on an error).
 fn iou_or_zero(
     result: Result<vision::Silhouette, vision::VisionError>,
     truth: &RenderedView,
-) -> f64 {
+) -> (f64, f64) {
     result
-        .map(|s| mask_iou(&s.mask, &truth.mask))
-        .unwrap_or(0.0)
+        .map(|s| {
+            let object = truth.mask.pixels().filter(|p| p[0] != 0).count();
+            let held = s
+                .mask
+                .pixels()
+                .zip(truth.mask.pixels())
+                .filter(|(a, b)| a[0] != 0 && b[0] != 0)
+                .count();
+            (
+                mask_iou(&s.mask, &truth.mask),
+                held as f64 / object.max(1) as f64,
+            )
+        })
+        .unwrap_or((0.0, 0.0))
 }
 
 fn stats(values: &mut [f64]) -> (f64, f64) {
@@ -52,9 +67,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     ];
     let params = SilhouetteParams::default();
     let mut worst = [1.0f64; 3];
+    let mut worst_held = [1.0f64; 3];
     println!(
-        "{:<28} {:>7}   {:>15} {:>15} {:>15}",
-        "object", "colour", "grey Otsu", "colour/border", "colour/empty"
+        "{:<28} {:>7}   {:>15} {:>15} {:>15}   {}",
+        "object",
+        "colour",
+        "grey Otsu",
+        "colour/border",
+        "colour/empty",
+        "worst share of the object held (grey, border, empty)"
     );
     for (name, mesh) in &mut objects {
         mesh.fit_size(0.14)?;
@@ -74,6 +95,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect::<Result<_, _>>()?;
         for (colour_name, albedo) in albedos {
             let mut iou: [Vec<f64>; 3] = Default::default();
+            let mut held: [Vec<f64>; 3] = Default::default();
             for seed in 1..=3 {
                 let scene = SceneParams {
                     seed,
@@ -94,30 +116,42 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .enumerate()
                 {
                     let colour = v.colour.as_ref().expect("a photo-look view has colour");
-                    iou[0].push(iou_or_zero(extract_silhouette(&v.image, i, &params), v));
-                    iou[1].push(iou_or_zero(
-                        extract_colour_silhouette(colour, None, i, &params),
-                        v,
-                    ));
-                    iou[2].push(iou_or_zero(
-                        extract_colour_silhouette(colour, v.empty_table.as_ref(), i, &params),
-                        v,
-                    ));
+                    let results = [
+                        iou_or_zero(extract_silhouette(&v.image, i, &params), v),
+                        iou_or_zero(extract_colour_silhouette(colour, None, i, &params), v),
+                        iou_or_zero(
+                            extract_colour_silhouette(colour, v.empty_table.as_ref(), i, &params),
+                            v,
+                        ),
+                    ];
+                    for (m, (a, b)) in results.into_iter().enumerate() {
+                        iou[m].push(a);
+                        held[m].push(b);
+                    }
                 }
             }
             let s: Vec<(f64, f64)> = iou.iter_mut().map(|v| stats(v)).collect();
             for (w, (min, _)) in worst.iter_mut().zip(&s) {
                 *w = w.min(*min);
             }
+            let h: Vec<f64> = held.iter_mut().map(|v| stats(v).0).collect();
+            for (w, m) in worst_held.iter_mut().zip(&h) {
+                *w = w.min(*m);
+            }
             println!(
-                "{:<28} {:>7}   {:.3} / {:.3}   {:.3} / {:.3}   {:.3} / {:.3}",
-                name, colour_name, s[0].0, s[0].1, s[1].0, s[1].1, s[2].0, s[2].1
+                "{:<28} {:>7}   {:.3} / {:.3}   {:.3} / {:.3}   {:.3} / {:.3}   held {:.3} {:.3} {:.3}",
+                name, colour_name, s[0].0, s[0].1, s[1].0, s[1].1, s[2].0, s[2].1, h[0], h[1], h[2]
             );
         }
     }
     println!(
         "worst view IoU over all: grey Otsu {:.3}, colour/border {:.3}, colour/empty {:.3}",
         worst[0], worst[1], worst[2]
+    );
+    println!(
+        "worst share of the object's pixels inside the silhouette: grey Otsu {:.3}, \
+         colour/border {:.3}, colour/empty {:.3}",
+        worst_held[0], worst_held[1], worst_held[2]
     );
     Ok(())
 }

@@ -69,5 +69,5 @@ pub use silhouette::{
 };
 pub use silhouette_hull::SilhouetteHull;
 pub use stations::{MAX_VIEWS, Station, StationKind, StationParams, acquisition_stations, look_at};
-pub use triangulation::{Triangulation, triangulate_rays};
+pub use triangulation::{Triangulation, optical_axes_meeting, triangulate_rays};
 pub use view_geometry::{boundary_rays, bounding_box_rays, centroid_ray, pixel_corner_hull};

@@ -83,3 +83,17 @@ pub fn triangulate_rays(rays: &[(Point3, Unit<Vector3>)]) -> Result<Triangulatio
         max_distance: dists.iter().copied().fold(0.0, f64::max),
     })
 }
+
+/// Where the optical axes of `cameras` (each z axis of its optical frame, from its centre)
+/// meet, in the least-squares sense ([`triangulate_rays`]): the point a set of photos was
+/// aimed at. Errors on fewer than two cameras and on axes that do not meet (all parallel).
+pub fn optical_axes_meeting(cameras: &[crate::CameraModel]) -> Result<Triangulation, VisionError> {
+    let axes: Vec<(Point3, Unit<Vector3>)> = cameras
+        .iter()
+        .map(|c| {
+            let axis = c.pinhole.pose.rotation * Vector3::z();
+            (c.center(), Unit::new_normalize(axis))
+        })
+        .collect();
+    triangulate_rays(&axes)
+}

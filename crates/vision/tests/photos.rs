@@ -368,3 +368,39 @@ fn colour_camera_files_load_their_empty_tables() {
     assert!(err.to_string().contains("none.png"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The optical axes of cameras aimed at a point meet there; parallel axes are refused.
+#[test]
+fn optical_axes_meet_where_the_cameras_look() {
+    let target = Point3::new(0.02, -0.03, 0.05);
+    let cameras: Vec<CameraModel> = [
+        Point3::new(0.3, 0.0, 0.3),
+        Point3::new(-0.2, 0.25, 0.35),
+        Point3::new(0.0, -0.3, 0.25),
+    ]
+    .iter()
+    .map(|eye| {
+        let pose = vision::look_at(eye, &target).unwrap();
+        CameraModel::pinhole(Camera::new(500.0, 500.0, 320.0, 240.0, 640, 480, pose).unwrap())
+    })
+    .collect();
+    let meeting = vision::optical_axes_meeting(&cameras).unwrap();
+    assert!(
+        (meeting.point - target).norm() < 1e-9,
+        "{:?}",
+        meeting.point
+    );
+    assert!(meeting.max_distance < 1e-9);
+    let parallel: Vec<CameraModel> = [0.0, 0.1, 0.2]
+        .iter()
+        .map(|&x| {
+            let pose =
+                vision::look_at(&Point3::new(x, 0.0, 0.5), &Point3::new(x, 0.0, 0.0)).unwrap();
+            CameraModel::pinhole(Camera::new(500.0, 500.0, 320.0, 240.0, 640, 480, pose).unwrap())
+        })
+        .collect();
+    assert!(matches!(
+        vision::optical_axes_meeting(&parallel),
+        Err(VisionError::DegenerateRays { .. })
+    ));
+}

@@ -72,7 +72,8 @@ pub struct PlanArgs {
     /// Photos instead of a mesh: a camera file (TOML: `[camera]` intrinsics or `camera_info =
     /// "…yaml"`, one `[[view]]` per photo with `image`, `position`, `quaternion` [x, y, z, w]
     /// of R_world_camera in the optical frame; world = the table frame, z up, the table at
-    /// z = 0). `grasp views --save-views DIR` writes one.
+    /// z = 0; optional `background`, the empty table from the same pose). `grasp views
+    /// --save-views DIR` writes one.
     #[arg(long, value_name = "CAMERA_FILE")]
     views: Option<PathBuf>,
     /// With --views: the object masks of a segmentation of your own, one PNG per photo
@@ -185,15 +186,7 @@ enum GraspInput {
 impl GraspInput {
     fn load(args: &PlanArgs) -> Result<Self, PipelineError> {
         if let Some(views) = &args.views {
-            let loaded = grasp_pipeline::vision::load_views(views)?;
-            let masks = match &args.mask_dir {
-                Some(dir) => Some(grasp_pipeline::vision::load_masks(&loaded, dir)?),
-                None => None,
-            };
-            let mut photos = grasp_pipeline::acquisition_from_views(loaded)?;
-            if let Some(masks) = masks {
-                photos = photos.with_masks(masks)?;
-            }
+            let photos = crate::photo_input::photo_acquisition(views, args.mask_dir.as_deref())?;
             return Ok(Self::Photos(photos, views.display().to_string()));
         }
         if args.mask_dir.is_some() {

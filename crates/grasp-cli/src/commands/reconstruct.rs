@@ -1,7 +1,8 @@
-//! `grasp reconstruct --object MESH --out DIR`: views, preshape, and the elastic reticulum
-//! shrunk onto the visual hull (thesis Sec. 3.3); writes `surface.ply`, `surface.obj`,
-//! `reticulum_step_NNNNN.png` (like Fig. 3.10) and `report.json` ([`ReconstructionFile`]),
-//! which compares the surface with the object and with the carved visual hull.
+//! `grasp reconstruct --object MESH --out DIR` (or `--views CAMERA_FILE`, photos): views,
+//! preshape, and the elastic reticulum shrunk onto the visual hull (thesis Sec. 3.3); writes
+//! `surface.ply`, `surface.obj`, `reticulum_step_NNNNN.png` (like Fig. 3.10) and
+//! `report.json` ([`ReconstructionFile`]), which compares the surface with the object and
+//! with the carved visual hull when there is a mesh (photos have no ground truth).
 
 use std::path::PathBuf;
 
@@ -13,31 +14,41 @@ use grasp_pipeline::recon::{
 };
 use grasp_pipeline::{
     PipelineError, ReconstructionTimings, VisualReconstruction, VisualReconstructionParams,
-    check_object_fits, vision, visual_reconstruction,
+    check_object_fits, preshape_from_acquisition, reconstruction_from_preshape, report_progress,
+    vision, visual_reconstruction,
 };
 use grasp_reports::{caption_picture, reticulum_picture};
 use serde::Serialize;
 use triangle_mesh::TriangleMesh;
 
 use crate::checks::{check_points, create_file, io_err, save_png, write_text};
-use crate::oblique_camera::oblique_view_framing;
+use crate::oblique_camera::{oblique_photo, oblique_view_framing};
 use crate::outcome::{Outcome, pretty_json};
 
 /// Arguments of `grasp reconstruct`.
 #[derive(Debug, Args)]
 pub struct ReconstructArgs {
-    /// Object mesh (OBJ or STL), placed in its own frame (z up; the table at its lowest z).
-    #[arg(long)]
-    object: PathBuf,
+    /// Object mesh (OBJ or STL), placed in its own frame (z up; the table at its lowest z),
+    /// seen by the simulated eye-in-hand camera.
+    #[arg(long, required_unless_present = "views", conflicts_with = "views")]
+    object: Option<PathBuf>,
+    /// Photos instead of a mesh: a camera file (the format of `grasp plan --views`; `grasp
+    /// views --save-views DIR` writes one). Without a mesh nothing reports accuracy.
+    #[arg(long, value_name = "CAMERA_FILE")]
+    views: Option<PathBuf>,
+    /// With --views: the object masks of a segmentation of your own (`DIR/view_00.png` for
+    /// `view_00.jpg`), used instead of segmenting the photos.
+    #[arg(long, requires = "views")]
+    mask_dir: Option<PathBuf>,
     /// Scale the mesh about its origin so its largest bounding-box side is this many metres.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "views")]
     fit_size: Option<f64>,
     /// Reticulum points n_s (rounded to n² + 2; the real count is reported).
     #[arg(long, default_value_t = 1500)]
     points: usize,
-    /// Number of views n_img (the top view plus two circles; at least 3).
-    #[arg(long, default_value_t = 13)]
-    views: usize,
+    /// Number of rendered views n_img of the mesh (the top view plus two circles; at least 3).
+    #[arg(long, default_value_t = 13, conflicts_with = "views")]
+    view_count: usize,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -71,25 +82,27 @@ pub struct ReconstructionFile {
     recon_info: ReconInfo,
     wrap_factor: f64,
     timing_ms: ReconstructionTimings,
-    chamfer_mm: f64,
-    hausdorff_mm: f64,
+    /// `null` without a mesh (photos: no ground truth), as the next two.
+    chamfer_mm: Option<f64>,
+    hausdorff_mm: Option<f64>,
     accuracy_sampling: &'static str,
-    visual_hull: HullComparison,
+    visual_hull: Option<HullComparison>,
     centroid: [f64; 3],
     pictures: Vec<String>,
 }
 
 const ACCURACY_SAMPLING: &str = "recon→object: every reticulum vertex, exact point-to-mesh distance; object→recon: 20000 area-uniform samples of the mesh (seed 7), point-to-mesh distance to the triangulated reticulum; chamfer = mean of the two means, hausdorff = max of the two maxima";
+const NO_GROUND_TRUTH: &str = "no ground truth: reconstructed from photos, the object's shape is not known, so no accuracy is reported";
 const HULL_SAMPLING: &str = "hull boundary = centres of inside voxels with an outside 6-neighbour; hull→object exact point-to-mesh; object→hull and recon↔hull nearest boundary voxel centre (accurate to half a voxel)";
 
-/// `--views`: 3 ..= [`vision::MAX_VIEWS`].
-fn check_views(args: &ReconstructArgs) -> Result<(), PipelineError> {
-    if !(3..=vision::MAX_VIEWS).contains(&args.views) {
+/// `--view-count`: 3 ..= [`vision::MAX_VIEWS`].
+fn check_view_count(args: &ReconstructArgs) -> Result<(), PipelineError> {
+    if !(3..=vision::MAX_VIEWS).contains(&args.view_count) {
         return Err(PipelineError::Usage {
             message: format!(
-                "--views {}: at least 3 views are needed (a top view and one on each circle), \
-                 at most {}",
-                args.views,
+                "--view-count {}: at least 3 views are needed (a top view and one on each \
+                 circle), at most {}",
+                args.view_count,
                 vision::MAX_VIEWS
             ),
         });
@@ -119,25 +132,46 @@ fn check_hull_voxel(args: &ReconstructArgs, box_side: Vector3) -> Result<(), Pip
     Ok(())
 }
 
-/// Reconstructs, writes the surface, the pictures and `report.json`.
-pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
-    check_views(args)?;
-    check_points(args.points)?;
-    let mut mesh = triangle_mesh::TriangleMesh::load(&args.object)?;
+/// The reconstruction of `--object` (rendered views) or of `--views` (photos), with the
+/// mesh when there is one.
+fn reconstruct(
+    args: &ReconstructArgs,
+    params: &mut VisualReconstructionParams,
+) -> Result<(VisualReconstruction, Option<TriangleMesh>), PipelineError> {
+    if let Some(views) = &args.views {
+        let photos = crate::photo_input::photo_acquisition(views, args.mask_dir.as_deref())?;
+        let pre = preshape_from_acquisition(photos, &params.preshape)?;
+        return Ok((reconstruction_from_preshape(pre, params)?, None));
+    }
+    check_view_count(args)?;
+    let object = args.object.as_ref().ok_or(PipelineError::Usage {
+        message: "give the object: --object MESH or --views CAMERA_FILE".into(),
+    })?;
+    let mut mesh = triangle_mesh::TriangleMesh::load(object)?;
     if let Some(s) = args.fit_size {
         mesh.fit_size(s)?;
     }
     let (lo, hi) = mesh.bounds();
-    let mut params = VisualReconstructionParams::default();
-    let rest = args.views - 1;
+    let rest = args.view_count - 1;
     params.preshape.stations.n1 = rest.div_ceil(2);
     params.preshape.stations.n2 = rest / 2;
-    params.recon.n_points = args.points;
     // The object's size first (its message names the fix for a mesh in millimetres), then
     // the carved hull's grid (the box below), before any work.
     check_object_fits(&mesh, lo.z, &params.preshape)?;
     check_hull_voxel(args, (hi - lo) + Vector3::repeat((hi - lo).norm() * 0.5))?;
-    let r = visual_reconstruction(&mesh, lo.z, &params)?;
+    Ok((visual_reconstruction(&mesh, lo.z, params)?, Some(mesh)))
+}
+
+/// Reconstructs, writes the surface, the pictures and `report.json`.
+pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
+    check_points(args.points)?;
+    let mut params = VisualReconstructionParams::default();
+    params.recon.n_points = args.points;
+    // Progress over the command's parts: reconstruction, files and accuracy, pictures.
+    let task = "reconstruct: parts";
+    report_progress(task, 0, 3);
+    let (r, mesh) = reconstruct(args, &mut params)?;
+    report_progress(task, 1, 3);
     std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
     let normals = &r.surface.normals;
     recon::mesh_export::write_ply(
@@ -154,26 +188,40 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
     )?;
 
     // Accuracy against the object, and the carved visual hull as the silhouettes' best.
-    let acc = r.accuracy_against(&mesh, 20_000)?;
-    let visual_hull = hull_comparison(&r, &mesh, args.hull_voxel)?;
+    let (acc, visual_hull) = match &mesh {
+        Some(mesh) => (
+            Some(r.accuracy_against(mesh, 20_000)?),
+            Some(hull_comparison(&r, mesh, args.hull_voxel)?),
+        ),
+        None => (None, None),
+    };
 
-    // Pictures: the reticulum over a side view at several times (like Fig. 3.10).
-    // Framing the object and the first (largest) snapshot, the enlarged ellipsoid.
-    let (mut lo_box, mut hi_box) = mesh.bounds();
-    for p in r
+    report_progress(task, 2, 3);
+    // Pictures: the reticulum at several times (like Fig. 3.10), over a side view of the
+    // mesh framing it and the first (largest) snapshot, or over the most oblique photo.
+    let first = r
         .snapshots
         .first()
-        .map_or(&[][..], |(_, pts)| pts.as_slice())
-    {
-        lo_box = lo_box.inf(p);
-        hi_box = hi_box.sup(p);
-    }
-    let (cam, view) = oblique_view_framing(
-        &mesh,
-        (lo_box, hi_box),
-        Vector3::new(0.7, -0.6, 0.4),
-        &params.preshape.scene,
-    )?;
+        .map_or(&[][..], |(_, pts)| pts.as_slice());
+    let (cam, view) = match &mesh {
+        Some(mesh) => {
+            let (mut lo_box, mut hi_box) = mesh.bounds();
+            for p in first {
+                lo_box = lo_box.inf(p);
+                hi_box = hi_box.sup(p);
+            }
+            oblique_view_framing(
+                mesh,
+                (lo_box, hi_box),
+                Vector3::new(0.7, -0.6, 0.4),
+                &params.preshape.scene,
+            )?
+        }
+        None => {
+            let k = oblique_photo(&r.preshape.cameras);
+            (r.preshape.cameras[k], r.preshape.views[k].image.clone())
+        }
+    };
     let picks = 6.min(r.snapshots.len());
     let mut pictures = Vec::new();
     for k in 0..picks {
@@ -201,7 +249,12 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
     let mm = |m: f64| m * 1e3;
     let c = r.preshape.centroid.point;
     let report = ReconstructionFile {
-        object: args.object.display().to_string(),
+        object: args
+            .object
+            .as_ref()
+            .or(args.views.as_ref())
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
         points: r.info.points,
         requested_points: r.info.requested_points,
         views: r.preshape.cameras.len(),
@@ -211,15 +264,20 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
         recon_info: r.info.clone(),
         wrap_factor: r.wrap_factor,
         timing_ms: r.timing_ms,
-        chamfer_mm: mm(acc.chamfer),
-        hausdorff_mm: mm(acc.hausdorff),
-        accuracy_sampling: ACCURACY_SAMPLING,
+        chamfer_mm: acc.as_ref().map(|a| mm(a.chamfer)),
+        hausdorff_mm: acc.as_ref().map(|a| mm(a.hausdorff)),
+        accuracy_sampling: if mesh.is_some() {
+            ACCURACY_SAMPLING
+        } else {
+            NO_GROUND_TRUTH
+        },
         visual_hull,
         centroid: [c.x, c.y, c.z],
         pictures,
     };
     let text = pretty_json(&report)?;
     write_text(&args.out.join("report.json"), &text)?;
+    report_progress(task, 3, 3);
     Ok(Outcome::done(text))
 }
 

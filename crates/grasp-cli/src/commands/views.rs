@@ -10,8 +10,7 @@ use grasp_pipeline::grasp_core::{Ellipsoid, Point3};
 use grasp_pipeline::preshape::EnlargementInfo;
 use grasp_pipeline::vision;
 use grasp_pipeline::{
-    PipelineError, PreshapeTimings, ViewSummary, VisualPreshapeParams, fraction_inside, preshape,
-    visual_preshape,
+    PipelineError, PreshapeTimings, VisualPreshapeParams, preshape, visual_preshape,
 };
 use grasp_reports::{ellipsoid_overlay, silhouette_picture};
 use serde::Serialize;
@@ -103,6 +102,19 @@ struct InitialContact {
 struct GroundTruth {
     mesh_vertices_inside_ellipsoid: f64,
     mesh_vertices_inside_polyhedron: f64,
+}
+
+/// Per-view figures of the preshape's silhouettes.
+#[derive(Debug, Clone, Serialize)]
+struct ViewSummary {
+    /// Bounding box of the silhouette.
+    bbox: vision::BoundingBox,
+    /// Silhouette area (pixels).
+    area: usize,
+    /// Otsu threshold (grey views; 127 on a colour view's mask).
+    threshold: u8,
+    /// Whether the silhouette touches the image border.
+    touches_border: bool,
 }
 
 /// The content of `preshape.json`.
@@ -328,7 +340,7 @@ pub fn run(args: &ViewsArgs) -> Result<Outcome, PipelineError> {
             })
             .collect(),
         ground_truth: GroundTruth {
-            mesh_vertices_inside_ellipsoid: fraction_inside(e, &mesh.vertices),
+            mesh_vertices_inside_ellipsoid: e.fraction_inside(&mesh.vertices),
             mesh_vertices_inside_polyhedron: inside_polyhedron,
         },
         timing_ms: result.timing_ms,

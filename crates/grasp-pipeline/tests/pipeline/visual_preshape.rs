@@ -3,7 +3,7 @@
 
 use grasp_pipeline::grasp_core::{Ellipsoid, Matrix3, Point3, Rotation3, Vector3};
 use grasp_pipeline::triangle_mesh::TriangleMesh;
-use grasp_pipeline::{VisualPreshapeParams, fraction_inside, visual_preshape};
+use grasp_pipeline::{VisualPreshapeParams, visual_preshape};
 use repo_fixtures::fixture;
 
 #[test]
@@ -20,7 +20,7 @@ fn the_polyhedron_and_the_ellipsoid_contain_the_real_meshes() {
             assert!(viol <= 1e-9, "{name}: vertex {v} is outside P by {viol} m");
         }
         assert_eq!(
-            fraction_inside(&r.preshape.ellipsoid, &mesh.vertices),
+            r.preshape.ellipsoid.fraction_inside(&mesh.vertices),
             1.0,
             "{name}"
         );
@@ -43,7 +43,7 @@ fn a_ten_centimetre_sphere_is_centred_within_two_millimetres() {
     let err = (r.centroid.point - center).norm();
     assert!(err < 2e-3, "centre error {err} m");
     assert!((r.detected_table_point.coords.xy() - center.coords.xy()).norm() < 0.02);
-    assert!(fraction_inside(&r.preshape.ellipsoid, &mesh.vertices) == 1.0);
+    assert!(r.preshape.ellipsoid.fraction_inside(&mesh.vertices) == 1.0);
 }
 
 #[test]
@@ -64,7 +64,7 @@ fn an_ellipsoidal_object_gives_aligned_axes() {
     let true_major = truth.axes.column(0).into_owned();
     let angle = major.dot(&true_major).abs().min(1.0).acos().to_degrees();
     assert!(angle < 5.0, "major axis off by {angle:.2}°");
-    assert!(fraction_inside(&e, &mesh.vertices) == 1.0);
+    assert!(e.fraction_inside(&mesh.vertices) == 1.0);
 }
 
 /// Photos become an acquisition: the views keep their cameras and images (no ground-truth
