@@ -45,8 +45,8 @@ use clik_scenarios::hand_object::{HandScenarioParams, run_hand_scenario};
 use clik_scenarios::planar_bimanual::{PlanarBimanualParams, RunSummary, run_planar_bimanual};
 
 use grasp_pipeline::{
-    FeedMode, GraspApproach, GraspStatus, PipelineError, PlannerRule, StageTimings, VisualGrasp,
-    VisualGraspParams, report_progress, visual_grasp,
+    FailureFallback, FeedMode, GraspApproach, GraspStatus, PipelineError, PlannerRule,
+    StageTimings, VisualGrasp, VisualGraspParams, report_progress, visual_grasp,
 };
 use grasp_reports::write_planar_bimanual_plots;
 
@@ -196,6 +196,8 @@ fn local_grasp(
         approach: lock_step(),
         rule,
         refinement: None,
+        // The planner's own grasp, failed or not: no global-search fallback here.
+        fallback: FailureFallback::None,
         ..VisualGraspParams::default()
     };
     params.planner.force_field.k_cm = k_cm;
@@ -358,14 +360,17 @@ fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(),
          trajectory, contacts on the surface, planar Q3 ≥ 0.1, 3-D hard-finger force closure, \
          nothing below the table): `ok` runs exit 0, every other run exits 3 with its reasons. \
          A **false success** is an `ok` run whose contacts an independent `grasp quality` \
-         request finds not force closure in 3-D. Q3 ratio = parallel Q3 / serial Q3 of the \
+         request finds not force closure in 3-D. **Fallback**: runs whose own parallel grasp \
+         failed the acceptance test and whose final surface's global search for Q3 \
+         (`FailureFallback::GlobalSearch`, the default) gave the accepted grasp instead, with \
+         the first grasp's reasons. Q3 ratio = parallel Q3 / serial Q3 of the \
          same object, over every parallel run of the objects whose serial grasp was accepted; \
          spread = (max − min Q3 of the runs) / serial Q3.\n\n\
-         | object | serial Q3 (status) | parallel Q3 per run | parallel ok | Q3 ratio median | spread | parallel / serial ms (median) | reasons of the failed runs |\n\
-         |---|---|---|---|---|---|---|---|\n",
+         | object | serial Q3 (status) | parallel Q3 per run | parallel ok | fallback | Q3 ratio median | spread | parallel / serial ms (median) | reasons of the failed runs |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
     );
     let mut ratios = Vec::new();
-    let (mut ok, mut total, mut false_successes) = (0, 0, 0);
+    let (mut ok, mut total, mut false_successes, mut fallbacks) = (0, 0, 0, 0);
     let (mut ok_graspable, mut total_graspable) = (0, 0);
     let mut refused = 0;
     let mut spreads = Vec::new();
@@ -387,6 +392,16 @@ fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(),
         total += o.parallel.len();
         refused += o.parallel.iter().filter(|r| r.status.is_none()).count();
         false_successes += o.parallel.iter().filter(|r| r.false_success).count();
+        let fell_back: Vec<&str> = o
+            .parallel
+            .iter()
+            .filter_map(|r| r.fallback.as_deref())
+            .collect();
+        fallbacks += fell_back.len();
+        let fallback_text = match fell_back.first() {
+            Some(first) => format!("{} ({first})", fell_back.len()),
+            None => "—".into(),
+        };
         if o.serial_q3().is_some() {
             ok_graspable += n_ok;
             total_graspable += o.parallel.len();
@@ -424,7 +439,7 @@ fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(),
         reasons.dedup();
         let _ = writeln!(
             md,
-            "| {} | {:.3} ({}) | {} | {n_ok} of {} | {} | {} | {} / {} | {} |",
+            "| {} | {:.3} ({}) | {} | {n_ok} of {} | {fallback_text} | {} | {} | {} / {} | {} |",
             o.name,
             o.serial.q3,
             status(&o.serial),
@@ -457,8 +472,8 @@ fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(),
         md,
         "\n**Summary.** Accepted runs: {ok} of {total} ({:.0} %); {refused} runs planned no grasp \
          (a stage refused the object, with its reason: {ok} of the {} planned grasps accepted); \
-         on the {} objects whose serial grasp was accepted: {ok_graspable} of {total_graspable}. \
-         False successes: \
+         on the {} objects whose serial grasp was accepted: {ok_graspable} of {total_graspable}; \
+         the global-search fallback gave {fallbacks} of the accepted runs. False successes: \
          {false_successes}. Q3 ratio over {} runs: median {}, 10th percentile {}, min {} \
          (targets ≥ 0.9, ≥ 0.7). Spread: median {}, largest {} (target ≤ 0.10). Parallel over \
          serial time per object (median run): median {} (target < 1).",
@@ -938,6 +953,7 @@ fn app_a3_section(md: &mut String, hand: &Hand) -> Result<(), PipelineError> {
             fingers: 3,
             rule: PlannerRule::MirtichCanny(mc),
             approach: lock_step(),
+            fallback: FailureFallback::None,
             ..VisualGraspParams::default()
         };
         let result = visual_grasp(mesh, mesh.bounds().0.z, hand, &params).and_then(|g| {

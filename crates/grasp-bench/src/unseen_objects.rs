@@ -57,6 +57,9 @@ pub struct UnseenRun {
     /// An accepted run whose contacts an independent [`grasp_quality::QualityRequest`]
     /// (3-D, hard fingers, μ = 0.5, about the surface's centroid) finds not force closure.
     pub false_success: bool,
+    /// When the global-search fallback replaced the parallel approach's own failed grasp:
+    /// that grasp's acceptance codes (`grasp_pipeline::FallbackUse`).
+    pub fallback: Option<String>,
 }
 
 /// Every run on one object.
@@ -145,6 +148,7 @@ fn run_once(
                 .map(|r| r.code.as_str())
                 .collect::<Vec<_>>()
                 .join(","),
+            fallback: g.fallback.as_ref().map(|f| f.rejected.join(",")),
         },
         Err(e @ (PipelineError::Stage { .. } | PipelineError::Planner(_))) => UnseenRun {
             status: None,
@@ -152,6 +156,7 @@ fn run_once(
             total_ms: f64::NAN,
             reason: e.to_string(),
             false_success: false,
+            fallback: None,
         },
         Err(e) => return Err(e),
     })

@@ -6,7 +6,9 @@ use grasp_bench::INDEX_DRIVEN_RINGS;
 use grasp_pipeline::grasp_planner::TableIndex;
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_pipeline::triangle_mesh::TriangleMesh;
-use grasp_pipeline::{FeedMode, GraspApproach, PlannerRule, VisualGraspParams, visual_grasp};
+use grasp_pipeline::{
+    FailureFallback, FeedMode, GraspApproach, PlannerRule, VisualGraspParams, visual_grasp,
+};
 
 fn hand() -> Hand {
     Hand::from_urdf_str(
@@ -16,12 +18,15 @@ fn hand() -> Hand {
     .unwrap()
 }
 
+/// The parallel approach in lock-step, its planner's own grasp kept even when the
+/// acceptance test fails it (no global-search fallback: these tests judge the planner).
 fn lock_step(fingers: usize) -> VisualGraspParams {
     VisualGraspParams {
         fingers,
         approach: GraspApproach::Parallel {
             feed: FeedMode::LockStep { capacity: 4 },
         },
+        fallback: FailureFallback::None,
         ..VisualGraspParams::default()
     }
 }

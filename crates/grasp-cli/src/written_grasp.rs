@@ -118,6 +118,9 @@ pub struct PlannedEntry {
     reachable: bool,
     sub_grid: Option<SubGridInfo>,
     iterated_search: Option<IteratedSearchInfo>,
+    /// When the parallel approach's own grasp failed the acceptance test and the global
+    /// search on the final surface gave this one: the first grasp's codes, its Q3, the time.
+    fallback: Option<grasp_pipeline::FallbackUse>,
     recon: ReconEntry,
     trajectory: TrajectoryEntry,
 }
@@ -400,6 +403,7 @@ fn grasp_file(g: &VisualGrasp, hand: &Hand, params: &VisualGraspParams, label: &
             reachable: g.reachable,
             sub_grid: g.sub_grid,
             iterated_search: g.iterated_search,
+            fallback: g.fallback.clone(),
             recon: ReconEntry {
                 points: g.recon_info.points,
                 iterations: g.recon_info.iterations,

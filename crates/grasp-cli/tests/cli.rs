@@ -495,3 +495,53 @@ fn plan_from_photos_gets_an_accepted_grasp() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The parallel approach's own grasp on the bust (16 cm, lock-step) fails the acceptance
+/// test (no collision-free trajectory to it); the default fallback, the global search for Q3
+/// on the same final surface, gives an accepted one and says so in grasp.json; `--fallback
+/// none` reports the failure (exit 3).
+#[test]
+fn a_failed_parallel_grasp_falls_back_to_the_global_search() {
+    let dir = std::env::temp_dir().join(format!("grasp_cli_fallback_{}", std::process::id()));
+    let bust = fixture("third_party/demosthenes-low-res.obj");
+    let out = dir.to_str().unwrap();
+    let common = [
+        "--object",
+        &bust,
+        "--fit-size",
+        "0.16",
+        "--feed",
+        "lock-step",
+    ];
+    let (ok, stdout, stderr) = grasp(&[&["plan"][..], &common, &["--out", out]].concat());
+    assert!(ok, "{stderr}");
+    let report: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(report["status"], "ok", "{report}");
+    let fallback = &report["fallback"];
+    assert!(fallback["ms"].as_f64().unwrap() > 0.0, "{fallback}");
+    assert!(
+        fallback["rejected_q3"].as_f64().unwrap() >= 0.0,
+        "{fallback}"
+    );
+    assert!(
+        fallback["rejected"]
+            .as_array()
+            .unwrap()
+            .contains(&Value::from("no_trajectory")),
+        "{fallback}"
+    );
+    assert!(report["quality"]["q3_epsilon"].as_f64().unwrap() >= 0.1);
+    let (ok, stdout, _) = grasp(
+        &[
+            &["plan"][..],
+            &common,
+            &["--fallback", "none", "--out", out],
+        ]
+        .concat(),
+    );
+    assert!(!ok);
+    let report: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(report["status"], "failed");
+    assert!(report["fallback"].is_null());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -22,8 +22,8 @@
 //!
 //! Frames: everything is in `world` (z up, the table at `table_height`), lengths in metres.
 
-use grasp_core::{Contact, ContactModel, Point3, Vector3};
-use grasp_quality::{GraspGeometry, QualityWorkspace, force_closure};
+use grasp_core::{Point3, Vector3};
+use grasp_quality::{QualityWorkspace, hard_finger_force_closure};
 use hand_model::Hand;
 use serde::Serialize;
 
@@ -297,15 +297,8 @@ pub(crate) fn contacts_force_closure_3d(
     com: Point3,
     friction: f64,
 ) -> Result<bool, PipelineError> {
-    let model = ContactModel::HardFinger { friction };
-    let contacts = contacts
-        .iter()
-        .map(|(p, n)| Contact::new(*p, n.into_inner(), model))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(grasp_quality::QualityError::from)?;
-    let geometry = GraspGeometry::new(&contacts, com, None, None, None)?;
     let mut ws = QualityWorkspace::new();
-    Ok(force_closure(&contacts, &geometry, None, 8, &mut ws)?.force_closure)
+    Ok(hard_finger_force_closure(contacts, com, friction, &mut ws)?)
 }
 
 /// The lowest world z of the hand's link bounds over the trajectory's samples (each sample

@@ -41,6 +41,8 @@ pub use grasp_acceptance::{
     AcceptanceChecks, AcceptanceParams, GraspAcceptance, GraspStatus, ReasonCode, RejectReason,
     accept_grasp,
 };
+/// The trajectories of a planned grasp (the planner's: re-exported where it always was).
+pub use grasp_planner::grasp_trajectory;
 pub use progress::{PROGRESS_TARGET, report_progress};
 pub use snapshot_feed::{
     FeedMode, FeedPoll, FeedStats, SnapshotFeed, SnapshotPublisher, snapshot_link,
@@ -49,8 +51,8 @@ pub use stage::Stage;
 pub use stage_runner::{Receiver, RunInfo, Sender, StageContext, StageRunner, stage_channel};
 pub use stage_timings::{StageSpan, StageTimings};
 pub use visual_grasp::{
-    GraspApproach, GraspIterations, IndexRefinement, PlannerRule, SecondClimb, VisualGrasp,
-    VisualGraspParams, grasp_trajectory, visual_grasp, visual_grasp_from_acquisition,
+    FailureFallback, FallbackUse, GraspApproach, GraspIterations, IndexRefinement, PlannerRule,
+    SecondClimb, VisualGrasp, VisualGraspParams, visual_grasp, visual_grasp_from_acquisition,
 };
 pub use visual_preshape::{
     Acquisition, CameraIntrinsics, MIN_OBJECT_SIZE, PreshapeTimings, ViewSegmentation,

@@ -25,13 +25,12 @@ use std::time::Instant;
 
 use grasp_core::{GraspQualityIndex, Isometry3, Point3, SurfaceGrid, Unit, Vector3};
 use grasp_planner::{
-    ExecutableGraspIndex, FingerTargets, GlobalPlannerParams, GripCentredIndex, HandTrajectory,
+    CandidateCheck, ExecutableGraspIndex, GlobalPlannerParams, GripCentredIndex, HandTrajectory,
     IdleFingerParams, IteratedSearchInfo, LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule,
-    PairMoves, PlannerError, SubGridInfo, SurfaceTarget, TableIndex, TableQuality, TargetVisit,
-    TrajectoryParams, global_search, hold_idle_fingers, plan_trajectory, table_quality,
+    PairMoves, PlannerError, SubGridInfo, TableIndex, TableQuality, TargetVisit, TrajectoryParams,
+    global_search, grasp_trajectory, hold_idle_fingers, table_quality, with_final_contacts,
 };
 use hand_model::Hand;
-use hand_model::{IkParams, IkWorkspace};
 use preshape::Preshape;
 use recon::{Observers, ReconInfo};
 use serde::Serialize;
@@ -416,6 +415,9 @@ pub struct VisualGraspParams {
     pub idle_fingers: IdleFingerParams,
     /// The acceptance test of the result ([`accept_grasp`]).
     pub acceptance: AcceptanceParams,
+    /// What the parallel approach does when its grasp fails the acceptance test (default
+    /// [`FailureFallback::GlobalSearch`]).
+    pub fallback: FailureFallback,
 }
 
 /// A short index-driven refinement of the force field's rest point on the final surface
@@ -549,6 +551,7 @@ impl Default for VisualGraspParams {
             refinement: Some(IndexRefinement::default()),
             idle_fingers: IdleFingerParams::default(),
             acceptance: AcceptanceParams::default(),
+            fallback: FailureFallback::GlobalSearch,
         }
     }
 }
@@ -610,103 +613,34 @@ pub struct VisualGrasp {
     pub iterated_search: Option<IteratedSearchInfo>,
     /// Whether the grasp is accepted, and why not ([`accept_grasp`]).
     pub acceptance: GraspAcceptance,
+    /// When the parallel approach's own grasp failed the acceptance test and the
+    /// [`FailureFallback::GlobalSearch`] grasp replaced it: why the first failed, and the
+    /// fallback's time. `None` otherwise.
+    pub fallback: Option<FallbackUse>,
 }
 
-/// The trajectories of Sec. 3.5 for a planned grasp: each finger's visited targets (the
-/// last is its contact), with the palm at `palm_pose` (the final grasp's). Visits recorded
-/// on early, larger snapshots may lie out of reach of the final palm pose (the palm was
-/// re-placed as the surface shrank); those via points are dropped — only the last target
-/// must be reached exactly (Sec. 3.5). The hand starts from the IK solution for the first
-/// kept floating points (from `q`). With a ground plane z = `ground_height` (the table),
-/// via points where a link of the finger would reach below it are dropped too (visits on the
-/// early snapshots, enlarged ellipsoids, may lie under the table). When the smoothed path between via points still leaves
-/// the final palm's reach, the trajectory falls back to the final approach alone (from the
-/// planner's floating configuration `q`), with a warning.
-pub fn grasp_trajectory(
-    hand: &Hand,
-    fingers: &[usize],
-    history: &[Vec<TargetVisit>],
-    palm_pose: &Isometry3,
-    q: &[f64],
-    params: &TrajectoryParams,
-    ground_height: Option<f64>,
-) -> Result<HandTrajectory, PipelineError> {
-    let mut ws = IkWorkspace::new(hand);
-    let inv = palm_pose.inverse();
-    let up = inv.rotation * Vector3::z();
-    let ik = IkParams::default();
-    let mut kept: Vec<Vec<TargetVisit>> = Vec::with_capacity(fingers.len());
-    for (k, &f) in fingers.iter().enumerate() {
-        let h = history.get(k).map(Vec::as_slice).unwrap_or(&[]);
-        let mut keep = Vec::with_capacity(h.len());
-        for (i, v) in h.iter().enumerate() {
-            let floating =
-                v.position + v.normal.into_inner() * (params.delta_f + params.tip_radius);
-            let mut qq = q.to_vec();
-            let info =
-                hand.solve_fingertip_position(f, &(inv * floating), &mut qq, &ik, &mut ws)?;
-            let above = match ground_height {
-                Some(g) => {
-                    hand.finger_lowest_height(&hand.link_poses(&qq)?, f, &up)?
-                        + palm_pose.translation.vector.z
-                        >= g
-                }
-                None => true,
-            };
-            if i + 1 == h.len() || (info.residual <= 1e-5 && above) {
-                keep.push(*v);
-            }
-        }
-        kept.push(keep);
-    }
-    let history = &kept;
-    let mut q_start = q.to_vec();
-    for (k, &f) in fingers.iter().enumerate() {
-        if let Some(first) = history.get(k).and_then(|h| h.first()) {
-            let floating =
-                first.position + first.normal.into_inner() * (params.delta_f + params.tip_radius);
-            hand.solve_fingertip_position(f, &(inv * floating), &mut q_start, &ik, &mut ws)?;
-        }
-    }
-    let requests: Vec<FingerTargets> = fingers
-        .iter()
-        .zip(history)
-        .map(|(&f, h)| FingerTargets {
-            finger: f,
-            targets: h
-                .iter()
-                .map(|v| SurfaceTarget {
-                    position: v.position,
-                    normal: v.normal.into_inner(),
-                })
-                .collect(),
-        })
-        .collect();
-    match plan_trajectory(hand, palm_pose, &q_start, &requests, params) {
-        Ok(t) => Ok(t),
-        Err(e @ (PlannerError::IkFailed { .. } | PlannerError::Collision { .. }))
-            if history.iter().any(|h| h.len() > 1) =>
-        {
-            // The fallback: each finger's final target only, from the planner's floating
-            // configuration — the final approach along the normal, whose ends the planner
-            // checked reachable, from joints it checked collision-free. (The earlier targets
-            // were judged from earlier palms: seen from the final one, the path through
-            // them may leave the reach or bring two fingers' links together.)
-            tracing::warn!(
-                "the smoothed path through the visited targets fails from the final palm \
-                 ({e}); planning the final approach alone"
-            );
-            let finals: Vec<FingerTargets> = requests
-                .into_iter()
-                .map(|r| FingerTargets {
-                    finger: r.finger,
-                    targets: r.targets.last().copied().into_iter().collect(),
-                })
-                .collect();
-            Ok(plan_trajectory(hand, palm_pose, q, &finals, params)?)
-        }
-        Err(e) => Err(e.into()),
-    }
+/// What the parallel approach does when its grasp fails the acceptance test.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureFallback {
+    /// Report the failed grasp (the thesis' parallel approach alone).
+    None,
+    /// Run the serial approach's global search for Q3 on the final surface, with the same
+    /// fingers, and keep its grasp when the acceptance test accepts it (the default: the
+    /// force field's rest point and its climbs can end where no accepted grasp is near,
+    /// e.g. the unseen set's bust, while the surface has one).
+    GlobalSearch,
+}
+
+/// The fallback that replaced a failed parallel grasp.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FallbackUse {
+    /// The acceptance codes of the parallel approach's own grasp.
+    pub rejected: Vec<&'static str>,
+    /// Its planar Q3.
+    pub rejected_q3: f64,
+    /// The fallback's wall-clock time (ms), included in `timing_ms.plan` and `total`.
+    pub ms: f64,
 }
 
 /// What the plan and trajectory stages hand out: the grasp, each finger's visits with its
@@ -885,6 +819,44 @@ pub fn visual_grasp_from_acquisition(
         GraspApproach::Serial { index } => serial(acq, hand, params, index),
     }?;
     grasp.acceptance = accept_grasp(&grasp, hand, table_height, &params.acceptance)?;
+    let parallel_failed =
+        matches!(params.approach, GraspApproach::Parallel { .. }) && !grasp.acceptance.is_ok();
+    if parallel_failed && params.fallback == FailureFallback::GlobalSearch {
+        let t = Instant::now();
+        let done = FinalSurface {
+            preshape: grasp.preshape.clone(),
+            surface: grasp.surface.clone(),
+            triangles: grasp.triangles.clone(),
+            recon_info: grasp.recon_info.clone(),
+            centroid: grasp.preshape.ellipsoid.center,
+        };
+        // A global search that finds no grasp leaves the parallel one, with its verdict.
+        if let Ok(mut second) =
+            global_grasp(hand, &grasp.fingers, done, TableIndex::Epsilon, params)
+        {
+            second.acceptance = accept_grasp(&second, hand, table_height, &params.acceptance)?;
+            if second.acceptance.is_ok() {
+                let ms = t.elapsed().as_secs_f64() * 1e3;
+                second.fallback = Some(FallbackUse {
+                    rejected: grasp
+                        .acceptance
+                        .reasons
+                        .iter()
+                        .map(|r| r.code.as_str())
+                        .collect(),
+                    rejected_q3: grasp.quality.q3_epsilon,
+                    ms,
+                });
+                second.timing_ms = StageTimings {
+                    plan: grasp.timing_ms.plan.map(|p| p + ms),
+                    total: grasp.timing_ms.total + ms,
+                    ..grasp.timing_ms
+                };
+                second.iterations.snapshots = grasp.iterations.snapshots;
+                grasp = second;
+            }
+        }
+    }
     Ok(grasp)
 }
 
@@ -1021,7 +993,7 @@ fn parallel(
                 &params.trajectory,
                 params.idle_fingers.ground_height,
             )
-            .map_err(Arc::new);
+            .map_err(|e| Arc::new(e.into()));
             *plan_slot = Some((grasp, history, trajectory));
             Ok(())
         })
@@ -1066,6 +1038,7 @@ fn parallel(
         iterated_search: grasp.iterated_search,
         surface: recon.surface,
         acceptance: pending_acceptance(),
+        fallback: None,
     })
 }
 
@@ -1109,20 +1082,90 @@ fn serial(
     let surface = recon.surface_grid();
     let triangles = recon.reticulum().triangles();
     let recon_ms = t2.elapsed().as_secs_f64() * 1e3;
-    let t3 = Instant::now();
-    let chosen =
-        choose_fingers(hand, &surface, &pre.initial, params).map_err(|e| stage(Stage::Plan, e))?;
-    let search = global_search(
+    let chosen = grasp_planner::best_fingers_near(
+        hand,
+        params.fingers,
+        &surface,
+        &pre.initial,
+        params.planner,
+    )
+    .map_err(|e| stage(Stage::Plan, e.into()))?;
+    let mut grasp = global_grasp(
         hand,
         &chosen,
+        FinalSurface {
+            preshape: pre.preshape,
+            surface,
+            triangles,
+            recon_info,
+            centroid: pre.centroid,
+        },
+        index,
+        params,
+    )?;
+    let (plan, trajectories) = (grasp.timing_ms.plan, grasp.timing_ms.trajectories);
+    grasp.timing_ms = StageTimings {
+        vision: Some(vision_ms),
+        preshape: Some(preshape_ms),
+        recon: Some(recon_ms),
+        plan,
+        trajectories,
+        clik: None,
+        total: t_all.elapsed().as_secs_f64() * 1e3,
+    };
+    Ok(grasp)
+}
+
+/// The final surface of a reconstruction and what came with it, for [`global_grasp`].
+struct FinalSurface {
+    preshape: Preshape,
+    surface: SurfaceGrid,
+    triangles: Vec<[usize; 3]>,
+    recon_info: ReconInfo,
+    /// Used for the torques when the surface has no centroid.
+    centroid: Point3,
+}
+
+/// The serial approach's plan on a final surface: the global search for `index` over grasps
+/// of `chosen` fingers that the acceptance test's 3-D closure admits, then the
+/// trajectories. Its timings hold only `plan` and `trajectories`.
+fn global_grasp(
+    hand: &Hand,
+    chosen: &[usize],
+    done: FinalSurface,
+    index: TableIndex,
+    params: &VisualGraspParams,
+) -> Result<VisualGrasp, PipelineError> {
+    let stage = |stage: Stage, e: PipelineError| PipelineError::Stage {
+        stage,
+        source: Box::new(e),
+    };
+    let FinalSurface {
+        preshape,
+        surface,
+        triangles,
+        recon_info,
+        centroid,
+    } = done;
+    let t3 = Instant::now();
+    // The best grasp the acceptance test can accept: 3-D closure with its friction too.
+    let global = GlobalPlannerParams {
+        check: CandidateCheck::HandAndForceClosure3d {
+            friction: params.acceptance.friction,
+        },
+        ..params.global
+    };
+    let search = global_search(
+        hand,
+        chosen,
         &surface,
         &[&index],
-        &params.global,
+        &global,
         &|done, total| crate::report_progress("global grasp search", done, total),
     )
     .map_err(|e| stage(Stage::Plan, e.into()))?;
     let best = &search.best[0];
-    let com = surface.centroid().unwrap_or(pre.centroid);
+    let com = surface.centroid().unwrap_or(centroid);
     let quality = table_quality(&best.contacts, com)
         .map_err(|e| stage(Stage::Plan, PlannerError::from(e).into()))?;
     let plan_ms = t3.elapsed().as_secs_f64() * 1e3;
@@ -1138,7 +1181,7 @@ fn serial(
             }]
         })
         .collect();
-    let polygon = grasp_planner::polygon_order(hand, &chosen).map_err(PipelineError::from)?;
+    let polygon = grasp_planner::polygon_order(hand, chosen).map_err(PipelineError::from)?;
     let t4 = Instant::now();
     let q = hold_idle_fingers(
         hand,
@@ -1159,19 +1202,16 @@ fn serial(
         &params.trajectory,
         params.idle_fingers.ground_height,
     )
-    .map_err(Arc::new);
+    .map_err(|e| Arc::new(e.into()));
     let trajectories_ms = t4.elapsed().as_secs_f64() * 1e3;
     let timing_ms = StageTimings {
-        vision: Some(vision_ms),
-        preshape: Some(preshape_ms),
-        recon: Some(recon_ms),
         plan: Some(plan_ms),
         trajectories: Some(trajectories_ms),
-        clik: None,
-        total: t_all.elapsed().as_secs_f64() * 1e3,
+        total: plan_ms + trajectories_ms,
+        ..StageTimings::default()
     };
     Ok(VisualGrasp {
-        preshape: pre.preshape,
+        preshape,
         fingers: polygon,
         trajectory,
         contacts: best.contacts.clone(),
@@ -1193,55 +1233,6 @@ fn serial(
         surface,
         triangles,
         acceptance: pending_acceptance(),
+        fallback: None,
     })
-}
-
-/// The finger subset the local planner would pick on `surface` for the initial grasp.
-fn choose_fingers(
-    hand: &Hand,
-    surface: &SurfaceGrid,
-    initial: &[Point3],
-    params: &VisualGraspParams,
-) -> Result<Vec<usize>, PipelineError> {
-    let points: Vec<Point3> = initial
-        .iter()
-        .map(|p| {
-            *surface
-                .points
-                .iter()
-                .min_by(|a, b| (*a - p).norm_squared().total_cmp(&(*b - p).norm_squared()))
-                .unwrap_or(p)
-        })
-        .collect();
-    let planner =
-        LocalPlanner::with_best_fingers(hand, params.fingers, surface, &points, params.planner)?;
-    Ok(planner.grasp().fingers)
-}
-
-/// Each finger's visits with its final contact on the last surface appended (a finger that
-/// stopped moving early was last recorded on an earlier, larger snapshot).
-fn with_final_contacts(
-    history: &[Vec<TargetVisit>],
-    targets: &[usize],
-    contacts: &[(Point3, Unit<Vector3>)],
-) -> Vec<Vec<TargetVisit>> {
-    debug_assert!(history.len() == targets.len() && targets.len() == contacts.len());
-    history
-        .iter()
-        .zip(targets)
-        .zip(contacts)
-        .map(|((h, &t), &(position, normal))| {
-            let mut h = h.clone();
-            let fin = TargetVisit {
-                snapshot: h.last().map_or(0, |v| v.snapshot),
-                index: t,
-                position,
-                normal,
-            };
-            if h.last().is_none_or(|v| v.position != fin.position) {
-                h.push(fin);
-            }
-            h
-        })
-        .collect()
 }

@@ -18,7 +18,11 @@
 //! **Search.** Every index is evaluated on every candidate in parallel (rayon); then, per
 //! index, candidates are visited in decreasing order of value and the first that passes the
 //! hand check (palm placement reaches every floating point, no finger in collision) is the
-//! global optimum for that index. A progress callback reports the evaluation.
+//! global optimum for that index — the thesis' search ([`CandidateCheck::Hand`], the
+//! default). [`CandidateCheck::HandAndForceClosure3d`] also asks 3-D force closure as hard
+//! fingers (the planar indices judge the grasp in its plane, where friction cones tilted out
+//! of it still count): the best grasp an acceptance test of 3-D closure can accept. A
+//! progress callback reports the evaluation.
 
 use std::collections::HashSet;
 
@@ -54,6 +58,22 @@ pub enum PlaneFamily {
     },
 }
 
+/// What a candidate must pass, besides its index value, to be the optimum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum CandidateCheck {
+    /// The hand check: the palm placement reaches every floating point, no finger collides
+    /// (the thesis' global search).
+    Hand,
+    /// The hand check and 3-D force closure of the contacts as hard fingers with Coulomb
+    /// friction `friction`, torques about the surface's centroid
+    /// ([`grasp_quality::hard_finger_force_closure`]), checked first (it is the cheaper).
+    HandAndForceClosure3d {
+        /// Friction coefficient μ (> 0).
+        friction: f64,
+    },
+}
+
 /// Parameters of [`global_search`]; `Default` gives the documented values.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GlobalPlannerParams {
@@ -71,6 +91,8 @@ pub struct GlobalPlannerParams {
     pub approach: Unit<Vector3>,
     /// Contact model of the contacts handed to the indices (default hard finger, μ = 0.5).
     pub contact_model: ContactModel,
+    /// What the optimum must pass besides its value (default [`CandidateCheck::Hand`]).
+    pub check: CandidateCheck,
 }
 
 impl Default for GlobalPlannerParams {
@@ -85,6 +107,7 @@ impl Default for GlobalPlannerParams {
             palm: PalmPlacementParams::default(),
             approach: Vector3::z_axis(),
             contact_model: ContactModel::HardFinger { friction: 0.5 },
+            check: CandidateCheck::Hand,
         }
     }
 }
@@ -320,6 +343,7 @@ pub fn global_search(
         candidates: &candidates,
         q0: &q0,
         params,
+        com,
     };
     let mut best = Vec::with_capacity(indices.len());
     for (k, index) in indices.iter().enumerate() {
@@ -372,6 +396,7 @@ struct FirstReachable<'a> {
     candidates: &'a [Vec<usize>],
     q0: &'a [f64],
     params: &'a GlobalPlannerParams,
+    com: Point3,
 }
 
 impl FirstReachable<'_> {
@@ -382,7 +407,19 @@ impl FirstReachable<'_> {
         name: &str,
         order: &[(f64, usize)],
     ) -> Result<Option<GlobalGrasp>, PlannerError> {
+        let mut ws = grasp_quality::QualityWorkspace::new();
         for (checks, &(value, c)) in order.iter().enumerate() {
+            if let CandidateCheck::HandAndForceClosure3d { friction } = self.params.check {
+                let contacts: Vec<_> = self.candidates[c]
+                    .iter()
+                    .map(|&i| (self.grid.points[i], self.grid.normals[i]))
+                    .collect();
+                if !grasp_quality::hard_finger_force_closure(
+                    &contacts, self.com, friction, &mut ws,
+                )? {
+                    continue;
+                }
+            }
             if let Some((targets, palm_pose, q)) = hand_check(
                 self.hand,
                 self.fingers,

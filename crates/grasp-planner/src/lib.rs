@@ -38,7 +38,7 @@ pub use contour::{contour_of, rings_of};
 pub use error::PlannerError;
 pub use executable_grasp_index::ExecutableGraspIndex;
 pub use global_planner::{
-    GlobalGrasp, GlobalPlannerParams, GlobalSearchInfo, PlaneFamily, global_search,
+    CandidateCheck, GlobalGrasp, GlobalPlannerParams, GlobalSearchInfo, PlaneFamily, global_search,
     hemisphere_directions, planar_candidates,
 };
 pub use grip_centred_index::GripCentredIndex;
@@ -46,7 +46,7 @@ pub use hand_reach::{HandReach, HandReachParams, ReachCandidate, tip_radius, tou
 pub use idle_finger_posture::{IdleFingerParams, IdleFingerPosture, hold_idle_fingers};
 pub use local_planner::{
     IteratedSearchInfo, IteratedSearchParams, LocalGrasp, LocalPlanner, LocalPlannerParams,
-    LocalRule, PairMoves, SnapshotInfo, SnapshotStop, TargetVisit, plane_basis,
+    LocalRule, PairMoves, SnapshotInfo, SnapshotStop, TargetVisit, best_fingers_near, plane_basis,
 };
 pub use palm_placement::{
     PalmPlacement, PalmPlacementParams, TABLE_CLEARANCE, place_palm, plane_normal_toward,
@@ -57,5 +57,6 @@ pub use sub_grid_refinement::{
 };
 pub use table_quality::{TABLE_FRICTION, TableIndex, TableQuality, table_quality};
 pub use trajectory::{
-    FingerTargets, HandTrajectory, SurfaceTarget, TrajectoryInfo, TrajectoryParams, plan_trajectory,
+    FingerTargets, HandTrajectory, SurfaceTarget, TrajectoryInfo, TrajectoryParams,
+    grasp_trajectory, plan_trajectory, with_final_contacts,
 };

@@ -899,6 +899,31 @@ fn best_cyclic_assignment(
     Ok((targets, palm_pose, q))
 }
 
+/// The `n_fingers` fingers the local planner would start with on `surface` for the initial
+/// grasp `initial` (each point moved to its nearest surface point):
+/// [`LocalPlanner::with_best_fingers`]'s subset, in its order. The serial approach plans with
+/// the same fingers as the parallel one.
+pub fn best_fingers_near(
+    hand: &Hand,
+    n_fingers: usize,
+    surface: &SurfaceGrid,
+    initial: &[Point3],
+    params: LocalPlannerParams,
+) -> Result<Vec<usize>, PlannerError> {
+    let points: Vec<Point3> = initial
+        .iter()
+        .map(|p| {
+            *surface
+                .points
+                .iter()
+                .min_by(|a, b| (*a - p).norm_squared().total_cmp(&(*b - p).norm_squared()))
+                .unwrap_or(p)
+        })
+        .collect();
+    let planner = LocalPlanner::with_best_fingers(hand, n_fingers, surface, &points, params)?;
+    Ok(planner.grasp().fingers)
+}
+
 /// An orthonormal basis (u, v) of the plane with unit normal `n`, with u × v = n.
 pub fn plane_basis(n: &Unit<Vector3>) -> (Vector3, Vector3) {
     let a = if n.x.abs() < 0.9 {

@@ -9,7 +9,7 @@
 
 use crate::WrenchSpace;
 use clarabel::solver::SupportedConeT::{NonnegativeConeT, ZeroConeT};
-use grasp_core::{Contact, ContactModel};
+use grasp_core::{Contact, ContactModel, Point3, Unit, Vector3};
 
 use crate::conic::{ConicProblem, infeasible, solved};
 use crate::convex_hull::{ConvexHull, HullStatus, MAX_DIM};
@@ -63,6 +63,25 @@ pub struct ForceClosure {
     pub iterations: u32,
     /// Which test decided.
     pub decided_by: ClosureDecision,
+}
+
+/// Whether `contacts` (points and unit outward normals, `world`, m) are force closure in 3-D
+/// as hard fingers with Coulomb friction `friction`, torques about `center_of_mass`:
+/// [`force_closure`] with 8-edge cones and no torque scaling. The test the pipeline's
+/// acceptance applies to every grasp, and the serial search to its candidates.
+pub fn hard_finger_force_closure(
+    contacts: &[(Point3, Unit<Vector3>)],
+    center_of_mass: Point3,
+    friction: f64,
+    ws: &mut QualityWorkspace,
+) -> Result<bool, QualityError> {
+    let model = ContactModel::HardFinger { friction };
+    let contacts = contacts
+        .iter()
+        .map(|(p, n)| Contact::new(*p, n.into_inner(), model))
+        .collect::<Result<Vec<_>, _>>()?;
+    let geometry = GraspGeometry::new(&contacts, center_of_mass, None, None, None)?;
+    Ok(force_closure(&contacts, &geometry, None, 8, ws)?.force_closure)
 }
 
 /// Force closure of the grasp with the primitive wrenches of [`primitive_wrenches`].

@@ -91,7 +91,8 @@ pub use ferrari_canny::{
 };
 pub use force_closure::{
     CLOSURE_AGREEMENT_SLACK, ClosureAgreement, ClosureDecision, FORCE_CLOSURE_MARGIN, ForceClosure,
-    closure_agreement, force_closure, force_closure_of_wrenches, ray_exit_distance,
+    closure_agreement, force_closure, force_closure_of_wrenches, hard_finger_force_closure,
+    ray_exit_distance,
 };
 pub use force_field::{
     ContourPoint, ForceComponents, ForceFieldIndex, ForceFieldInfo, ForceFieldInput,

@@ -69,13 +69,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut worst = [1.0f64; 3];
     let mut worst_held = [1.0f64; 3];
     println!(
-        "{:<28} {:>7}   {:>15} {:>15} {:>15}   {}",
-        "object",
-        "colour",
-        "grey Otsu",
-        "colour/border",
-        "colour/empty",
-        "worst share of the object held (grey, border, empty)"
+        "{:<28} {:>7}   {:>15} {:>15} {:>15}   worst share of the object held (grey, border, empty)",
+        "object", "colour", "grey Otsu", "colour/border", "colour/empty"
     );
     for (name, mesh) in &mut objects {
         mesh.fit_size(0.14)?;

@@ -8,8 +8,8 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use grasp_pipeline::grasp_planner::TableIndex;
 use grasp_pipeline::{
-    FeedMode, GraspApproach, IndexRefinement, PipelineError, PlannerRule, VisualGraspParams,
-    grasp_quality,
+    FailureFallback, FeedMode, GraspApproach, IndexRefinement, PipelineError, PlannerRule,
+    VisualGraspParams, grasp_quality,
 };
 
 use crate::checks::{check_fingers, check_points, check_writable, load_hand};
@@ -62,6 +62,15 @@ pub enum FeedArg {
     LockStep,
 }
 
+/// `--fallback`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FallbackArg {
+    /// The global search for Q3 on the final surface when the parallel grasp fails.
+    GlobalSearch,
+    /// No fallback.
+    None,
+}
+
 /// Arguments of `grasp plan`.
 #[derive(Debug, Args)]
 pub struct PlanArgs {
@@ -112,6 +121,12 @@ pub struct PlanArgs {
     /// planner alone (then the rest point is refined between grid points instead).
     #[arg(long, value_enum, default_value_t = RefineArg::Q3)]
     refine: RefineArg,
+    /// Parallel approach: when its grasp fails the acceptance test, `global-search` runs the
+    /// serial approach's global search for Q3 on the final surface with the same fingers and
+    /// keeps that grasp if accepted (`"fallback"` in grasp.json says so); `none` reports the
+    /// failed grasp (the thesis' parallel approach alone).
+    #[arg(long, value_enum, default_value_t = FallbackArg::GlobalSearch)]
+    fallback: FallbackArg,
     /// Reticulum points n_s.
     #[arg(long, default_value_t = 1500)]
     points: usize,
@@ -237,6 +252,10 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, PipelineError> {
         approach: approach(args.approach, args.feed),
         rule: args.rule.rule(args.kcm),
         refinement: args.refine.refinement(args.kcm),
+        fallback: match args.fallback {
+            FallbackArg::GlobalSearch => FailureFallback::GlobalSearch,
+            FallbackArg::None => FailureFallback::None,
+        },
         ..VisualGraspParams::default()
     };
     params.planner.force_field.k_cm = args.kcm;

@@ -6,7 +6,7 @@ use grasp_pipeline::grasp_core::{Point3, Vector3};
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_pipeline::triangle_mesh::TriangleMesh;
 use grasp_pipeline::{
-    FeedMode, GraspApproach, PipelineError, PlannerRule, VisualGraspParams,
+    FailureFallback, FeedMode, GraspApproach, PipelineError, PlannerRule, VisualGraspParams,
     grasp_planner::TableIndex, triangle_mesh::bottle_like_mesh, visual_grasp,
 };
 
@@ -22,12 +22,15 @@ fn sphere(radius: f64) -> TriangleMesh {
     TriangleMesh::uv_sphere(Point3::new(0.0, 0.0, radius), radius, 48, 96)
 }
 
+/// The parallel approach in lock-step, its planner's own grasp kept even when the
+/// acceptance test fails it (no global-search fallback: these tests judge the planner).
 fn lock_step(fingers: usize) -> VisualGraspParams {
     VisualGraspParams {
         fingers,
         approach: GraspApproach::Parallel {
             feed: FeedMode::LockStep { capacity: 4 },
         },
+        fallback: FailureFallback::None,
         ..VisualGraspParams::default()
     }
 }

@@ -48,6 +48,7 @@ mod params;
 mod path_spline;
 mod spatial_filter;
 mod via_points;
+mod visited_targets;
 
 pub use export::{JointTrajectoryMsg, JointTrajectoryPoint, RosDuration, RosHeader, RosTime};
 pub use fingertip_path::{FingertipPath, PhaseTiming, SurfaceTarget};
@@ -58,3 +59,4 @@ pub use params::TrajectoryParams;
 pub use path_spline::PathSpline;
 pub use spatial_filter::{SpatialFilter, binomial_weights};
 pub use via_points::via_point_indices;
+pub use visited_targets::{grasp_trajectory, with_final_contacts};

@@ -2,8 +2,8 @@
 
 use grasp_core::{GraspQualityIndex, Point3, Unit, Vector3};
 use grasp_planner::{
-    GlobalPlannerParams, LocalPlanner, LocalPlannerParams, LocalRule, PlaneFamily, TableIndex,
-    global_search, planar_candidates, table_quality,
+    CandidateCheck, GlobalPlannerParams, LocalPlanner, LocalPlannerParams, LocalRule, PlaneFamily,
+    TableIndex, global_search, planar_candidates, table_quality,
 };
 
 use crate::surfaces::{
@@ -157,4 +157,42 @@ fn the_balanced_grasp_bounds_every_index_at_once() {
     assert!(balanced.value > 0.0 && balanced.value <= 1.0 + 1e-12);
     // A single grasp is not the optimum of all three here.
     assert!(balanced.value < 1.0, "{}", balanced.value);
+}
+
+/// With normals tilted 42° upward (a cone-like surface), the planar index's optimum in the
+/// horizontal plane is not force closure in 3-D (every contact force pushes down: the tilt
+/// exceeds the μ = 0.5 friction angle, 26.6°). `CandidateCheck::HandAndForceClosure3d`
+/// returns the best candidate that is, at a lower index value.
+#[test]
+fn the_force_closure_check_skips_candidates_closed_only_in_their_plane() {
+    let hand = dexmart();
+    let f = fingers(&hand, &["thumb", "index", "little"]);
+    let c = Point3::new(0.0, 0.0, 0.1);
+    let mut grid = sphere_grid(c, 0.025, 36);
+    for n in &mut grid.normals {
+        *n = Unit::new_normalize(n.into_inner() + Vector3::z() * 0.9);
+    }
+    let com = grid.centroid().unwrap();
+    let index: [&dyn GraspQualityIndex; 1] = [&TableIndex::Epsilon];
+    let plain = GlobalPlannerParams {
+        plane_directions: 8,
+        ..GlobalPlannerParams::default()
+    };
+    let checked = GlobalPlannerParams {
+        check: CandidateCheck::HandAndForceClosure3d { friction: 0.5 },
+        ..plain
+    };
+    let mut ws = grasp_quality::QualityWorkspace::new();
+    let fc = |contacts: &[(Point3, Unit<Vector3>)], ws: &mut grasp_quality::QualityWorkspace| {
+        grasp_quality::hard_finger_force_closure(contacts, com, 0.5, ws).unwrap()
+    };
+    let best = &global_search(&hand, &f, &grid, &index, &plain, &|_, _| {})
+        .unwrap()
+        .best[0];
+    assert!(!fc(&best.contacts, &mut ws), "{:?}", best.contacts);
+    let found = global_search(&hand, &f, &grid, &index, &checked, &|_, _| {}).unwrap();
+    let closed = &found.best[0];
+    assert!(fc(&closed.contacts, &mut ws));
+    assert!(closed.value < best.value, "{} {}", closed.value, best.value);
+    assert!(closed.hand_checks > best.hand_checks);
 }
