@@ -57,7 +57,8 @@ pub struct ViewsArgs {
     /// the true poses.
     #[arg(long, default_value_t = 0.0)]
     pose_error_mm: f64,
-    /// ... and turned by this many degrees about a seeded random axis.
+    /// The saved camera file's poses are also turned by this many degrees about a seeded
+    /// random axis through the camera centre (the rotation part of the calibration error).
     #[arg(long, default_value_t = 0.0)]
     pose_error_deg: f64,
 }
