@@ -415,8 +415,8 @@ pub struct VisualGraspParams {
     pub idle_fingers: IdleFingerParams,
     /// The acceptance test of the result ([`accept_grasp`]).
     pub acceptance: AcceptanceParams,
-    /// What the parallel approach does when its grasp fails the acceptance test (default
-    /// [`FailureFallback::GlobalSearch`]).
+    /// What the parallel approach does when its grasp fails the acceptance test or is weak
+    /// (default [`FailureFallback::GlobalSearch`] with `weak_q3` 0.3).
     pub fallback: FailureFallback,
 }
 
@@ -551,7 +551,7 @@ impl Default for VisualGraspParams {
             refinement: Some(IndexRefinement::default()),
             idle_fingers: IdleFingerParams::default(),
             acceptance: AcceptanceParams::default(),
-            fallback: FailureFallback::GlobalSearch,
+            fallback: FailureFallback::GlobalSearch { weak_q3: 0.3 },
         }
     }
 }
@@ -613,29 +613,36 @@ pub struct VisualGrasp {
     pub iterated_search: Option<IteratedSearchInfo>,
     /// Whether the grasp is accepted, and why not ([`accept_grasp`]).
     pub acceptance: GraspAcceptance,
-    /// When the parallel approach's own grasp failed the acceptance test and the
-    /// [`FailureFallback::GlobalSearch`] grasp replaced it: why the first failed, and the
-    /// fallback's time. `None` otherwise.
+    /// When the [`FailureFallback::GlobalSearch`] grasp replaced the parallel approach's
+    /// own (failed, or accepted below `weak_q3`): why, and the fallback's time. `None`
+    /// otherwise.
     pub fallback: Option<FallbackUse>,
 }
 
-/// What the parallel approach does when its grasp fails the acceptance test.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// What the parallel approach does when its grasp fails the acceptance test or is weak.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FailureFallback {
-    /// Report the failed grasp (the thesis' parallel approach alone).
+    /// Report the parallel grasp as it is (the thesis' parallel approach alone).
     None,
     /// Run the serial approach's global search for Q3 on the final surface, with the same
-    /// fingers, and keep its grasp when the acceptance test accepts it (the default: the
-    /// force field's rest point and its climbs can end where no accepted grasp is near,
-    /// e.g. the unseen set's bust, while the surface has one).
-    GlobalSearch,
+    /// fingers, when the parallel grasp fails the acceptance test or its planar Q3 is below
+    /// `weak_q3`, and keep the search's grasp when the acceptance test accepts it and it is
+    /// better (the parallel one failed, or has the lower Q3). The default, with `weak_q3`
+    /// 0.3 (60 % of an equilateral planar grasp's 0.5 at μ = 0.5): the force field's rest
+    /// point and its climbs can end where no accepted grasp, or only a weak one, is near
+    /// (the unseen set's bust; the lying egg, Q3 0.23 against the search's 0.43).
+    GlobalSearch {
+        /// Planar Q3 below which an accepted parallel grasp is weak (0 for failures only).
+        weak_q3: f64,
+    },
 }
 
-/// The fallback that replaced a failed parallel grasp.
+/// The fallback that replaced a parallel grasp.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FallbackUse {
-    /// The acceptance codes of the parallel approach's own grasp.
+    /// The acceptance codes of the parallel approach's own grasp (empty when it was
+    /// accepted but weak).
     pub rejected: Vec<&'static str>,
     /// Its planar Q3.
     pub rejected_q3: f64,
@@ -819,9 +826,12 @@ pub fn visual_grasp_from_acquisition(
         GraspApproach::Serial { index } => serial(acq, hand, params, index),
     }?;
     grasp.acceptance = accept_grasp(&grasp, hand, table_height, &params.acceptance)?;
-    let parallel_failed =
-        matches!(params.approach, GraspApproach::Parallel { .. }) && !grasp.acceptance.is_ok();
-    if parallel_failed && params.fallback == FailureFallback::GlobalSearch {
+    let parallel = matches!(params.approach, GraspApproach::Parallel { .. });
+    let first_q3 = grasp.quality.q3_epsilon;
+    let (failed, weak) = (!grasp.acceptance.is_ok(), |w| first_q3 < w);
+    if let (true, FailureFallback::GlobalSearch { weak_q3 }) = (parallel, params.fallback)
+        && (failed || weak(weak_q3))
+    {
         let t = Instant::now();
         let done = FinalSurface {
             preshape: grasp.preshape.clone(),
@@ -835,7 +845,7 @@ pub fn visual_grasp_from_acquisition(
             global_grasp(hand, &grasp.fingers, done, TableIndex::Epsilon, params)
         {
             second.acceptance = accept_grasp(&second, hand, table_height, &params.acceptance)?;
-            if second.acceptance.is_ok() {
+            if second.acceptance.is_ok() && (failed || second.quality.q3_epsilon > first_q3) {
                 let ms = t.elapsed().as_secs_f64() * 1e3;
                 second.fallback = Some(FallbackUse {
                     rejected: grasp
@@ -1150,7 +1160,7 @@ fn global_grasp(
     let t3 = Instant::now();
     // The best grasp the acceptance test can accept: 3-D closure with its friction too.
     let global = GlobalPlannerParams {
-        check: CandidateCheck::HandAndForceClosure3d {
+        check: CandidateCheck::Acceptance {
             friction: params.acceptance.friction,
         },
         ..params.global

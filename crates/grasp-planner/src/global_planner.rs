@@ -19,10 +19,10 @@
 //! index, candidates are visited in decreasing order of value and the first that passes the
 //! hand check (palm placement reaches every floating point, no finger in collision) is the
 //! global optimum for that index — the thesis' search ([`CandidateCheck::Hand`], the
-//! default). [`CandidateCheck::HandAndForceClosure3d`] also asks 3-D force closure as hard
-//! fingers (the planar indices judge the grasp in its plane, where friction cones tilted out
-//! of it still count): the best grasp an acceptance test of 3-D closure can accept. A
-//! progress callback reports the evaluation.
+//! default). [`CandidateCheck::Acceptance`] also asks 3-D force closure as hard fingers (the
+//! planar indices judge the grasp in its plane, where friction cones tilted out of it still
+//! count) and, with a ground plane, idle fingers that can be held above it: the best grasp
+//! an acceptance test of those can accept. A progress callback reports the evaluation.
 
 use std::collections::HashSet;
 
@@ -65,10 +65,13 @@ pub enum CandidateCheck {
     /// The hand check: the palm placement reaches every floating point, no finger collides
     /// (the thesis' global search).
     Hand,
-    /// The hand check and 3-D force closure of the contacts as hard fingers with Coulomb
-    /// friction `friction`, torques about the surface's centroid
-    /// ([`grasp_quality::hard_finger_force_closure`]), checked first (it is the cheaper).
-    HandAndForceClosure3d {
+    /// The checks of an acceptance test that need no trajectory: the hand check; 3-D force
+    /// closure of the contacts as hard fingers with Coulomb friction `friction`, torques
+    /// about the surface's centroid ([`grasp_quality::hard_finger_force_closure`], checked
+    /// first: it is the cheaper); and, when `reach.ground_height` is set, the fingers the
+    /// grasp does not use held above that plane ([`hold_idle_fingers`](crate::hold_idle_fingers)
+    /// with default parameters, lowest point at most 1 mm below it).
+    Acceptance {
         /// Friction coefficient μ (> 0).
         friction: f64,
     },
@@ -409,7 +412,7 @@ impl FirstReachable<'_> {
     ) -> Result<Option<GlobalGrasp>, PlannerError> {
         let mut ws = grasp_quality::QualityWorkspace::new();
         for (checks, &(value, c)) in order.iter().enumerate() {
-            if let CandidateCheck::HandAndForceClosure3d { friction } = self.params.check {
+            if let CandidateCheck::Acceptance { friction } = self.params.check {
                 let contacts: Vec<_> = self.candidates[c]
                     .iter()
                     .map(|&i| (self.grid.points[i], self.grid.normals[i]))
@@ -428,6 +431,9 @@ impl FirstReachable<'_> {
                 self.q0,
                 self.params,
             )? {
+                if !self.idle_fingers_clear(&palm_pose, &q)? {
+                    continue;
+                }
                 return Ok(Some(GlobalGrasp {
                     index: name.to_string(),
                     value,
@@ -443,6 +449,24 @@ impl FirstReachable<'_> {
             }
         }
         Ok(None)
+    }
+}
+
+impl FirstReachable<'_> {
+    /// Whether the idle fingers can be held above the ground at `q` with the palm at
+    /// `palm_pose` (always true without [`CandidateCheck::Acceptance`] or a ground plane).
+    fn idle_fingers_clear(&self, palm_pose: &Isometry3, q: &[f64]) -> Result<bool, PlannerError> {
+        let ground = self.params.reach.ground_height;
+        let (CandidateCheck::Acceptance { .. }, Some(g)) = (self.params.check, ground) else {
+            return Ok(true);
+        };
+        let idle = crate::IdleFingerParams {
+            ground_height: Some(g),
+            ..crate::IdleFingerParams::default()
+        };
+        let held =
+            crate::hold_idle_fingers(self.hand, self.fingers, palm_pose, q, self.grid, &idle)?;
+        Ok(held.lowest_clearance >= -1e-3)
     }
 }
 

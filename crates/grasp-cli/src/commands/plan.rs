@@ -65,7 +65,7 @@ pub enum FeedArg {
 /// `--fallback`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum FallbackArg {
-    /// The global search for Q3 on the final surface when the parallel grasp fails.
+    /// The global search for Q3 on the final surface when the parallel grasp fails or is weak.
     GlobalSearch,
     /// No fallback.
     None,
@@ -121,10 +121,11 @@ pub struct PlanArgs {
     /// planner alone (then the rest point is refined between grid points instead).
     #[arg(long, value_enum, default_value_t = RefineArg::Q3)]
     refine: RefineArg,
-    /// Parallel approach: when its grasp fails the acceptance test, `global-search` runs the
-    /// serial approach's global search for Q3 on the final surface with the same fingers and
-    /// keeps that grasp if accepted (`"fallback"` in grasp.json says so); `none` reports the
-    /// failed grasp (the thesis' parallel approach alone).
+    /// Parallel approach: when its grasp fails the acceptance test or its planar Q3 is below
+    /// 0.3, `global-search` runs the serial approach's global search for Q3 on the final
+    /// surface with the same fingers and keeps that grasp if it is accepted and better
+    /// (`"fallback"` in grasp.json says so); `none` reports the parallel grasp as it is (the
+    /// thesis' parallel approach alone).
     #[arg(long, value_enum, default_value_t = FallbackArg::GlobalSearch)]
     fallback: FallbackArg,
     /// Reticulum points n_s.
@@ -253,7 +254,7 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, PipelineError> {
         rule: args.rule.rule(args.kcm),
         refinement: args.refine.refinement(args.kcm),
         fallback: match args.fallback {
-            FallbackArg::GlobalSearch => FailureFallback::GlobalSearch,
+            FallbackArg::GlobalSearch => VisualGraspParams::default().fallback,
             FallbackArg::None => FailureFallback::None,
         },
         ..VisualGraspParams::default()

@@ -161,7 +161,7 @@ fn the_balanced_grasp_bounds_every_index_at_once() {
 
 /// With normals tilted 42° upward (a cone-like surface), the planar index's optimum in the
 /// horizontal plane is not force closure in 3-D (every contact force pushes down: the tilt
-/// exceeds the μ = 0.5 friction angle, 26.6°). `CandidateCheck::HandAndForceClosure3d`
+/// exceeds the μ = 0.5 friction angle, 26.6°). `CandidateCheck::Acceptance`
 /// returns the best candidate that is, at a lower index value.
 #[test]
 fn the_force_closure_check_skips_candidates_closed_only_in_their_plane() {
@@ -179,7 +179,7 @@ fn the_force_closure_check_skips_candidates_closed_only_in_their_plane() {
         ..GlobalPlannerParams::default()
     };
     let checked = GlobalPlannerParams {
-        check: CandidateCheck::HandAndForceClosure3d { friction: 0.5 },
+        check: CandidateCheck::Acceptance { friction: 0.5 },
         ..plain
     };
     let mut ws = grasp_quality::QualityWorkspace::new();
