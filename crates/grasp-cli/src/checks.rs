@@ -33,6 +33,22 @@ pub fn save_png(img: &image::RgbImage, path: &Path) -> Result<(), PipelineError>
     })
 }
 
+/// The mesh of `--object MESH`, scaled by `--fit-size` when given; without `--object`, the
+/// usage error that asks for it or for `--views`.
+pub fn load_object(
+    object: Option<&Path>,
+    fit_size: Option<f64>,
+) -> Result<(triangle_mesh::TriangleMesh, &Path), PipelineError> {
+    let object = object.ok_or(PipelineError::Usage {
+        message: "give the object: --object MESH or --views CAMERA_FILE".into(),
+    })?;
+    let mut mesh = triangle_mesh::TriangleMesh::load(object)?;
+    if let Some(s) = fit_size {
+        mesh.fit_size(s)?;
+    }
+    Ok((mesh, object))
+}
+
 /// The hand of `--hand FILE`, or the bundled DEXMART-like hand.
 pub fn load_hand(path: Option<&Path>) -> Result<Hand, PipelineError> {
     Ok(match path {

@@ -828,9 +828,9 @@ pub fn visual_grasp_from_acquisition(
     grasp.acceptance = accept_grasp(&grasp, hand, table_height, &params.acceptance)?;
     let parallel = matches!(params.approach, GraspApproach::Parallel { .. });
     let first_q3 = grasp.quality.q3_epsilon;
-    let (failed, weak) = (!grasp.acceptance.is_ok(), |w| first_q3 < w);
+    let failed = !grasp.acceptance.is_ok();
     if let (true, FailureFallback::GlobalSearch { weak_q3 }) = (parallel, params.fallback)
-        && (failed || weak(weak_q3))
+        && (failed || first_q3 < weak_q3)
     {
         let t = Instant::now();
         let done = FinalSurface {

@@ -128,6 +128,14 @@ impl ColourSegmentation {
     }
 }
 
+/// The table as the border shows it: its colour clusters, and whether it has pixels too
+/// dark for a chromaticity (below [`dark_level`]).
+#[derive(Debug, Clone, Default)]
+struct TableColours {
+    clusters: Vec<TableColour>,
+    has_dark: bool,
+}
+
 /// One table colour learned from the border: its unit chromaticity direction, angular
 /// tolerance (rad) and brightness range (`|RGB|`).
 #[derive(Debug, Clone, Copy)]
@@ -191,7 +199,7 @@ pub fn extract_colour_silhouette(
             )
         }
     };
-    let (mut silhouette, sides) = silhouette_at(&mask, view, params, 127, Polarity::Bright)?;
+    let (silhouette, sides) = silhouette_at(&mask, view, params, 127, Polarity::Bright)?;
     if sides >= 3 {
         return Err(VisionError::TableNotSeparated {
             view,
@@ -204,7 +212,6 @@ pub fn extract_colour_silhouette(
             "view {view}: the silhouette touches the image border; the visual hull is truncated there"
         );
     }
-    silhouette.threshold = 127;
     Ok(silhouette)
 }
 
@@ -234,9 +241,8 @@ fn dark_level(seg: &ColourSegmentation) -> f32 {
 }
 
 /// The table colours of the border band: spherical k-means on the chromaticity directions
-/// (module docs). A table with dark pixels (below [`dark_level`]) gets a colour of zero
-/// direction standing for "dark".
-fn border_colours(image: &RgbImage, seg: &ColourSegmentation) -> Vec<TableColour> {
+/// (module docs).
+fn border_colours(image: &RgbImage, seg: &ColourSegmentation) -> TableColours {
     let (w, h) = image.dimensions();
     let band = ((f64::from(w.min(h)) * seg.border_band).round() as u32).max(1);
     let dark = dark_level(seg);
@@ -254,15 +260,10 @@ fn border_colours(image: &RgbImage, seg: &ColourSegmentation) -> Vec<TableColour
             samples.push((c.map(|v| v / b), b));
         }
     }
-    let total = samples.len() + dark_samples;
-    let mut colours = Vec::new();
-    if dark_samples * 200 >= total {
-        colours.push(TableColour {
-            direction: [0.0; 3],
-            tolerance: 0.0,
-            brightness: (0.0, dark),
-        });
-    }
+    let mut colours = TableColours {
+        clusters: Vec::new(),
+        has_dark: dark_samples * 200 >= samples.len() + dark_samples,
+    };
     if samples.is_empty() {
         return colours;
     }
@@ -275,11 +276,7 @@ fn border_colours(image: &RgbImage, seg: &ColourSegmentation) -> Vec<TableColour
     let mut best_dot = vec![0f32; samples.len()];
     let half_min = (0.5 * seg.min_angle).cos() as f32;
     loop {
-        for (k, (d, _)) in samples.iter().enumerate() {
-            let (i, c) = nearest(&centres, *d);
-            assigned[k] = i;
-            best_dot[k] = c;
-        }
+        assign(&centres, &samples, &mut assigned, &mut best_dot);
         if centres.len() == seg.clusters {
             break;
         }
@@ -306,11 +303,7 @@ fn border_colours(image: &RgbImage, seg: &ColourSegmentation) -> Vec<TableColour
                 *c = s.map(|v| v / n);
             }
         }
-        for (k, (d, _)) in samples.iter().enumerate() {
-            let (i, c) = nearest(&centres, *d);
-            assigned[k] = i;
-            best_dot[k] = c;
-        }
+        assign(&centres, &samples, &mut assigned, &mut best_dot);
     }
     // Each cluster's spread and brightness range; clusters with under 0.2 % of the
     // samples (a stray speck on the border) are dropped.
@@ -327,7 +320,7 @@ fn border_colours(image: &RgbImage, seg: &ColourSegmentation) -> Vec<TableColour
             continue;
         }
         let spread = percentile(&mut angles, 0.95);
-        colours.push(TableColour {
+        colours.clusters.push(TableColour {
             direction: *centre,
             tolerance: (1.5 * spread).max(seg.min_angle as f32),
             brightness: (
@@ -337,6 +330,18 @@ fn border_colours(image: &RgbImage, seg: &ColourSegmentation) -> Vec<TableColour
         });
     }
     colours
+}
+
+/// Each sample's nearest centre (largest dot product) and that dot product.
+fn assign(
+    centres: &[[f32; 3]],
+    samples: &[([f32; 3], f32)],
+    assigned: &mut [usize],
+    best_dot: &mut [f32],
+) {
+    for ((d, _), (a, c)) in samples.iter().zip(assigned.iter_mut().zip(best_dot)) {
+        (*a, *c) = nearest(centres, *d);
+    }
 }
 
 fn nearest(centres: &[[f32; 3]], d: [f32; 3]) -> (usize, f32) {
@@ -356,7 +361,7 @@ fn percentile(values: &mut [f32], q: f64) -> f32 {
 /// The "not the table" mask (255) against the border's table colours.
 fn against_table_colours(
     image: &RgbImage,
-    colours: &[TableColour],
+    colours: &TableColours,
     seg: &ColourSegmentation,
 ) -> GrayImage {
     let dark = dark_level(seg);
@@ -366,16 +371,17 @@ fn against_table_colours(
     for (m, p) in mask.as_mut().iter_mut().zip(image.as_raw().chunks_exact(3)) {
         let c = rgb(p);
         let b = norm(c);
-        let table = colours.iter().any(|t| {
-            if t.direction == [0.0; 3] {
-                return b < dark;
-            }
-            if b < dark || b < t.brightness.0 * lo || b > t.brightness.1 * hi {
-                return false;
-            }
-            let angle = (dot(c, t.direction) / b).clamp(-1.0, 1.0).acos();
-            angle <= t.tolerance + noise / b
-        });
+        let table = if b < dark {
+            colours.has_dark
+        } else {
+            colours.clusters.iter().any(|t| {
+                if b < t.brightness.0 * lo || b > t.brightness.1 * hi {
+                    return false;
+                }
+                let angle = (dot(c, t.direction) / b).clamp(-1.0, 1.0).acos();
+                angle <= t.tolerance + noise / b
+            })
+        };
         *m = if table { 0 } else { 255 };
     }
     mask

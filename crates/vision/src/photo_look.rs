@@ -18,7 +18,7 @@ use image::{GrayImage, RgbImage};
 
 use crate::camera_model::CameraModel;
 use crate::error::VisionError;
-use crate::renderer::{RenderedView, SceneParams, add_noise, project_all, rasterize};
+use crate::renderer::{RenderedView, SceneParams, noisy_bytes, project_all, rasterize};
 use triangle_mesh::TriangleMesh;
 
 /// The look of [`SceneLook::Photo`](crate::SceneLook::Photo) renders; `Default` gives the
@@ -292,20 +292,14 @@ pub(crate) fn render_photo(
 /// Noise (noise stream `stream`), blur and the JPEG round trip of an interleaved RGB
 /// buffer.
 fn finish(
-    mut rgb: Vec<f32>,
+    rgb: Vec<f32>,
     w: u32,
     h: u32,
     params: &SceneParams,
     look: &PhotoLook,
     stream: u64,
 ) -> Result<RgbImage, VisionError> {
-    if params.noise_sigma > 0.0 {
-        add_noise(&mut rgb, params.noise_sigma, params.seed, stream);
-    }
-    let bytes: Vec<u8> = rgb
-        .iter()
-        .map(|g| g.round().clamp(0.0, 255.0) as u8)
-        .collect();
+    let bytes = noisy_bytes(rgb, params, stream);
     let mut image = RgbImage::from_raw(w, h, bytes).expect("buffer has 3·w·h values");
     if params.blur_sigma > 0.0 {
         image = imageproc::filter::gaussian_blur_f32(&image, params.blur_sigma as f32);

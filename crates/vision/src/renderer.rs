@@ -421,7 +421,7 @@ pub(crate) fn shadow_polygon(
 
 /// Adds triangular noise of standard deviation `sigma` (the sum of two uniforms on
 /// [−√6σ/2, √6σ/2]) to `values`, from the xoshiro256++ stream of `(seed, stream)`.
-pub(crate) fn add_noise(values: &mut [f32], sigma: f64, seed: u64, stream: u64) {
+fn add_noise(values: &mut [f32], sigma: f64, seed: u64, stream: u64) {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(
         seed.wrapping_mul(0x9E37_79B9_7F4A_7C15)
             .wrapping_add(stream),
@@ -436,6 +436,18 @@ pub(crate) fn add_noise(values: &mut [f32], sigma: f64, seed: u64, stream: u64) 
             *g += (a + b) * scale - 2.0 * half;
         }
     }
+}
+
+/// `values` with the scene's noise (stream `stream`, [`add_noise`]), rounded and clamped to
+/// 8-bit levels.
+pub(crate) fn noisy_bytes(mut values: Vec<f32>, params: &SceneParams, stream: u64) -> Vec<u8> {
+    if params.noise_sigma > 0.0 {
+        add_noise(&mut values, params.noise_sigma, params.seed, stream);
+    }
+    values
+        .iter()
+        .map(|g| g.round().clamp(0.0, 255.0) as u8)
+        .collect()
 }
 
 fn render_one(
@@ -498,13 +510,7 @@ fn render_one(
             m[i] = 255;
         });
     }
-    if params.noise_sigma > 0.0 {
-        add_noise(&mut gray, params.noise_sigma, params.seed, view as u64);
-    }
-    let bytes: Vec<u8> = gray
-        .iter()
-        .map(|g| g.round().clamp(0.0, 255.0) as u8)
-        .collect();
+    let bytes = noisy_bytes(gray, params, view as u64);
     let mut image = GrayImage::from_raw(w, h, bytes).expect("buffer has w·h pixels");
     if params.blur_sigma > 0.0 {
         image = imageproc::filter::gaussian_blur_f32(&image, params.blur_sigma as f32);

@@ -212,13 +212,7 @@ impl GraspInput {
                     .into(),
             });
         }
-        let object = args.object.as_ref().ok_or(PipelineError::Usage {
-            message: "give the object: --object MESH or --views CAMERA_FILE".into(),
-        })?;
-        let mut mesh = triangle_mesh::TriangleMesh::load(object)?;
-        if let Some(s) = args.fit_size {
-            mesh.fit_size(s)?;
-        }
+        let (mesh, object) = crate::checks::load_object(args.object.as_deref(), args.fit_size)?;
         Ok(Self::Mesh(mesh, object.display().to_string()))
     }
 

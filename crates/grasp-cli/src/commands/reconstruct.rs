@@ -144,13 +144,7 @@ fn reconstruct(
         return Ok((reconstruction_from_preshape(pre, params)?, None));
     }
     check_view_count(args)?;
-    let object = args.object.as_ref().ok_or(PipelineError::Usage {
-        message: "give the object: --object MESH or --views CAMERA_FILE".into(),
-    })?;
-    let mut mesh = triangle_mesh::TriangleMesh::load(object)?;
-    if let Some(s) = args.fit_size {
-        mesh.fit_size(s)?;
-    }
+    let (mesh, _) = crate::checks::load_object(args.object.as_deref(), args.fit_size)?;
     let (lo, hi) = mesh.bounds();
     let rest = args.view_count - 1;
     params.preshape.stations.n1 = rest.div_ceil(2);
