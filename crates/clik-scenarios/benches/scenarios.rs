@@ -41,12 +41,12 @@ fn bench(c: &mut Criterion) {
     let hs = HandScenario::new(HandScenarioParams::sphere(3)).expect("hand scenario");
     let mut hx = hs.initial_configuration().clone();
     let mut hws = hs.workspace();
-    let hn = (3.3 / hs.params.dt) as usize;
+    let hn = (3.3 / hs.clik.dt) as usize;
     for k in 0..hn {
-        hs.step(&mut hx, k as f64 * hs.params.dt, true, &mut hws)
+        hs.step(&mut hx, k as f64 * hs.clik.dt, true, &mut hws)
             .expect("step");
     }
-    let ht = hn as f64 * hs.params.dt;
+    let ht = hn as f64 * hs.clik.dt;
     c.bench_function("hand_sphere_3_fingers_step_with_tasks", |b| {
         b.iter(|| {
             let mut y = hx.clone();
@@ -54,7 +54,7 @@ fn bench(c: &mut Criterion) {
         })
     });
     let mut lp = HandScenarioParams::sphere(3);
-    lp.manipulability_gain = 0.0;
+    lp.clik.manipulability_gain = 0.0;
     let ls = HandScenario::new(lp).expect("hand scenario");
     let mut lws = ls.workspace();
     c.bench_function("hand_sphere_3_fingers_step_limit_tasks_only", |b| {

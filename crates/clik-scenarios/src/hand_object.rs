@@ -58,17 +58,19 @@ use grasp_core::{
     Vector6,
 };
 use hand_model::{FingertipKinematics, Hand, HandOptions};
-use nalgebra::{DMatrix, DVector, Unit};
+use nalgebra::{DMatrix, DVector};
 
-use crate::error::{ScenarioError, check_non_negative, check_positive};
+use crate::error::{ScenarioError, check_positive};
+pub use crate::hand_clik_params::HandClikParams;
+pub use crate::object_motion::{ObjectMotion, ObjectPoseSample, ObjectRotation};
+use crate::object_motion::ObjectPath;
 use crate::reclosure::{ClosureConstraint, ReclosureBuffers, reclose};
 use clik::ClikError;
 use clik::activation::{BoundSide, Threshold};
 use clik::pose_error;
 use clik::priority::{PriorityWorkspace, augmented_projection};
 use clik::task::{JointLimitTask, ManipulabilityTask, SecondaryTask, TaskOutput};
-use clik::{Damping, RightInverse};
-use grasp_core::QuinticTimeLaw;
+use clik::RightInverse;
 
 /// The manipulated object, centred at the object frame's origin (object frame, m).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -125,15 +127,6 @@ impl HandObject {
     }
 }
 
-/// A rotation of the object about an axis through its centre (base-frame axis, rad).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct ObjectRotation {
-    /// Axis (base frame; normalised on use, must be non-zero).
-    pub axis: [f64; 3],
-    /// Angle (rad, right-hand rule about `axis`).
-    pub angle: f64,
-}
-
 /// Parameters of scenario 2 (see the module docs; no thesis values exist for it).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HandScenarioParams {
@@ -151,28 +144,9 @@ pub struct HandScenarioParams {
     pub segment_duration: f64,
     /// Pause before each segment (s, ≥ 0). Default 0.2.
     pub pause: f64,
-    /// Integration step (s). Default 1 ms.
-    pub dt: f64,
-    /// Primary gain `K = k I` (1/s). Default 100.
-    pub gain: f64,
-    /// Joint-limit tasks act within this distance of a bound (rad). Default 0.15.
-    pub joint_limit_activation: f64,
-    /// … and are fully active within this distance (rad, < activation). Default 0.05.
-    pub joint_limit_full: f64,
-    /// Joint-limit task gain at the activation threshold (1/s). Default 20.
-    pub joint_limit_gain: f64,
-    /// Manipulability task gain (1/s); 0 disables the task. Default 0.5.
-    pub manipulability_gain: f64,
-    /// Target of the normalised manipulability (1 = initial value). Default 1.5.
-    pub manipulability_target: f64,
-    /// The manipulability gradient (central differences over every variable, the costly part
-    /// of a step) is re-evaluated every this many steps and held in between (≥ 1).
-    /// Default 10 (10 ms at 1 kHz).
-    pub manipulability_period: usize,
-    /// Damping of the primary inverse. Default `ε = 1e-3`, `λ_max = 0.05`.
-    pub damping: Damping,
-    /// Newton tolerance of the re-closure (m, rad). Default 1e-12.
-    pub closure_tolerance: f64,
+    /// Step, gains and tolerances of the CLIK (flattened into the same serde map).
+    #[serde(flatten)]
+    pub clik: HandClikParams,
 }
 
 impl HandScenarioParams {
@@ -199,19 +173,7 @@ impl HandScenarioParams {
             ],
             segment_duration: 2.0,
             pause: 0.2,
-            dt: 1e-3,
-            gain: 100.0,
-            joint_limit_activation: 0.15,
-            joint_limit_full: 0.05,
-            joint_limit_gain: 20.0,
-            manipulability_gain: 0.5,
-            manipulability_target: 1.5,
-            manipulability_period: 10,
-            damping: Damping {
-                epsilon: 1e-3,
-                lambda_max: 0.05,
-            },
-            closure_tolerance: 1e-12,
+            clik: HandClikParams::default(),
         }
     }
 
@@ -241,23 +203,23 @@ impl HandScenarioParams {
 
 /// One grasping finger of the model.
 #[derive(Debug, Clone)]
-struct GraspFinger {
+pub(crate) struct GraspFinger {
     /// Finger index in the hand.
-    hand_index: usize,
+    pub(crate) hand_index: usize,
     /// Hand dof index of each chain joint.
-    dofs: Vec<usize>,
+    pub(crate) dofs: Vec<usize>,
     /// First column of the finger's block in `x`.
-    offset: usize,
+    pub(crate) offset: usize,
     /// Chain length `n_i`.
-    n_joints: usize,
+    pub(crate) n_joints: usize,
     /// Constant chart coordinates ξ_i.
-    xi: nalgebra::Vector2<f64>,
+    pub(crate) xi: nalgebra::Vector2<f64>,
     /// `c^o(ξ_i)` (object frame, m).
-    point: Vector3,
+    pub(crate) point: Vector3,
     /// `R_c^o(ξ_i)` (object frame).
-    frame: Matrix3,
+    pub(crate) frame: Matrix3,
     /// The Gauss frame at ξ_i.
-    gauss: GaussFrame,
+    pub(crate) gauss: GaussFrame,
 }
 
 /// Iterations of the initial-grasp search (Newton on the surface level function).
@@ -267,10 +229,11 @@ type Measure = Box<dyn Fn(&DVector<f64>) -> Result<f64, ClikError>>;
 
 /// The model of scenario 2: hand, object, grasp and tasks (build with [`HandScenario::new`]).
 pub struct HandScenario {
-    /// Parameters.
-    pub params: HandScenarioParams,
+    /// Step, gains and tolerances of the CLIK.
+    pub clik: HandClikParams,
     hand: Hand,
-    chart: Box<dyn SurfaceChart>,
+    /// One chart per grasping finger (object frame), `fingers` order.
+    charts: Vec<Box<dyn SurfaceChart>>,
     fingers: Vec<GraspFinger>,
     n_vars: usize,
     base_q: Vec<f64>,
@@ -280,13 +243,7 @@ pub struct HandScenario {
     manipulability: Option<ManipulabilityTask<Measure>>,
     variable_names: Vec<String>,
     task_names: Vec<String>,
-    motion: Vec<(Motion, QuinticTimeLaw)>,
-}
-
-#[derive(Debug, Clone, Copy)]
-enum Motion {
-    Translate(Vector3),
-    Rotate(Unit<Vector3>, f64),
+    path: ObjectPath,
 }
 
 /// Buffers of [`HandScenario::step`]; reuse across steps.
@@ -444,21 +401,44 @@ impl HandScenario {
     /// initial grasp.
     pub fn with_hand(hand: Hand, params: HandScenarioParams) -> Result<Self, ScenarioError> {
         params.validate()?;
-        let motion = params.motion()?;
-        let chart = params.object.chart()?;
+        let start = Isometry3::from_parts(
+            Translation3::from(Vector3::from(params.object_position)),
+            UnitQuaternion::identity(),
+        );
+        let path = ObjectPath::new(start, &params.motion())?;
+        let charts = params
+            .fingers
+            .iter()
+            .map(|_| params.object.chart())
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut layout = FingerLayout::new(&hand, &params.fingers, &charts)?;
+        let (q, x0) = initial_grasp(&hand, &params, &charts, &mut layout.fingers, layout.n_vars)?;
+        Self::assemble(hand, params.clik, charts, layout, q, x0, path)
+    }
+
+    /// The scenario from its parts: the limit and manipulability tasks of `clik` around the
+    /// grasp `(q, x0)` of `layout`'s fingers on `charts`, moving along `path`.
+    pub(crate) fn assemble(
+        hand: Hand,
+        clik: HandClikParams,
+        charts: Vec<Box<dyn SurfaceChart>>,
+        layout: FingerLayout,
+        q: Vec<f64>,
+        x0: DVector<f64>,
+        path: ObjectPath,
+    ) -> Result<Self, ScenarioError> {
         let FingerLayout {
-            mut fingers,
+            fingers,
             n_vars,
             variable_names,
             joint_columns,
-        } = FingerLayout::new(&hand, &params.fingers, &*chart)?;
-        let (q, x0) = initial_grasp(&hand, &params, &*chart, &mut fingers, n_vars)?;
-        let limits = joint_limit_tasks(&params, &joint_columns, &variable_names)?;
+        } = layout;
+        let limits = joint_limit_tasks(&clik, &joint_columns, &variable_names)?;
         let task_names = limits.iter().map(|l| l.name.clone()).collect();
         let mut scenario = Self {
-            params,
+            clik,
             hand,
-            chart,
+            charts,
             fingers,
             n_vars,
             base_q: q,
@@ -468,9 +448,9 @@ impl HandScenario {
             manipulability: None,
             variable_names,
             task_names,
-            motion,
+            path,
         };
-        if scenario.params.manipulability_gain > 0.0 {
+        if scenario.clik.manipulability_gain > 0.0 {
             let raw = scenario.manipulability_measure();
             let w0 = raw(&scenario.x0)?;
             if w0 <= 1e-18 {
@@ -484,8 +464,8 @@ impl HandScenario {
             scenario.manipulability = Some(ManipulabilityTask {
                 name: "manipulability".into(),
                 measure,
-                target: scenario.params.manipulability_target,
-                gain: scenario.params.manipulability_gain,
+                target: scenario.clik.manipulability_target,
+                gain: scenario.clik.manipulability_gain,
                 fd_step: 1e-6,
             });
             scenario.task_names.push("manipulability".into());
@@ -549,6 +529,30 @@ impl HandScenario {
         &self.x0
     }
 
+    /// The hand's full configuration at the initial grasp (`hand-model` dof order): the
+    /// grasping fingers' joints of [`HandScenario::initial_configuration`], the others as
+    /// they started.
+    pub fn hand_configuration(&self) -> &[f64] {
+        &self.base_q
+    }
+
+    /// The hand's full configuration at state `x`: [`HandScenario::hand_configuration`] with
+    /// the grasping fingers' joints of `x`.
+    pub fn hand_configuration_at(&self, x: &DVector<f64>) -> Vec<f64> {
+        let mut q = self.base_q.clone();
+        for g in &self.fingers {
+            for (k, &d) in g.dofs.iter().enumerate() {
+                q[d] = x[g.offset + k];
+            }
+        }
+        q
+    }
+
+    /// The grasping fingers' hand indices, in state-block order.
+    pub fn finger_indices(&self) -> Vec<usize> {
+        self.fingers.iter().map(|g| g.hand_index).collect()
+    }
+
     /// The fixed chart coordinates ξ_i of each contact.
     pub fn contact_coordinates(&self) -> Vec<[f64; 2]> {
         self.fingers.iter().map(|g| [g.xi[0], g.xi[1]]).collect()
@@ -561,40 +565,22 @@ impl HandScenario {
 
     /// Total duration of the motion (s).
     pub fn duration(&self) -> f64 {
-        self.motion
-            .iter()
-            .map(|(_, law)| law.duration() + self.params.pause)
-            .sum()
+        self.path.duration()
     }
 
     /// Number of integration steps of the whole motion.
     pub fn steps(&self) -> usize {
-        (self.duration() / self.params.dt).round() as usize
+        (self.duration() / self.clik.dt).round() as usize
+    }
+
+    /// The object's grasped pose, where its motion starts (palm frame).
+    pub fn initial_object_pose(&self) -> Isometry3 {
+        *self.path.start()
     }
 
     /// The desired object pose and twist `[ȯ; ω]` at `t` (palm frame).
     pub fn desired(&self, t: f64) -> (Isometry3, Vector6) {
-        let mut p = Vector3::from(self.params.object_position);
-        let mut r = UnitQuaternion::identity();
-        let mut v = Vector6::zeros();
-        let mut t0 = 0.0;
-        for (m, law) in &self.motion {
-            t0 += self.params.pause;
-            let (s, sd, _) = law.sample(t - t0);
-            match m {
-                Motion::Translate(dp) => {
-                    p += dp * s;
-                    v.fixed_rows_mut::<3>(0).axpy(sd, dp, 1.0);
-                }
-                Motion::Rotate(axis, angle) => {
-                    r = UnitQuaternion::from_axis_angle(axis, angle * s) * r;
-                    v.fixed_rows_mut::<3>(3)
-                        .axpy(sd * angle, &axis.into_inner(), 1.0);
-                }
-            }
-            t0 += law.duration();
-        }
-        (Isometry3::from_parts(Translation3::from(p), r), v)
+        self.path.desired(t)
     }
 
     /// A fresh workspace.
@@ -720,8 +706,8 @@ impl HandScenario {
         with_tasks: bool,
         ws: &mut HandStepWorkspace,
     ) -> Result<HandStepReport, ScenarioError> {
-        let dt = self.params.dt;
-        let k = self.params.gain;
+        let dt = self.clik.dt;
+        let k = self.clik.gain;
         let (xd, vd) = self.desired(t);
         self.evaluate(x, ws, true)?;
         let mut report = HandStepReport {
@@ -754,7 +740,7 @@ impl HandScenario {
                 let j = self.limits.len();
                 if active.len() < cap {
                     match ws.manipulability_age {
-                        Some(a) if a + 1 < self.params.manipulability_period => {
+                        Some(a) if a + 1 < self.clik.manipulability_period => {
                             ws.manipulability_age = Some(a + 1);
                         }
                         _ => {
@@ -771,7 +757,7 @@ impl HandScenario {
                 &ws.rhs,
                 &refs,
                 None,
-                &self.params.damping,
+                &self.clik.damping,
                 &mut ws.priority,
                 &mut ws.xdot,
             )?;
@@ -784,7 +770,7 @@ impl HandScenario {
                 &ws.rhs,
                 &[],
                 None,
-                &self.params.damping,
+                &self.clik.damping,
                 &mut ws.priority,
                 &mut ws.xdot,
             )?;
@@ -809,7 +795,7 @@ impl HandScenario {
         self.evaluate(x, &mut ws, false)?;
         let object = ws.est[0];
         let mut worst: f64 = 0.0;
-        for g in &self.fingers {
+        for (i, g) in self.fingers.iter().enumerate() {
             let tip = ws.kin.tip_pose(g.hand_index);
             let theta = Vector3::new(
                 x[g.offset + g.n_joints],
@@ -817,7 +803,7 @@ impl HandScenario {
                 x[g.offset + g.n_joints + 2],
             );
             let r = closure_residual(
-                &*self.chart,
+                &*self.charts[i],
                 &object,
                 &tip,
                 &ContactVariables { xi: g.xi, theta },
@@ -850,12 +836,12 @@ impl HandScenario {
         let n = self.steps();
         let mut rows = Vec::with_capacity(n + 1);
         for k in 0..n {
-            let t = k as f64 * self.params.dt;
+            let t = k as f64 * self.clik.dt;
             let before = x.clone();
             let rep = self.step(&mut x, t, with_tasks, &mut ws)?;
             rows.push(self.observe(&before, t, &rep)?);
         }
-        let t = n as f64 * self.params.dt;
+        let t = n as f64 * self.clik.dt;
         let (xd, _) = self.desired(t);
         let est = self.object_poses(&x)?;
         let pose_error = est
@@ -938,36 +924,11 @@ pub fn run_hand_scenario(params: &HandScenarioParams) -> Result<HandScenarioRun,
 }
 
 impl HandScenarioParams {
-    /// Checks every parameter: positive steps, gains and tolerances, a joint-limit band with
-    /// `joint_limit_full < joint_limit_activation`, 3 or 4 fingers, finite positions and
-    /// translations (the rotations are checked by [`HandScenarioParams::motion`]).
+    /// Checks every parameter: the CLIK's ([`HandClikParams::validate`]), 3 or 4 fingers,
+    /// finite positions and translations (the motion is checked when the scenario is built).
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        check_positive("dt", self.dt)?;
-        check_positive("gain", self.gain)?;
-        check_positive("segment_duration", self.segment_duration)?;
-        check_non_negative("pause", self.pause)?;
-        check_positive("joint_limit_activation", self.joint_limit_activation)?;
-        check_positive("joint_limit_full", self.joint_limit_full)?;
-        check_positive("joint_limit_gain", self.joint_limit_gain)?;
-        check_non_negative("manipulability_gain", self.manipulability_gain)?;
-        check_positive("manipulability_target", self.manipulability_target)?;
-        check_positive("closure_tolerance", self.closure_tolerance)?;
-        check_positive("manipulability_period", self.manipulability_period as f64)?;
-        self.damping.validate()?;
-        if self.joint_limit_full >= self.joint_limit_activation {
-            return Err(ScenarioError::InvalidParameter {
-                name: "joint_limit_full",
-                value: self.joint_limit_full,
-                expected: "< joint_limit_activation",
-            });
-        }
-        if !(3..=4).contains(&self.fingers.len()) {
-            return Err(ScenarioError::InvalidParameter {
-                name: "fingers (count)",
-                value: self.fingers.len() as f64,
-                expected: "3 or 4 grasping fingers",
-            });
-        }
+        self.clik.validate()?;
+        check_finger_count(self.fingers.len())?;
         for v in self.object_position.iter().chain(&self.translation) {
             if !v.is_finite() {
                 return Err(ScenarioError::NonFinite {
@@ -979,35 +940,34 @@ impl HandScenarioParams {
     }
 
     /// The object's motion: the translation, then each rotation, one quintic segment each.
-    fn motion(&self) -> Result<Vec<(Motion, QuinticTimeLaw)>, ScenarioError> {
-        let segment = QuinticTimeLaw::new(self.segment_duration)?;
-        let mut motion = vec![(Motion::Translate(Vector3::from(self.translation)), segment)];
-        for r in &self.rotations {
-            let a = Vector3::from(r.axis);
-            if !(a.iter().all(|v| v.is_finite()) && r.angle.is_finite()) {
-                return Err(ScenarioError::NonFinite {
-                    what: "rotation axis or angle",
-                });
-            }
-            let n = a.norm();
-            if n < 1e-12 {
-                return Err(ScenarioError::InvalidParameter {
-                    name: "rotation axis norm",
-                    value: n,
-                    expected: "non-zero",
-                });
-            }
-            motion.push((Motion::Rotate(Unit::new_normalize(a), r.angle), segment));
+    pub fn motion(&self) -> ObjectMotion {
+        ObjectMotion::Segments {
+            translation: self.translation,
+            rotations: self.rotations.clone(),
+            segment_duration: self.segment_duration,
+            pause: self.pause,
         }
-        Ok(motion)
+    }
+}
+
+/// 3 or 4 grasping fingers.
+pub(crate) fn check_finger_count(n: usize) -> Result<(), ScenarioError> {
+    if (3..=4).contains(&n) {
+        Ok(())
+    } else {
+        Err(ScenarioError::InvalidParameter {
+            name: "fingers (count)",
+            value: n as f64,
+            expected: "3 or 4 grasping fingers",
+        })
     }
 }
 
 /// The grasping fingers' blocks of the state `x = (q_1, θ_1, …, q_n, θ_n)`, with each
 /// variable's name and each joint column's limits.
-struct FingerLayout {
-    fingers: Vec<GraspFinger>,
-    n_vars: usize,
+pub(crate) struct FingerLayout {
+    pub(crate) fingers: Vec<GraspFinger>,
+    pub(crate) n_vars: usize,
     variable_names: Vec<String>,
     /// `(column of x, lower, upper)` per finger joint (rad).
     joint_columns: Vec<(usize, f64, f64)>,
@@ -1016,7 +976,11 @@ struct FingerLayout {
 impl FingerLayout {
     /// The layout of the fingers `names` of `hand`; errors on a name that is not a finger,
     /// a finger listed twice, and a chain joint that is fixed or coupled (mimic).
-    fn new(hand: &Hand, names: &[String], chart: &dyn SurfaceChart) -> Result<Self, ScenarioError> {
+    pub(crate) fn new(
+        hand: &Hand,
+        names: &[String],
+        charts: &[Box<dyn SurfaceChart>],
+    ) -> Result<Self, ScenarioError> {
         let mut fingers = Vec::new();
         let mut offset = 0;
         let mut variable_names = Vec::new();
@@ -1077,7 +1041,7 @@ impl FingerLayout {
                 xi: nalgebra::Vector2::zeros(),
                 point: Vector3::zeros(),
                 frame: Matrix3::identity(),
-                gauss: GaussFrame::new(chart, &nalgebra::Vector2::zeros())?,
+                gauss: GaussFrame::new(&*charts[i], &nalgebra::Vector2::zeros())?,
             });
             offset += n_joints + 3;
         }
@@ -1098,7 +1062,7 @@ impl FingerLayout {
 fn initial_grasp(
     hand: &Hand,
     params: &HandScenarioParams,
-    chart: &dyn SurfaceChart,
+    charts: &[Box<dyn SurfaceChart>],
     fingers: &mut [GraspFinger],
     n_vars: usize,
 ) -> Result<(Vec<f64>, DVector<f64>), ScenarioError> {
@@ -1106,9 +1070,10 @@ fn initial_grasp(
     let pose0 = Isometry3::from_parts(Translation3::from(centre), UnitQuaternion::identity());
     let mut q = hand.mid_configuration();
     let mut kin = FingertipKinematics::new(hand);
-    let margin = params.joint_limit_full;
+    let margin = params.clik.joint_limit_full;
     let mut x0 = DVector::zeros(n_vars);
-    for g in fingers.iter_mut() {
+    for (g, chart) in fingers.iter_mut().zip(charts) {
+        let chart = &**chart;
         let mut residual = f64::INFINITY;
         for _ in 0..GRASP_ITERATIONS {
             hand.fingertip_kinematics(&q, &mut kin)?;
@@ -1161,7 +1126,7 @@ fn initial_grasp(
 /// One joint-limit task (eq. (4.14)) per finite bound of every finger joint, activating
 /// `joint_limit_activation` inside the bound and fully on at `joint_limit_full`.
 fn joint_limit_tasks(
-    params: &HandScenarioParams,
+    params: &HandClikParams,
     joint_columns: &[(usize, f64, f64)],
     variable_names: &[String],
 ) -> Result<Vec<JointLimitTask>, ScenarioError> {
@@ -1241,7 +1206,7 @@ impl ClosureConstraint for HandScenario {
     }
 
     fn closure_tolerance(&self) -> f64 {
-        self.params.closure_tolerance
+        self.clik.closure_tolerance
     }
 
     fn buffers(ws: &mut HandStepWorkspace) -> ReclosureBuffers<'_> {

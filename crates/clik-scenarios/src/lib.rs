@@ -16,7 +16,10 @@
 //! (`clik`, `hand-model`, `contact-kinematics`) as its source.
 
 mod error;
+mod hand_clik_params;
 pub mod hand_object;
+pub mod held_grasp;
+mod object_motion;
 pub mod planar_bimanual;
 pub mod planar_contact;
 pub mod planar_gripper;

@@ -517,8 +517,8 @@ mod hand_scenario {
             HandScenario::new(p).err().expect("must fail")
         };
         let invalid = |e: ScenarioError| matches!(e, ScenarioError::InvalidParameter { .. });
-        assert!(invalid(bad(&|p| p.dt = 0.0)));
-        assert!(invalid(bad(&|p| p.gain = f64::NAN)));
+        assert!(invalid(bad(&|p| p.clik.dt = 0.0)));
+        assert!(invalid(bad(&|p| p.clik.gain = f64::NAN)));
         assert!(invalid(bad(&|p| p.fingers.truncate(2))));
         let finger = |e: ScenarioError| matches!(e, ScenarioError::Finger { .. });
         assert!(finger(bad(&|p| p.fingers[1] = "sixth".into())));
@@ -530,7 +530,7 @@ mod hand_scenario {
             semi_axes: [0.03, 0.0, 0.02]
         })));
         assert!(invalid(bad(
-            &|p| p.joint_limit_full = p.joint_limit_activation
+            &|p| p.clik.joint_limit_full = p.clik.joint_limit_activation
         )));
         assert!(invalid(bad(&|p| p.rotations[0] = ObjectRotation {
             axis: [0.0; 3],

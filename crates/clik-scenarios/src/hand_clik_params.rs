@@ -1,0 +1,79 @@
+//! The tuning of the CLIK of a hand holding an object, shared by the closed-form scenarios
+//! ([`crate::hand_object::HandScenarioParams`]) and a held grasp ([`crate::held_grasp`]).
+
+use clik::Damping;
+
+use crate::error::{ScenarioError, check_non_negative, check_positive};
+
+/// Gains, step and tolerances of the hand-object CLIK (module docs of
+/// [`crate::hand_object`]; no thesis values exist for the hand, the defaults are ours).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HandClikParams {
+    /// Integration step (s). Default 1 ms.
+    pub dt: f64,
+    /// Primary gain `K = k I` (1/s). Default 100.
+    pub gain: f64,
+    /// Joint-limit tasks act within this distance of a bound (rad). Default 0.15.
+    pub joint_limit_activation: f64,
+    /// … and are fully active within this distance (rad, < activation). Default 0.05.
+    pub joint_limit_full: f64,
+    /// Joint-limit task gain at the activation threshold (1/s). Default 20.
+    pub joint_limit_gain: f64,
+    /// Manipulability task gain (1/s); 0 disables the task. Default 0.5.
+    pub manipulability_gain: f64,
+    /// Target of the normalised manipulability (1 = initial value). Default 1.5.
+    pub manipulability_target: f64,
+    /// The manipulability gradient (central differences over every variable, the costly part
+    /// of a step) is re-evaluated every this many steps and held in between (≥ 1).
+    /// Default 10 (10 ms at 1 kHz).
+    pub manipulability_period: usize,
+    /// Damping of the primary inverse. Default `ε = 1e-3`, `λ_max = 0.05`.
+    pub damping: Damping,
+    /// Newton tolerance of the re-closure (m, rad). Default 1e-12.
+    pub closure_tolerance: f64,
+}
+
+impl Default for HandClikParams {
+    fn default() -> Self {
+        Self {
+            dt: 1e-3,
+            gain: 100.0,
+            joint_limit_activation: 0.15,
+            joint_limit_full: 0.05,
+            joint_limit_gain: 20.0,
+            manipulability_gain: 0.5,
+            manipulability_target: 1.5,
+            manipulability_period: 10,
+            damping: Damping {
+                epsilon: 1e-3,
+                lambda_max: 0.05,
+            },
+            closure_tolerance: 1e-12,
+        }
+    }
+}
+
+impl HandClikParams {
+    /// Checks every parameter: positive step, gains and tolerances, and a joint-limit band
+    /// with `joint_limit_full < joint_limit_activation`.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        check_positive("dt", self.dt)?;
+        check_positive("gain", self.gain)?;
+        check_positive("joint_limit_activation", self.joint_limit_activation)?;
+        check_positive("joint_limit_full", self.joint_limit_full)?;
+        check_positive("joint_limit_gain", self.joint_limit_gain)?;
+        check_non_negative("manipulability_gain", self.manipulability_gain)?;
+        check_positive("manipulability_target", self.manipulability_target)?;
+        check_positive("closure_tolerance", self.closure_tolerance)?;
+        check_positive("manipulability_period", self.manipulability_period as f64)?;
+        self.damping.validate()?;
+        if self.joint_limit_full >= self.joint_limit_activation {
+            return Err(ScenarioError::InvalidParameter {
+                name: "joint_limit_full",
+                value: self.joint_limit_full,
+                expected: "< joint_limit_activation",
+            });
+        }
+        Ok(())
+    }
+}
