@@ -62,15 +62,15 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::error::{ScenarioError, check_positive};
 pub use crate::hand_clik_params::HandClikParams;
-pub use crate::object_motion::{ObjectMotion, ObjectPoseSample, ObjectRotation};
 use crate::object_motion::ObjectPath;
+pub use crate::object_motion::{ObjectMotion, ObjectPoseSample, ObjectRotation};
 use crate::reclosure::{ClosureConstraint, ReclosureBuffers, reclose};
 use clik::ClikError;
+use clik::RightInverse;
 use clik::activation::{BoundSide, Threshold};
 use clik::pose_error;
 use clik::priority::{PriorityWorkspace, augmented_projection};
 use clik::task::{JointLimitTask, ManipulabilityTask, SecondaryTask, TaskOutput};
-use clik::RightInverse;
 
 /// The manipulated object, centred at the object frame's origin (object frame, m).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

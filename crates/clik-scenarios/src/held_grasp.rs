@@ -7,8 +7,9 @@
 //! a chart of the object's surface around its contact (object frame; for a reconstructed
 //! surface, a `contact_kinematics::QuadricPatch` fitted around the contact point).
 //!
-//! **Seating.** A planned configuration puts each fingertip on the contact only to the
-//! planner's inverse-kinematics residual, but the closed-chain model needs the tip exactly on
+//! **Seating.** A planned configuration puts each fingertip near its contact — at the
+//! floating point δ_f off the surface where the planner's trajectory ends, or on the contact
+//! to the inverse-kinematics residual — but the closed-chain model needs the tip exactly on
 //! its chart. Each finger is therefore seated first: minimum-norm Newton steps of its own
 //! joints on the signed distance `f = n·(p_f − c(ξ*))` to the chart (`ξ*` the foot point,
 //! `n` the outward normal there; steps of at most 0.05 rad, joints kept inside their limits)
@@ -57,7 +58,8 @@ pub struct HeldGraspParams {
     /// The CLIK's step, gains and tolerances.
     pub clik: HandClikParams,
     /// Largest distance (m) of a planned fingertip from its chart that seating may close.
-    /// Default 5 mm.
+    /// Default 2 cm: a planned grasp's trajectory ends at the floating points, δ_f (about
+    /// 1 cm) off the contacts, and seating is the last approach onto the surface.
     pub seat_tolerance: f64,
 }
 
@@ -65,7 +67,7 @@ impl Default for HeldGraspParams {
     fn default() -> Self {
         Self {
             clik: HandClikParams::default(),
-            seat_tolerance: 5e-3,
+            seat_tolerance: 0.02,
         }
     }
 }

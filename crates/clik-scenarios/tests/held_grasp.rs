@@ -91,13 +91,9 @@ fn seating_closes_small_gaps_and_refuses_large_ones() {
     // The object moved 2 mm along x: every tip is now up to 2 mm off the sphere.
     let mut grasp = held_from(&reference, &params);
     grasp.object_pose = Translation3::new(0.002, 0.0, 0.0) * grasp.object_pose;
-    let (held, seat) = HandScenario::holding(
-        hand(),
-        grasp,
-        &params.motion(),
-        &HeldGraspParams::default(),
-    )
-    .unwrap();
+    let (held, seat) =
+        HandScenario::holding(hand(), grasp, &params.motion(), &HeldGraspParams::default())
+            .unwrap();
     assert!(seat.distances.iter().any(|&d| d > 5e-4), "{seat:?}");
     assert!(held.closure_residual(held.initial_configuration()).unwrap() < 1e-9);
 
@@ -142,7 +138,10 @@ fn a_sampled_path_is_followed_and_checked() {
     let (mid, v) = held.desired(0.25);
     let dp = mid.translation.vector - start.translation.vector;
     assert!((dp - Vector3::new(0.0, 0.0, 0.005)).norm() < 1e-12);
-    assert!((v[2] - 0.02).abs() < 1e-12 && (v[5] - 0.4).abs() < 1e-9, "{v:?}");
+    assert!(
+        (v[2] - 0.02).abs() < 1e-12 && (v[5] - 0.4).abs() < 1e-9,
+        "{v:?}"
+    );
     let turned = mid.rotation * start.rotation.inverse();
     assert!((turned.angle() - 0.1).abs() < 1e-9);
     let (end, v_end) = held.desired(0.7);
@@ -177,10 +176,7 @@ fn a_sampled_path_is_followed_and_checked() {
         bad(moved),
         bad(not_unit),
     ] {
-        assert!(
-            matches!(e, ScenarioError::InvalidParameter { .. }),
-            "{e}"
-        );
+        assert!(matches!(e, ScenarioError::InvalidParameter { .. }), "{e}");
     }
     let mut nan = samples;
     nan[1].displacement[0] = f64::NAN;

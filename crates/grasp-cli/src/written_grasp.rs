@@ -112,6 +112,10 @@ pub struct PlannedEntry {
     /// The indices of the grasp.
     pub quality: QualityEntry,
     palm_pose: PalmPoseEntry,
+    /// The hand's name (its URDF's `<robot name>`): `grasp manipulate --grasp` checks it.
+    hand: String,
+    /// The table plane's height in `world` (m): nothing of the grasp lies below it.
+    table_z_m: f64,
     /// Wall-clock ms per stage.
     pub timing_ms: StageTimings,
     iterations: GraspIterations,
@@ -185,9 +189,13 @@ pub fn write_grasp(
     out: &Path,
     label: &str,
 ) -> Result<GraspFile, PipelineError> {
+    let table_z = match source {
+        GraspSource::Mesh(mesh) => mesh.bounds().0.z,
+        GraspSource::Photos(_) => 0.0,
+    };
     let planned = match source {
-        GraspSource::Mesh(mesh) => visual_grasp(mesh, mesh.bounds().0.z, hand, params),
-        GraspSource::Photos(acq) => visual_grasp_from_acquisition(acq, 0.0, hand, params),
+        GraspSource::Mesh(mesh) => visual_grasp(mesh, table_z, hand, params),
+        GraspSource::Photos(acq) => visual_grasp_from_acquisition(acq, table_z, hand, params),
     };
     let g = match planned {
         Ok(g) => g,
@@ -208,7 +216,7 @@ pub fn write_grasp(
         Err(e) => return Err(e),
     };
     std::fs::create_dir_all(out).map_err(io_err(out))?;
-    let file = grasp_file(&g, hand, params, label);
+    let file = grasp_file(&g, hand, params, label, table_z);
     write_text(&out.join("grasp.json"), &pretty_json(&file)?)?;
     if let Ok(t) = &g.trajectory {
         t.write_json(BufWriter::new(create_file(&out.join("trajectory.json"))?))?;
@@ -348,7 +356,13 @@ fn write_scene(
 }
 
 /// The content of `grasp.json` for a planned grasp `g`.
-fn grasp_file(g: &VisualGrasp, hand: &Hand, params: &VisualGraspParams, label: &str) -> GraspFile {
+fn grasp_file(
+    g: &VisualGrasp,
+    hand: &Hand,
+    params: &VisualGraspParams,
+    label: &str,
+    table_z: f64,
+) -> GraspFile {
     let com = g.surface.centroid().unwrap_or(g.preshape.ellipsoid.center);
     let (cei_deg, eegi_deg) = if g.contacts.len() == 3 {
         let pos: Vec<_> = g.contacts.iter().map(|c| c.0).collect();
@@ -398,6 +412,8 @@ fn grasp_file(g: &VisualGrasp, hand: &Hand, params: &VisualGraspParams, label: &
                 translation: [t.x, t.y, t.z],
                 quaternion_wxyz: [r.w, r.i, r.j, r.k],
             },
+            hand: hand.name().to_string(),
+            table_z_m: table_z,
             timing_ms: g.timing_ms.clone(),
             iterations: g.iterations,
             reachable: g.reachable,

@@ -13,7 +13,10 @@
 //!   floating points, paths, contacts, the hand at its final configuration);
 //! - [`HandReport`]: the `grasp hand` JSON report (docs/conventions.md, File contracts);
 //! - [`run_manipulation`]: a Chapter 4 manipulation scenario run and written as
-//!   `history.csv`, `summary.json` and plots.
+//!   `history.csv`, `summary.json` and plots;
+//! - [`manipulate_planned_grasp`]: the hand of a planned grasp ([`PlannedGraspFolder`], a
+//!   `grasp plan` output) moving the reconstructed object (`grasp manipulate --grasp`),
+//!   written by [`write_held_manipulation`].
 //!
 //! ```
 //! use grasp_reports::HandReport;
@@ -26,8 +29,10 @@
 
 mod grasp_scene;
 mod hand_report;
+mod held_manipulation;
 mod manipulation_report;
 pub mod pictures;
+mod planned_grasp_folder;
 mod plots;
 
 pub use grasp_scene::{
@@ -35,6 +40,12 @@ pub use grasp_scene::{
     write_scene_glb,
 };
 pub use hand_report::{FingerReport, HandReport};
+pub use held_manipulation::{
+    ContactPatchEntry, HeldManipulation, HeldManipulationFile, HeldManipulationParams,
+    HeldManipulationSummary, ManipulationLimits, ManipulationReason, ManipulationSample,
+    ManipulationTask, PlannedHold, PlannedHoldError, manipulate_planned_grasp,
+    manipulation_joint_trajectory, write_held_manipulation,
+};
 pub use manipulation_report::{
     ManipulationReport, ManipulationScenario, ManipulationSummary, run_manipulation,
     write_hand_scenario, write_planar_bimanual, write_planar_bimanual_plots,
@@ -43,4 +54,5 @@ pub use pictures::{
     GraspAnnotations, SCALE_BAR_M, annotate_grasp_picture, caption_picture, ellipsoid_overlay,
     grasp_picture, reticulum_picture, silhouette_picture,
 };
+pub use planned_grasp_folder::PlannedGraspFolder;
 pub use plots::{LineDash, LinePlot, PlotSeries};

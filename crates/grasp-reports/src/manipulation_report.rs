@@ -119,14 +119,14 @@ pub struct ManipulationReport {
     pub files: Vec<PathBuf>,
 }
 
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PipelineError + '_ {
+pub(crate) fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PipelineError + '_ {
     move |source| PipelineError::Io {
         path: path.to_path_buf(),
         source,
     }
 }
 
-fn write_csv(
+pub(crate) fn write_csv(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<fs::File>) -> Result<(), clik_scenarios::ScenarioError>,
 ) -> Result<(), PipelineError> {
@@ -136,7 +136,7 @@ fn write_csv(
     std::io::Write::flush(&mut w).map_err(io_err(path))
 }
 
-fn write_summary(summary: &impl Serialize, path: &Path) -> Result<(), PipelineError> {
+pub(crate) fn write_summary(summary: &impl Serialize, path: &Path) -> Result<(), PipelineError> {
     let json = serde_json::to_string_pretty(summary).map_err(|e| PipelineError::Json {
         path: path.to_path_buf(),
         message: e.to_string(),

@@ -75,6 +75,14 @@ pub enum ReconError {
         #[source]
         source: std::io::Error,
     },
+    /// A surface file could not be read or does not hold a reticulum.
+    #[error("reading the surface {}: {message}", path.display())]
+    SurfaceFile {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A surface-accuracy or hull-carving computation could not run (empty or degenerate
     /// input, a non-positive voxel).
     #[error("surface accuracy: {message}")]

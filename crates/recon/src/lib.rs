@@ -55,6 +55,7 @@ mod error;
 mod hull_carving;
 mod integrator;
 pub mod mesh_export;
+pub mod mesh_import;
 mod params;
 mod reconstruction;
 mod reticulum;

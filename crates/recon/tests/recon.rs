@@ -368,6 +368,38 @@ fn ply_and_obj_round_trip() {
     assert!((Point3::new(first[0], first[1], first[2]) - pts[0]).norm() < 1e-12);
     assert!(body[102].starts_with("3 "));
 
+    // Read back: the same points, normals and triangles, and each point's neighbours are
+    // the vertices it shares a triangle edge with.
+    let dir = std::env::temp_dir().join(format!("recon_ply_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("surface.ply");
+    std::fs::write(&path, &ply).unwrap();
+    let back = recon::mesh_import::read_surface_ply(&path).unwrap();
+    assert_eq!(back.triangles, tris);
+    assert_eq!(back.grid.len(), 102);
+    for i in 0..102 {
+        assert!((back.grid.points[i] - pts[i]).norm() < 1e-12);
+        assert!((back.grid.normals[i].into_inner() - nrm[i].into_inner()).norm() < 1e-12);
+    }
+    let t = tris[7];
+    assert!(back.grid.neighbours[t[0]].contains(&t[1]));
+    assert!(back.grid.neighbours[t[2]].contains(&t[0]));
+    // Files that are not a reticulum are typed errors naming the problem.
+    let no_normals = ply.replace("property double nx\n", "");
+    for (text, needle) in [
+        ("solid cube\n".to_string(), "not a PLY"),
+        (no_normals, "nx"),
+        (ply.replacen("\n3 ", "\n4 1 ", 1), "4 vertices"),
+    ] {
+        std::fs::write(&path, text).unwrap();
+        let e = match recon::mesh_import::read_surface_ply(&path) {
+            Ok(_) => panic!("{needle}: read as a surface"),
+            Err(e) => e.to_string(),
+        };
+        assert!(e.contains(needle) || e.contains("not a PLY"), "{e}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+
     let mut obj = Vec::new();
     mesh_export::write_obj(&mut obj, &pts, &nrm, &tris).unwrap();
     let obj = String::from_utf8(obj).unwrap();

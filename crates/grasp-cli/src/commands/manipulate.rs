@@ -1,14 +1,26 @@
-//! `grasp manipulate --scenario NAME --out DIR`: a CLIK manipulation scenario of Chapter 4
-//! (`planar-bimanual`, the case study of Sec. 4.5; `hand-sphere`; `hand-ellipsoid`), run and
-//! written by grasp-reports' [`run_manipulation`]; prints the summary and the files.
+//! `grasp manipulate`: CLIK manipulation (thesis Ch. 4).
+//!
+//! - `--grasp DIR --task lift|rotate|lift-and-turn|FILE`: the hand of a planned grasp (a
+//!   `grasp plan` output folder, or a `grasp run` grasp folder) moves the reconstructed
+//!   object (grasp-reports' [`manipulate_planned_grasp`]); writes `manipulation.json`,
+//!   `manipulation.csv`, `joint_trajectory.json` and plots into `--out` (default
+//!   `DIR/manipulation`); exit 3 when the task fails.
+//! - `--scenario NAME --out DIR`: a closed-form scenario (`planar-bimanual`, the case study
+//!   of Sec. 4.5; `hand-sphere`; `hand-ellipsoid`), run and written by grasp-reports'
+//!   [`run_manipulation`].
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use clap::{Args, ValueEnum};
+use clap::{ArgGroup, Args, ValueEnum};
 use grasp_pipeline::PipelineError;
-use grasp_reports::{ManipulationScenario, ManipulationSummary, run_manipulation};
+use grasp_reports::{
+    HeldManipulation, HeldManipulationParams, ManipulationScenario, ManipulationSummary,
+    ManipulationTask, PlannedGraspFolder, manipulate_planned_grasp, run_manipulation,
+    write_held_manipulation,
+};
 use serde::Serialize;
 
+use crate::checks::{check_writable, load_hand};
 use crate::outcome::Outcome;
 
 /// `--scenario`.
@@ -34,16 +46,43 @@ impl From<ScenarioArg> for ManipulationScenario {
 
 /// Arguments of `grasp manipulate`.
 #[derive(Debug, Args)]
+#[command(group(ArgGroup::new("what").required(true).args(["scenario", "grasp"])))]
 pub struct ManipulateArgs {
-    /// The scenario.
+    /// A closed-form scenario (needs --out).
     #[arg(long, value_enum)]
-    scenario: ScenarioArg,
-    /// Output folder.
+    scenario: Option<ScenarioArg>,
+    /// A planned grasp's folder (`grasp plan --out`, or `grasp run`'s grasp_N_fingers):
+    /// its hand moves the reconstructed object.
+    #[arg(long, value_name = "DIR")]
+    grasp: Option<PathBuf>,
+    /// With --grasp: `lift` (by --height), `rotate` (by --angle-deg about --axis),
+    /// `lift-and-turn` (both), or a path file: CSV `t,x,y,z,qw,qx,qy,qz` (s, m, unit
+    /// quaternion; world frame, relative to the grasped pose, the first row 0,0,0,0,1,0,0,0)
+    /// or the same samples as JSON (`[{"t", "displacement", "rotation_wxyz"}]`).
+    #[arg(long, default_value = "lift", value_name = "TASK|FILE")]
+    task: String,
+    /// Lift height (m). The palm stays where it grasped: the fingers alone move the object
+    /// (in-hand manipulation, as in the thesis' Ch. 4), so a few centimetres at most.
+    #[arg(long, default_value_t = 0.015)]
+    height: f64,
+    /// Rotation axis in world: x, y, z or X,Y,Z (through the object's centre of mass).
+    #[arg(long, default_value = "z")]
+    axis: String,
+    /// Rotation angle (degrees).
+    #[arg(long, default_value_t = 20.0)]
+    angle_deg: f64,
+    /// Duration of each motion segment (s).
+    #[arg(long, default_value_t = 2.0)]
+    segment_duration: f64,
+    /// The hand's URDF when the grasp was not planned with the built-in DEXMART-like hand.
     #[arg(long)]
-    out: PathBuf,
+    hand: Option<PathBuf>,
+    /// Output folder (with --grasp, default DIR/manipulation).
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
-/// What `grasp manipulate` prints.
+/// What `grasp manipulate --scenario` prints.
 #[derive(Debug, Serialize)]
 struct ManipulateSummary<'a> {
     scenario: &'static str,
@@ -51,17 +90,142 @@ struct ManipulateSummary<'a> {
     files: Vec<String>,
 }
 
-/// Runs the scenario and writes its files.
-pub fn run(args: &ManipulateArgs) -> Result<Outcome, PipelineError> {
-    let scenario = ManipulationScenario::from(args.scenario);
-    let report = run_manipulation(scenario, &args.out)?;
-    Outcome::json(&ManipulateSummary {
-        scenario: scenario.name(),
-        summary: &report.summary,
-        files: report
-            .files
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect(),
+/// What `grasp manipulate --grasp` prints.
+#[derive(Debug, Serialize)]
+struct HeldSummary<'a> {
+    task: &'static str,
+    status: &'static str,
+    reasons: &'a [grasp_reports::ManipulationReason],
+    summary: &'a Option<grasp_reports::HeldManipulationSummary>,
+    files: Vec<String>,
+}
+
+fn usage(message: String) -> PipelineError {
+    PipelineError::Usage { message }
+}
+
+/// `--axis`: a named axis or three numbers.
+fn parse_axis(text: &str) -> Result<[f64; 3], PipelineError> {
+    let axis = match text.trim().to_ascii_lowercase().as_str() {
+        "x" => [1.0, 0.0, 0.0],
+        "y" => [0.0, 1.0, 0.0],
+        "z" => [0.0, 0.0, 1.0],
+        other => {
+            let v: Vec<f64> = other
+                .split(',')
+                .map(|s| s.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| {
+                    usage(format!(
+                        "--axis {text}: give x, y, z or three numbers X,Y,Z"
+                    ))
+                })?;
+            if v.len() != 3 {
+                return Err(usage(format!("--axis {text}: give three numbers X,Y,Z")));
+            }
+            [v[0], v[1], v[2]]
+        }
+    };
+    let n = axis.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(n.is_finite() && n > 1e-9) {
+        return Err(usage(format!("--axis {text}: a finite, non-zero axis")));
+    }
+    Ok(axis)
+}
+
+/// The task of the flags: a name, or a path file.
+pub fn task_from_args(
+    task: &str,
+    height: f64,
+    axis: &str,
+    angle_deg: f64,
+) -> Result<ManipulationTask, PipelineError> {
+    if !(height.is_finite() && height.abs() <= 0.5) {
+        return Err(usage(format!(
+            "--height {height}: a lift of at most 0.5 m either way (m, not mm)"
+        )));
+    }
+    if !(angle_deg.is_finite() && angle_deg.abs() <= 180.0) {
+        return Err(usage(format!(
+            "--angle-deg {angle_deg}: at most 180 degrees either way"
+        )));
+    }
+    let angle = angle_deg.to_radians();
+    Ok(match task {
+        "lift" => ManipulationTask::Lift { height },
+        "rotate" => ManipulationTask::Rotate {
+            axis: parse_axis(axis)?,
+            angle,
+        },
+        "lift-and-turn" => ManipulationTask::LiftAndTurn {
+            height,
+            axis: parse_axis(axis)?,
+            angle,
+        },
+        file => {
+            let path = Path::new(file);
+            if !path.is_file() {
+                return Err(usage(format!(
+                    "--task {file}: neither lift, rotate, lift-and-turn nor a path file"
+                )));
+            }
+            ManipulationTask::from_file(path)?
+        }
     })
+}
+
+/// Runs the scenario, or the task on the planned grasp, and writes the files.
+pub fn run(args: &ManipulateArgs) -> Result<Outcome, PipelineError> {
+    let Some(dir) = &args.grasp else {
+        let scenario = ManipulationScenario::from(args.scenario.expect("clap: one of the group"));
+        let out = args
+            .out
+            .as_ref()
+            .ok_or_else(|| usage("--scenario needs --out DIR".into()))?;
+        check_writable(out)?;
+        let report = run_manipulation(scenario, out)?;
+        return Outcome::json(&ManipulateSummary {
+            scenario: scenario.name(),
+            summary: &report.summary,
+            files: report
+                .files
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect(),
+        });
+    };
+    if !(args.segment_duration.is_finite() && args.segment_duration > 0.0) {
+        return Err(usage(format!(
+            "--segment-duration {}: must be > 0 s",
+            args.segment_duration
+        )));
+    }
+    let task = task_from_args(&args.task, args.height, &args.axis, args.angle_deg)?;
+    let out = args.out.clone().unwrap_or_else(|| dir.join("manipulation"));
+    check_writable(&out)?;
+    let folder = PlannedGraspFolder::load(dir)?;
+    let hand = load_hand(args.hand.as_deref())?;
+    let params = HeldManipulationParams {
+        task,
+        segment_duration: args.segment_duration,
+        ..HeldManipulationParams::default()
+    };
+    let run = manipulate_planned_grasp(&folder, &hand, &params)?;
+    held_outcome(&run, &out)
+}
+
+/// Writes a held manipulation into `out` and says how it went (exit 3 when it failed).
+pub fn held_outcome(run: &HeldManipulation, out: &Path) -> Result<Outcome, PipelineError> {
+    let files = write_held_manipulation(run, out)?;
+    let mut outcome = Outcome::json(&HeldSummary {
+        task: run.file.task.name(),
+        status: run.file.status.as_str(),
+        reasons: &run.file.reasons,
+        summary: &run.file.summary,
+        files: files.iter().map(|p| p.display().to_string()).collect(),
+    })?;
+    if !run.accepted() {
+        outcome.rejected = Some(format!("manipulation failed: {}", run.why()));
+    }
+    Ok(outcome)
 }

@@ -1,0 +1,316 @@
+//! `grasp manipulate --grasp`: the hand of a planned grasp moves the reconstructed object.
+//! A sphere planned through the real vision path is manipulated on its reconstructed
+//! patches and on the closed-form sphere; the secondary tasks, a task out of reach and bad
+//! input.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+use clik_scenarios::hand_object::{HandHistory, HandScenario, summarize_hand};
+use clik_scenarios::held_grasp::{HeldContact, HeldGrasp, HeldGraspParams};
+use contact_kinematics::{QuadricPatchParams, SphereChart, SurfaceChart};
+use grasp_pipeline::grasp_core::Point3;
+use grasp_pipeline::hand_model::{DEXMART_LIKE_URDF, Hand, HandOptions};
+use grasp_reports::{ManipulationTask, PlannedGraspFolder, PlannedHold};
+use serde_json::Value;
+
+/// The test sphere: radius (m), resting on the table at z = 0.
+const RADIUS: f64 = 0.035;
+
+fn grasp(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
+        .args(args)
+        .output()
+        .expect("run grasp");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("grasp_manip_{}_{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A planned grasp of a 7 cm sphere (`grasp plan`, 3 fingers, the defaults), once.
+fn sphere_grasp() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = temp("sphere");
+        let mesh =
+            triangle_mesh::TriangleMesh::uv_sphere(Point3::new(0.0, 0.0, RADIUS), RADIUS, 32, 48);
+        let mut obj = String::new();
+        for v in &mesh.vertices {
+            obj += &format!("v {} {} {}\n", v.x, v.y, v.z);
+        }
+        for t in &mesh.triangles {
+            obj += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+        }
+        let path = dir.join("sphere.obj");
+        std::fs::write(&path, obj).unwrap();
+        let out = dir.join("grasp");
+        let (code, _, stderr) = grasp(&[
+            "plan",
+            "--object",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        out
+    })
+}
+
+fn hand() -> Hand {
+    Hand::from_urdf_str(DEXMART_LIKE_URDF, &HandOptions::default()).unwrap()
+}
+
+/// Runs `task` from the planned sphere grasp on its reconstructed patches, or (`exact`) on
+/// the closed-form sphere, with or without the secondary tasks.
+fn run_on(task: &ManipulationTask, exact: bool, with_tasks: bool) -> (HandScenario, HandHistory) {
+    let folder = PlannedGraspFolder::load(sphere_grasp()).unwrap();
+    let hold = PlannedHold::new(&folder, &hand(), &QuadricPatchParams::default()).unwrap();
+    let held = if exact {
+        let centre = Point3::new(0.0, 0.0, RADIUS) - folder.center_of_mass;
+        HeldGrasp {
+            contacts: hold
+                .held
+                .contacts
+                .iter()
+                .map(|c| HeldContact {
+                    finger: c.finger.clone(),
+                    chart: Box::new(SphereChart::new(Point3::from(centre), RADIUS).unwrap())
+                        as Box<dyn SurfaceChart>,
+                })
+                .collect(),
+            ..hold.held
+        }
+    } else {
+        hold.held
+    };
+    let motion = task.motion_in_base(&hold.base_in_world, 2.0, 0.2);
+    let (scenario, _) =
+        HandScenario::holding(hand(), held, &motion, &HeldGraspParams::default()).unwrap();
+    let history = scenario.run(with_tasks).unwrap();
+    (scenario, history)
+}
+
+/// The loop on the reconstructed sphere agrees with the closed-form sphere: both track the
+/// lift-and-turn to 1e-4, and the joint paths differ by less than 0.05 rad (the
+/// reconstruction is within about a millimetre of the sphere, so the seated contacts are).
+#[test]
+fn the_reconstructed_sphere_moves_as_the_closed_form_one() {
+    let task = ManipulationTask::LiftAndTurn {
+        height: 0.015,
+        axis: [0.0, 0.0, 1.0],
+        angle: 10f64.to_radians(),
+    };
+    let (sa, a) = run_on(&task, false, true);
+    let (_, b) = run_on(&task, true, true);
+    assert_eq!(a.rows.len(), b.rows.len());
+    let n_limits = sa.joint_columns().len() * 2;
+    let (fa, fb) = (summarize_hand(&a, n_limits), summarize_hand(&b, n_limits));
+    assert!(
+        fa.max_pose_error < 1e-4 && fb.max_pose_error < 1e-4,
+        "{fa:?} {fb:?}"
+    );
+    assert!(fa.max_closure_residual < 1e-9, "{fa:?}");
+    let joints: Vec<usize> = sa.joint_columns().iter().map(|c| c.0).collect();
+    let worst = a
+        .rows
+        .iter()
+        .zip(&b.rows)
+        .flat_map(|(r, s)| joints.iter().map(move |&j| (r.x[j] - s.x[j]).abs()))
+        .fold(0.0, f64::max);
+    eprintln!("largest joint difference, reconstructed vs closed-form sphere: {worst:.4} rad");
+    assert!(worst < 0.05, "joint paths differ by {worst} rad");
+}
+
+/// `grasp manipulate --grasp DIR`: status ok, the files, a ROS trajectory with the hand's
+/// joints at 10 ms; a path file does the same through a CSV.
+#[test]
+fn grasp_manipulate_writes_the_run_of_a_planned_grasp() {
+    let dir = sphere_grasp();
+    let out = temp("lift");
+    let (code, stdout, stderr) = grasp(&[
+        "manipulate",
+        "--grasp",
+        dir.to_str().unwrap(),
+        "--task",
+        "lift",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["status"], "ok");
+    let m: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manipulation.json")).unwrap())
+            .unwrap();
+    assert_eq!(m["status"], "ok");
+    assert!(m["summary"]["max_pose_error"].as_f64().unwrap() < 1e-4);
+    assert!(m["summary"]["min_table_clearance_m"].as_f64().unwrap() > -1e-3);
+    for c in m["contacts"].as_array().unwrap() {
+        assert_eq!(c["left_patch"], false);
+        assert!(c["patch_rms_residual_m"].as_f64().unwrap() < 1e-3, "{c}");
+    }
+    let t: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("joint_trajectory.json")).unwrap())
+            .unwrap();
+    assert_eq!(t["joint_names"].as_array().unwrap().len(), 20);
+    assert_eq!(t["points"].as_array().unwrap().len(), 221); // 2.2 s at 10 ms, both ends
+    let csv = std::fs::read_to_string(out.join("manipulation.csv")).unwrap();
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let first: Vec<f64> = csv
+        .lines()
+        .nth(2)
+        .unwrap()
+        .split(',')
+        .map(|s| s.parse().unwrap())
+        .collect();
+    // object_z is column 7: lifted by 1.5 cm.
+    assert!(
+        (last[7] - first[7] - 0.015).abs() < 1e-4,
+        "{} {}",
+        first[7],
+        last[7]
+    );
+    for png in ["pose_error.png", "limit_margin.png", "contact_heights.png"] {
+        assert!(out.join(png).is_file(), "{png}");
+    }
+
+    // The same lift as a path file.
+    let path = out.join("lift.csv");
+    std::fs::write(
+        &path,
+        "# a 1 cm lift in 1 s, then a 10 degree turn about z\n\
+         t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n1,0,0,0.01,1,0,0,0\n\
+         2,0,0,0.01,0.9961947,0,0,0.0871557\n",
+    )
+    .unwrap();
+    let (code, stdout, stderr) = grasp(&[
+        "manipulate",
+        "--grasp",
+        dir.to_str().unwrap(),
+        "--task",
+        path.to_str().unwrap(),
+        "--out",
+        out.join("path").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["task"], "path");
+    assert!(
+        v["summary"]["max_pose_error"].as_f64().unwrap() < 1e-3,
+        "{v}"
+    );
+}
+
+/// The secondary tasks (joint limits, then manipulability, in the null space) keep the
+/// limits that the run without them passes, with the same object motion (measured: margin
+/// +0.042 rad with them, −0.023 rad without).
+#[test]
+fn the_secondary_tasks_keep_the_joint_limits() {
+    let task = ManipulationTask::LiftAndTurn {
+        height: 0.015,
+        axis: [0.0, 0.0, 1.0],
+        angle: 20f64.to_radians(),
+    };
+    let (sc, with) = run_on(&task, false, true);
+    let (_, without) = run_on(&task, false, false);
+    let n = sc.joint_columns().len() * 2;
+    let (w, wo) = (summarize_hand(&with, n), summarize_hand(&without, n));
+    eprintln!(
+        "min limit margin with tasks {:.4}, without {:.4}",
+        w.min_limit_margin, wo.min_limit_margin
+    );
+    assert!(wo.min_limit_margin < 0.0, "{wo:?}");
+    assert!(w.min_limit_margin >= 0.0, "{w:?}");
+    assert!(w.max_pose_error < 1e-4 && wo.max_pose_error < 1e-4);
+}
+
+/// A lift beyond the fingers' reach fails cleanly: exit 3, `status: failed`, its reasons.
+#[test]
+fn a_task_out_of_reach_fails_with_exit_3() {
+    let out = temp("far");
+    let (code, stdout, stderr) = grasp(&[
+        "manipulate",
+        "--grasp",
+        sphere_grasp().to_str().unwrap(),
+        "--task",
+        "lift",
+        "--height",
+        "0.12",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 3, "{stdout}{stderr}");
+    assert!(stderr.contains("manipulation failed"), "{stderr}");
+    let m: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manipulation.json")).unwrap())
+            .unwrap();
+    assert_eq!(m["status"], "failed");
+    let codes: Vec<&str> = m["reasons"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["code"].as_str().unwrap())
+        .collect();
+    assert!(
+        codes
+            .iter()
+            .any(|c| ["tracking_lost", "joint_limit", "clik_failed"].contains(c)),
+        "{codes:?}"
+    );
+}
+
+/// Bad input names the fix (exit 2): no such folder, a folder that is not a grasp, a
+/// malformed path file, a bad axis.
+#[test]
+fn bad_manipulation_input_is_a_usage_error() {
+    let dir = sphere_grasp().to_str().unwrap().to_string();
+    let empty = temp("empty");
+    let bad_csv = empty.join("bad.csv");
+    std::fs::write(&bad_csv, "t,x,y\n0,0,0\n").unwrap();
+    let not_first = empty.join("late.csv");
+    std::fs::write(
+        &not_first,
+        "t,x,y,z,qw,qx,qy,qz\n0.5,0,0,0,1,0,0,0\n1,0,0,0.01,1,0,0,0\n",
+    )
+    .unwrap();
+    for (args, needle) in [
+        (vec!["--grasp", "/no/such/folder"], "not a folder"),
+        (vec!["--grasp", empty.to_str().unwrap()], "grasp.json"),
+        (
+            vec!["--grasp", &dir, "--task", bad_csv.to_str().unwrap()],
+            "t,x,y,z,qw,qx,qy,qz",
+        ),
+        (
+            vec!["--grasp", &dir, "--task", not_first.to_str().unwrap()],
+            "first object path sample time",
+        ),
+        (
+            vec!["--grasp", &dir, "--task", "rotate", "--axis", "0,0,0"],
+            "non-zero",
+        ),
+        (vec!["--grasp", &dir, "--task", "spin"], "neither lift"),
+    ] {
+        let mut full = vec!["manipulate"];
+        full.extend(args.iter().copied());
+        full.extend(["--out", empty.to_str().unwrap()]);
+        let (code, _, stderr) = grasp(&full);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+}
