@@ -10,16 +10,19 @@
 //! **Seating.** A planned configuration puts each fingertip near its contact — at the
 //! floating point δ_f off the surface where the planner's trajectory ends, or on the contact
 //! to the inverse-kinematics residual — but the closed-chain model needs the tip exactly on
-//! its chart. Each finger is therefore seated first: minimum-norm Newton steps of its own
-//! joints on the signed distance `f = n·(p_f − c(ξ*))` to the chart (`ξ*` the foot point,
-//! `n` the outward normal there; steps of at most 0.05 rad, joints kept inside their limits)
-//! until `|f| ≤ 1e-10` m; the contact closure then gives `ξ_i` (fixed from then on: a hard
-//! finger does not slide, so each contact stays at its material point and its patch is fitted
-//! once) and `θ_i`. A tip farther than [`HeldGraspParams::seat_tolerance`] from its chart is
-//! an error: the grasp and the surface do not belong together.
+//! its chart. Each finger is therefore seated first, moving only its own joints (steps of at
+//! most 0.05 rad, joints kept inside their limits, a joint on a limit held there while the
+//! others go on): with a planned contact point, damped least squares on the tip position
+//! onto the chart point nearest to it (to 1e-11 m) — the last approach from the floating
+//! point to the touching point; without one, minimum-norm Newton steps on the signed
+//! distance `f = n·(p_f − c(ξ*))` to the chart (`ξ*` the foot point, `n` the outward
+//! normal there) to 1e-10 m. The contact closure then gives `ξ_i` (fixed from then on: a
+//! hard finger does not slide, so each contact stays at its material point and its patch is
+//! fitted once) and `θ_i`. A tip farther than [`HeldGraspParams::seat_tolerance`] from its
+//! seat is an error: the grasp and the surface do not belong together.
 
 use contact_kinematics::{ClosureParams, GaussFrame, SurfaceChart, contact_closure};
-use grasp_core::{Isometry3, Vector3};
+use grasp_core::{Isometry3, Point3, Vector3};
 use hand_model::{FingertipKinematics, Hand};
 use nalgebra::DVector;
 
@@ -39,6 +42,9 @@ pub struct HeldContact {
     pub finger: String,
     /// The object's surface around the contact (object frame, m).
     pub chart: Box<dyn SurfaceChart>,
+    /// The planned contact point (object frame, m), when known: the tip is seated on the
+    /// chart point nearest to it. `None`: on the chart point nearest to the tip.
+    pub contact: Option<Point3>,
 }
 
 /// A grasp to manipulate from.
@@ -109,6 +115,7 @@ impl HandScenario {
         }
         let path = ObjectPath::new(grasp.object_pose, motion)?;
         let names: Vec<String> = grasp.contacts.iter().map(|c| c.finger.clone()).collect();
+        let targets: Vec<Option<Point3>> = grasp.contacts.iter().map(|c| c.contact).collect();
         let charts: Vec<Box<dyn SurfaceChart>> =
             grasp.contacts.into_iter().map(|c| c.chart).collect();
         let mut layout = FingerLayout::new(&hand, &names, &charts)?;
@@ -119,52 +126,91 @@ impl HandScenario {
             distances: Vec::new(),
             joint_changes: Vec::new(),
         };
+        // The foot point of a tip up to a few centimetres off the surface: `∂c/∂ξᵀ (c − p)`
+        // has round-off of order 1e-14 m² there, so its tolerance is looser than the
+        // default's for a tip on the surface.
         let loose = ClosureParams {
             surface_tolerance: 1.0,
+            stationarity_tolerance: 1e-12,
             ..ClosureParams::default()
         };
-        for ((g, chart), name) in layout.fingers.iter_mut().zip(&charts).zip(&names) {
+        for (((g, chart), name), target) in layout
+            .fingers
+            .iter_mut()
+            .zip(&charts)
+            .zip(&names)
+            .zip(&targets)
+        {
             let chart = &**chart;
+            // The seat: the chart point nearest to the planned contact (palm frame).
+            let seat_point = match target {
+                Some(c) => {
+                    let at = Isometry3::from_parts(
+                        grasp_core::Translation3::from((o * c).coords),
+                        o.rotation,
+                    );
+                    let (eta, _) = contact_closure(chart, o, &at, None, &loose)?;
+                    Some(o * GaussFrame::new(chart, &eta.xi)?.point)
+                }
+                None => None,
+            };
             let q_before: Vec<f64> = g.dofs.iter().map(|&d| q[d]).collect();
             let mut first = None;
             let mut residual = f64::INFINITY;
             for _ in 0..SEAT_ITERATIONS {
                 hand.fingertip_kinematics(&q, &mut kin)?;
                 let tip = kin.tip_pose(g.hand_index);
-                let (eta, info) = contact_closure(chart, o, &tip, None, &loose)?;
-                let f = info.signed_distance;
-                residual = f.abs();
+                let (gap, closure) = match &seat_point {
+                    Some(c) => (c - Point3::from(tip.translation.vector), None),
+                    None => (
+                        Vector3::zeros(),
+                        Some(contact_closure(chart, o, &tip, None, &loose)?),
+                    ),
+                };
                 if first.is_none() {
-                    first = Some(info.distance);
-                    if info.distance > params.seat_tolerance {
+                    let d = match &closure {
+                        Some((_, info)) => info.distance,
+                        None => gap.norm(),
+                    };
+                    first = Some(d);
+                    if d > params.seat_tolerance {
                         return Err(ScenarioError::Finger {
                             finger: name.clone(),
                             reason: format!(
                                 "its tip is {:.2} mm from the surface at its contact (seat \
                                  tolerance {:.2} mm): the grasp does not touch this surface",
-                                info.distance * 1e3,
+                                d * 1e3,
                                 params.seat_tolerance * 1e3
                             ),
                         });
                     }
                 }
-                if residual <= 1e-10 {
-                    break;
-                }
-                let normal: Vector3 = o.rotation * GaussFrame::new(chart, &eta.xi)?.normal();
                 let j = kin.jacobian(g.hand_index);
-                let row: Vec<f64> = (0..g.n_joints)
-                    .map(|c| (0..3).map(|r| normal[r] * j[(r, c)]).sum())
-                    .collect();
-                let nn: f64 = row.iter().map(|v| v * v).sum();
-                if nn < 1e-24 {
+                let dq: Vec<f64> = if let Some((eta, info)) = closure {
+                    // Onto the surface: minimum norm on the signed distance.
+                    let f = info.signed_distance;
+                    residual = f.abs();
+                    if residual <= 1e-10 {
+                        break;
+                    }
+                    let normal: Vector3 = o.rotation * GaussFrame::new(chart, &eta.xi)?.normal();
+                    distance_step(j, &normal, f, &g.dofs, &q, &hand)
+                } else {
+                    // Onto the seat point: damped least squares on the tip's position.
+                    residual = gap.norm();
+                    if residual <= 1e-11 {
+                        break;
+                    }
+                    position_step(j, &gap, &g.dofs, &q, &hand)
+                };
+                let big = dq.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                if big < 1e-15 {
                     break;
                 }
-                let big = row.iter().map(|v| (v * f / nn).abs()).fold(0.0, f64::max);
                 let scale = if big > 0.05 { 0.05 / big } else { 1.0 };
                 for (c, &d) in g.dofs.iter().enumerate() {
                     let l = hand.dof_joint(d).limits;
-                    q[d] = (q[d] - scale * row[c] * f / nn).clamp(l.lower, l.upper);
+                    q[d] = (q[d] + scale * dq[c]).clamp(l.lower, l.upper);
                 }
             }
             if residual > 1e-9 {
@@ -202,4 +248,83 @@ impl HandScenario {
         let scenario = Self::assemble(hand, params.clik.clone(), charts, layout, q, x0, path)?;
         Ok((scenario, seat))
     }
+}
+
+/// Whether joint `d` sits on a bound that a change `step` would pass.
+fn held_at_bound(hand: &Hand, d: usize, q: &[f64], step: f64) -> bool {
+    let l = hand.dof_joint(d).limits;
+    (q[d] <= l.lower && step < 0.0) || (q[d] >= l.upper && step > 0.0)
+}
+
+/// Minimum-norm joint change that zeroes the signed distance `f` along `normal` (palm frame)
+/// to first order; a joint on a bound the change would pass is held and the rest re-solved.
+fn distance_step(
+    j: &nalgebra::Matrix6xX<f64>,
+    normal: &Vector3,
+    f: f64,
+    dofs: &[usize],
+    q: &[f64],
+    hand: &Hand,
+) -> Vec<f64> {
+    let mut row: Vec<f64> = (0..dofs.len())
+        .map(|c| (0..3).map(|r| normal[r] * j[(r, c)]).sum())
+        .collect();
+    for pass in 0..2 {
+        let nn: f64 = row.iter().map(|v| v * v).sum();
+        if nn < 1e-24 {
+            return vec![0.0; dofs.len()];
+        }
+        let dq: Vec<f64> = row.iter().map(|v| -v * f / nn).collect();
+        let mut held = false;
+        for (c, &d) in dofs.iter().enumerate() {
+            if row[c] != 0.0 && held_at_bound(hand, d, q, dq[c]) {
+                row[c] = 0.0;
+                held = true;
+            }
+        }
+        if !held || pass == 1 {
+            return row.iter().map(|v| -v * f / nn.max(1e-24)).collect();
+        }
+    }
+    vec![0.0; dofs.len()]
+}
+
+/// Damped least-squares joint change moving the tip by `gap` (palm frame, m); a joint on a
+/// bound the change would pass is held and the rest re-solved.
+fn position_step(
+    j: &nalgebra::Matrix6xX<f64>,
+    gap: &Vector3,
+    dofs: &[usize],
+    q: &[f64],
+    hand: &Hand,
+) -> Vec<f64> {
+    let n = dofs.len();
+    let mut free = vec![true; n];
+    let mut dq = vec![0.0; n];
+    for _ in 0..=n {
+        let mut jp = nalgebra::DMatrix::<f64>::zeros(3, n);
+        for c in (0..n).filter(|&c| free[c]) {
+            for r in 0..3 {
+                jp[(r, c)] = j[(r, c)];
+            }
+        }
+        let a = &jp * jp.transpose() + nalgebra::DMatrix::<f64>::identity(3, 3) * 1e-8;
+        let Some(ch) = a.cholesky() else {
+            return vec![0.0; n];
+        };
+        let y = ch.solve(&nalgebra::DVector::from_column_slice(gap.as_slice()));
+        let step = jp.transpose() * y;
+        let mut held = false;
+        for (c, &d) in dofs.iter().enumerate() {
+            dq[c] = step[c];
+            if free[c] && held_at_bound(hand, d, q, step[c]) {
+                free[c] = false;
+                held = true;
+            }
+        }
+        if !held {
+            break;
+        }
+    }
+    dq
 }

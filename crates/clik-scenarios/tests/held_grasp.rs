@@ -42,6 +42,7 @@ fn held_from(reference: &HandScenario, params: &HandScenarioParams) -> HeldGrasp
             .map(|(f, chart)| HeldContact {
                 finger: f.clone(),
                 chart,
+                contact: None,
             })
             .collect(),
     }
@@ -98,7 +99,7 @@ fn seating_closes_small_gaps_and_refuses_large_ones() {
     assert!(held.closure_residual(held.initial_configuration()).unwrap() < 1e-9);
 
     let mut far = held_from(&reference, &params);
-    far.object_pose = Translation3::new(0.0, 0.0, 0.02) * far.object_pose;
+    far.object_pose = Translation3::new(0.0, 0.0, 0.05) * far.object_pose;
     match HandScenario::holding(hand(), far, &params.motion(), &HeldGraspParams::default()) {
         Err(ScenarioError::Finger { reason, .. }) => {
             assert!(reason.contains("from the surface"), "{reason}")

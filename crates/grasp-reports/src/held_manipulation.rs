@@ -41,6 +41,7 @@ use clik_scenarios::hand_object::{
 use clik_scenarios::held_grasp::{HeldContact, HeldGrasp, HeldGraspParams, SeatInfo};
 use contact_kinematics::{QuadricPatch, QuadricPatchParams, SurfaceChart};
 use grasp_core::{Isometry3, Point3, SurfaceGrid, Translation3, UnitQuaternion, Vector3};
+use grasp_pipeline::grasp_planner::tip_radius;
 use grasp_pipeline::grasp_planner::trajectory::{
     JointTrajectoryMsg, JointTrajectoryPoint, RosDuration, RosHeader, RosTime,
 };
@@ -68,7 +69,7 @@ pub enum ManipulationTask {
         /// Angle (rad, right-hand rule).
         angle: f64,
     },
-    /// Lift, then turn (the default of `grasp run`).
+    /// Lift, then turn.
     LiftAndTurn {
         /// Height (m).
         height: f64,
@@ -226,6 +227,9 @@ pub struct ManipulationLimits {
     pub closure_residual: f64,
     /// How far (m) the object's surface may dip below the table plane. Default 1 mm.
     pub table_clearance: f64,
+    /// How far (rad) a joint may pass its limit (the CLIK's limit tasks are soft, and a
+    /// planned grasp may start with a joint on its bound). Default 1e-3.
+    pub joint_limit: f64,
 }
 
 impl Default for ManipulationLimits {
@@ -234,11 +238,13 @@ impl Default for ManipulationLimits {
             pose_error: 1e-3,
             closure_residual: 1e-6,
             table_clearance: 1e-3,
+            joint_limit: 1e-3,
         }
     }
 }
 
-/// Parameters of [`manipulate_planned_grasp`].
+/// Parameters of [`manipulate_planned_grasp`]. The default task is `grasp run`'s: lift by
+/// 5 mm.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeldManipulationParams {
     /// The task.
@@ -261,11 +267,7 @@ pub struct HeldManipulationParams {
 impl Default for HeldManipulationParams {
     fn default() -> Self {
         Self {
-            task: ManipulationTask::LiftAndTurn {
-                height: 0.015,
-                axis: [0.0, 0.0, 1.0],
-                angle: 10f64.to_radians(),
-            },
+            task: ManipulationTask::Lift { height: 0.005 },
             segment_duration: 2.0,
             pause: 0.2,
             held: HeldGraspParams::default(),
@@ -445,7 +447,7 @@ pub fn manipulate_planned_grasp(
     }
     let names: Vec<String> = hand.joint_names().iter().map(|s| s.to_string()).collect();
     let base_frame = hand.links()[hand.root_link()].name.clone();
-    let fingers: Vec<String> = folder.contacts.iter().map(|(f, _)| f.clone()).collect();
+    let fingers: Vec<String> = folder.contacts.iter().map(|(f, _, _)| f.clone()).collect();
     let mut file = HeldManipulationFile {
         label: folder.label.clone(),
         grasp: folder.dir.display().to_string(),
@@ -485,6 +487,7 @@ pub fn manipulate_planned_grasp(
         held,
         base_in_world: t_wb,
         patches,
+        tip_radii,
         object_grid: grid,
         ..
     } = hold;
@@ -517,7 +520,7 @@ pub fn manipulate_planned_grasp(
     let samples = sample_run(
         &scenario,
         &history,
-        &patches,
+        (&patches, &tip_radii),
         &grid,
         folder.table_z,
         &t_wb,
@@ -545,8 +548,12 @@ pub struct PlannedHold {
     pub base_in_world: Isometry3,
     /// The object frame in `world` (origin at the centre of mass, `world`'s axes).
     pub object_in_world: Isometry3,
-    /// Each contact's patch (object frame), `held.contacts` order.
+    /// Each contact's patch (object frame), `held.contacts` order: fitted to the
+    /// reconstructed surface offset outward by the finger's tip radius, the surface its tip
+    /// centre (the forward kinematics' tip point) moves on.
     pub patches: Vec<QuadricPatch>,
+    /// Each finger's tip radius (m; grasp-planner's [`tip_radius`]).
+    pub tip_radii: Vec<f64>,
     /// The reconstructed surface in the object frame.
     pub object_grid: SurfaceGrid,
 }
@@ -592,14 +599,39 @@ impl PlannedHold {
         let base_in_world = hand.base_in_world(&poses, &folder.palm_pose);
         let object_grid = object_frame_grid(&folder.surface.grid, &com);
         let mut patches = Vec::new();
-        for (finger, p) in &folder.contacts {
-            let patch =
-                QuadricPatch::fit(&object_grid, &Point3::from(p - com), patch).map_err(|e| {
-                    PlannedHoldError::Patch(format!(
-                        "no surface patch can be fitted at the {finger}'s contact: {e}"
-                    ))
-                })?;
+        let mut tip_radii = Vec::new();
+        let mut seats = Vec::new();
+        for (finger, p, n) in &folder.contacts {
+            // The tip centre moves on the surface offset by the tip radius (the planner's
+            // touching point, Sec. 3.5): the patch is fitted to that offset reticulum.
+            let f = hand.finger_index(finger).ok_or_else(|| {
+                input(PipelineError::Usage {
+                    message: format!(
+                        "{}: finger `{finger}` is not a finger of the hand `{}`",
+                        folder.dir.display(),
+                        hand.name()
+                    ),
+                })
+            })?;
+            let r = tip_radius(hand, f);
+            let offset = SurfaceGrid {
+                points: object_grid
+                    .points
+                    .iter()
+                    .zip(&object_grid.normals)
+                    .map(|(q, m)| q + m.into_inner() * r)
+                    .collect(),
+                ..object_grid.clone()
+            };
+            let seat = Point3::from(p - com) + n * r;
+            let patch = QuadricPatch::fit(&offset, &seat, patch).map_err(|e| {
+                PlannedHoldError::Patch(format!(
+                    "no surface patch can be fitted at the {finger}'s contact: {e}"
+                ))
+            })?;
             patches.push(patch);
+            tip_radii.push(r);
+            seats.push(seat);
         }
         let held = HeldGrasp {
             q,
@@ -608,9 +640,11 @@ impl PlannedHold {
                 .contacts
                 .iter()
                 .zip(&patches)
-                .map(|((f, _), p)| HeldContact {
+                .zip(&seats)
+                .map(|(((f, _, _), p), seat)| HeldContact {
                     finger: f.clone(),
                     chart: Box::new(*p) as Box<dyn SurfaceChart>,
+                    contact: Some(*seat),
                 })
                 .collect(),
         };
@@ -619,6 +653,7 @@ impl PlannedHold {
             base_in_world,
             object_in_world,
             patches,
+            tip_radii,
             object_grid,
         })
     }
@@ -666,7 +701,7 @@ fn contact_entries(
 fn sample_run(
     scenario: &HandScenario,
     history: &HandHistory,
-    patches: &[QuadricPatch],
+    (patches, radii): (&[QuadricPatch], &[f64]),
     grid: &SurfaceGrid,
     table_z: f64,
     t_wb: &Isometry3,
@@ -686,9 +721,11 @@ fn sample_run(
         .contact_coordinates()
         .iter()
         .zip(patches)
-        .map(|(xi, p)| {
-            p.derivatives(&nalgebra::Vector2::new(xi[0], xi[1]))
-                .map(|d| d.point)
+        .zip(radii)
+        .map(|((xi, p), r)| {
+            // The contact on the object: the tip centre's chart point, one tip radius in.
+            contact_kinematics::GaussFrame::new(p, &nalgebra::Vector2::new(xi[0], xi[1]))
+                .map(|g| g.point - g.normal() * *r)
         })
         .collect::<Result<_, _>>()
         .map_err(clik_scenarios::ScenarioError::from)?;
@@ -777,7 +814,7 @@ fn judge(
         .rows
         .iter()
         .min_by(|a, b| a.min_limit_margin.total_cmp(&b.min_limit_margin));
-    if let Some(r) = worst.filter(|r| r.min_limit_margin < 0.0) {
+    if let Some(r) = worst.filter(|r| r.min_limit_margin < -limits.joint_limit) {
         let (col, _, _) = scenario
             .joint_columns()
             .iter()

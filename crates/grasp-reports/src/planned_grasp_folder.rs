@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use grasp_core::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion};
+use grasp_core::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use grasp_pipeline::PipelineError;
 use grasp_pipeline::grasp_planner::trajectory::JointTrajectoryMsg;
 use recon::mesh_import::{SurfaceMesh, read_surface_ply};
@@ -21,6 +21,7 @@ struct ReasonJson {
 struct ContactJson {
     finger: String,
     position: [f64; 3],
+    normal: [f64; 3],
 }
 
 #[derive(Debug, Deserialize)]
@@ -56,8 +57,9 @@ pub struct PlannedGraspFolder {
     pub reasons: Vec<String>,
     /// The hand's name the grasp was planned with.
     pub hand: String,
-    /// The grasping fingers with their contact points, in `grasp.json` order.
-    pub contacts: Vec<(String, Point3)>,
+    /// The grasping fingers with their contact points and the surface's outward unit
+    /// normals there, in `grasp.json` order.
+    pub contacts: Vec<(String, Point3, Vector3)>,
     /// The reconstructed surface's centre of mass (the object frame's origin).
     pub center_of_mass: Point3,
     /// `T_world_palm` of the grasp.
@@ -166,7 +168,10 @@ impl PlannedGraspFolder {
             contacts: g
                 .contacts
                 .into_iter()
-                .map(|c| (c.finger, Point3::from(c.position)))
+                .map(|c| {
+                    let n = Vector3::from(c.normal);
+                    (c.finger, Point3::from(c.position), n / n.norm().max(1e-300))
+                })
                 .collect(),
             center_of_mass: Point3::from(com),
             palm_pose,

@@ -63,7 +63,7 @@ pub struct ManipulateArgs {
     task: String,
     /// Lift height (m). The palm stays where it grasped: the fingers alone move the object
     /// (in-hand manipulation, as in the thesis' Ch. 4), so a few centimetres at most.
-    #[arg(long, default_value_t = 0.015)]
+    #[arg(long, default_value_t = 0.01)]
     height: f64,
     /// Rotation axis in world: x, y, z or X,Y,Z (through the object's centre of mass).
     #[arg(long, default_value = "z")]
