@@ -1,14 +1,20 @@
 //! Benchmarks of the Sec. 4.5 case study: one CLIK step with the three prioritised tasks
 //! (target ≤ 20 µs) and the whole 44 s scenario at 1 kHz (target ≤ 1 s); one step of
-//! scenario 2 (the DEXMART-like hand and a sphere, 3 hard fingers; target ≤ 30 µs).
+//! scenario 2 (the DEXMART-like hand and a sphere, 3 hard fingers; target ≤ 30 µs); the same
+//! step of a held grasp on quadric patches fitted to a sampled sphere (a reconstructed
+//! surface's charts) beside it, and a whole 4.4 s lift-and-turn of that held grasp at 1 kHz.
 //!
 //! `cargo bench -p clik-scenarios --bench scenarios -- --warm-up-time 1 --measurement-time 2`
 
 use std::hint::black_box;
 
-use clik_scenarios::hand_object::{HandScenario, HandScenarioParams};
+use clik_scenarios::hand_object::{HandScenario, HandScenarioParams, ObjectMotion, ObjectRotation};
+use clik_scenarios::held_grasp::{HeldContact, HeldGrasp, HeldGraspParams};
 use clik_scenarios::planar_bimanual::{PlanarBimanual, PlanarBimanualParams, StepWorkspace};
+use contact_kinematics::{QuadricPatch, QuadricPatchParams, SurfaceChart};
 use criterion::{Criterion, criterion_group, criterion_main};
+use grasp_core::{Point3, SurfaceGrid, Unit, Vector3};
+use hand_model::{DEXMART_LIKE_URDF, Hand, HandOptions};
 
 fn bench(c: &mut Criterion) {
     let sc = PlanarBimanual::new(PlanarBimanualParams::default()).expect("scenario");
@@ -69,12 +75,97 @@ fn bench(c: &mut Criterion) {
             black_box(hs.step(&mut y, ht, false, &mut hws).expect("step"))
         })
     });
+    // The same grasp held on quadric patches of a 1500-point sampled sphere (the charts of a
+    // reconstructed surface), the same motion: one step at the same state, side by side.
+    let params = HandScenarioParams::sphere(3);
+    let held = held_on_patches(&hs, &params, &params.motion());
+    let mut px = held.initial_configuration().clone();
+    let mut pws = held.workspace();
+    for k in 0..hn {
+        held.step(&mut px, k as f64 * held.clik.dt, true, &mut pws)
+            .expect("step");
+    }
+    c.bench_function("held_sphere_patches_3_fingers_step_with_tasks", |b| {
+        b.iter(|| {
+            let mut y = px.clone();
+            black_box(held.step(&mut y, ht, true, &mut pws).expect("step"))
+        })
+    });
+    let lift_turn = ObjectMotion::Segments {
+        translation: [0.0, 0.0, 0.01],
+        rotations: vec![ObjectRotation {
+            axis: [0.0, 0.0, 1.0],
+            angle: 10f64.to_radians(),
+        }],
+        segment_duration: 2.0,
+        pause: 0.2,
+    };
+    let lifted = held_on_patches(&hs, &params, &lift_turn);
     let mut g = c.benchmark_group("whole");
     g.sample_size(10);
     g.bench_function("planar_bimanual_44s_1khz_with_tasks", |b| {
         b.iter(|| black_box(sc.run(true).expect("run")))
     });
+    g.bench_function("held_sphere_patches_lift_and_turn_4_4s_1khz", |b| {
+        b.iter(|| black_box(lifted.run(true).expect("run")))
+    });
     g.finish();
+}
+
+/// `reference`'s grasp held on quadric patches fitted to 1500 points sampled on its sphere
+/// (Fibonacci lattice, radial normals), moving along `motion`.
+fn held_on_patches(
+    reference: &HandScenario,
+    params: &HandScenarioParams,
+    motion: &ObjectMotion,
+) -> HandScenario {
+    let n = 1500;
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let normals: Vec<Unit<Vector3>> = (0..n)
+        .map(|i| {
+            let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let a = golden * i as f64;
+            Unit::new_normalize(Vector3::new(r * a.cos(), r * a.sin(), z))
+        })
+        .collect();
+    let points = normals
+        .iter()
+        .map(|u| Point3::from(u.into_inner() * 0.025))
+        .collect();
+    let grid = SurfaceGrid::new(points, normals, vec![Vec::new(); n]).expect("grid");
+    let hand = Hand::from_urdf_str(DEXMART_LIKE_URDF, &HandOptions::default()).expect("hand");
+    let object = reference.initial_object_pose();
+    let contacts = params
+        .fingers
+        .iter()
+        .zip(reference.finger_indices())
+        .map(|(name, f)| {
+            let tip = hand
+                .fingertip_pose(f, reference.hand_configuration())
+                .expect("tip");
+            let at = object.inverse_transform_point(&Point3::from(tip.translation.vector));
+            HeldContact {
+                finger: name.clone(),
+                chart: Box::new(
+                    QuadricPatch::fit(&grid, &at, &QuadricPatchParams::default()).expect("patch"),
+                ) as Box<dyn SurfaceChart>,
+                contact: None,
+            }
+        })
+        .collect();
+    let held = HeldGrasp {
+        q: reference.hand_configuration().to_vec(),
+        object_pose: object,
+        contacts,
+    };
+    let p = HeldGraspParams {
+        clik: params.clik.clone(),
+        ..HeldGraspParams::default()
+    };
+    HandScenario::holding(hand, held, motion, &p)
+        .expect("held grasp")
+        .0
 }
 
 criterion_group!(benches, bench);

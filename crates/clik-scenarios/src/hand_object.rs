@@ -32,7 +32,8 @@
 //! object pose, solved by eq. (4.10) (weighted `W = I`, damped) plus the augmented
 //! projection (eq. (4.13)) of the secondary tasks in decreasing priority: joint limits (an
 //! upper and a lower [`JointLimitTask`] per finger joint, active within
-//! `joint_limit_activation` of the bound) and last a [`ManipulabilityTask`] on
+//! `joint_limit_activation` of the bound; the active ones ordered by activation, the joint
+//! nearest its bound first) and last a [`ManipulabilityTask`] on
 //! `w = Σ_i √det(J_P,i J_P,iᵀ) / w_0` (`w_0` its initial value; climbs towards
 //! `manipulability_target`; its finite-difference gradient is refreshed every
 //! `manipulability_period` steps). Only the *active* tasks are passed to the projection, and at
@@ -725,17 +726,24 @@ impl HandScenario {
             ws.targets[i] = Isometry3::from_parts(Translation3::from(p), dr * ws.est[i].rotation);
         }
         if with_tasks {
-            let mut active: Vec<usize> = Vec::new();
+            // Every active limit task, the most urgent (highest activation) first: the
+            // projection gives the earlier tasks priority, and the null space left by the
+            // object's motion may hold only a few of them.
             let cap = self.n_vars + 1 - self.n_rows().min(self.n_vars);
+            let mut active: Vec<usize> = Vec::new();
             for (j, task) in self.limits.iter().enumerate() {
-                if active.len() >= cap {
-                    break;
-                }
                 task.evaluate(x, &mut ws.tasks[j])?;
                 if ws.tasks[j].activation > 0.0 {
                     active.push(j);
                 }
             }
+            active.sort_by(|&a, &b| {
+                ws.tasks[b]
+                    .activation
+                    .total_cmp(&ws.tasks[a].activation)
+                    .then(a.cmp(&b))
+            });
+            active.truncate(cap);
             if let Some(m) = &self.manipulability {
                 let j = self.limits.len();
                 if active.len() < cap {

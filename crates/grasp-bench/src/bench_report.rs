@@ -50,7 +50,9 @@ use grasp_pipeline::{
 };
 use grasp_reports::write_planar_bimanual_plots;
 
-use crate::unseen_objects::{UnseenRun, unseen_object_set, unseen_objects_benchmark};
+use crate::unseen_objects::{
+    UnseenObject, UnseenRun, manipulation_tasks, unseen_object_set, unseen_objects_benchmark,
+};
 
 /// Options of [`bench_report`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -488,7 +490,80 @@ fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(),
         f2(spreads.last().copied()),
         f2(percentile(&time_pairs, 0.5)),
     );
+    write_unseen_manipulations(md, &results);
     Ok(())
+}
+
+/// The manipulations of the unseen set's accepted parallel grasps, per object and task.
+fn write_unseen_manipulations(md: &mut String, results: &[UnseenObject]) {
+    let tasks = manipulation_tasks();
+    md.push_str(
+        "
+### Manipulating the accepted grasps
+
+         Each accepted parallel run above is then manipulated as `grasp manipulate --grasp`          does (the hand seated from the trajectory's end onto quadric patches of the          reconstructed surface offset by the tip radius, CLIK at 1 kHz with the joint-limit and          manipulability tasks, the palm still): `ok` = the object's pose error stays below          1e-3, no joint passes its limit by more than 1e-3 rad, the chains stay closed, the          object stays above the table. Failure codes as in `manipulation.json`.
+
+| object |",
+    );
+    for (name, _) in &tasks {
+        let _ = write!(md, " {name} ok | failures |");
+    }
+    md.push_str(
+        "
+|---|",
+    );
+    for _ in &tasks {
+        md.push_str("---|---|");
+    }
+    md.push('\n');
+    let mut totals = vec![(0usize, 0usize); tasks.len()];
+    let mut worst_error: f64 = 0.0;
+    for o in results {
+        let runs: Vec<&UnseenRun> = o
+            .parallel
+            .iter()
+            .filter(|r| !r.manipulations.is_empty())
+            .collect();
+        if runs.is_empty() {
+            continue;
+        }
+        let _ = write!(md, "| {} |", o.name);
+        for (k, total) in totals.iter_mut().enumerate() {
+            let ms: Vec<_> = runs.iter().map(|r| &r.manipulations[k]).collect();
+            let n_ok = ms.iter().filter(|m| m.ok).count();
+            for m in ms.iter().filter(|m| m.ok) {
+                worst_error = worst_error.max(m.max_pose_error);
+            }
+            total.0 += n_ok;
+            total.1 += ms.len();
+            let mut codes: Vec<&str> = ms.iter().flat_map(|m| m.codes.iter().copied()).collect();
+            codes.sort_unstable();
+            codes.dedup();
+            let _ = write!(
+                md,
+                " {n_ok} of {} | {} |",
+                ms.len(),
+                if codes.is_empty() {
+                    "—".to_string()
+                } else {
+                    codes.join(", ")
+                }
+            );
+        }
+        md.push('\n');
+    }
+    let _ = write!(
+        md,
+        "
+**Summary.** "
+    );
+    for ((name, _), (ok, n)) in tasks.iter().zip(&totals) {
+        let _ = write!(md, "{name}: {ok} of {n} succeed. ");
+    }
+    let _ = writeln!(
+        md,
+        "Largest object pose error of a successful manipulation: {worst_error:.1e}."
+    );
 }
 
 fn fmt_opt(v: Option<f64>) -> String {

@@ -5,11 +5,15 @@
 //!
 //! Every object is scaled so its largest bounding-box side is [`UNSEEN_SIZE`] (about its own
 //! origin) and set on the table at its lowest point, in the pose its file has; the
-//! DEXMART-like hand grasps it with 3 fingers and k_cm = 1.
+//! DEXMART-like hand grasps it with 3 fingers and k_cm = 1. Every accepted grasp is then
+//! manipulated (`grasp manipulate --grasp`, in memory) by each of [`manipulation_tasks`].
 
 use std::path::Path;
 
 use grasp_planner::TableIndex;
+use grasp_reports::{
+    HeldManipulationParams, ManipulationTask, PlannedGraspFolder, manipulate_planned_grasp,
+};
 use hand_model::Hand;
 use serde::Serialize;
 use triangle_mesh::TriangleMesh;
@@ -60,6 +64,59 @@ pub struct UnseenRun {
     /// When the global-search fallback replaced the parallel approach's own failed grasp:
     /// that grasp's acceptance codes (`grasp_pipeline::FallbackUse`).
     pub fallback: Option<String>,
+    /// The manipulations of an accepted grasp ([`manipulation_tasks`] order; empty
+    /// otherwise).
+    pub manipulations: Vec<UnseenManipulation>,
+}
+
+/// One manipulation of an accepted grasp (`grasp manipulate --grasp`, in memory).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnseenManipulation {
+    /// Whether it succeeded.
+    pub ok: bool,
+    /// The failed checks' codes, empty when it succeeded.
+    pub codes: Vec<&'static str>,
+    /// Largest object pose error (NaN when the hand could not hold the object).
+    pub max_pose_error: f64,
+}
+
+/// The manipulations each accepted grasp of the unseen set is put through: `grasp run`'s
+/// 5 mm lift, a 1 cm lift and a 10° turn about the vertical.
+pub fn manipulation_tasks() -> [(&'static str, ManipulationTask); 3] {
+    [
+        ("lift 5 mm", ManipulationTask::Lift { height: 0.005 }),
+        ("lift 1 cm", ManipulationTask::Lift { height: 0.01 }),
+        (
+            "turn 10°",
+            ManipulationTask::Rotate {
+                axis: [0.0, 0.0, 1.0],
+                angle: 10f64.to_radians(),
+            },
+        ),
+    ]
+}
+
+fn manipulate_all(
+    g: &VisualGrasp,
+    hand: &Hand,
+    table_z: f64,
+) -> Result<Vec<UnseenManipulation>, PipelineError> {
+    let folder = PlannedGraspFolder::from_grasp(g, hand, table_z, "unseen", Path::new("unseen"))?;
+    manipulation_tasks()
+        .into_iter()
+        .map(|(_, task)| {
+            let params = HeldManipulationParams {
+                task,
+                ..HeldManipulationParams::default()
+            };
+            let run = manipulate_planned_grasp(&folder, hand, &params)?;
+            Ok(UnseenManipulation {
+                ok: run.accepted(),
+                codes: run.file.reasons.iter().map(|r| r.code).collect(),
+                max_pose_error: run.file.summary.map_or(f64::NAN, |s| s.max_pose_error),
+            })
+        })
+        .collect()
 }
 
 /// Every run on one object.
@@ -149,6 +206,11 @@ fn run_once(
                 .collect::<Vec<_>>()
                 .join(","),
             fallback: g.fallback.as_ref().map(|f| f.rejected.join(",")),
+            manipulations: if g.acceptance.is_ok() {
+                manipulate_all(&g, hand, lo)?
+            } else {
+                Vec::new()
+            },
         },
         Err(e @ (PipelineError::Stage { .. } | PipelineError::Planner(_))) => UnseenRun {
             status: None,
@@ -157,6 +219,7 @@ fn run_once(
             reason: e.to_string(),
             false_success: false,
             fallback: None,
+            manipulations: Vec::new(),
         },
         Err(e) => return Err(e),
     })

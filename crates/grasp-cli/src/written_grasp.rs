@@ -343,6 +343,7 @@ fn write_scene(
             hand,
             q: &g.q,
             palm_pose: g.palm_pose,
+            motion: None,
         },
         path,
     )

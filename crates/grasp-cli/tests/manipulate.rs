@@ -191,7 +191,12 @@ fn grasp_manipulate_writes_the_run_of_a_planned_grasp() {
         first[7],
         last[7]
     );
-    for png in ["pose_error.png", "limit_margin.png", "contact_heights.png"] {
+    for png in [
+        "pose_error.png",
+        "limit_margin.png",
+        "contact_heights.png",
+        "manipulation.glb",
+    ] {
         assert!(out.join(png).is_file(), "{png}");
     }
 

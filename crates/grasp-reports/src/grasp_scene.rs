@@ -19,6 +19,14 @@
 //! | `hand` | the hand's root link frame in `world` (`palm pose · T_root_palm⁻¹`) |
 //! | `link_<name>` | child of `hand`: the link's pose in the root link's frame at the final `q` |
 //! | `link_<name>_shape_<k>` | child of its link: the collision shape's `origin`, its boundary mesh |
+//! | `object` | with a [`SceneMotion`] only: the parent of `surface` and the `contact_<finger>` nodes, the object's displacement from its grasped pose |
+//!
+//! **Motion.** With a [`SceneMotion`] (a manipulation, `grasp manipulate --grasp`'s
+//! `manipulation.glb`), the file has one animation, `manipulation`: linear samplers over the
+//! motion's times (s) driving the `object` node's translation and rotation and every
+//! `link_<name>` node's pose (forward kinematics of each sample's configuration); the palm
+//! stays where it grasped. Viewers play it (Blender: the timeline; three.js / model-viewer:
+//! the animation's name).
 //!
 //! Geometry is stored as `f32` (glTF's only float type), so positions keep about 7
 //! significant digits (0.1 µm at 1 m).
@@ -116,6 +124,20 @@ pub struct GraspScene<'a> {
     pub q: &'a [f64],
     /// The palm link's pose in `world`.
     pub palm_pose: Isometry3,
+    /// A motion to animate (a manipulation), or none.
+    pub motion: Option<&'a SceneMotion>,
+}
+
+/// A manipulation to animate: at each time, the hand's configuration and the object's
+/// displacement in `world` from the pose the scene draws it in (`object(t) · object(0)⁻¹`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SceneMotion {
+    /// Sample times (s, increasing).
+    pub times: Vec<f64>,
+    /// The hand's full configuration at each time.
+    pub q: Vec<Vec<f64>>,
+    /// The object's displacement at each time (`world`).
+    pub object: Vec<Isometry3>,
 }
 
 /// Colours (linear RGBA) of the scene's materials.
@@ -134,8 +156,6 @@ pub fn scene_glb(scene: &GraspScene<'_>) -> Result<Vec<u8>, SceneError> {
     let green = b.material("paths", GREEN, false);
     let red = b.material("contacts", RED, false);
     let blue = b.material("hand", HAND, false);
-    let mut children = Vec::new();
-
     let mesh = b.triangle_mesh(
         "surface",
         scene.surface_points,
@@ -147,7 +167,8 @@ pub fn scene_glb(scene: &GraspScene<'_>) -> Result<Vec<u8>, SceneError> {
             .collect::<Vec<_>>(),
         grey,
     );
-    children.push(b.node("surface", Some(mesh), None, Vec::new()));
+    // Each node with whether it belongs to the object (moved by a motion), in drawing order.
+    let mut children = vec![(true, b.node("surface", Some(mesh), None, Vec::new()))];
 
     let floating = |v: &TargetVisit| v.position + v.normal.into_inner() * scene.delta_f;
     let all: Vec<Point3> = scene
@@ -157,19 +178,22 @@ pub fn scene_glb(scene: &GraspScene<'_>) -> Result<Vec<u8>, SceneError> {
         .collect();
     if !all.is_empty() {
         let mesh = b.lines("floating_points", &all, json::mesh::Mode::Points, yellow);
-        children.push(b.node("floating_points", Some(mesh), None, Vec::new()));
+        children.push((
+            false,
+            b.node("floating_points", Some(mesh), None, Vec::new()),
+        ));
     }
     for f in scene.fingers {
         let visits: Vec<Point3> = f.visits.iter().map(floating).collect();
         if visits.len() >= 2 {
             let name = format!("visits_{}", f.name);
             let mesh = b.lines(&name, &visits, json::mesh::Mode::LineStrip, green);
-            children.push(b.node(&name, Some(mesh), None, Vec::new()));
+            children.push((false, b.node(&name, Some(mesh), None, Vec::new())));
         }
         if f.path.len() >= 2 {
             let name = format!("path_{}", f.name);
             let mesh = b.lines(&name, f.path, json::mesh::Mode::LineStrip, green);
-            children.push(b.node(&name, Some(mesh), None, Vec::new()));
+            children.push((false, b.node(&name, Some(mesh), None, Vec::new())));
         }
         let (p, n) = f.contact;
         let name = format!("contact_{}", f.name);
@@ -179,13 +203,108 @@ pub fn scene_glb(scene: &GraspScene<'_>) -> Result<Vec<u8>, SceneError> {
         ];
         let mesh = b.lines(&name, &normal, json::mesh::Mode::Lines, red);
         let at = Isometry3::translation(p.x, p.y, p.z);
-        children.push(b.node(&name, Some(mesh), Some(&at), Vec::new()));
+        children.push((true, b.node(&name, Some(mesh), Some(&at), Vec::new())));
     }
-    children.push(hand_node(&mut b, scene, blue)?);
+    let (mut children, object) = if scene.motion.is_some() {
+        let (parts, rest): (Vec<_>, Vec<_>) = children.into_iter().partition(|c| c.0);
+        let object = b.node(
+            "object",
+            None,
+            None,
+            parts.into_iter().map(|c| c.1).collect(),
+        );
+        let mut rest: Vec<_> = rest.into_iter().map(|c| c.1).collect();
+        rest.push(object);
+        (rest, Some(object))
+    } else {
+        (children.into_iter().map(|c| c.1).collect::<Vec<_>>(), None)
+    };
+    let (hand, links) = hand_node(&mut b, scene, blue)?;
+    children.push(hand);
+    if let (Some(motion), Some(object)) = (scene.motion, object) {
+        animate(&mut b, scene.hand, motion, object, &links)?;
+    }
 
     let turn = Isometry3::rotation(Vector3::x() * -std::f64::consts::FRAC_PI_2);
     let root = b.node(ROOT_NODE, None, Some(&turn), children);
     b.finish(root)
+}
+
+/// The `manipulation` animation: the object node's and every link node's pose over time.
+fn animate(
+    b: &mut SceneBuilder,
+    hand: &Hand,
+    motion: &SceneMotion,
+    object: json::Index<json::Node>,
+    links: &[json::Index<json::Node>],
+) -> Result<(), SceneError> {
+    let times: Vec<f32> = motion.times.iter().map(|&t| t as f32).collect();
+    let input = b.floats(&times, json::accessor::Type::Scalar, true);
+    let mut channels = Vec::new();
+    let mut samplers = Vec::new();
+    let mut track = |b: &mut SceneBuilder, node, poses: &[Isometry3]| {
+        let t: Vec<f32> = poses
+            .iter()
+            .flat_map(|p| f32_point(&Point3::from(p.translation.vector)))
+            .collect();
+        let r: Vec<f32> = poses
+            .iter()
+            .flat_map(|p| {
+                let q = p.rotation.quaternion();
+                [q.i as f32, q.j as f32, q.k as f32, q.w as f32]
+            })
+            .collect();
+        for (values, ty, path) in [
+            (
+                t,
+                json::accessor::Type::Vec3,
+                json::animation::Property::Translation,
+            ),
+            (
+                r,
+                json::accessor::Type::Vec4,
+                json::animation::Property::Rotation,
+            ),
+        ] {
+            let output = b.floats(&values, ty, false);
+            channels.push(json::animation::Channel {
+                sampler: json::Index::new(samplers.len() as u32),
+                target: json::animation::Target {
+                    node,
+                    path: Checked::Valid(path),
+                    extensions: None,
+                    extras: Default::default(),
+                },
+                extensions: None,
+                extras: Default::default(),
+            });
+            samplers.push(json::animation::Sampler {
+                input,
+                interpolation: Checked::Valid(json::animation::Interpolation::Linear),
+                output,
+                extensions: None,
+                extras: Default::default(),
+            });
+        }
+    };
+    track(b, object, &motion.object);
+    let mut per_link: Vec<Vec<Isometry3>> = vec![Vec::with_capacity(motion.q.len()); links.len()];
+    for q in &motion.q {
+        for (l, pose) in hand.link_poses(q)?.into_iter().enumerate() {
+            per_link[l].push(pose);
+        }
+    }
+    for (node, poses) in links.iter().zip(&per_link) {
+        track(b, *node, poses);
+    }
+    b.root.push(json::Animation {
+        name: Some("manipulation".to_string()),
+        channels,
+        samplers,
+        extensions: None,
+        extras: Default::default(),
+    });
+    Ok(())
 }
 
 /// The `hand` node: the root link's frame in `world`, each link below it at its pose, each
@@ -194,7 +313,7 @@ fn hand_node(
     b: &mut SceneBuilder,
     scene: &GraspScene<'_>,
     material: json::Index<json::Material>,
-) -> Result<json::Index<json::Node>, SceneError> {
+) -> Result<(json::Index<json::Node>, Vec<json::Index<json::Node>>), SceneError> {
     let hand = scene.hand;
     let poses = hand.link_poses(scene.q)?;
     let root = hand.base_in_world(&poses, &scene.palm_pose);
@@ -212,7 +331,8 @@ fn hand_node(
         let name = format!("link_{}", link.name);
         links.push(b.node(&name, None, Some(&poses[l]), shapes));
     }
-    Ok(b.node("hand", None, Some(&root), links))
+    let hand_node = b.node("hand", None, Some(&root), links.clone());
+    Ok((hand_node, links))
 }
 
 /// The consistency checks of [`scene_glb`].
@@ -261,6 +381,31 @@ fn check(scene: &GraspScene<'_>) -> Result<(), SceneError> {
         return Err(SceneError::NonFinite {
             what: "δ_f or the palm pose",
         });
+    }
+    if let Some(m) = scene.motion {
+        for (what, len) in [
+            ("motion configurations", m.q.len()),
+            ("motion object poses", m.object.len()),
+        ] {
+            if len != m.times.len() {
+                return Err(SceneError::LengthMismatch {
+                    what,
+                    expected: m.times.len(),
+                    found: len,
+                });
+            }
+        }
+        let increasing = m.times.windows(2).all(|w| w[1] > w[0]);
+        let finite = m.times.iter().all(|t| t.is_finite())
+            && m.object.iter().all(|p| {
+                p.translation.vector.iter().all(|v| v.is_finite())
+                    && p.rotation.coords.iter().all(|v| v.is_finite())
+            });
+        if !(increasing && finite) {
+            return Err(SceneError::NonFinite {
+                what: "the motion (times must be finite and increasing)",
+            });
+        }
     }
     Ok(())
 }
@@ -341,6 +486,67 @@ impl SceneBuilder {
             type_: Checked::Valid(json::accessor::Type::Vec3),
             min: (count > 0).then(|| json::Value::from(lo.to_vec())),
             max: (count > 0).then(|| json::Value::from(hi.to_vec())),
+            name: None,
+            normalized: false,
+            sparse: None,
+        })
+    }
+
+    /// A float accessor of `values` (`ty` elements, no buffer target: animation data), with
+    /// its min/max when `bounds` (glTF requires them of a sampler's input).
+    fn floats(
+        &mut self,
+        values: &[f32],
+        ty: json::accessor::Type,
+        bounds: bool,
+    ) -> json::Index<json::Accessor> {
+        let width = match ty {
+            json::accessor::Type::Vec3 => 3,
+            json::accessor::Type::Vec4 => 4,
+            _ => 1,
+        };
+        let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+        while self.bin.len() % 4 != 0 {
+            self.bin.push(0);
+        }
+        let offset = self.bin.len();
+        self.bin.extend_from_slice(&bytes);
+        let view = self.root.push(json::buffer::View {
+            buffer: json::Index::new(0),
+            byte_length: USize64::from(bytes.len()),
+            byte_offset: Some(USize64::from(offset)),
+            byte_stride: None,
+            name: None,
+            target: None,
+            extensions: None,
+            extras: Default::default(),
+        });
+        let count = values.len() / width;
+        let (min, max) = if bounds && count > 0 {
+            let mut lo = vec![f32::INFINITY; width];
+            let mut hi = vec![f32::NEG_INFINITY; width];
+            for chunk in values.chunks(width) {
+                for k in 0..width {
+                    lo[k] = lo[k].min(chunk[k]);
+                    hi[k] = hi[k].max(chunk[k]);
+                }
+            }
+            (Some(json::Value::from(lo)), Some(json::Value::from(hi)))
+        } else {
+            (None, None)
+        };
+        self.root.push(json::Accessor {
+            buffer_view: Some(view),
+            byte_offset: None,
+            count: USize64::from(count),
+            component_type: Checked::Valid(json::accessor::GenericComponentType(
+                json::accessor::ComponentType::F32,
+            )),
+            extensions: None,
+            extras: Default::default(),
+            type_: Checked::Valid(ty),
+            min,
+            max,
             name: None,
             normalized: false,
             sparse: None,

@@ -27,8 +27,10 @@
 //! **Files** ([`write_held_manipulation`]): `manipulation.json` ([`HeldManipulationFile`]),
 //! `manipulation.csv` (every [`HeldManipulationParams::sample_period`]: object pose desired and
 //! reached, contacts, errors, the object's clearance above the table), `joint_trajectory.json`
-//! (ROS 2 `JointTrajectory`, the hand's full configuration), and the plots `pose_error.png`,
-//! `limit_margin.png`, `contact_heights.png` (like Figs. 4.5–4.7).
+//! (ROS 2 `JointTrajectory`, the hand's full configuration), the plots `pose_error.png`,
+//! `limit_margin.png`, `contact_heights.png` (like Figs. 4.5–4.7), and `manipulation.glb`, the
+//! motion as an animated glTF scene (the surface and contacts moving with the object, the hand's
+//! links with the joints).
 
 use std::fs;
 use std::io::Write;
@@ -49,6 +51,7 @@ use grasp_pipeline::{GraspStatus, PipelineError};
 use hand_model::Hand;
 use serde::Serialize;
 
+use crate::grasp_scene::{GraspScene, SceneFinger, SceneMotion, write_scene_glb};
 use crate::manipulation_report::{io_err, write_summary};
 use crate::planned_grasp_folder::PlannedGraspFolder;
 use crate::plots::{BLUE_RGB, GREEN_RGB, LineDash, LinePlot, ORANGE_RGB, PlotSeries, RED_RGB};
@@ -387,6 +390,24 @@ pub struct HeldManipulation {
     pub joint_names: Vec<String>,
     /// The hand's base link (the frame of `joint_trajectory.json`).
     pub base_frame: String,
+    /// What `manipulation.glb` draws besides the motion: the reconstructed surface and the
+    /// contacts (`world`), the palm pose.
+    pub scene: ManipulationScene,
+}
+
+/// The static part of `manipulation.glb` (`world`, m).
+#[derive(Debug, Clone, Default)]
+pub struct ManipulationScene {
+    /// The surface's points.
+    pub points: Vec<Point3>,
+    /// Its outward normals.
+    pub normals: Vec<grasp_core::Unit<Vector3>>,
+    /// Its triangles.
+    pub triangles: Vec<[usize; 3]>,
+    /// The contacts: finger, point, outward unit normal.
+    pub contacts: Vec<(String, Point3, grasp_core::Unit<Vector3>)>,
+    /// `T_world_palm`.
+    pub palm_pose: Isometry3,
 }
 
 impl HeldManipulation {
@@ -459,11 +480,23 @@ pub fn manipulate_planned_grasp(
         summary: None,
         limits: params.limits,
     };
+    let scene = ManipulationScene {
+        points: folder.surface.grid.points.clone(),
+        normals: folder.surface.grid.normals.clone(),
+        triangles: folder.surface.triangles.clone(),
+        contacts: folder
+            .contacts
+            .iter()
+            .map(|(f, p, n)| (f.clone(), *p, grasp_core::Unit::new_normalize(*n)))
+            .collect(),
+        palm_pose: folder.palm_pose,
+    };
     let done = |file: HeldManipulationFile, samples| HeldManipulation {
         file,
         samples,
         joint_names: names.clone(),
         base_frame: base_frame.clone(),
+        scene: scene.clone(),
     };
     if !folder.accepted {
         file.reasons.push(reason(
@@ -946,9 +979,11 @@ const PLOT_SIZE: (u32, u32) = (900, 500);
 const COLOURS: [(u8, u8, u8); 4] = [BLUE_RGB, ORANGE_RGB, GREEN_RGB, RED_RGB];
 
 /// Writes `manipulation.json` and, when the hand ran, `manipulation.csv`,
-/// `joint_trajectory.json` and the plots into `out` (module docs); returns the files.
+/// `joint_trajectory.json`, the plots and `manipulation.glb` into `out` (module docs);
+/// returns the files. `hand` is the hand that ran.
 pub fn write_held_manipulation(
     run: &HeldManipulation,
+    hand: &Hand,
     out: &Path,
 ) -> Result<Vec<PathBuf>, PipelineError> {
     fs::create_dir_all(out).map_err(io_err(out))?;
@@ -1015,5 +1050,52 @@ pub fn write_held_manipulation(
         plot.write_png(&path, PLOT_SIZE.0, PLOT_SIZE.1)?;
         files.push(path);
     }
+    let path = out.join("manipulation.glb");
+    write_manipulation_scene(run, hand, &path)?;
+    files.push(path);
     Ok(files)
+}
+
+/// `manipulation.glb`: the surface, the contacts and the hand at the start, animated
+/// (`crate::grasp_scene`, Motion).
+fn write_manipulation_scene(
+    run: &HeldManipulation,
+    hand: &Hand,
+    path: &Path,
+) -> Result<(), PipelineError> {
+    let start = run.samples[0].object.inverse();
+    let motion = SceneMotion {
+        times: run.samples.iter().map(|s| s.t).collect(),
+        q: run.samples.iter().map(|s| s.q.clone()).collect(),
+        object: run.samples.iter().map(|s| s.object * start).collect(),
+    };
+    let sc = &run.scene;
+    let fingers: Vec<SceneFinger> = sc
+        .contacts
+        .iter()
+        .map(|(f, p, n)| SceneFinger {
+            name: f.as_str(),
+            visits: &[],
+            contact: (*p, *n),
+            path: &[],
+        })
+        .collect();
+    write_scene_glb(
+        &GraspScene {
+            surface_points: &sc.points,
+            surface_normals: &sc.normals,
+            surface_triangles: &sc.triangles,
+            fingers: &fingers,
+            delta_f: 0.0,
+            hand,
+            q: &run.samples[0].q,
+            palm_pose: sc.palm_pose,
+            motion: Some(&motion),
+        },
+        path,
+    )
+    .map_err(|e| PipelineError::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    })
 }

@@ -36,7 +36,7 @@ mod planned_grasp_folder;
 mod plots;
 
 pub use grasp_scene::{
-    CONTACT_NORMAL_LENGTH, GraspScene, ROOT_NODE, SceneError, SceneFinger, scene_glb,
+    CONTACT_NORMAL_LENGTH, GraspScene, ROOT_NODE, SceneError, SceneFinger, SceneMotion, scene_glb,
     write_scene_glb,
 };
 pub use hand_report::{FingerReport, HandReport};

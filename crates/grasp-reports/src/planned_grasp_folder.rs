@@ -94,6 +94,59 @@ fn missing(path: &Path, what: &str) -> PipelineError {
 }
 
 impl PlannedGraspFolder {
+    /// The folder `grasp plan` would write for `g`, in memory (`dir` is only its name in
+    /// messages): what [`PlannedGraspFolder::load`] would read back, without the files.
+    /// Errors when `g` has no trajectory (the hand never reaches the grasp).
+    pub fn from_grasp(
+        g: &grasp_pipeline::VisualGrasp,
+        hand: &hand_model::Hand,
+        table_z: f64,
+        label: &str,
+        dir: &Path,
+    ) -> Result<Self, PipelineError> {
+        let trajectory = g.trajectory.as_ref().map_err(|e| PipelineError::Usage {
+            message: format!("{label}: no trajectory was planned ({e}): nothing to manipulate"),
+        })?;
+        let last = trajectory
+            .positions
+            .last()
+            .ok_or_else(|| PipelineError::Internal {
+                what: format!("{label}: an empty trajectory"),
+            })?;
+        let com = g.surface.centroid().unwrap_or(g.preshape.ellipsoid.center);
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            label: label.to_string(),
+            accepted: g.acceptance.is_ok(),
+            reasons: g
+                .acceptance
+                .reasons
+                .iter()
+                .map(|r| format!("{}: {}", r.code.as_str(), r.message))
+                .collect(),
+            hand: hand.name().to_string(),
+            contacts: g
+                .fingers
+                .iter()
+                .zip(&g.contacts)
+                .map(|(&f, (p, n))| (hand.fingers()[f].name.clone(), *p, n.into_inner()))
+                .collect(),
+            center_of_mass: com,
+            palm_pose: g.palm_pose,
+            table_z,
+            joint_positions: trajectory
+                .joint_names
+                .iter()
+                .cloned()
+                .zip(last.iter().copied())
+                .collect(),
+            surface: SurfaceMesh {
+                grid: g.surface.clone(),
+                triangles: g.triangles.clone(),
+            },
+        })
+    }
+
     /// Reads `dir`. A grasp whose status is `failed` loads with `accepted` false when it has
     /// its files; errors name the file and what is missing or malformed (a folder that is
     /// not a `grasp plan` output, a failed grasp with no planned grasp at all, a

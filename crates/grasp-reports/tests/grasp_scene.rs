@@ -118,6 +118,7 @@ fn the_scene_reads_back_with_its_nodes_and_transforms() {
         hand: &hand,
         q: &q,
         palm_pose,
+        motion: None,
     };
     let bytes = scene_glb(&scene).unwrap();
     assert_eq!(&bytes[0..4], b"glTF");
@@ -215,6 +216,7 @@ fn inconsistent_inputs_are_errors() {
         hand: &hand,
         q: &q,
         palm_pose: Isometry3::identity(),
+        motion: None,
     };
     let fewer = &normals[..5];
     assert!(matches!(
@@ -253,5 +255,105 @@ fn inconsistent_inputs_are_errors() {
     assert!(matches!(
         scene_glb(&GraspScene { q: short, ..base }),
         Err(SceneError::Hand(_))
+    ));
+}
+
+/// With a motion, the scene has one `manipulation` animation: translation and rotation
+/// channels for the `object` node (the parent of the surface and the contacts) and every link,
+/// linear samplers over the motion's times whose last keys are the last sample's poses; a
+/// motion of inconsistent length is an error.
+#[test]
+fn a_motion_is_an_animation_of_the_object_and_the_links() {
+    let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &HandOptions::default()).unwrap();
+    let q0 = hand.mid_configuration();
+    let mut q1 = q0.clone();
+    q1[1] += 0.2;
+    let (points, normals, triangles) = octahedron();
+    let lift = Isometry3::translation(0.0, 0.0, 0.01);
+    let motion = grasp_reports::SceneMotion {
+        times: vec![0.0, 0.5, 1.0],
+        q: vec![q0.clone(), q0.clone(), q1.clone()],
+        object: vec![
+            Isometry3::identity(),
+            Isometry3::translation(0.0, 0.0, 0.005),
+            lift,
+        ],
+    };
+    let fingers = [SceneFinger {
+        name: "thumb",
+        visits: &[],
+        contact: (points[0], normals[0]),
+        path: &[],
+    }];
+    let scene = GraspScene {
+        surface_points: &points,
+        surface_normals: &normals,
+        surface_triangles: &triangles,
+        fingers: &fingers,
+        delta_f: 0.0,
+        hand: &hand,
+        q: &q0,
+        palm_pose: Isometry3::identity(),
+        motion: Some(&motion),
+    };
+    let bytes = scene_glb(&scene).unwrap();
+    let doc = gltf::Gltf::from_slice(&bytes).unwrap();
+    let blob = doc.blob.clone().expect("a BIN chunk");
+    let object = doc.nodes().find(|n| n.name() == Some("object")).unwrap();
+    let kids: Vec<_> = object
+        .children()
+        .filter_map(|c| c.name().map(String::from))
+        .collect();
+    assert_eq!(kids, ["surface", "contact_thumb"]);
+    let animations: Vec<_> = doc.animations().collect();
+    assert_eq!(animations.len(), 1);
+    let a = &animations[0];
+    assert_eq!(a.name(), Some("manipulation"));
+    assert_eq!(a.channels().count(), 2 * (1 + hand.links().len()));
+    let poses = hand.link_poses(&q1).unwrap();
+    for ch in a.channels() {
+        let reader = ch.reader(|_| Some(blob.as_slice()));
+        let times: Vec<f32> = reader.read_inputs().unwrap().collect();
+        assert_eq!(times, [0.0, 0.5, 1.0]);
+        let node = ch.target().node();
+        let name = node.name().unwrap();
+        let want = if name == "object" {
+            lift
+        } else {
+            let l = hand
+                .links()
+                .iter()
+                .position(|l| format!("link_{}", l.name) == name)
+                .unwrap();
+            poses[l]
+        };
+        match reader.read_outputs().unwrap() {
+            gltf::animation::util::ReadOutputs::Translations(t) => {
+                let last = t.last().unwrap();
+                let v = want.translation.vector;
+                assert!((last[0] as f64 - v.x).abs() < 1e-6 && (last[2] as f64 - v.z).abs() < 1e-6);
+            }
+            gltf::animation::util::ReadOutputs::Rotations(r) => {
+                let last = r.into_f32().last().unwrap();
+                let q = want.rotation.quaternion();
+                let dot = last[0] as f64 * q.i
+                    + last[1] as f64 * q.j
+                    + last[2] as f64 * q.k
+                    + last[3] as f64 * q.w;
+                assert!(dot.abs() > 1.0 - 1e-6, "{name}");
+            }
+            _ => panic!("unexpected channel"),
+        }
+    }
+    let short = grasp_reports::SceneMotion {
+        q: vec![q0.clone()],
+        ..motion.clone()
+    };
+    assert!(matches!(
+        scene_glb(&GraspScene {
+            motion: Some(&short),
+            ..scene
+        }),
+        Err(SceneError::LengthMismatch { .. })
     ));
 }

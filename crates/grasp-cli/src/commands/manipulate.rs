@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{ArgGroup, Args, ValueEnum};
 use grasp_pipeline::PipelineError;
+use grasp_pipeline::hand_model::Hand;
 use grasp_reports::{
     HeldManipulation, HeldManipulationParams, ManipulationScenario, ManipulationSummary,
     ManipulationTask, PlannedGraspFolder, manipulate_planned_grasp, run_manipulation,
@@ -211,12 +212,16 @@ pub fn run(args: &ManipulateArgs) -> Result<Outcome, PipelineError> {
         ..HeldManipulationParams::default()
     };
     let run = manipulate_planned_grasp(&folder, &hand, &params)?;
-    held_outcome(&run, &out)
+    held_outcome(&run, &hand, &out)
 }
 
 /// Writes a held manipulation into `out` and says how it went (exit 3 when it failed).
-pub fn held_outcome(run: &HeldManipulation, out: &Path) -> Result<Outcome, PipelineError> {
-    let files = write_held_manipulation(run, out)?;
+pub fn held_outcome(
+    run: &HeldManipulation,
+    hand: &Hand,
+    out: &Path,
+) -> Result<Outcome, PipelineError> {
+    let files = write_held_manipulation(run, hand, out)?;
     let mut outcome = Outcome::json(&HeldSummary {
         task: run.file.task.name(),
         status: run.file.status.as_str(),

@@ -64,7 +64,7 @@ pub fn run(args: &RunArgs) -> Result<Outcome, PipelineError> {
         let manipulation = if file.accepted() {
             let folder = PlannedGraspFolder::load(&out)?;
             let run = manipulate_planned_grasp(&folder, &hand, &HeldManipulationParams::default())?;
-            write_held_manipulation(&run, &out.join("manipulation"))?;
+            write_held_manipulation(&run, &hand, &out.join("manipulation"))?;
             if !run.accepted() {
                 failed.push(format!("{fingers} fingers: manipulation: {}", run.why()));
             }
