@@ -2,13 +2,14 @@
 //! (target ≤ 20 µs) and the whole 44 s scenario at 1 kHz (target ≤ 1 s); one step of
 //! scenario 2 (the DEXMART-like hand and a sphere, 3 hard fingers; target ≤ 30 µs); the same
 //! step of a held grasp on quadric patches fitted to a sampled sphere (a reconstructed
-//! surface's charts) beside it, and a whole 4.4 s lift-and-turn of that held grasp at 1 kHz.
+//! surface's charts) beside it, and that held grasp's whole 6.6 s motion (a translation and
+//! two 20° turns) at 1 kHz, observation included.
 //!
 //! `cargo bench -p clik-scenarios --bench scenarios -- --warm-up-time 1 --measurement-time 2`
 
 use std::hint::black_box;
 
-use clik_scenarios::hand_object::{HandScenario, HandScenarioParams, ObjectMotion, ObjectRotation};
+use clik_scenarios::hand_object::{HandScenario, HandScenarioParams, ObjectMotion};
 use clik_scenarios::held_grasp::{HeldContact, HeldGrasp, HeldGraspParams};
 use clik_scenarios::planar_bimanual::{PlanarBimanual, PlanarBimanualParams, StepWorkspace};
 use contact_kinematics::{QuadricPatch, QuadricPatchParams, SurfaceChart};
@@ -91,23 +92,13 @@ fn bench(c: &mut Criterion) {
             black_box(held.step(&mut y, ht, true, &mut pws).expect("step"))
         })
     });
-    let lift_turn = ObjectMotion::Segments {
-        translation: [0.0, 0.0, 0.01],
-        rotations: vec![ObjectRotation {
-            axis: [0.0, 0.0, 1.0],
-            angle: 10f64.to_radians(),
-        }],
-        segment_duration: 2.0,
-        pause: 0.2,
-    };
-    let lifted = held_on_patches(&hs, &params, &lift_turn);
     let mut g = c.benchmark_group("whole");
     g.sample_size(10);
     g.bench_function("planar_bimanual_44s_1khz_with_tasks", |b| {
         b.iter(|| black_box(sc.run(true).expect("run")))
     });
-    g.bench_function("held_sphere_patches_lift_and_turn_4_4s_1khz", |b| {
-        b.iter(|| black_box(lifted.run(true).expect("run")))
+    g.bench_function("held_sphere_patches_translate_and_turn_6_6s_1khz", |b| {
+        b.iter(|| black_box(held.run(true).expect("run")))
     });
     g.finish();
 }
