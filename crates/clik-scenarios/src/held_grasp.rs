@@ -14,7 +14,8 @@
 //! most 0.05 rad, joints kept inside their limits, a joint on a limit held there while the
 //! others go on): with a planned contact point, damped least squares on the tip position
 //! onto the chart point nearest to it (to 1e-11 m) — the last approach from the floating
-//! point to the touching point; without one, minimum-norm Newton steps on the signed
+//! point to the touching point; when a joint on its limit stops the tip within 1 mm of that
+//! point, then onto the surface there as without one; without one, minimum-norm Newton steps on the signed
 //! distance `f = n·(p_f − c(ξ*))` to the chart (`ξ*` the foot point, `n` the outward
 //! normal there) to 1e-10 m. The contact closure then gives `ξ_i` (fixed from then on: a
 //! hard finger does not slide, so each contact stays at its material point and its patch is
@@ -157,60 +158,72 @@ impl HandScenario {
             let q_before: Vec<f64> = g.dofs.iter().map(|&d| q[d]).collect();
             let mut first = None;
             let mut residual = f64::INFINITY;
-            for _ in 0..SEAT_ITERATIONS {
-                hand.fingertip_kinematics(&q, &mut kin)?;
-                let tip = kin.tip_pose(g.hand_index);
-                let (gap, closure) = match &seat_point {
-                    Some(c) => (c - Point3::from(tip.translation.vector), None),
-                    None => (
-                        Vector3::zeros(),
-                        Some(contact_closure(chart, o, &tip, None, &loose)?),
-                    ),
-                };
-                if first.is_none() {
-                    let d = match &closure {
-                        Some((_, info)) => info.distance,
-                        None => gap.norm(),
-                    };
-                    first = Some(d);
-                    if d > params.seat_tolerance {
-                        return Err(ScenarioError::Finger {
-                            finger: name.clone(),
-                            reason: format!(
-                                "its tip is {:.2} mm from the surface at its contact (seat \
-                                 tolerance {:.2} mm): the grasp does not touch this surface",
-                                d * 1e3,
-                                params.seat_tolerance * 1e3
-                            ),
-                        });
-                    }
-                }
-                let j = kin.jacobian(g.hand_index);
-                let dq: Vec<f64> = if let Some((eta, info)) = closure {
-                    // Onto the surface: minimum norm on the signed distance.
-                    let f = info.signed_distance;
-                    residual = f.abs();
-                    if residual <= 1e-10 {
-                        break;
-                    }
-                    let normal: Vector3 = o.rotation * GaussFrame::new(chart, &eta.xi)?.normal();
-                    distance_step(j, &normal, f, &g.dofs, &q, &hand)
-                } else {
-                    // Onto the seat point: damped least squares on the tip's position.
-                    residual = gap.norm();
-                    if residual <= 1e-11 {
-                        break;
-                    }
-                    position_step(j, &gap, &g.dofs, &q, &hand)
-                };
-                let big = dq.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                if big < 1e-15 {
+            // Onto the planned touching point; when a joint on its limit stops the tip within
+            // a millimetre of it, onto the surface there instead.
+            let phases: &[Option<Point3>] = match seat_point {
+                Some(c) => &[Some(c), None],
+                None => &[None],
+            };
+            for (phase, target) in phases.iter().enumerate() {
+                if phase > 0 && (residual <= 1e-9 || residual > 1e-3) {
                     break;
                 }
-                let scale = if big > 0.05 { 0.05 / big } else { 1.0 };
-                for (c, &d) in g.dofs.iter().enumerate() {
-                    let l = hand.dof_joint(d).limits;
-                    q[d] = (q[d] + scale * dq[c]).clamp(l.lower, l.upper);
+                for _ in 0..SEAT_ITERATIONS {
+                    hand.fingertip_kinematics(&q, &mut kin)?;
+                    let tip = kin.tip_pose(g.hand_index);
+                    let (gap, closure) = match target {
+                        Some(c) => (c - Point3::from(tip.translation.vector), None),
+                        None => (
+                            Vector3::zeros(),
+                            Some(contact_closure(chart, o, &tip, None, &loose)?),
+                        ),
+                    };
+                    if first.is_none() {
+                        let d = match &closure {
+                            Some((_, info)) => info.distance,
+                            None => gap.norm(),
+                        };
+                        first = Some(d);
+                        if d > params.seat_tolerance {
+                            return Err(ScenarioError::Finger {
+                                finger: name.clone(),
+                                reason: format!(
+                                    "its tip is {:.2} mm from the surface at its contact (seat \
+                                 tolerance {:.2} mm): the grasp does not touch this surface",
+                                    d * 1e3,
+                                    params.seat_tolerance * 1e3
+                                ),
+                            });
+                        }
+                    }
+                    let j = kin.jacobian(g.hand_index);
+                    let dq: Vec<f64> = if let Some((eta, info)) = closure {
+                        // Onto the surface: minimum norm on the signed distance.
+                        let f = info.signed_distance;
+                        residual = f.abs();
+                        if residual <= 1e-10 {
+                            break;
+                        }
+                        let normal: Vector3 =
+                            o.rotation * GaussFrame::new(chart, &eta.xi)?.normal();
+                        distance_step(j, &normal, f, &g.dofs, &q, &hand)
+                    } else {
+                        // Onto the seat point: damped least squares on the tip's position.
+                        residual = gap.norm();
+                        if residual <= 1e-11 {
+                            break;
+                        }
+                        position_step(j, &gap, &g.dofs, &q, &hand)
+                    };
+                    let big = dq.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    if big < 1e-15 {
+                        break;
+                    }
+                    let scale = if big > 0.05 { 0.05 / big } else { 1.0 };
+                    for (c, &d) in g.dofs.iter().enumerate() {
+                        let l = hand.dof_joint(d).limits;
+                        q[d] = (q[d] + scale * dq[c]).clamp(l.lower, l.upper);
+                    }
                 }
             }
             if residual > 1e-9 {
@@ -218,7 +231,7 @@ impl HandScenario {
                     finger: name.clone(),
                     reason: format!(
                         "its tip cannot be seated on the surface at its contact (still {:.3e} m \
-                         off after {SEAT_ITERATIONS} Newton steps; a joint at its limit?)",
+                         off after the Newton steps; a joint at its limit?)",
                         residual
                     ),
                 });

@@ -498,20 +498,18 @@ fn write_unseen_objects(md: &mut String, hand: &Hand, quick: bool) -> Result<(),
 fn write_unseen_manipulations(md: &mut String, results: &[UnseenObject]) {
     let tasks = manipulation_tasks();
     md.push_str(
-        "
-### Manipulating the accepted grasps
-
-         Each accepted parallel run above is then manipulated as `grasp manipulate --grasp`          does (the hand seated from the trajectory's end onto quadric patches of the          reconstructed surface offset by the tip radius, CLIK at 1 kHz with the joint-limit and          manipulability tasks, the palm still): `ok` = the object's pose error stays below          1e-3, no joint passes its limit by more than 1e-3 rad, the chains stay closed, the          object stays above the table. Failure codes as in `manipulation.json`.
-
-| object |",
+        "\n### Manipulating the accepted grasps\n\n\
+         Each accepted parallel run above is then manipulated as `grasp manipulate --grasp` \
+         does (the hand seated from the trajectory's end onto quadric patches of the \
+         reconstructed surface offset by the tip radius, CLIK at 1 kHz with the joint-limit and \
+         manipulability tasks, the palm still): `ok` = the object's pose error stays below \
+         1e-3, no joint passes its limit by more than 1e-3 rad, the chains stay closed, the \
+         object stays above the table. Failure codes as in `manipulation.json`.\n\n| object |",
     );
     for (name, _) in &tasks {
         let _ = write!(md, " {name} ok | failures |");
     }
-    md.push_str(
-        "
-|---|",
-    );
+    md.push_str("\n|---|");
     for _ in &tasks {
         md.push_str("---|---|");
     }
