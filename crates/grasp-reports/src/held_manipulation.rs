@@ -4,8 +4,10 @@
 //!
 //! **Model.** The object frame has its origin at the reconstructed surface's centre of mass
 //! and `world`'s axes. Each contact gets a chart: a [`QuadricPatch`] (a Monge patch, eq. (4.1)'s
-//! `c^o(ξ)`) fitted to the reconstructed reticulum around the contact point. The hand starts
-//! at the end of the grasp's trajectory (its tips on the contacts), is seated on the charts
+//! `c^o(ξ)`) fitted around the contact to the reconstructed reticulum offset outward by the
+//! finger's tip radius — the surface the tip centre, the forward kinematics' tip point, moves
+//! on ([`PlannedHold`]). The hand starts at the end of the grasp's trajectory (the floating
+//! points, δ_f off the surface), is seated onto the planned touching points
 //! ([`clik_scenarios::held_grasp`]) and follows the task with the CLIK of
 //! [`clik_scenarios::hand_object`]: the object pose task first (eq. (4.10), `K = 100 I`,
 //! 1 kHz), then joint limits and manipulability in the null space (eq. (4.13)). Contacts are
@@ -24,7 +26,7 @@
 //! [`ManipulationLimits::pose_error`]: the task leaves the hand's reach), `joint_limit` (a
 //! joint passed its limit), `closure_lost`, `object_below_table`.
 //!
-//! **Files** ([`write_held_manipulation`]): `manipulation.json` ([`HeldManipulationFile`]),
+//! **Files** ([`crate::write_held_manipulation`]): `manipulation.json` ([`HeldManipulationFile`]),
 //! `manipulation.csv` (every [`HeldManipulationParams::sample_period`]: object pose desired and
 //! reached, contacts, errors, the object's clearance above the table), `joint_trajectory.json`
 //! (ROS 2 `JointTrajectory`, the hand's full configuration), the plots `pose_error.png`,
@@ -32,193 +34,19 @@
 //! motion as an animated glTF scene (the surface and contacts moving with the object, the hand's
 //! links with the joints).
 
-use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use clik_scenarios::hand_object::{
-    HandHistory, HandScenario, ObjectMotion, ObjectPoseSample, ObjectRotation,
-};
-use clik_scenarios::held_grasp::{HeldContact, HeldGrasp, HeldGraspParams, SeatInfo};
-use contact_kinematics::{QuadricPatch, QuadricPatchParams, SurfaceChart};
-use grasp_core::{Isometry3, Point3, SurfaceGrid, Translation3, UnitQuaternion, Vector3};
-use grasp_pipeline::grasp_planner::tip_radius;
-use grasp_pipeline::grasp_planner::trajectory::{
-    JointTrajectoryMsg, JointTrajectoryPoint, RosDuration, RosHeader, RosTime,
-};
+use clik_scenarios::hand_object::{HandHistory, HandScenario};
+use clik_scenarios::held_grasp::{HeldGraspParams, SeatInfo};
+use contact_kinematics::{QuadricPatch, QuadricPatchParams};
+use grasp_core::{Isometry3, Point3, SurfaceGrid, Vector3};
 use grasp_pipeline::{GraspStatus, PipelineError};
 use hand_model::Hand;
 use serde::Serialize;
 
-use crate::grasp_scene::{GraspScene, SceneFinger, SceneMotion, write_scene_glb};
-use crate::manipulation_report::{io_err, write_summary};
+use crate::manipulation_task::ManipulationTask;
 use crate::planned_grasp_folder::PlannedGraspFolder;
-use crate::plots::{BLUE_RGB, GREEN_RGB, LineDash, LinePlot, ORANGE_RGB, PlotSeries, RED_RGB};
-
-/// What the object is to do, in `world` (z up), about its centre of mass.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case", tag = "task")]
-pub enum ManipulationTask {
-    /// Raise the object by `height` (m) along world z.
-    Lift {
-        /// Height (m).
-        height: f64,
-    },
-    /// Turn it by `angle` (rad) about `axis` (world, through the centre of mass).
-    Rotate {
-        /// Axis (world; normalised on use).
-        axis: [f64; 3],
-        /// Angle (rad, right-hand rule).
-        angle: f64,
-    },
-    /// Lift, then turn.
-    LiftAndTurn {
-        /// Height (m).
-        height: f64,
-        /// Axis (world).
-        axis: [f64; 3],
-        /// Angle (rad).
-        angle: f64,
-    },
-    /// A sampled path: displacement of the centre and rotation, both in `world`, relative to
-    /// the grasped pose (the first sample at t = 0 with none).
-    Path {
-        /// The samples.
-        samples: Vec<ObjectPoseSample>,
-    },
-}
-
-impl ManipulationTask {
-    /// The task's name (`lift`, `rotate`, `lift-and-turn`, `path`).
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Lift { .. } => "lift",
-            Self::Rotate { .. } => "rotate",
-            Self::LiftAndTurn { .. } => "lift-and-turn",
-            Self::Path { .. } => "path",
-        }
-    }
-
-    /// Reads a path file: CSV with the header `t,x,y,z,qw,qx,qy,qz` (s; the centre's
-    /// displacement in m and the rotation as a unit quaternion, both in `world`, relative to
-    /// the grasped pose; `#` lines are comments), or JSON, an array of
-    /// `{"t": …, "displacement": [x, y, z], "rotation_wxyz": [w, x, y, z]}`. The samples'
-    /// rules (first at 0 with no motion, increasing times, unit quaternions) are checked when
-    /// the task runs.
-    pub fn from_file(path: &Path) -> Result<Self, PipelineError> {
-        let text = fs::read_to_string(path).map_err(io_err(path))?;
-        let bad = |message: String| PipelineError::Usage {
-            message: format!("--task {}: {message}", path.display()),
-        };
-        let is_json = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-        let samples: Vec<ObjectPoseSample> = if is_json {
-            serde_json::from_str(&text).map_err(|e| PipelineError::Json {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            })?
-        } else {
-            let mut lines = text
-                .lines()
-                .enumerate()
-                .map(|(i, l)| (i + 1, l.trim()))
-                .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-            let header: Vec<String> = lines
-                .next()
-                .ok_or_else(|| bad("empty file".into()))?
-                .1
-                .split(',')
-                .map(|s| s.trim().to_ascii_lowercase())
-                .collect();
-            if header != ["t", "x", "y", "z", "qw", "qx", "qy", "qz"] {
-                return Err(bad(format!(
-                    "the header is `{}`; a path file starts `t,x,y,z,qw,qx,qy,qz`",
-                    header.join(",")
-                )));
-            }
-            lines
-                .map(|(n, l)| {
-                    let v: Vec<f64> = l
-                        .split(',')
-                        .map(|s| s.trim().parse::<f64>())
-                        .collect::<Result<_, _>>()
-                        .map_err(|e| bad(format!("line {n}: {e}")))?;
-                    if v.len() != 8 {
-                        return Err(bad(format!("line {n} has {} values, not 8", v.len())));
-                    }
-                    Ok(ObjectPoseSample {
-                        t: v[0],
-                        displacement: [v[1], v[2], v[3]],
-                        rotation_wxyz: [v[4], v[5], v[6], v[7]],
-                    })
-                })
-                .collect::<Result<_, _>>()?
-        };
-        Ok(Self::Path { samples })
-    }
-
-    /// The motion in the hand's base frame (`r_wb`: the base frame's orientation in world).
-    fn motion(&self, r_wb: &UnitQuaternion, duration: f64, pause: f64) -> ObjectMotion {
-        let to_base = |v: [f64; 3]| {
-            let b = r_wb.inverse() * Vector3::from(v);
-            [b.x, b.y, b.z]
-        };
-        let segments =
-            |translation: [f64; 3], rotations: Vec<ObjectRotation>| ObjectMotion::Segments {
-                translation,
-                rotations,
-                segment_duration: duration,
-                pause,
-            };
-        match self {
-            Self::Lift { height } => segments(to_base([0.0, 0.0, *height]), vec![]),
-            Self::Rotate { axis, angle } => segments(
-                [0.0; 3],
-                vec![ObjectRotation {
-                    axis: to_base(*axis),
-                    angle: *angle,
-                }],
-            ),
-            Self::LiftAndTurn {
-                height,
-                axis,
-                angle,
-            } => segments(
-                to_base([0.0, 0.0, *height]),
-                vec![ObjectRotation {
-                    axis: to_base(*axis),
-                    angle: *angle,
-                }],
-            ),
-            Self::Path { samples } => ObjectMotion::Samples(
-                samples
-                    .iter()
-                    .map(|s| {
-                        let [w, x, y, z] = s.rotation_wxyz;
-                        let q = nalgebra::Quaternion::new(w, x, y, z);
-                        let n = q.norm();
-                        // Conjugated into the base frame; a non-unit quaternion keeps its
-                        // norm so that the motion's check reports it.
-                        let b = if n > 0.0 {
-                            let u = UnitQuaternion::from_quaternion(q);
-                            let r = r_wb.inverse() * u * r_wb;
-                            [r.w * n, r.i * n, r.j * n, r.k * n]
-                        } else {
-                            s.rotation_wxyz
-                        };
-                        ObjectPoseSample {
-                            t: s.t,
-                            displacement: to_base(s.displacement),
-                            rotation_wxyz: b,
-                        }
-                    })
-                    .collect(),
-            ),
-        }
-    }
-}
+use crate::planned_hold::{PlannedHold, PlannedHoldError};
 
 /// When a manipulation counts as failed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -434,15 +262,6 @@ fn reason(code: &'static str, message: impl Into<String>) -> ManipulationReason 
     }
 }
 
-/// The surface in the object frame (origin at the centre of mass, `world` axes).
-fn object_frame_grid(grid: &SurfaceGrid, com: &Point3) -> SurfaceGrid {
-    SurfaceGrid {
-        points: grid.points.iter().map(|p| Point3::from(p - com)).collect(),
-        normals: grid.normals.clone(),
-        neighbours: grid.neighbours.clone(),
-    }
-}
-
 /// Runs `params.task` on the grasp of `folder` with `hand` (the hand it was planned with).
 /// Errors only on inputs that do not fit together (a hand other than the grasp's, joint
 /// names the hand does not have); a task the hand cannot do is a `failed` result.
@@ -526,7 +345,7 @@ pub fn manipulate_planned_grasp(
     } = hold;
     let motion = params
         .task
-        .motion(&t_wb.rotation, params.segment_duration, params.pause);
+        .motion_in_base(&t_wb, params.segment_duration, params.pause);
     let (scenario, seat) = match HandScenario::holding(hand.clone(), held, &motion, &params.held) {
         Ok(s) => s,
         Err(e @ clik_scenarios::ScenarioError::InvalidParameter { .. })
@@ -568,141 +387,6 @@ pub fn manipulate_planned_grasp(
     };
     file.summary = Some(summary);
     Ok(done(file, samples))
-}
-
-/// A planned grasp made ready for the CLIK: the [`HeldGrasp`] (configuration at the end of
-/// the trajectory, object pose in the hand's base frame, one [`QuadricPatch`] per contact)
-/// and the frames around it.
-#[derive(Debug)]
-pub struct PlannedHold {
-    /// The grasp for [`HandScenario::holding`].
-    pub held: HeldGrasp,
-    /// The hand's base frame in `world`.
-    pub base_in_world: Isometry3,
-    /// The object frame in `world` (origin at the centre of mass, `world`'s axes).
-    pub object_in_world: Isometry3,
-    /// Each contact's patch (object frame), `held.contacts` order: fitted to the
-    /// reconstructed surface offset outward by the finger's tip radius, the surface its tip
-    /// centre (the forward kinematics' tip point) moves on.
-    pub patches: Vec<QuadricPatch>,
-    /// Each finger's tip radius (m; grasp-planner's [`tip_radius`]).
-    pub tip_radii: Vec<f64>,
-    /// The reconstructed surface in the object frame.
-    pub object_grid: SurfaceGrid,
-}
-
-/// Why a [`PlannedHold`] could not be made.
-#[derive(Debug)]
-pub enum PlannedHoldError {
-    /// The folder and the hand do not fit together.
-    Input(PipelineError),
-    /// No patch could be fitted at a contact (its message).
-    Patch(String),
-}
-
-impl PlannedHold {
-    /// The hold of `folder`'s grasp by `hand` (the hand it was planned with; its joints
-    /// named as in `trajectory.json`).
-    pub fn new(
-        folder: &PlannedGraspFolder,
-        hand: &Hand,
-        patch: &QuadricPatchParams,
-    ) -> Result<Self, PlannedHoldError> {
-        let input = PlannedHoldError::Input;
-        let names = hand.joint_names();
-        let mut q = hand.mid_configuration();
-        for (name, value) in &folder.joint_positions {
-            let d = names.iter().position(|n| n == name).ok_or_else(|| {
-                input(PipelineError::Usage {
-                    message: format!(
-                        "{}: trajectory joint `{name}` is not a joint of the hand `{}`",
-                        folder.dir.display(),
-                        hand.name()
-                    ),
-                })
-            })?;
-            q[d] = *value;
-        }
-        let com = folder.center_of_mass;
-        let object_in_world =
-            Isometry3::from_parts(Translation3::from(com.coords), UnitQuaternion::identity());
-        let poses = hand
-            .link_poses(&q)
-            .map_err(|e| input(PipelineError::from(e)))?;
-        let base_in_world = hand.base_in_world(&poses, &folder.palm_pose);
-        let object_grid = object_frame_grid(&folder.surface.grid, &com);
-        let mut patches = Vec::new();
-        let mut tip_radii = Vec::new();
-        let mut seats = Vec::new();
-        for (finger, p, n) in &folder.contacts {
-            // The tip centre moves on the surface offset by the tip radius (the planner's
-            // touching point, Sec. 3.5): the patch is fitted to that offset reticulum.
-            let f = hand.finger_index(finger).ok_or_else(|| {
-                input(PipelineError::Usage {
-                    message: format!(
-                        "{}: finger `{finger}` is not a finger of the hand `{}`",
-                        folder.dir.display(),
-                        hand.name()
-                    ),
-                })
-            })?;
-            let r = tip_radius(hand, f);
-            let offset = SurfaceGrid {
-                points: object_grid
-                    .points
-                    .iter()
-                    .zip(&object_grid.normals)
-                    .map(|(q, m)| q + m.into_inner() * r)
-                    .collect(),
-                ..object_grid.clone()
-            };
-            let seat = Point3::from(p - com) + n * r;
-            let patch = QuadricPatch::fit(&offset, &seat, patch).map_err(|e| {
-                PlannedHoldError::Patch(format!(
-                    "no surface patch can be fitted at the {finger}'s contact: {e}"
-                ))
-            })?;
-            patches.push(patch);
-            tip_radii.push(r);
-            seats.push(seat);
-        }
-        let held = HeldGrasp {
-            q,
-            object_pose: base_in_world.inverse() * object_in_world,
-            contacts: folder
-                .contacts
-                .iter()
-                .zip(&patches)
-                .zip(&seats)
-                .map(|(((f, _, _), p), seat)| HeldContact {
-                    finger: f.clone(),
-                    chart: Box::new(*p) as Box<dyn SurfaceChart>,
-                    contact: Some(*seat),
-                })
-                .collect(),
-        };
-        Ok(Self {
-            held,
-            base_in_world,
-            object_in_world,
-            patches,
-            tip_radii,
-            object_grid,
-        })
-    }
-}
-
-impl ManipulationTask {
-    /// The task as an [`ObjectMotion`] of the hand's base frame (`base_in_world`: that frame
-    /// in `world`), each segment `segment_duration` s after a `pause`.
-    pub fn motion_in_base(
-        &self,
-        base_in_world: &Isometry3,
-        segment_duration: f64,
-        pause: f64,
-    ) -> ObjectMotion {
-        self.motion(&base_in_world.rotation, segment_duration, pause)
-    }
 }
 
 fn contact_entries(
@@ -896,206 +580,4 @@ fn judge(
         ));
     }
     reasons
-}
-
-fn pose_columns(w: &mut impl Write, p: &Isometry3) -> std::io::Result<()> {
-    let t = p.translation.vector;
-    let r = p.rotation;
-    write!(
-        w,
-        ",{},{},{},{},{},{},{}",
-        t.x, t.y, t.z, r.w, r.i, r.j, r.k
-    )
-}
-
-fn write_samples_csv(run: &HeldManipulation, path: &Path) -> std::io::Result<()> {
-    let mut w = std::io::BufWriter::new(fs::File::create(path)?);
-    writeln!(
-        w,
-        "# world frame (m; quaternions w,x,y,z); object = reached through the first finger's chain"
-    )?;
-    write!(
-        w,
-        "t,pose_error,closure_residual,min_limit_margin,table_clearance,\
-         object_x,object_y,object_z,object_qw,object_qx,object_qy,object_qz,\
-         desired_x,desired_y,desired_z,desired_qw,desired_qx,desired_qy,desired_qz"
-    )?;
-    for f in &run.file.fingers {
-        write!(w, ",contact_{f}_x,contact_{f}_y,contact_{f}_z")?;
-    }
-    writeln!(w)?;
-    for s in &run.samples {
-        write!(
-            w,
-            "{},{:e},{:e},{},{}",
-            s.t, s.pose_error, s.closure_residual, s.min_limit_margin, s.table_clearance
-        )?;
-        pose_columns(&mut w, &s.object)?;
-        pose_columns(&mut w, &s.desired)?;
-        for c in &s.contacts {
-            write!(w, ",{},{},{}", c.x, c.y, c.z)?;
-        }
-        writeln!(w)?;
-    }
-    w.flush()
-}
-
-/// The sampled configurations as a ROS 2 `JointTrajectory` (velocities by central
-/// differences, zero at both ends).
-pub fn manipulation_joint_trajectory(run: &HeldManipulation) -> JointTrajectoryMsg {
-    let n = run.samples.len();
-    let points = (0..n)
-        .map(|k| {
-            let s = &run.samples[k];
-            let velocities = if k == 0 || k + 1 == n {
-                vec![0.0; s.q.len()]
-            } else {
-                let (a, b) = (&run.samples[k - 1], &run.samples[k + 1]);
-                a.q.iter()
-                    .zip(&b.q)
-                    .map(|(qa, qb)| (qb - qa) / (b.t - a.t))
-                    .collect()
-            };
-            JointTrajectoryPoint {
-                positions: s.q.clone(),
-                velocities,
-                accelerations: Vec::new(),
-                effort: Vec::new(),
-                time_from_start: RosDuration::from_secs_f64(s.t),
-            }
-        })
-        .collect();
-    JointTrajectoryMsg {
-        header: RosHeader {
-            stamp: RosTime::default(),
-            frame_id: run.base_frame.clone(),
-        },
-        joint_names: run.joint_names.clone(),
-        points,
-    }
-}
-
-const PLOT_SIZE: (u32, u32) = (900, 500);
-const COLOURS: [(u8, u8, u8); 4] = [BLUE_RGB, ORANGE_RGB, GREEN_RGB, RED_RGB];
-
-/// Writes `manipulation.json` and, when the hand ran, `manipulation.csv`,
-/// `joint_trajectory.json`, the plots and `manipulation.glb` into `out` (module docs);
-/// returns the files. `hand` is the hand that ran.
-pub fn write_held_manipulation(
-    run: &HeldManipulation,
-    hand: &Hand,
-    out: &Path,
-) -> Result<Vec<PathBuf>, PipelineError> {
-    fs::create_dir_all(out).map_err(io_err(out))?;
-    let mut files = Vec::new();
-    let path = out.join("manipulation.json");
-    write_summary(&run.file, &path)?;
-    files.push(path);
-    if run.samples.is_empty() {
-        return Ok(files);
-    }
-    let path = out.join("manipulation.csv");
-    write_samples_csv(run, &path).map_err(io_err(&path))?;
-    files.push(path);
-    let path = out.join("joint_trajectory.json");
-    write_summary(&manipulation_joint_trajectory(run), &path)?;
-    files.push(path);
-    let series = |label: &str, rgb, f: &dyn Fn(&ManipulationSample) -> f64| PlotSeries {
-        label: label.into(),
-        points: run.samples.iter().map(|s| (s.t, f(s))).collect(),
-        rgb,
-        dash: LineDash::Solid,
-    };
-    let title = &run.file.label;
-    let plots = [
-        (
-            "pose_error.png",
-            LinePlot {
-                title: format!("{title}: object pose error"),
-                x_label: "t (s)".into(),
-                y_label: "max ‖e_oi‖ (m, rad)".into(),
-                series: vec![series("pose error", BLUE_RGB, &|s| s.pose_error)],
-                reference_lines: vec![],
-            },
-        ),
-        (
-            "limit_margin.png",
-            LinePlot {
-                title: format!("{title}: smallest joint-limit margin"),
-                x_label: "t (s)".into(),
-                y_label: "margin (rad)".into(),
-                series: vec![series("with tasks", BLUE_RGB, &|s| s.min_limit_margin)],
-                reference_lines: vec![(0.0, "limit".into())],
-            },
-        ),
-        (
-            "contact_heights.png",
-            LinePlot {
-                title: format!("{title}: contact heights"),
-                x_label: "t (s)".into(),
-                y_label: "z (m, world)".into(),
-                series: run
-                    .file
-                    .fingers
-                    .iter()
-                    .enumerate()
-                    .map(|(i, f)| series(f, COLOURS[i % COLOURS.len()], &|s| s.contacts[i].z))
-                    .collect(),
-                reference_lines: vec![],
-            },
-        ),
-    ];
-    for (name, plot) in plots {
-        let path = out.join(name);
-        plot.write_png(&path, PLOT_SIZE.0, PLOT_SIZE.1)?;
-        files.push(path);
-    }
-    let path = out.join("manipulation.glb");
-    write_manipulation_scene(run, hand, &path)?;
-    files.push(path);
-    Ok(files)
-}
-
-/// `manipulation.glb`: the surface, the contacts and the hand at the start, animated
-/// (`crate::grasp_scene`, Motion).
-fn write_manipulation_scene(
-    run: &HeldManipulation,
-    hand: &Hand,
-    path: &Path,
-) -> Result<(), PipelineError> {
-    let start = run.samples[0].object.inverse();
-    let motion = SceneMotion {
-        times: run.samples.iter().map(|s| s.t).collect(),
-        q: run.samples.iter().map(|s| s.q.clone()).collect(),
-        object: run.samples.iter().map(|s| s.object * start).collect(),
-    };
-    let sc = &run.scene;
-    let fingers: Vec<SceneFinger> = sc
-        .contacts
-        .iter()
-        .map(|(f, p, n)| SceneFinger {
-            name: f.as_str(),
-            visits: &[],
-            contact: (*p, *n),
-            path: &[],
-        })
-        .collect();
-    write_scene_glb(
-        &GraspScene {
-            surface_points: &sc.points,
-            surface_normals: &sc.normals,
-            surface_triangles: &sc.triangles,
-            fingers: &fingers,
-            delta_f: 0.0,
-            hand,
-            q: &run.samples[0].q,
-            palm_pose: sc.palm_pose,
-            motion: Some(&motion),
-        },
-        path,
-    )
-    .map_err(|e| PipelineError::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(e.to_string()),
-    })
 }

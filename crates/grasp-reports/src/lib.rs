@@ -30,9 +30,12 @@
 mod grasp_scene;
 mod hand_report;
 mod held_manipulation;
+mod held_manipulation_files;
 mod manipulation_report;
+mod manipulation_task;
 pub mod pictures;
 mod planned_grasp_folder;
+mod planned_hold;
 mod plots;
 
 pub use grasp_scene::{
@@ -43,16 +46,18 @@ pub use hand_report::{FingerReport, HandReport};
 pub use held_manipulation::{
     ContactPatchEntry, HeldManipulation, HeldManipulationFile, HeldManipulationParams,
     HeldManipulationSummary, ManipulationLimits, ManipulationReason, ManipulationSample,
-    ManipulationTask, PlannedHold, PlannedHoldError, manipulate_planned_grasp,
-    manipulation_joint_trajectory, write_held_manipulation,
+    ManipulationScene, manipulate_planned_grasp,
 };
+pub use held_manipulation_files::{manipulation_joint_trajectory, write_held_manipulation};
 pub use manipulation_report::{
     ManipulationReport, ManipulationScenario, ManipulationSummary, run_manipulation,
     write_hand_scenario, write_planar_bimanual, write_planar_bimanual_plots,
 };
+pub use manipulation_task::ManipulationTask;
 pub use pictures::{
     GraspAnnotations, SCALE_BAR_M, annotate_grasp_picture, caption_picture, ellipsoid_overlay,
     grasp_picture, reticulum_picture, silhouette_picture,
 };
 pub use planned_grasp_folder::PlannedGraspFolder;
+pub use planned_hold::{PlannedHold, PlannedHoldError};
 pub use plots::{LineDash, LinePlot, PlotSeries};
