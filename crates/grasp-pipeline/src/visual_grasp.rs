@@ -416,7 +416,7 @@ pub struct VisualGraspParams {
     /// The acceptance test of the result ([`accept_grasp`]).
     pub acceptance: AcceptanceParams,
     /// What the parallel approach does when its grasp fails the acceptance test or is weak
-    /// (default [`FailureFallback::GlobalSearch`] with `weak_q3` 0.3).
+    /// (default [`FailureFallback::GlobalSearch`] with `weak_q3` 0.35).
     pub fallback: FailureFallback,
 }
 
@@ -551,7 +551,7 @@ impl Default for VisualGraspParams {
             refinement: Some(IndexRefinement::default()),
             idle_fingers: IdleFingerParams::default(),
             acceptance: AcceptanceParams::default(),
-            fallback: FailureFallback::GlobalSearch { weak_q3: 0.3 },
+            fallback: FailureFallback::GlobalSearch { weak_q3: 0.35 },
         }
     }
 }
@@ -626,12 +626,14 @@ pub enum FailureFallback {
     /// Report the parallel grasp as it is (the thesis' parallel approach alone).
     None,
     /// Run the serial approach's global search for Q3 on the final surface, with the same
-    /// fingers, when the parallel grasp fails the acceptance test or its planar Q3 is below
-    /// `weak_q3`, and keep the search's grasp when the acceptance test accepts it and it is
+    /// fingers, when the parallel grasp fails the acceptance test or — with the force field,
+    /// the default rule; another rule's grasp is judged by its own index — its planar Q3 is
+    /// below `weak_q3`, and keep the search's grasp when the acceptance test accepts it and it is
     /// better (the parallel one failed, or has the lower Q3). The default, with `weak_q3`
-    /// 0.3 (60 % of an equilateral planar grasp's 0.5 at μ = 0.5): the force field's rest
+    /// 0.35 (70 % of an equilateral planar grasp's 0.5 at μ = 0.5): the force field's rest
     /// point and its climbs can end where no accepted grasp, or only a weak one, is near
-    /// (the unseen set's bust; the lying egg, Q3 0.23 against the search's 0.43).
+    /// (the unseen set's bust; the lying egg, Q3 0.23 against the search's 0.43; the
+    /// scorpion's second basin, 0.335 against 0.457).
     GlobalSearch {
         /// Planar Q3 below which an accepted parallel grasp is weak (0 for failures only).
         weak_q3: f64,
@@ -829,8 +831,11 @@ pub fn visual_grasp_from_acquisition(
     let parallel = matches!(params.approach, GraspApproach::Parallel { .. });
     let first_q3 = grasp.quality.q3_epsilon;
     let failed = !grasp.acceptance.is_ok();
+    // Weak by Q3 only for the force field: a grasp another rule climbed is judged by its own
+    // index, so only a failed one falls back.
+    let judged_by_q3 = matches!(params.rule, PlannerRule::ForceField);
     if let (true, FailureFallback::GlobalSearch { weak_q3 }) = (parallel, params.fallback)
-        && (failed || first_q3 < weak_q3)
+        && (failed || (judged_by_q3 && first_q3 < weak_q3))
     {
         let t = Instant::now();
         let done = FinalSurface {
