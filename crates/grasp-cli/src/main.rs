@@ -32,10 +32,11 @@ use tracing_subscriber::util::SubscriberInitExt;
     name = "grasp",
     version,
     about,
-    after_help = "Exit codes: 0 = success (for `plan` and `run`: every grasp accepted); \
-                  2 = usage or input error (the message names the fix); 3 = the run found \
-                  no accepted grasp (`grasp.json` has \"status\": \"failed\" and its \
-                  \"reasons\"; one line on stderr says why)."
+    after_help = "Exit codes: 0 = success (for `plan` and `run`: every grasp accepted, and \
+                  for `run` every manipulation done); 2 = usage or input error (the message \
+                  names the fix); 3 = the run found no accepted grasp (`grasp.json` has \
+                  \"status\": \"failed\" and its \"reasons\"; one line on stderr says why), \
+                  or a manipulation failed (`manipulation.json`, likewise)."
 )]
 struct Cli {
     /// Without a subcommand, `grasp` runs the main job (`grasp run`).
@@ -66,9 +67,11 @@ enum Command {
     /// Classic and thesis quality indices of given contacts (the JSON of docs/conventions.md, File contracts); with
     /// `--batch`, JSON Lines in, JSON Lines out.
     Quality(quality::QualityArgs),
-    /// CLIK manipulation scenarios (thesis Ch. 4): `planar-bimanual` (the case study of
-    /// Sec. 4.5), `hand-sphere`, `hand-ellipsoid`; writes `history.csv`, `summary.json` and
-    /// PNG plots into `--out`.
+    /// CLIK manipulation (thesis Ch. 4): `--grasp DIR --task lift|rotate|lift-and-turn|FILE`
+    /// moves the reconstructed object of a planned grasp (writes `manipulation.json`,
+    /// `manipulation.csv`, `joint_trajectory.json`, plots and `manipulation.glb`); `--scenario
+    /// planar-bimanual|hand-sphere|hand-ellipsoid --out DIR` runs a closed-form scenario
+    /// (`history.csv`, `summary.json`, plots).
     Manipulate(manipulate::ManipulateArgs),
     /// Regenerate the benchmark report (used by `cargo xtask bench`).
     #[command(hide = true)]
