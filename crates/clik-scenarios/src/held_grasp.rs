@@ -29,7 +29,7 @@ use nalgebra::DVector;
 
 use crate::error::{ScenarioError, check_positive};
 use crate::hand_object::{
-    FingerLayout, HandClikParams, HandScenario, ObjectMotion, check_finger_count,
+    FingerLayout, GraspFinger, HandClikParams, HandScenario, ObjectMotion, check_finger_count,
 };
 use crate::object_motion::ObjectPath;
 
@@ -127,14 +127,6 @@ impl HandScenario {
             distances: Vec::new(),
             joint_changes: Vec::new(),
         };
-        // The foot point of a tip up to a few centimetres off the surface: `∂c/∂ξᵀ (c − p)`
-        // has round-off of order 1e-14 m² there, so its tolerance is looser than the
-        // default's for a tip on the surface.
-        let loose = ClosureParams {
-            surface_tolerance: 1.0,
-            stationarity_tolerance: 1e-12,
-            ..ClosureParams::default()
-        };
         for (((g, chart), name), target) in layout
             .fingers
             .iter_mut()
@@ -143,99 +135,15 @@ impl HandScenario {
             .zip(&targets)
         {
             let chart = &**chart;
-            // The seat: the chart point nearest to the planned contact (palm frame).
-            let seat_point = match target {
-                Some(c) => {
-                    let at = Isometry3::from_parts(
-                        grasp_core::Translation3::from((o * c).coords),
-                        o.rotation,
-                    );
-                    let (eta, _) = contact_closure(chart, o, &at, None, &loose)?;
-                    Some(o * GaussFrame::new(chart, &eta.xi)?.point)
-                }
-                None => None,
-            };
             let q_before: Vec<f64> = g.dofs.iter().map(|&d| q[d]).collect();
-            let mut first = None;
-            let mut residual = f64::INFINITY;
-            // Onto the planned touching point; when a joint on its limit stops the tip within
-            // a millimetre of it, onto the surface there instead.
-            let phases: &[Option<Point3>] = match seat_point {
-                Some(c) => &[Some(c), None],
-                None => &[None],
+            let seat_request = Seat {
+                chart,
+                object: o,
+                target: target.as_ref(),
+                finger: name,
+                tolerance: params.seat_tolerance,
             };
-            for (phase, target) in phases.iter().enumerate() {
-                if phase > 0 && (residual <= 1e-9 || residual > 1e-3) {
-                    break;
-                }
-                for _ in 0..SEAT_ITERATIONS {
-                    hand.fingertip_kinematics(&q, &mut kin)?;
-                    let tip = kin.tip_pose(g.hand_index);
-                    let (gap, closure) = match target {
-                        Some(c) => (c - Point3::from(tip.translation.vector), None),
-                        None => (
-                            Vector3::zeros(),
-                            Some(contact_closure(chart, o, &tip, None, &loose)?),
-                        ),
-                    };
-                    if first.is_none() {
-                        let d = match &closure {
-                            Some((_, info)) => info.distance,
-                            None => gap.norm(),
-                        };
-                        first = Some(d);
-                        if d > params.seat_tolerance {
-                            return Err(ScenarioError::Finger {
-                                finger: name.clone(),
-                                reason: format!(
-                                    "its tip is {:.2} mm from the surface at its contact (seat \
-                                 tolerance {:.2} mm): the grasp does not touch this surface",
-                                    d * 1e3,
-                                    params.seat_tolerance * 1e3
-                                ),
-                            });
-                        }
-                    }
-                    let j = kin.jacobian(g.hand_index);
-                    let dq: Vec<f64> = if let Some((eta, info)) = closure {
-                        // Onto the surface: minimum norm on the signed distance.
-                        let f = info.signed_distance;
-                        residual = f.abs();
-                        if residual <= 1e-10 {
-                            break;
-                        }
-                        let normal: Vector3 =
-                            o.rotation * GaussFrame::new(chart, &eta.xi)?.normal();
-                        distance_step(j, &normal, f, &g.dofs, &q, &hand)
-                    } else {
-                        // Onto the seat point: damped least squares on the tip's position.
-                        residual = gap.norm();
-                        if residual <= 1e-11 {
-                            break;
-                        }
-                        position_step(j, &gap, &g.dofs, &q, &hand)
-                    };
-                    let big = dq.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                    if big < 1e-15 {
-                        break;
-                    }
-                    let scale = if big > 0.05 { 0.05 / big } else { 1.0 };
-                    for (c, &d) in g.dofs.iter().enumerate() {
-                        let l = hand.dof_joint(d).limits;
-                        q[d] = (q[d] + scale * dq[c]).clamp(l.lower, l.upper);
-                    }
-                }
-            }
-            if residual > 1e-9 {
-                return Err(ScenarioError::Finger {
-                    finger: name.clone(),
-                    reason: format!(
-                        "its tip cannot be seated on the surface at its contact (still {:.3e} m \
-                         off after the Newton steps; a joint at its limit?)",
-                        residual
-                    ),
-                });
-            }
+            let first = seat_finger(&hand, &mut kin, &mut q, g, &seat_request)?;
             let tip = hand.fingertip_pose(g.hand_index, &q)?;
             let (eta, _) = contact_closure(chart, o, &tip, None, &ClosureParams::default())?;
             let gauss = GaussFrame::new(chart, &eta.xi)?;
@@ -249,7 +157,7 @@ impl HandScenario {
             for k in 0..3 {
                 x0[g.offset + g.n_joints + k] = eta.theta[k];
             }
-            seat.distances.push(first.unwrap_or(0.0));
+            seat.distances.push(first);
             seat.joint_changes.push(
                 g.dofs
                     .iter()
@@ -261,6 +169,139 @@ impl HandScenario {
         let scenario = Self::assemble(hand, params.clik.clone(), charts, layout, q, x0, path)?;
         Ok((scenario, seat))
     }
+}
+
+/// Where and how one finger is seated.
+#[derive(Clone, Copy)]
+struct Seat<'a> {
+    /// The surface at its contact (object frame).
+    chart: &'a dyn SurfaceChart,
+    /// The object frame in the hand's base frame.
+    object: &'a Isometry3,
+    /// The planned touching point (object frame), if any.
+    target: Option<&'a Point3>,
+    /// The finger's name (for errors).
+    finger: &'a str,
+    /// Largest distance (m) seating may close.
+    tolerance: f64,
+}
+
+/// Seats finger `g` as `seat` says (module docs, Seating), moving its joints in `q`: onto the
+/// chart point nearest the target, or onto the surface nearest the tip. Returns the tip's
+/// distance from its seat before seating (m); errors beyond the tolerance and when the tip
+/// cannot be seated.
+fn seat_finger(
+    hand: &Hand,
+    kin: &mut FingertipKinematics,
+    q: &mut [f64],
+    g: &GraspFinger,
+    seat: &Seat<'_>,
+) -> Result<f64, ScenarioError> {
+    let Seat {
+        chart,
+        object: o,
+        target,
+        finger: name,
+        tolerance,
+    } = *seat;
+    // The foot point of a tip up to a few centimetres off the surface: `∂c/∂ξᵀ (c − p)`
+    // has round-off of order 1e-14 m² there, so its tolerance is looser than the default's
+    // for a tip on the surface.
+    let loose = ClosureParams {
+        surface_tolerance: 1.0,
+        stationarity_tolerance: 1e-12,
+        ..ClosureParams::default()
+    };
+    // The seat: the chart point nearest to the planned contact (palm frame).
+    let seat_point = match target {
+        Some(c) => {
+            let at =
+                Isometry3::from_parts(grasp_core::Translation3::from((o * c).coords), o.rotation);
+            let (eta, _) = contact_closure(chart, o, &at, None, &loose)?;
+            Some(o * GaussFrame::new(chart, &eta.xi)?.point)
+        }
+        None => None,
+    };
+    let mut first = None;
+    let mut residual = f64::INFINITY;
+    // Onto the planned touching point; when a joint on its limit stops the tip within
+    // a millimetre of it, onto the surface there instead.
+    let phases: &[Option<Point3>] = match seat_point {
+        Some(c) => &[Some(c), None],
+        None => &[None],
+    };
+    for (phase, target) in phases.iter().enumerate() {
+        if phase > 0 && (residual <= 1e-9 || residual > 1e-3) {
+            break;
+        }
+        for _ in 0..SEAT_ITERATIONS {
+            hand.fingertip_kinematics(q, kin)?;
+            let tip = kin.tip_pose(g.hand_index);
+            let (gap, closure) = match target {
+                Some(c) => (c - Point3::from(tip.translation.vector), None),
+                None => (
+                    Vector3::zeros(),
+                    Some(contact_closure(chart, o, &tip, None, &loose)?),
+                ),
+            };
+            if first.is_none() {
+                let d = match &closure {
+                    Some((_, info)) => info.distance,
+                    None => gap.norm(),
+                };
+                first = Some(d);
+                if d > tolerance {
+                    return Err(ScenarioError::Finger {
+                        finger: name.to_string(),
+                        reason: format!(
+                            "its tip is {:.2} mm from the surface at its contact (seat \
+                         tolerance {:.2} mm): the grasp does not touch this surface",
+                            d * 1e3,
+                            tolerance * 1e3
+                        ),
+                    });
+                }
+            }
+            let j = kin.jacobian(g.hand_index);
+            let dq: Vec<f64> = if let Some((eta, info)) = closure {
+                // Onto the surface: minimum norm on the signed distance.
+                let f = info.signed_distance;
+                residual = f.abs();
+                if residual <= 1e-10 {
+                    break;
+                }
+                let normal: Vector3 = o.rotation * GaussFrame::new(chart, &eta.xi)?.normal();
+                distance_step(j, &normal, f, &g.dofs, q, hand)
+            } else {
+                // Onto the seat point: damped least squares on the tip's position.
+                residual = gap.norm();
+                if residual <= 1e-11 {
+                    break;
+                }
+                position_step(j, &gap, &g.dofs, q, hand)
+            };
+            let big = dq.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if big < 1e-15 {
+                break;
+            }
+            let scale = if big > 0.05 { 0.05 / big } else { 1.0 };
+            for (c, &d) in g.dofs.iter().enumerate() {
+                let l = hand.dof_joint(d).limits;
+                q[d] = (q[d] + scale * dq[c]).clamp(l.lower, l.upper);
+            }
+        }
+    }
+    if residual > 1e-9 {
+        return Err(ScenarioError::Finger {
+            finger: name.to_string(),
+            reason: format!(
+                "its tip cannot be seated on the surface at its contact (still {:.3e} m \
+                 off after the Newton steps; a joint at its limit?)",
+                residual
+            ),
+        });
+    }
+    Ok(first.unwrap_or(0.0))
 }
 
 /// Whether joint `d` sits on a bound that a change `step` would pass.
