@@ -1114,21 +1114,38 @@ fn initial_grasp(
                 expected: "an object within reach of every grasping finger",
             });
         }
-        let tip = hand.fingertip_pose(g.hand_index, &q)?;
-        let (eta, _) = contact_closure(chart, &pose0, &tip, None, &ClosureParams::default())?;
-        let gauss = GaussFrame::new(chart, &eta.xi)?;
-        g.xi = eta.xi;
-        g.point = gauss.point.coords;
-        g.frame = gauss.rotation;
-        g.gauss = gauss;
-        for (k, &d) in g.dofs.iter().enumerate() {
-            x0[g.offset + k] = q[d];
-        }
-        for k in 0..3 {
-            x0[g.offset + g.n_joints + k] = eta.theta[k];
-        }
+        g.close_contact(hand, chart, &pose0, &q, &mut x0)?;
     }
     Ok((q, x0))
+}
+
+impl GraspFinger {
+    /// Fixes the contact of a finger whose tip touches `chart` at configuration `q` (the
+    /// object at `object_pose`): its `ξ_i`, contact point and Gauss frame from the contact
+    /// closure, and its block of the state `x0` (the joints of `q`, then `θ_i`).
+    pub(crate) fn close_contact(
+        &mut self,
+        hand: &Hand,
+        chart: &dyn SurfaceChart,
+        object_pose: &Isometry3,
+        q: &[f64],
+        x0: &mut DVector<f64>,
+    ) -> Result<(), ScenarioError> {
+        let tip = hand.fingertip_pose(self.hand_index, q)?;
+        let (eta, _) = contact_closure(chart, object_pose, &tip, None, &ClosureParams::default())?;
+        let gauss = GaussFrame::new(chart, &eta.xi)?;
+        self.xi = eta.xi;
+        self.point = gauss.point.coords;
+        self.frame = gauss.rotation;
+        self.gauss = gauss;
+        for (k, &d) in self.dofs.iter().enumerate() {
+            x0[self.offset + k] = q[d];
+        }
+        for k in 0..3 {
+            x0[self.offset + self.n_joints + k] = eta.theta[k];
+        }
+        Ok(())
+    }
 }
 
 /// One joint-limit task (eq. (4.14)) per finite bound of every finger joint, activating

@@ -144,19 +144,7 @@ impl HandScenario {
                 tolerance: params.seat_tolerance,
             };
             let first = seat_finger(&hand, &mut kin, &mut q, g, &seat_request)?;
-            let tip = hand.fingertip_pose(g.hand_index, &q)?;
-            let (eta, _) = contact_closure(chart, o, &tip, None, &ClosureParams::default())?;
-            let gauss = GaussFrame::new(chart, &eta.xi)?;
-            g.xi = eta.xi;
-            g.point = gauss.point.coords;
-            g.frame = gauss.rotation;
-            g.gauss = gauss;
-            for (k, &d) in g.dofs.iter().enumerate() {
-                x0[g.offset + k] = q[d];
-            }
-            for k in 0..3 {
-                x0[g.offset + g.n_joints + k] = eta.theta[k];
-            }
+            g.close_contact(&hand, chart, o, &q, &mut x0)?;
             seat.distances.push(first);
             seat.joint_changes.push(
                 g.dofs

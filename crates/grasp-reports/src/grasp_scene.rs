@@ -239,7 +239,7 @@ fn animate(
     links: &[json::Index<json::Node>],
 ) -> Result<(), SceneError> {
     let times: Vec<f32> = motion.times.iter().map(|&t| t as f32).collect();
-    let input = b.floats(&times, json::accessor::Type::Scalar, true);
+    let input = b.floats(&times, json::accessor::Type::Scalar, true, None);
     let mut channels = Vec::new();
     let mut samplers = Vec::new();
     let mut track = |b: &mut SceneBuilder, node, poses: &[Isometry3]| {
@@ -266,7 +266,7 @@ fn animate(
                 json::animation::Property::Rotation,
             ),
         ] {
-            let output = b.floats(&values, ty, false);
+            let output = b.floats(&values, ty, false, None);
             channels.push(json::animation::Channel {
                 sampler: json::Index::new(samplers.len() as u32),
                 target: json::animation::Target {
@@ -441,7 +441,7 @@ impl SceneBuilder {
     fn view(
         &mut self,
         bytes: &[u8],
-        target: json::buffer::Target,
+        target: Option<json::buffer::Target>,
     ) -> json::Index<json::buffer::View> {
         while self.bin.len() % 4 != 0 {
             self.bin.push(0);
@@ -454,7 +454,7 @@ impl SceneBuilder {
             byte_offset: Some(USize64::from(offset)),
             byte_stride: None,
             name: None,
-            target: Some(Checked::Valid(target)),
+            target: target.map(Checked::Valid),
             extensions: None,
             extras: Default::default(),
         })
@@ -462,43 +462,24 @@ impl SceneBuilder {
 
     /// A `VEC3` float accessor over `points` (with the min/max glTF requires of positions).
     fn vec3(&mut self, points: impl Iterator<Item = [f32; 3]>) -> json::Index<json::Accessor> {
-        let mut bytes = Vec::new();
-        let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-        let mut count = 0usize;
-        for p in points {
-            for k in 0..3 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-                bytes.extend_from_slice(&p[k].to_le_bytes());
-            }
-            count += 1;
-        }
-        let view = self.view(&bytes, json::buffer::Target::ArrayBuffer);
-        self.root.push(json::Accessor {
-            buffer_view: Some(view),
-            byte_offset: None,
-            count: USize64::from(count),
-            component_type: Checked::Valid(json::accessor::GenericComponentType(
-                json::accessor::ComponentType::F32,
-            )),
-            extensions: None,
-            extras: Default::default(),
-            type_: Checked::Valid(json::accessor::Type::Vec3),
-            min: (count > 0).then(|| json::Value::from(lo.to_vec())),
-            max: (count > 0).then(|| json::Value::from(hi.to_vec())),
-            name: None,
-            normalized: false,
-            sparse: None,
-        })
+        let values: Vec<f32> = points.flatten().collect();
+        self.floats(
+            &values,
+            json::accessor::Type::Vec3,
+            true,
+            Some(json::buffer::Target::ArrayBuffer),
+        )
     }
 
-    /// A float accessor of `values` (`ty` elements, no buffer target: animation data), with
-    /// its min/max when `bounds` (glTF requires them of a sampler's input).
+    /// A float accessor of `values` (`ty` elements) in a view for `target` (none for
+    /// animation data), with its min/max when `bounds` (glTF requires them of positions and
+    /// of a sampler's input).
     fn floats(
         &mut self,
         values: &[f32],
         ty: json::accessor::Type,
         bounds: bool,
+        target: Option<json::buffer::Target>,
     ) -> json::Index<json::Accessor> {
         let width = match ty {
             json::accessor::Type::Vec3 => 3,
@@ -506,21 +487,7 @@ impl SceneBuilder {
             _ => 1,
         };
         let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
-        while self.bin.len() % 4 != 0 {
-            self.bin.push(0);
-        }
-        let offset = self.bin.len();
-        self.bin.extend_from_slice(&bytes);
-        let view = self.root.push(json::buffer::View {
-            buffer: json::Index::new(0),
-            byte_length: USize64::from(bytes.len()),
-            byte_offset: Some(USize64::from(offset)),
-            byte_stride: None,
-            name: None,
-            target: None,
-            extensions: None,
-            extras: Default::default(),
-        });
+        let view = self.view(&bytes, target);
         let count = values.len() / width;
         let (min, max) = if bounds && count > 0 {
             let mut lo = vec![f32::INFINITY; width];
@@ -556,7 +523,7 @@ impl SceneBuilder {
     /// A `SCALAR` `u32` index accessor.
     fn indices(&mut self, indices: &[u32]) -> json::Index<json::Accessor> {
         let bytes: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
-        let view = self.view(&bytes, json::buffer::Target::ElementArrayBuffer);
+        let view = self.view(&bytes, Some(json::buffer::Target::ElementArrayBuffer));
         self.root.push(json::Accessor {
             buffer_view: Some(view),
             byte_offset: None,

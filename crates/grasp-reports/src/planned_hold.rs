@@ -43,11 +43,14 @@ pub struct PlannedHold {
 }
 
 /// Why a [`PlannedHold`] could not be made.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlannedHoldError {
     /// The folder and the hand do not fit together.
+    #[error(transparent)]
     Input(PipelineError),
     /// No patch could be fitted at a contact (its message).
+    #[error("{0}")]
     Patch(String),
 }
 
