@@ -12,7 +12,8 @@ use std::hint::black_box;
 use clik_scenarios::hand_object::{HandScenario, HandScenarioParams, ObjectMotion};
 use clik_scenarios::held_grasp::{HeldContact, HeldGrasp, HeldGraspParams};
 use clik_scenarios::planar_bimanual::{PlanarBimanual, PlanarBimanualParams, StepWorkspace};
-use contact_kinematics::{QuadricPatch, QuadricPatchParams, SurfaceChart};
+use clik_scenarios::sliding_contact::ContactChart;
+use contact_kinematics::{QuadricPatch, QuadricPatchParams};
 use criterion::{Criterion, criterion_group, criterion_main};
 use grasp_core::{Point3, SurfaceGrid, Unit, Vector3};
 use hand_model::{DEXMART_LIKE_URDF, Hand, HandOptions};
@@ -138,10 +139,11 @@ fn held_on_patches(
             let at = object.inverse_transform_point(&Point3::from(tip.translation.vector));
             HeldContact {
                 finger: name.clone(),
-                chart: Box::new(
+                chart: ContactChart::Global(Box::new(
                     QuadricPatch::fit(&grid, &at, &QuadricPatchParams::default()).expect("patch"),
-                ) as Box<dyn SurfaceChart>,
+                )),
                 contact: None,
+                sliding: None,
             }
         })
         .collect();

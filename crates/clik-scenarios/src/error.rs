@@ -50,6 +50,20 @@ pub enum ScenarioError {
         /// Why.
         reason: String,
     },
+    /// A sliding contact moved off the surface its patches are fitted to: the patch fitted
+    /// where the contact now is lies farther than the atlas' surface tolerance from it.
+    #[error(
+        "finger `{finger}`: its sliding contact left the surface at t = {t} s ({distance:e} m \
+         from the patch fitted there)"
+    )]
+    ContactLeftSurface {
+        /// The finger's name.
+        finger: String,
+        /// Simulation time (s).
+        t: f64,
+        /// Distance of the contact from the new patch (m; infinite when no foot point exists).
+        distance: f64,
+    },
     /// The CLIK law, a task or a path failed.
     #[error(transparent)]
     Clik(#[from] ClikError),

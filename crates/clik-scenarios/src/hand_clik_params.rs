@@ -31,6 +31,32 @@ pub struct HandClikParams {
     pub damping: Damping,
     /// Newton tolerance of the re-closure (m, rad). Default 1e-12.
     pub closure_tolerance: f64,
+    /// Gain of the sliding-contact task of each sliding contact (1/s), the lowest priority.
+    /// Default 5.
+    #[serde(default = "default_sliding_gain")]
+    pub sliding_gain: f64,
+    /// Distance from its target (chart units, m) above which a sliding contact's commanded
+    /// speed saturates at `sliding_gain × sliding_saturation`. Default 5 mm.
+    #[serde(default = "default_sliding_saturation")]
+    pub sliding_saturation: f64,
+    /// How far (m) a sliding contact may slide for the cost of turning a joint by 1 rad: the
+    /// weight `(‖∂c/∂ξ_k‖ / sliding_length)²` of each chart coordinate in the weighted right
+    /// inverses, so that the object task moves the fingers rather than sliding the contacts.
+    /// Default 2 mm.
+    #[serde(default = "default_sliding_length")]
+    pub sliding_length: f64,
+}
+
+fn default_sliding_length() -> f64 {
+    0.002
+}
+
+fn default_sliding_gain() -> f64 {
+    5.0
+}
+
+fn default_sliding_saturation() -> f64 {
+    0.005
 }
 
 impl Default for HandClikParams {
@@ -49,6 +75,9 @@ impl Default for HandClikParams {
                 lambda_max: 0.05,
             },
             closure_tolerance: 1e-12,
+            sliding_gain: default_sliding_gain(),
+            sliding_saturation: default_sliding_saturation(),
+            sliding_length: default_sliding_length(),
         }
     }
 }
@@ -66,6 +95,9 @@ impl HandClikParams {
         check_positive("manipulability_target", self.manipulability_target)?;
         check_positive("closure_tolerance", self.closure_tolerance)?;
         check_positive("manipulability_period", self.manipulability_period as f64)?;
+        check_positive("sliding_gain", self.sliding_gain)?;
+        check_positive("sliding_saturation", self.sliding_saturation)?;
+        check_positive("sliding_length", self.sliding_length)?;
         self.damping.validate()?;
         if self.joint_limit_full >= self.joint_limit_activation {
             return Err(ScenarioError::InvalidParameter {

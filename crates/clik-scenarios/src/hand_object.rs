@@ -52,7 +52,8 @@ use std::io::Write;
 
 use contact_kinematics::{
     ClosureParams, ContactJacobians, ContactVariables, EllipsoidChart, ExtendedFingerJacobian,
-    GaussFrame, SphereChart, SurfaceChart, closure_residual, contact_closure, xyz_euler_rotation,
+    GaussFrame, QuadricPatch, SphereChart, SurfaceChart, closure_residual, contact_closure,
+    passive_variables, xyz_euler_rotation,
 };
 use grasp_core::{
     ContactModel, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
@@ -66,12 +67,16 @@ pub use crate::hand_clik_params::HandClikParams;
 use crate::object_motion::ObjectPath;
 pub use crate::object_motion::{ObjectMotion, ObjectPoseSample, ObjectRotation};
 use crate::reclosure::{ClosureConstraint, ReclosureBuffers, reclose};
+pub use crate::sliding_contact::SlidingContact;
+use crate::sliding_contact::{ContactSlide, PatchRefit};
 use clik::ClikError;
 use clik::RightInverse;
 use clik::activation::{BoundSide, Threshold};
 use clik::pose_error;
 use clik::priority::{PriorityWorkspace, augmented_projection};
-use clik::task::{JointLimitTask, ManipulabilityTask, SecondaryTask, TaskOutput};
+use clik::task::{
+    JointLimitTask, ManipulabilityTask, SecondaryTask, SlidingContactTask, TaskOutput,
+};
 
 /// The manipulated object, centred at the object frame's origin (object frame, m).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -145,6 +150,10 @@ pub struct HandScenarioParams {
     pub segment_duration: f64,
     /// Pause before each segment (s, ≥ 0). Default 0.2.
     pub pause: f64,
+    /// The contacts that slide (point contact without friction, module
+    /// [`crate::sliding_contact`]); the other fingers are hard fingers. Default none.
+    #[serde(default)]
+    pub sliding: Vec<SlidingContact>,
     /// Step, gains and tolerances of the CLIK (flattened into the same serde map).
     #[serde(flatten)]
     pub clik: HandClikParams,
@@ -174,6 +183,7 @@ impl HandScenarioParams {
             ],
             segment_duration: 2.0,
             pause: 0.2,
+            sliding: Vec::new(),
             clik: HandClikParams::default(),
         }
     }
@@ -213,14 +223,15 @@ pub(crate) struct GraspFinger {
     pub(crate) offset: usize,
     /// Chain length `n_i`.
     pub(crate) n_joints: usize,
-    /// Constant chart coordinates ξ_i.
-    pub(crate) xi: nalgebra::Vector2<f64>,
-    /// `c^o(ξ_i)` (object frame, m).
-    pub(crate) point: Vector3,
-    /// `R_c^o(ξ_i)` (object frame).
-    pub(crate) frame: Matrix3,
-    /// The Gauss frame at ξ_i.
+    /// The contact model: which of `η_i = [ξ_i; θ_i]` are passive joints (hard finger: θ_i;
+    /// a sliding contact, point contact without friction: all five).
+    pub(crate) model: ContactModel,
+    /// The contact variables at the grasp; the ones the model keeps constant stay so.
+    pub(crate) eta: ContactVariables,
+    /// The Gauss frame at the grasp's ξ_i (a hard finger's, for the whole motion).
     pub(crate) gauss: GaussFrame,
+    /// How the contact slides (`None`: a hard finger).
+    pub(crate) slide: Option<ContactSlide>,
 }
 
 /// Iterations of the initial-grasp search (Newton on the surface level function).
@@ -242,6 +253,10 @@ pub struct HandScenario {
     limits: Vec<JointLimitTask>,
     joint_columns: Vec<(usize, f64, f64)>,
     manipulability: Option<ManipulabilityTask<Measure>>,
+    /// The sliding-contact task of each sliding finger, targets on its first chart.
+    sliding_tasks: Vec<(usize, SlidingContactTask)>,
+    /// Variable weights of the right inverses when a contact slides (`None`: unweighted).
+    weights: Option<DVector<f64>>,
     variable_names: Vec<String>,
     task_names: Vec<String>,
     path: ObjectPath,
@@ -264,6 +279,14 @@ pub struct HandStepWorkspace {
     newton: RightInverse,
     /// Steps since the manipulability task was last evaluated (`None`: never).
     manipulability_age: Option<usize>,
+    /// Each finger's current patch, when its contact slides over a reconstructed surface
+    /// (`None`: the scenario's chart).
+    patches: Vec<Option<QuadricPatch>>,
+    /// Each finger's Gauss frame at its contact (object frame), as last evaluated.
+    frames: Vec<GaussFrame>,
+    /// The sliding-contact task of each sliding finger: `(finger, task)`, targets on the
+    /// finger's current chart.
+    sliding: Vec<(usize, SlidingContactTask)>,
 }
 
 /// What one step did (state *before* the step).
@@ -275,6 +298,8 @@ pub struct HandStepReport {
     pub activations: Vec<f64>,
     /// Newton iterations of the re-closure.
     pub closure_iterations: usize,
+    /// The patch re-fits the step made (sliding contacts on a reconstructed surface).
+    pub refits: Vec<PatchRefit>,
 }
 
 /// Per-instant observation (one CSV row).
@@ -293,6 +318,12 @@ pub struct HandHistoryRow {
     /// Largest closed-chain residual `‖closure_residual‖∞` of the fingers with respect to the
     /// object pose seen by the first finger (m, rad).
     pub closure_residual: f64,
+    /// The object pose seen through the first finger (palm frame).
+    pub object_pose: Isometry3,
+    /// Each finger's contact point on its chart (object frame, m).
+    pub contact_points: Vec<[f64; 3]>,
+    /// The outward unit normal there (object frame).
+    pub contact_normals: Vec<[f64; 3]>,
 }
 
 /// A run's history with its column names.
@@ -304,6 +335,8 @@ pub struct HandHistory {
     pub task_names: Vec<String>,
     /// Rows, one per step plus the final state.
     pub rows: Vec<HandHistoryRow>,
+    /// Every patch re-fit of a sliding contact, in time order.
+    pub refits: Vec<PatchRefit>,
 }
 
 impl HandHistory {
@@ -412,7 +445,37 @@ impl HandScenario {
             .iter()
             .map(|_| params.object.chart())
             .collect::<Result<Vec<_>, _>>()?;
-        let mut layout = FingerLayout::new(&hand, &params.fingers, &charts)?;
+        for slide in &params.sliding {
+            if !params.fingers.contains(&slide.finger) {
+                return Err(ScenarioError::Finger {
+                    finger: slide.finger.clone(),
+                    reason: "a sliding contact of a finger that does not grasp".into(),
+                });
+            }
+            if slide
+                .target
+                .is_some_and(|t| t.iter().any(|v| !v.is_finite()))
+            {
+                return Err(ScenarioError::NonFinite {
+                    what: "sliding-contact target",
+                });
+            }
+        }
+        let slides = params
+            .fingers
+            .iter()
+            .map(|f| {
+                params
+                    .sliding
+                    .iter()
+                    .find(|s| &s.finger == f)
+                    .map(|s| ContactSlide {
+                        target: s.target.map(Point3::from),
+                        patches: None,
+                    })
+            })
+            .collect();
+        let mut layout = FingerLayout::new(&hand, &params.fingers, &charts, slides)?;
         let (q, x0) = initial_grasp(&hand, &params, &charts, &mut layout.fingers, layout.n_vars)?;
         Self::assemble(hand, params.clik, charts, layout, q, x0, path)
     }
@@ -447,6 +510,8 @@ impl HandScenario {
             limits,
             joint_columns,
             manipulability: None,
+            sliding_tasks: Vec::new(),
+            weights: None,
             variable_names,
             task_names,
             path,
@@ -470,6 +535,35 @@ impl HandScenario {
                 fd_step: 1e-6,
             });
             scenario.task_names.push("manipulability".into());
+        }
+        for (i, g) in scenario.fingers.iter().enumerate() {
+            let (Some(slide), Some(target)) = (&g.slide, g.slide_target()) else {
+                continue;
+            };
+            // A contact slides by ‖∂c/∂ξ_k‖ m per unit of ξ_k: weighted as a joint turning
+            // 1 rad for every `sliding_length` of slide.
+            let weights = scenario
+                .weights
+                .get_or_insert_with(|| DVector::from_element(scenario.n_vars, 1.0));
+            for k in 0..2 {
+                let speed = g.gauss.dc.column(k).norm();
+                weights[g.offset + g.n_joints + k] = (speed / scenario.clik.sliding_length).powi(2);
+            }
+            let patch = slide.patches.as_ref().map(|p| &p.first);
+            let xi = ContactSlide::target_coordinates(&target, &*scenario.charts[i], patch)?;
+            let name = format!("slide_{}", scenario.hand.fingers()[g.hand_index].name);
+            scenario.task_names.push(name.clone());
+            scenario.sliding_tasks.push((
+                i,
+                SlidingContactTask {
+                    name,
+                    // ξ are the first passive columns after the joints.
+                    indices: vec![g.offset + g.n_joints, g.offset + g.n_joints + 1],
+                    targets: vec![xi[0], xi[1]],
+                    gain: scenario.clik.sliding_gain,
+                    saturation: scenario.clik.sliding_saturation,
+                },
+            ));
         }
         Ok(scenario)
     }
@@ -554,9 +648,13 @@ impl HandScenario {
         self.fingers.iter().map(|g| g.hand_index).collect()
     }
 
-    /// The fixed chart coordinates ξ_i of each contact.
+    /// The chart coordinates ξ_i of each contact at the grasp (a hard finger's for the whole
+    /// motion; a sliding contact's move, see [`HandHistoryRow::contact_points`]).
     pub fn contact_coordinates(&self) -> Vec<[f64; 2]> {
-        self.fingers.iter().map(|g| [g.xi[0], g.xi[1]]).collect()
+        self.fingers
+            .iter()
+            .map(|g| [g.eta.xi[0], g.eta.xi[1]])
+            .collect()
     }
 
     /// `(x index, lower, upper)` of every finger joint (rad).
@@ -593,12 +691,7 @@ impl HandScenario {
             ext: self
                 .fingers
                 .iter()
-                .map(|g| {
-                    ExtendedFingerJacobian::new(
-                        g.n_joints,
-                        ContactModel::HardFinger { friction: 1.0 },
-                    )
-                })
+                .map(|g| ExtendedFingerJacobian::new(g.n_joints, g.model))
                 .collect(),
             jac: DMatrix::zeros(6 * nf, self.n_vars),
             rhs: DVector::zeros(6 * nf),
@@ -608,10 +701,32 @@ impl HandScenario {
             targets: vec![Isometry3::identity(); nf],
             priority: PriorityWorkspace::new(),
             tasks: (0..self.task_names.len())
-                .map(|_| TaskOutput::zeros(1, self.n_vars))
+                .map(|j| {
+                    let sliding = j + self.sliding_tasks.len() >= self.task_names.len();
+                    TaskOutput::zeros(if sliding { 2 } else { 1 }, self.n_vars)
+                })
                 .collect(),
             newton: RightInverse::new(6 * nf, self.n_vars),
             manipulability_age: None,
+            patches: self
+                .fingers
+                .iter()
+                .map(|g| {
+                    g.slide
+                        .as_ref()
+                        .and_then(|s| s.patches.as_ref().map(|p| p.first))
+                })
+                .collect(),
+            frames: self.fingers.iter().map(|g| g.gauss).collect(),
+            sliding: self.sliding_tasks.clone(),
+        }
+    }
+
+    /// Finger `i`'s current chart: its patch in `patches`, or the scenario's.
+    fn chart<'a>(&'a self, i: usize, patches: &'a [Option<QuadricPatch>]) -> &'a dyn SurfaceChart {
+        match &patches[i] {
+            Some(p) => p,
+            None => &*self.charts[i],
         }
     }
 
@@ -640,24 +755,24 @@ impl HandScenario {
             ws.jac.fill(0.0);
         }
         for (i, g) in self.fingers.iter().enumerate() {
-            let theta = Vector3::new(
-                x[g.offset + g.n_joints],
-                x[g.offset + g.n_joints + 1],
-                x[g.offset + g.n_joints + 2],
-            );
+            let eta = g.eta_at(x);
+            if g.moves_on_surface() {
+                ws.frames[i] = GaussFrame::new(self.chart(i, &ws.patches), &eta.xi)?;
+            }
+            let frame = &ws.frames[i];
             let r_f = *ws.kin.tip_rotation(g.hand_index);
             let p_f = ws.kin.tip_position(g.hand_index).coords;
-            let r_c = r_f * xyz_euler_rotation(&theta);
-            let r_o = r_c * g.frame.transpose();
-            let r = r_o * g.point;
+            let r_c = r_f * xyz_euler_rotation(&eta.theta);
+            let r_o = r_c * frame.rotation.transpose();
+            let r = r_o * frame.point.coords;
             ws.offsets[i] = r;
             ws.est[i] = iso(&r_o, &(p_f - r));
             if with_jacobian {
-                let contact = ContactJacobians::new(&ws.est[i], &g.gauss, &r_f, &theta)?;
+                let contact = ContactJacobians::new(&ws.est[i], frame, &r_f, &eta.theta)?;
                 ws.ext[i].update(ws.kin.jacobian(g.hand_index), &contact)?;
                 let m = ws.ext[i].matrix();
                 ws.jac
-                    .view_mut((6 * i, g.offset), (6, g.n_joints + 3))
+                    .view_mut((6 * i, g.offset), (6, g.block()))
                     .copy_from(m);
             }
         }
@@ -759,12 +874,21 @@ impl HandScenario {
                     active.push(j);
                 }
             }
+            // Last, each sliding contact's task (Sec. 4.5 c).
+            let base = self.task_names.len() - ws.sliding.len();
+            for (s, (_, task)) in ws.sliding.iter().enumerate() {
+                if active.len() >= cap {
+                    break;
+                }
+                task.evaluate(x, &mut ws.tasks[base + s])?;
+                active.push(base + s);
+            }
             let refs: Vec<&TaskOutput> = active.iter().map(|&j| &ws.tasks[j]).collect();
             let info = augmented_projection(
                 &ws.jac,
                 &ws.rhs,
                 &refs,
-                None,
+                self.weights.as_ref(),
                 &self.clik.damping,
                 &mut ws.priority,
                 &mut ws.xdot,
@@ -777,7 +901,7 @@ impl HandScenario {
                 &ws.jac,
                 &ws.rhs,
                 &[],
-                None,
+                self.weights.as_ref(),
                 &self.clik.damping,
                 &mut ws.priority,
                 &mut ws.xdot,
@@ -785,7 +909,59 @@ impl HandScenario {
         }
         x.axpy(dt, &ws.xdot, 1.0);
         report.closure_iterations = reclose(self, x, t, ws)?;
+        report.refits = self.refit_patches(x, t, ws)?;
+        if !report.refits.is_empty() {
+            // The variables re-expressed on a new patch meet the closure only to the fit
+            // difference between the two patches.
+            report.closure_iterations += reclose(self, x, t, ws)?;
+        }
         Ok(report)
+    }
+
+    /// Gives every sliding contact that passed its patch's re-fit radius a new patch
+    /// ([`crate::sliding_contact`]) and re-expresses its contact variables in `x` (and its
+    /// task's target) on it.
+    fn refit_patches(
+        &self,
+        x: &mut DVector<f64>,
+        t: f64,
+        ws: &mut HandStepWorkspace,
+    ) -> Result<Vec<PatchRefit>, ScenarioError> {
+        let mut refits = Vec::new();
+        for (i, g) in self.fingers.iter().enumerate() {
+            let (Some(slide), Some(patch)) = (&g.slide, ws.patches[i]) else {
+                continue;
+            };
+            let eta = g.eta_at(x);
+            let Some(atlas) = slide.refit_atlas(&patch, &eta.xi) else {
+                continue;
+            };
+            if refits.is_empty() {
+                self.evaluate(x, ws, false)?;
+            }
+            let point = ws.frames[i].point;
+            let tip = ws.kin.tip_pose(g.hand_index);
+            let name = &self.hand.fingers()[g.hand_index].name;
+            let (new, moved, jump) = atlas.refit(name, t, &point, &ws.est[i], &tip, &eta)?;
+            g.write_eta(&moved, x);
+            ws.patches[i] = Some(new);
+            ws.frames[i] = GaussFrame::new(&new, &moved.xi)?;
+            if let Some(target) = g.slide_target()
+                && let Some((_, task)) = ws.sliding.iter_mut().find(|(f, _)| *f == i)
+            {
+                let xi = ContactSlide::target_coordinates(&target, &new, Some(&new))?;
+                task.targets = vec![xi[0], xi[1]];
+            }
+            refits.push(PatchRefit {
+                t,
+                finger: name.clone(),
+                contact: point.coords.into(),
+                centre: new.origin.coords.into(),
+                jump_m: jump,
+                rms_residual_m: new.rms_residual,
+            });
+        }
+        Ok(refits)
     }
 
     /// Smallest distance of a finger joint of `x` to its nearest limit (rad, < 0 if outside).
@@ -797,43 +973,49 @@ impl HandScenario {
     }
 
     /// Largest `‖closure_residual‖∞` (contact-kinematics) of every finger with respect to the
-    /// object pose seen by the first finger, at the fixed `ξ_i`.
+    /// object pose seen by the first finger, on the scenario's charts (a sliding contact's
+    /// first patch: for a state after a re-fit, the history's `closure_residual`).
     pub fn closure_residual(&self, x: &DVector<f64>) -> Result<f64, ScenarioError> {
         let mut ws = self.workspace();
-        self.evaluate(x, &mut ws, false)?;
+        self.closure_residual_in(x, &mut ws)
+    }
+
+    /// [`HandScenario::closure_residual`] on the charts of `ws`.
+    fn closure_residual_in(
+        &self,
+        x: &DVector<f64>,
+        ws: &mut HandStepWorkspace,
+    ) -> Result<f64, ScenarioError> {
+        self.evaluate(x, ws, false)?;
         let object = ws.est[0];
         let mut worst: f64 = 0.0;
         for (i, g) in self.fingers.iter().enumerate() {
             let tip = ws.kin.tip_pose(g.hand_index);
-            let theta = Vector3::new(
-                x[g.offset + g.n_joints],
-                x[g.offset + g.n_joints + 1],
-                x[g.offset + g.n_joints + 2],
-            );
-            let r = closure_residual(
-                &*self.charts[i],
-                &object,
-                &tip,
-                &ContactVariables { xi: g.xi, theta },
-            )?;
+            let r = closure_residual(self.chart(i, &ws.patches), &object, &tip, &g.eta_at(x))?;
             worst = worst.max(r.amax());
         }
         Ok(worst)
     }
 
+    /// The row of state `x` at `t` on the charts of `ws` (pose error and activations 0: the
+    /// step fills them).
     fn observe(
         &self,
         x: &DVector<f64>,
         t: f64,
-        report: &HandStepReport,
+        ws: &mut HandStepWorkspace,
     ) -> Result<HandHistoryRow, ScenarioError> {
+        let closure_residual = self.closure_residual_in(x, ws)?;
         Ok(HandHistoryRow {
             t,
-            pose_error: report.pose_error,
+            pose_error: 0.0,
             x: x.iter().copied().collect(),
-            activations: report.activations.clone(),
+            activations: vec![0.0; self.task_names.len()],
             min_limit_margin: self.min_limit_margin(x),
-            closure_residual: self.closure_residual(x)?,
+            closure_residual,
+            object_pose: ws.est[0],
+            contact_points: ws.frames.iter().map(|f| f.point.coords.into()).collect(),
+            contact_normals: ws.frames.iter().map(|f| f.normal().into()).collect(),
         })
     }
 
@@ -843,37 +1025,33 @@ impl HandScenario {
         let mut ws = self.workspace();
         let n = self.steps();
         let mut rows = Vec::with_capacity(n + 1);
+        let mut refits = Vec::new();
         for k in 0..n {
             let t = k as f64 * self.clik.dt;
-            let before = x.clone();
+            let mut row = self.observe(&x, t, &mut ws)?;
             let rep = self.step(&mut x, t, with_tasks, &mut ws)?;
-            rows.push(self.observe(&before, t, &rep)?);
+            row.pose_error = rep.pose_error;
+            row.activations = rep.activations;
+            refits.extend(rep.refits);
+            rows.push(row);
         }
         let t = n as f64 * self.clik.dt;
         let (xd, _) = self.desired(t);
-        let est = self.object_poses(&x)?;
-        let pose_error = est
+        let mut row = self.observe(&x, t, &mut ws)?;
+        row.pose_error = ws
+            .est
             .iter()
             .map(|e| pose_error(&xd, e).norm())
             .fold(0.0, f64::max);
-        let last = rows
-            .last()
-            .map_or(vec![0.0; self.task_names.len()], |r: &HandHistoryRow| {
-                r.activations.clone()
-            });
-        rows.push(self.observe(
-            &x,
-            t,
-            &HandStepReport {
-                pose_error,
-                activations: last,
-                closure_iterations: 0,
-            },
-        )?);
+        if let Some(last) = rows.last() {
+            row.activations = last.activations.clone();
+        }
+        rows.push(row);
         Ok(HandHistory {
             variable_names: self.variable_names.clone(),
             task_names: self.task_names.clone(),
             rows,
+            refits,
         })
     }
 }
@@ -982,18 +1160,21 @@ pub(crate) struct FingerLayout {
 }
 
 impl FingerLayout {
-    /// The layout of the fingers `names` of `hand`; errors on a name that is not a finger,
-    /// a finger listed twice, and a chain joint that is fixed or coupled (mimic).
+    /// The layout of the fingers `names` of `hand`, `slides[i]` saying whether finger i's
+    /// contact slides (point contact without friction) or is a hard finger; errors on a name
+    /// that is not a finger, a finger listed twice, and a chain joint that is fixed or
+    /// coupled (mimic).
     pub(crate) fn new(
         hand: &Hand,
         names: &[String],
         charts: &[Box<dyn SurfaceChart>],
+        slides: Vec<Option<ContactSlide>>,
     ) -> Result<Self, ScenarioError> {
         let mut fingers = Vec::new();
         let mut offset = 0;
         let mut variable_names = Vec::new();
         let mut joint_columns = Vec::new();
-        for (i, name) in names.iter().enumerate() {
+        for ((i, name), slide) in names.iter().enumerate().zip(slides) {
             let f = hand
                 .finger_index(name)
                 .ok_or_else(|| ScenarioError::Finger {
@@ -1037,21 +1218,30 @@ impl FingerLayout {
                 variable_names.push(joint.name.clone());
                 dofs.push(dof);
             }
-            for k in 1..=3 {
-                variable_names.push(format!("theta_{name}_{k}"));
+            let model = match slide {
+                Some(_) => ContactModel::Frictionless,
+                // Kinematically any friction coefficient is the same hard finger.
+                None => ContactModel::HardFinger { friction: 1.0 },
+            };
+            for &v in passive_variables(&model) {
+                variable_names.push(match v {
+                    0 | 1 => format!("xi_{name}_{}", v + 1),
+                    _ => format!("theta_{name}_{}", v - 1),
+                });
             }
             let n_joints = dofs.len();
-            fingers.push(GraspFinger {
+            let finger = GraspFinger {
                 hand_index: f,
                 dofs,
                 offset,
                 n_joints,
-                xi: nalgebra::Vector2::zeros(),
-                point: Vector3::zeros(),
-                frame: Matrix3::identity(),
+                model,
+                eta: ContactVariables::default(),
                 gauss: GaussFrame::new(&*charts[i], &nalgebra::Vector2::zeros())?,
-            });
-            offset += n_joints + 3;
+                slide,
+            };
+            offset += finger.block();
+            fingers.push(finger);
         }
         Ok(Self {
             fingers,
@@ -1120,9 +1310,49 @@ fn initial_grasp(
 }
 
 impl GraspFinger {
+    /// Indices into `η = [ξ₁, ξ₂, θ₁, θ₂, θ₃]` of the passive contact variables, in the order
+    /// of their columns after the joints.
+    pub(crate) fn passive(&self) -> &'static [usize] {
+        passive_variables(&self.model)
+    }
+
+    /// Columns of the finger's block of `x`: `n_i` joints and the passive contact variables.
+    pub(crate) fn block(&self) -> usize {
+        self.n_joints + self.passive().len()
+    }
+
+    /// Whether ξ_i is a passive joint (the contact moves over the object).
+    pub(crate) fn moves_on_surface(&self) -> bool {
+        self.passive().first() == Some(&0)
+    }
+
+    /// The contact variables at state `x`: the passive ones from `x`, the others constant.
+    pub(crate) fn eta_at(&self, x: &DVector<f64>) -> ContactVariables {
+        let mut eta = self.eta.to_vector();
+        for (k, &v) in self.passive().iter().enumerate() {
+            eta[v] = x[self.offset + self.n_joints + k];
+        }
+        ContactVariables::from_vector(&eta)
+    }
+
+    /// A sliding contact's target (object frame): the one given, or where it started.
+    pub(crate) fn slide_target(&self) -> Option<Point3> {
+        self.slide
+            .as_ref()
+            .map(|s| s.target.unwrap_or(self.gauss.point))
+    }
+
+    /// Writes the passive variables of `eta` into the finger's block of `x`.
+    pub(crate) fn write_eta(&self, eta: &ContactVariables, x: &mut DVector<f64>) {
+        let v = eta.to_vector();
+        for (k, &i) in self.passive().iter().enumerate() {
+            x[self.offset + self.n_joints + k] = v[i];
+        }
+    }
+
     /// Fixes the contact of a finger whose tip touches `chart` at configuration `q` (the
-    /// object at `object_pose`): its `ξ_i`, contact point and Gauss frame from the contact
-    /// closure, and its block of the state `x0` (the joints of `q`, then `θ_i`).
+    /// object at `object_pose`): its `η_i` and Gauss frame from the contact closure, and its
+    /// block of the state `x0` (the joints of `q`, then the passive contact variables).
     pub(crate) fn close_contact(
         &mut self,
         hand: &Hand,
@@ -1134,16 +1364,12 @@ impl GraspFinger {
         let tip = hand.fingertip_pose(self.hand_index, q)?;
         let (eta, _) = contact_closure(chart, object_pose, &tip, None, &ClosureParams::default())?;
         let gauss = GaussFrame::new(chart, &eta.xi)?;
-        self.xi = eta.xi;
-        self.point = gauss.point.coords;
-        self.frame = gauss.rotation;
+        self.eta = eta;
         self.gauss = gauss;
         for (k, &d) in self.dofs.iter().enumerate() {
             x0[self.offset + k] = q[d];
         }
-        for k in 0..3 {
-            x0[self.offset + self.n_joints + k] = eta.theta[k];
-        }
+        self.write_eta(&eta, x0);
         Ok(())
     }
 }
@@ -1227,7 +1453,7 @@ impl ClosureConstraint for HandScenario {
     }
 
     fn closure_weights(&self) -> Option<&DVector<f64>> {
-        None
+        self.weights.as_ref()
     }
 
     fn closure_tolerance(&self) -> f64 {

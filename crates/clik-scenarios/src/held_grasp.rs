@@ -17,9 +17,10 @@
 //! point to the touching point; when a joint on its limit stops the tip within 1 mm of that
 //! point, then onto the surface there as without one; without one, minimum-norm Newton steps on the signed
 //! distance `f = n·(p_f − c(ξ*))` to the chart (`ξ*` the foot point, `n` the outward
-//! normal there) to 1e-10 m. The contact closure then gives `ξ_i` (fixed from then on: a
-//! hard finger does not slide, so each contact stays at its material point and its patch is
-//! fitted once) and `θ_i`. A tip farther than [`HeldGraspParams::seat_tolerance`] from its
+//! normal there) to 1e-10 m. The contact closure then gives `ξ_i` (fixed from then on
+//! for a hard finger, which does not slide, so its contact stays at its material point and
+//! its patch is fitted once; a sliding contact moves and is re-fitted,
+//! [`crate::sliding_contact`]) and `θ_i`. A tip farther than [`HeldGraspParams::seat_tolerance`] from its
 //! seat is an error: the grasp and the surface do not belong together.
 
 use contact_kinematics::{ClosureParams, GaussFrame, SurfaceChart, contact_closure};
@@ -32,6 +33,7 @@ use crate::hand_object::{
     FingerLayout, GraspFinger, HandClikParams, HandScenario, ObjectMotion, check_finger_count,
 };
 use crate::object_motion::ObjectPath;
+use crate::sliding_contact::{ContactChart, ContactSlide, SlidePatches, Sliding};
 
 /// Newton iterations of the seating of one finger.
 const SEAT_ITERATIONS: usize = 100;
@@ -42,10 +44,12 @@ pub struct HeldContact {
     /// The finger's `hand-model` name.
     pub finger: String,
     /// The object's surface around the contact (object frame, m).
-    pub chart: Box<dyn SurfaceChart>,
+    pub chart: ContactChart,
     /// The planned contact point (object frame, m), when known: the tip is seated on the
     /// chart point nearest to it. `None`: on the chart point nearest to the tip.
     pub contact: Option<Point3>,
+    /// `Some`: the contact slides ([`crate::sliding_contact`]); `None`: a hard finger.
+    pub sliding: Option<Sliding>,
 }
 
 /// A grasp to manipulate from.
@@ -117,9 +121,36 @@ impl HandScenario {
         let path = ObjectPath::new(grasp.object_pose, motion)?;
         let names: Vec<String> = grasp.contacts.iter().map(|c| c.finger.clone()).collect();
         let targets: Vec<Option<Point3>> = grasp.contacts.iter().map(|c| c.contact).collect();
-        let charts: Vec<Box<dyn SurfaceChart>> =
-            grasp.contacts.into_iter().map(|c| c.chart).collect();
-        let mut layout = FingerLayout::new(&hand, &names, &charts)?;
+        let mut charts: Vec<Box<dyn SurfaceChart>> = Vec::new();
+        let mut slides = Vec::new();
+        for c in grasp.contacts {
+            if let Some(t) = c.sliding.and_then(|s| s.target)
+                && t.iter().any(|v| !v.is_finite())
+            {
+                return Err(ScenarioError::NonFinite {
+                    what: "sliding-contact target",
+                });
+            }
+            let (chart, patches): (Box<dyn SurfaceChart>, _) = match c.chart {
+                ContactChart::Global(chart) => (chart, None),
+                ContactChart::Patch { patch, atlas } => {
+                    atlas.validate()?;
+                    (
+                        Box::new(patch),
+                        Some(SlidePatches {
+                            first: patch,
+                            atlas,
+                        }),
+                    )
+                }
+            };
+            charts.push(chart);
+            slides.push(c.sliding.map(|s| ContactSlide {
+                target: s.target,
+                patches,
+            }));
+        }
+        let mut layout = FingerLayout::new(&hand, &names, &charts, slides)?;
         let mut q = grasp.q;
         let mut kin = FingertipKinematics::new(&hand);
         let mut x0 = DVector::zeros(layout.n_vars);

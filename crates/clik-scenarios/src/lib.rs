@@ -24,5 +24,6 @@ pub mod planar_bimanual;
 pub mod planar_contact;
 pub mod planar_gripper;
 mod reclosure;
+pub mod sliding_contact;
 
 pub use error::ScenarioError;

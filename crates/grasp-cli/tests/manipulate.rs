@@ -9,10 +9,11 @@ use std::sync::OnceLock;
 
 use clik_scenarios::hand_object::{HandHistory, HandScenario, summarize_hand};
 use clik_scenarios::held_grasp::{HeldContact, HeldGrasp, HeldGraspParams};
-use contact_kinematics::{QuadricPatchParams, SphereChart, SurfaceChart};
+use clik_scenarios::sliding_contact::ContactChart;
+use contact_kinematics::{QuadricPatchParams, SphereChart};
 use grasp_pipeline::grasp_core::Point3;
 use grasp_pipeline::hand_model::{DEXMART_LIKE_URDF, Hand, HandOptions};
-use grasp_reports::{ManipulationTask, PlannedGraspFolder, PlannedHold};
+use grasp_reports::{HoldContacts, ManipulationTask, PlannedGraspFolder, PlannedHold};
 use serde_json::Value;
 
 /// The test sphere: radius (m), resting on the table at z = 0.
@@ -71,10 +72,16 @@ fn hand() -> Hand {
 }
 
 /// Runs `task` from the planned sphere grasp on its reconstructed patches, or (`exact`) on
-/// the closed-form sphere, with or without the secondary tasks.
-fn run_on(task: &ManipulationTask, exact: bool, with_tasks: bool) -> (HandScenario, HandHistory) {
+/// the closed-form sphere, with or without the secondary tasks, with `contacts`.
+fn run_on(
+    task: &ManipulationTask,
+    exact: bool,
+    with_tasks: bool,
+    contacts: HoldContacts,
+) -> (HandScenario, HandHistory) {
     let folder = PlannedGraspFolder::load(sphere_grasp()).unwrap();
-    let hold = PlannedHold::new(&folder, &hand(), &QuadricPatchParams::default()).unwrap();
+    let hold =
+        PlannedHold::new(&folder, &hand(), &QuadricPatchParams::default(), contacts).unwrap();
     let held = if exact {
         let centre = Point3::new(0.0, 0.0, RADIUS) - folder.center_of_mass;
         // The tip centre moves on the sphere grown by the finger's tip radius.
@@ -87,9 +94,11 @@ fn run_on(task: &ManipulationTask, exact: bool, with_tasks: bool) -> (HandScenar
                 .zip(&radii)
                 .map(|(c, r)| HeldContact {
                     finger: c.finger.clone(),
-                    chart: Box::new(SphereChart::new(Point3::from(centre), RADIUS + r).unwrap())
-                        as Box<dyn SurfaceChart>,
+                    chart: ContactChart::Global(Box::new(
+                        SphereChart::new(Point3::from(centre), RADIUS + r).unwrap(),
+                    )),
                     contact: c.contact,
+                    sliding: c.sliding,
                 })
                 .collect(),
             ..hold.held
@@ -115,8 +124,8 @@ fn the_reconstructed_sphere_moves_as_the_closed_form_one() {
         axis: [0.0, 0.0, 1.0],
         angle: 10f64.to_radians(),
     };
-    let (sa, a) = run_on(&task, false, true);
-    let (_, b) = run_on(&task, true, true);
+    let (sa, a) = run_on(&task, false, true, HoldContacts::HardFinger);
+    let (_, b) = run_on(&task, true, true, HoldContacts::HardFinger);
     assert_eq!(a.rows.len(), b.rows.len());
     let n_limits = sa.joint_columns().len() * 2;
     let (fa, fb) = (summarize_hand(&a, n_limits), summarize_hand(&b, n_limits));
@@ -237,8 +246,8 @@ fn the_secondary_tasks_act_in_the_null_space() {
         axis: [0.0, 0.0, 1.0],
         angle: 20f64.to_radians(),
     };
-    let (sc, with) = run_on(&task, false, true);
-    let (_, without) = run_on(&task, false, false);
+    let (sc, with) = run_on(&task, false, true, HoldContacts::HardFinger);
+    let (_, without) = run_on(&task, false, false, HoldContacts::HardFinger);
     let n = sc.joint_columns().len() * 2;
     let (w, wo) = (summarize_hand(&with, n), summarize_hand(&without, n));
     eprintln!(
@@ -263,6 +272,105 @@ fn the_secondary_tasks_act_in_the_null_space() {
         "the tasks did not move the joints ({joints})"
     );
     assert!(w.max_pose_error < 1e-4);
+}
+
+/// Sliding contacts widen the null space (every contact variable passive): lifting the
+/// reconstructed sphere by 2 cm drives a hard-finger grasp's joints far past their limits
+/// (by 0.38 rad, measured), while with sliding contacts the joint-limit tasks keep every joint
+/// inside its range (margin +0.016 rad) by letting the contacts slide — which the same run
+/// without the secondary tasks does not (its joints pass their limits). The object follows
+/// the lift in all three runs.
+#[test]
+fn sliding_contacts_let_the_tasks_keep_the_joint_limits() {
+    let task = ManipulationTask::Lift { height: 0.02 };
+    let (sc, with) = run_on(&task, false, true, HoldContacts::Sliding);
+    let (_, without) = run_on(&task, false, false, HoldContacts::Sliding);
+    let (hs, hard) = run_on(&task, false, true, HoldContacts::HardFinger);
+    let n = sc.joint_columns().len() * 2;
+    let (w, wo) = (summarize_hand(&with, n), summarize_hand(&without, n));
+    let h = summarize_hand(&hard, hs.joint_columns().len() * 2);
+    eprintln!(
+        "min limit margin: sliding with tasks {:.4}, without {:.4}; hard fingers with tasks \
+         {:.4}",
+        w.min_limit_margin, wo.min_limit_margin, h.min_limit_margin
+    );
+    assert!(w.min_limit_margin > 0.0, "{w:?}");
+    assert!(wo.min_limit_margin < -1e-3, "{wo:?}");
+    assert!(h.min_limit_margin < -1e-3, "{h:?}");
+    for s in [&w, &wo, &h] {
+        assert!(s.max_pose_error < 1e-4, "{s:?}");
+        assert!(s.max_closure_residual < 1e-9, "{s:?}");
+    }
+    // The contacts slid, and stayed on the sphere (grown by the tip radius) to the
+    // reconstruction's accuracy.
+    let folder = PlannedGraspFolder::load(sphere_grasp()).unwrap();
+    let centre = Point3::new(0.0, 0.0, RADIUS) - folder.center_of_mass;
+    let radii = PlannedHold::new(
+        &folder,
+        &hand(),
+        &QuadricPatchParams::default(),
+        HoldContacts::Sliding,
+    )
+    .unwrap()
+    .tip_radii;
+    let first = &with.rows[0].contact_points;
+    let mut slid: f64 = 0.0;
+    for row in &with.rows {
+        for (k, p) in row.contact_points.iter().enumerate() {
+            let p = Point3::from(*p);
+            slid = slid.max((p - Point3::from(first[k])).norm());
+            let off = ((p - Point3::from(centre)).norm() - (RADIUS + radii[k])).abs();
+            assert!(
+                off < 2e-3,
+                "a contact is {off} m off the sphere at t = {}",
+                row.t
+            );
+        }
+    }
+    eprintln!("largest slide {:.2} mm", slid * 1e3);
+    assert!(slid > 1e-4, "no contact slid ({slid} m)");
+}
+
+/// `grasp manipulate --contacts sliding`: the same 2 cm lift succeeds through the CLI, and
+/// the report says how the contacts held and how far each slid.
+#[test]
+fn grasp_manipulate_with_sliding_contacts_reports_the_slides() {
+    let out = temp("sliding");
+    let (code, stdout, stderr) = grasp(&[
+        "manipulate",
+        "--grasp",
+        sphere_grasp().to_str().unwrap(),
+        "--task",
+        "lift",
+        "--height",
+        "0.02",
+        "--contacts",
+        "sliding",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let m: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manipulation.json")).unwrap())
+            .unwrap();
+    assert_eq!(m["status"], "ok", "{m}");
+    assert_eq!(m["contact_model"], "sliding");
+    let slides: Vec<f64> = m["contacts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["max_slide_m"].as_f64().unwrap())
+        .collect();
+    assert!(slides.iter().any(|&s| s > 1e-4), "{slides:?}");
+    assert!(m["patch_refits"].is_array());
+    let (code, _, stderr) = grasp(&[
+        "manipulate",
+        "--grasp",
+        sphere_grasp().to_str().unwrap(),
+        "--contacts",
+        "rolling",
+    ]);
+    assert_eq!(code, 2, "{stderr}");
 }
 
 /// A lift beyond the fingers' reach fails cleanly: exit 3, `status: failed`, its reasons.

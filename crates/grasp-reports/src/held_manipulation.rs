@@ -10,10 +10,14 @@
 //! points, δ_f off the surface), is seated onto the planned touching points
 //! ([`clik_scenarios::held_grasp`]) and follows the task with the CLIK of
 //! [`clik_scenarios::hand_object`]: the object pose task first (eq. (4.10), `K = 100 I`,
-//! 1 kHz), then joint limits and manipulability in the null space (eq. (4.13)). Contacts are
-//! hard fingers: each keeps its material point ξ, so its patch is fitted once and the contact
-//! cannot leave it (the report gives each patch's fit residual and ξ's distance from the
-//! patch centre beside its valid radius).
+//! 1 kHz), then joint limits and manipulability in the null space (eq. (4.13)). Contacts
+//! ([`HoldContacts`]) are hard fingers by default: each keeps its material point ξ, so its
+//! patch is fitted once and the contact cannot leave it. Sliding contacts (point contacts
+//! without friction, Sec. 4.5 c) leave ξ free as well: the null-space tasks may move a contact
+//! over the surface, the lowest-priority sliding-contact task holds it near its planned
+//! point, and a contact nearing the edge of its patch gets a new one fitted where it is
+//! ([`clik_scenarios::sliding_contact`]; each re-fit is in the report). The report gives each
+//! contact's first patch (fit residual, valid radius), its re-fits and how far it slid.
 //!
 //! **Task** ([`ManipulationTask`], `world` axes, about the object's centre of mass): lift by
 //! a height, rotate about an axis, lift then turn, or a sampled path from a file. Each
@@ -22,7 +26,9 @@
 //! **Outcome** (the visual grasp's rules): `ok`, or `failed` with reasons — `grasp_not_accepted`
 //! (the folder's grasp failed its own test), `not_held` (a fingertip cannot be seated on its
 //! patch, a patch cannot be fitted), `clik_failed` (a step failed: a singular Jacobian, a
-//! re-closure that diverged), `tracking_lost` (the pose error passed
+//! re-closure that diverged), `contact_left_surface` (a sliding contact slid off the
+//! reconstructed surface: the patch fitted where it is lies farther than 1 mm from it),
+//! `tracking_lost` (the pose error passed
 //! [`ManipulationLimits::pose_error`]: the task leaves the hand's reach), `joint_limit` (a
 //! joint passed its limit), `closure_lost`, `object_below_table`.
 //!
@@ -38,6 +44,7 @@ use std::time::Instant;
 
 use clik_scenarios::hand_object::{HandHistory, HandScenario};
 use clik_scenarios::held_grasp::{HeldGraspParams, SeatInfo};
+use clik_scenarios::sliding_contact::PatchRefit;
 use contact_kinematics::{QuadricPatch, QuadricPatchParams};
 use grasp_core::{Isometry3, Point3, SurfaceGrid, Vector3};
 use grasp_pipeline::{GraspStatus, PipelineError};
@@ -46,7 +53,7 @@ use serde::Serialize;
 
 use crate::manipulation_task::ManipulationTask;
 use crate::planned_grasp_folder::PlannedGraspFolder;
-use crate::planned_hold::{PlannedHold, PlannedHoldError};
+use crate::planned_hold::{HoldContacts, PlannedHold, PlannedHoldError};
 
 /// When a manipulation counts as failed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -88,6 +95,8 @@ pub struct HeldManipulationParams {
     pub held: HeldGraspParams,
     /// The contact patches' fit.
     pub patch: QuadricPatchParams,
+    /// Hard-finger or sliding contacts. Default hard fingers.
+    pub contacts: HoldContacts,
     /// Failure thresholds.
     pub limits: ManipulationLimits,
     /// Time between the rows of `manipulation.csv` and `joint_trajectory.json` (s). Default
@@ -103,6 +112,7 @@ impl Default for HeldManipulationParams {
             pause: 0.2,
             held: HeldGraspParams::default(),
             patch: QuadricPatchParams::default(),
+            contacts: HoldContacts::default(),
             limits: ManipulationLimits::default(),
             sample_period: 0.01,
         }
@@ -127,10 +137,15 @@ pub struct ContactPatchEntry {
     pub patch_rms_residual_m: f64,
     /// Radius of the disc where the patch is valid (m).
     pub patch_radius_m: f64,
-    /// Distance of the contact's ξ from the patch centre (m); stays fixed (hard finger).
+    /// Distance of the seated contact's ξ from the patch centre (m).
     pub contact_offset_m: f64,
-    /// Whether the contact left its patch (never, for a hard finger that is seated).
+    /// Whether the seated contact lies outside its patch's valid disc.
     pub left_patch: bool,
+    /// How many times a sliding contact got a new patch (0 for a hard finger).
+    pub patch_refits: usize,
+    /// Farthest the contact slid over the object from where it was seated (object frame, m;
+    /// 0 for a hard finger).
+    pub max_slide_m: f64,
     /// How far the planned tip was from the patch before seating (m).
     pub seat_distance_m: f64,
 }
@@ -175,8 +190,12 @@ pub struct HeldManipulationFile {
     pub task: ManipulationTask,
     /// The fingers, in the CLIK's block order.
     pub fingers: Vec<String>,
+    /// How the fingertips held the object.
+    pub contact_model: HoldContacts,
     /// Each contact's patch.
     pub contacts: Vec<ContactPatchEntry>,
+    /// Every patch re-fit of a sliding contact, in time order.
+    pub patch_refits: Vec<PatchRefit>,
     /// The run's figures (absent when the hand could not hold the object).
     pub summary: Option<HeldManipulationSummary>,
     /// The thresholds of `failed`.
@@ -295,7 +314,9 @@ pub fn manipulate_planned_grasp(
         reasons: Vec::new(),
         task: params.task.clone(),
         fingers: fingers.clone(),
+        contact_model: params.contacts,
         contacts: Vec::new(),
+        patch_refits: Vec::new(),
         summary: None,
         limits: params.limits,
     };
@@ -327,7 +348,7 @@ pub fn manipulate_planned_grasp(
         ));
         return Ok(done(file, Vec::new()));
     }
-    let hold = match PlannedHold::new(folder, hand, &params.patch) {
+    let hold = match PlannedHold::new(folder, hand, &params.patch, params.contacts) {
         Ok(h) => h,
         Err(PlannedHoldError::Input(e)) => return Err(e),
         Err(PlannedHoldError::Patch(message)) => {
@@ -363,16 +384,22 @@ pub fn manipulate_planned_grasp(
     let start = Instant::now();
     let history = match scenario.run(true) {
         Ok(h) => h,
+        Err(e @ clik_scenarios::ScenarioError::ContactLeftSurface { .. }) => {
+            file.reasons
+                .push(reason("contact_left_surface", e.to_string()));
+            return Ok(done(file, Vec::new()));
+        }
         Err(e) => {
             file.reasons.push(reason("clik_failed", e.to_string()));
             return Ok(done(file, Vec::new()));
         }
     };
+    record_slides(&mut file, &history);
     let run_ms = start.elapsed().as_secs_f64() * 1e3;
     let samples = sample_run(
         &scenario,
         &history,
-        (&patches, &tip_radii),
+        &tip_radii,
         &grid,
         folder.table_z,
         &t_wb,
@@ -387,6 +414,26 @@ pub fn manipulate_planned_grasp(
     };
     file.summary = Some(summary);
     Ok(done(file, samples))
+}
+
+/// Each contact's re-fits and farthest slide (object frame), and the re-fit list.
+fn record_slides(file: &mut HeldManipulationFile, history: &HandHistory) {
+    if let Some(first) = history.rows.first() {
+        for (k, entry) in file.contacts.iter_mut().enumerate() {
+            let p0 = Point3::from(first.contact_points[k]);
+            entry.max_slide_m = history
+                .rows
+                .iter()
+                .map(|r| (Point3::from(r.contact_points[k]) - p0).norm())
+                .fold(0.0, f64::max);
+            entry.patch_refits = history
+                .refits
+                .iter()
+                .filter(|r| r.finger == entry.finger)
+                .count();
+        }
+    }
+    file.patch_refits = history.refits.clone();
 }
 
 fn contact_entries(
@@ -408,6 +455,8 @@ fn contact_entries(
                 patch_radius_m: p.domain_radius,
                 contact_offset_m: offset,
                 left_patch: offset > p.domain_radius,
+                patch_refits: 0,
+                max_slide_m: 0.0,
                 seat_distance_m: d,
             }
         })
@@ -418,7 +467,7 @@ fn contact_entries(
 fn sample_run(
     scenario: &HandScenario,
     history: &HandHistory,
-    (patches, radii): (&[QuadricPatch], &[f64]),
+    radii: &[f64],
     grid: &SurfaceGrid,
     table_z: f64,
     t_wb: &Isometry3,
@@ -434,25 +483,21 @@ fn sample_run(
         .filter(|p| (start * *p).z >= table_z)
         .collect();
     let last = history.rows.len().saturating_sub(1);
-    let points: Vec<Point3> = scenario
-        .contact_coordinates()
-        .iter()
-        .zip(patches)
-        .zip(radii)
-        .map(|((xi, p), r)| {
-            // The contact on the object: the tip centre's chart point, one tip radius in.
-            contact_kinematics::GaussFrame::new(p, &nalgebra::Vector2::new(xi[0], xi[1]))
-                .map(|g| g.point - g.normal() * *r)
-        })
-        .collect::<Result<_, _>>()
-        .map_err(clik_scenarios::ScenarioError::from)?;
     let mut out = Vec::new();
     for (k, row) in history.rows.iter().enumerate() {
         if k % every != 0 && k != last {
             continue;
         }
         let x = nalgebra::DVector::from_column_slice(&row.x);
-        let object = t_wb * scenario.object_poses(&x)?[0];
+        let object = t_wb * row.object_pose;
+        // The contact on the object: the tip centre's chart point, one tip radius in.
+        let points: Vec<Point3> = row
+            .contact_points
+            .iter()
+            .zip(&row.contact_normals)
+            .zip(radii)
+            .map(|((p, n), r)| Point3::from(*p) - Vector3::from(*n) * *r)
+            .collect();
         let desired = t_wb * scenario.desired(row.t).0;
         let lowest = seen
             .iter()

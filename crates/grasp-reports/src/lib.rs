@@ -59,5 +59,5 @@ pub use pictures::{
     grasp_picture, reticulum_picture, silhouette_picture,
 };
 pub use planned_grasp_folder::PlannedGraspFolder;
-pub use planned_hold::{PlannedHold, PlannedHoldError};
+pub use planned_hold::{HoldContacts, PlannedHold, PlannedHoldError};
 pub use plots::{LineDash, LinePlot, PlotSeries};

@@ -3,8 +3,11 @@
 //! hand's base frame, and one quadric patch per contact fitted to the reconstructed surface
 //! offset by the finger's tip radius — the surface the tip centre moves on.
 
+use std::sync::Arc;
+
 use clik_scenarios::held_grasp::{HeldContact, HeldGrasp};
-use contact_kinematics::{QuadricPatch, QuadricPatchParams, SurfaceChart};
+use clik_scenarios::sliding_contact::{ContactChart, PatchAtlas, Sliding};
+use contact_kinematics::{QuadricPatch, QuadricPatchParams};
 use grasp_core::{Isometry3, Point3, SurfaceGrid, Translation3, UnitQuaternion};
 use grasp_pipeline::PipelineError;
 use grasp_pipeline::grasp_planner::tip_radius;
@@ -42,6 +45,19 @@ pub struct PlannedHold {
     pub object_grid: SurfaceGrid,
 }
 
+/// How the fingertips hold the object during a manipulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HoldContacts {
+    /// Hard fingers (point contacts with friction): each contact keeps its material point.
+    #[default]
+    HardFinger,
+    /// Sliding contacts (point contacts without friction, thesis Sec. 4.5 c): each contact may
+    /// slide over the reconstructed surface, re-fitted patch by patch, held near its planned
+    /// point by the lowest-priority sliding-contact task.
+    Sliding,
+}
+
 /// Why a [`PlannedHold`] could not be made.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -60,7 +76,8 @@ impl PlannedHold {
     pub fn new(
         folder: &PlannedGraspFolder,
         hand: &Hand,
-        patch: &QuadricPatchParams,
+        patch_params: &QuadricPatchParams,
+        contacts: HoldContacts,
     ) -> Result<Self, PlannedHoldError> {
         let input = PlannedHoldError::Input;
         let names = hand.joint_names();
@@ -88,6 +105,7 @@ impl PlannedHold {
         let mut patches = Vec::new();
         let mut tip_radii = Vec::new();
         let mut seats = Vec::new();
+        let mut atlases: Vec<PatchAtlas> = Vec::new();
         for (finger, p, n) in &folder.contacts {
             // The tip centre moves on the surface offset by the tip radius (the planner's
             // touching point, Sec. 3.5): the patch is fitted to that offset reticulum.
@@ -101,17 +119,25 @@ impl PlannedHold {
                 })
             })?;
             let r = tip_radius(hand, f);
-            let offset = SurfaceGrid {
-                points: object_grid
-                    .points
-                    .iter()
-                    .zip(&object_grid.normals)
-                    .map(|(q, m)| q + m.into_inner() * r)
-                    .collect(),
-                ..object_grid.clone()
-            };
+            // Fingers of one tip radius share one offset surface.
+            let same = atlases
+                .iter()
+                .zip(&tip_radii)
+                .find(|&(_, &r0)| r0 == r)
+                .map(|(a, _)| a.grid.clone());
+            let offset = same.unwrap_or_else(|| {
+                Arc::new(SurfaceGrid {
+                    points: object_grid
+                        .points
+                        .iter()
+                        .zip(&object_grid.normals)
+                        .map(|(q, m)| q + m.into_inner() * r)
+                        .collect(),
+                    ..object_grid.clone()
+                })
+            });
             let seat = Point3::from(p - com) + n * r;
-            let patch = QuadricPatch::fit(&offset, &seat, patch).map_err(|e| {
+            let patch = QuadricPatch::fit(&offset, &seat, patch_params).map_err(|e| {
                 PlannedHoldError::Patch(format!(
                     "no surface patch can be fitted at the {finger}'s contact: {e}"
                 ))
@@ -119,6 +145,10 @@ impl PlannedHold {
             patches.push(patch);
             tip_radii.push(r);
             seats.push(seat);
+            atlases.push(PatchAtlas {
+                params: *patch_params,
+                ..PatchAtlas::new(offset)
+            });
         }
         let held = HeldGrasp {
             q,
@@ -128,10 +158,15 @@ impl PlannedHold {
                 .iter()
                 .zip(&patches)
                 .zip(&seats)
-                .map(|(((f, _, _), p), seat)| HeldContact {
+                .zip(atlases)
+                .map(|((((f, _, _), p), seat), atlas)| HeldContact {
                     finger: f.clone(),
-                    chart: Box::new(*p) as Box<dyn SurfaceChart>,
+                    chart: ContactChart::Patch { patch: *p, atlas },
                     contact: Some(*seat),
+                    sliding: match contacts {
+                        HoldContacts::HardFinger => None,
+                        HoldContacts::Sliding => Some(Sliding::default()),
+                    },
                 })
                 .collect(),
         };

@@ -15,9 +15,9 @@ use clap::{ArgGroup, Args, ValueEnum};
 use grasp_pipeline::PipelineError;
 use grasp_pipeline::hand_model::Hand;
 use grasp_reports::{
-    HeldManipulation, HeldManipulationParams, ManipulationScenario, ManipulationSummary,
-    ManipulationTask, PlannedGraspFolder, manipulate_planned_grasp, run_manipulation,
-    write_held_manipulation,
+    HeldManipulation, HeldManipulationParams, HoldContacts, ManipulationScenario,
+    ManipulationSummary, ManipulationTask, PlannedGraspFolder, manipulate_planned_grasp,
+    run_manipulation, write_held_manipulation,
 };
 use serde::Serialize;
 
@@ -43,6 +43,13 @@ impl From<ScenarioArg> for ManipulationScenario {
             ScenarioArg::HandEllipsoid => ManipulationScenario::HandEllipsoid,
         }
     }
+}
+
+/// `--contacts`.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ContactsArg {
+    HardFinger,
+    Sliding,
 }
 
 /// Arguments of `grasp manipulate`.
@@ -75,6 +82,11 @@ pub struct ManipulateArgs {
     /// Duration of each motion segment (s).
     #[arg(long, default_value_t = 2.0)]
     segment_duration: f64,
+    /// How the fingertips hold the object: `hard-finger` (each contact keeps its point of
+    /// the object) or `sliding` (contacts may slide over the reconstructed surface for the
+    /// null-space tasks, re-fitted patch by patch, held near their planned points).
+    #[arg(long, value_enum, default_value = "hard-finger")]
+    contacts: ContactsArg,
     /// The hand's URDF when the grasp was not planned with the built-in DEXMART-like hand.
     #[arg(long)]
     hand: Option<PathBuf>,
@@ -209,6 +221,10 @@ pub fn run(args: &ManipulateArgs) -> Result<Outcome, PipelineError> {
     let params = HeldManipulationParams {
         task,
         segment_duration: args.segment_duration,
+        contacts: match args.contacts {
+            ContactsArg::HardFinger => HoldContacts::HardFinger,
+            ContactsArg::Sliding => HoldContacts::Sliding,
+        },
         ..HeldManipulationParams::default()
     };
     let run = manipulate_planned_grasp(&folder, &hand, &params)?;
