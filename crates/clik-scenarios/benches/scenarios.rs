@@ -12,8 +12,7 @@ use std::hint::black_box;
 use clik_scenarios::hand_object::{HandScenario, HandScenarioParams, ObjectMotion};
 use clik_scenarios::held_grasp::{HeldContact, HeldGrasp, HeldGraspParams};
 use clik_scenarios::planar_bimanual::{PlanarBimanual, PlanarBimanualParams, StepWorkspace};
-use clik_scenarios::sliding_contact::ContactChart;
-use contact_kinematics::{QuadricPatch, QuadricPatchParams};
+use clik_scenarios::sliding_contact::{ContactChart, PatchAtlas, Sliding};
 use criterion::{Criterion, criterion_group, criterion_main};
 use grasp_core::{Point3, SurfaceGrid, Unit, Vector3};
 use hand_model::{DEXMART_LIKE_URDF, Hand, HandOptions};
@@ -80,7 +79,7 @@ fn bench(c: &mut Criterion) {
     // The same grasp held on quadric patches of a 1500-point sampled sphere (the charts of a
     // reconstructed surface), the same motion: one step at the same state, side by side.
     let params = HandScenarioParams::sphere(3);
-    let held = held_on_patches(&hs, &params, &params.motion());
+    let held = held_on_patches(&hs, &params, &params.motion(), None);
     let mut px = held.initial_configuration().clone();
     let mut pws = held.workspace();
     for k in 0..hn {
@@ -91,6 +90,22 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut y = px.clone();
             black_box(held.step(&mut y, ht, true, &mut pws).expect("step"))
+        })
+    });
+    // The same with sliding contacts (every contact variable passive, the sliding-contact
+    // tasks, weighted inverses, patch re-fits).
+    let sliding = held_on_patches(&hs, &params, &params.motion(), Some(Sliding::default()));
+    let mut sx = sliding.initial_configuration().clone();
+    let mut sws = sliding.workspace();
+    for k in 0..hn {
+        sliding
+            .step(&mut sx, k as f64 * sliding.clik.dt, true, &mut sws)
+            .expect("step");
+    }
+    c.bench_function("held_sphere_patches_3_sliding_step_with_tasks", |b| {
+        b.iter(|| {
+            let mut y = sx.clone();
+            black_box(sliding.step(&mut y, ht, true, &mut sws).expect("step"))
         })
     });
     let mut g = c.benchmark_group("whole");
@@ -110,6 +125,7 @@ fn held_on_patches(
     reference: &HandScenario,
     params: &HandScenarioParams,
     motion: &ObjectMotion,
+    sliding: Option<Sliding>,
 ) -> HandScenario {
     let n = 1500;
     let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
@@ -126,6 +142,7 @@ fn held_on_patches(
         .map(|u| Point3::from(u.into_inner() * 0.025))
         .collect();
     let grid = SurfaceGrid::new(points, normals, vec![Vec::new(); n]).expect("grid");
+    let atlas = PatchAtlas::new(std::sync::Arc::new(grid));
     let hand = Hand::from_urdf_str(DEXMART_LIKE_URDF, &HandOptions::default()).expect("hand");
     let object = reference.initial_object_pose();
     let contacts = params
@@ -139,11 +156,12 @@ fn held_on_patches(
             let at = object.inverse_transform_point(&Point3::from(tip.translation.vector));
             HeldContact {
                 finger: name.clone(),
-                chart: ContactChart::Global(Box::new(
-                    QuadricPatch::fit(&grid, &at, &QuadricPatchParams::default()).expect("patch"),
-                )),
+                chart: ContactChart::Patch {
+                    patch: atlas.fit(&at).expect("patch"),
+                    atlas: atlas.clone(),
+                },
                 contact: None,
-                sliding: None,
+                sliding,
             }
         })
         .collect();

@@ -5,10 +5,15 @@
 //! **Model.** Frames: everything in the hand's palm (`base`) frame (x thumb side, y towards
 //! the fingers, z out of the palm), lengths in m, angles in rad, twists `[linear; angular]`.
 //! The object frame has its origin at the object's centre. Each grasping finger `i` is an
-//! extended finger (eq. (4.9)) with its `n_i` chain joints and a hard-finger contact: `ξ_i`
-//! (the material contact point on the object) is constant, the ball-joint angles `θ_i`
-//! (XYZ Euler, eq. (4.6)) vary — 3 passive variables per finger. Variables, per finger in
-//! block order: `x = [q_1, θ_1, q_2, θ_2, …]` (e.g. 3 fingers × (4 + 3) = 21). Through finger
+//! extended finger (eq. (4.9)) with its `n_i` chain joints and, by default, a hard-finger
+//! contact: `ξ_i` (the material contact point on the object) is constant, the ball-joint
+//! angles `θ_i` (XYZ Euler, eq. (4.6)) vary — 3 passive variables per finger. Variables, per
+//! finger in block order: `x = [q_1, θ_1, q_2, θ_2, …]` (e.g. 3 fingers × (4 + 3) = 21). A
+//! *sliding* contact ([`crate::sliding_contact`], `HandScenarioParams::sliding`) leaves `ξ_i`
+//! free too — its block is `[q_i, ξ_i, θ_i]`, 5 passive variables — with the Gauss frame and
+//! `J_ξ` evaluated at the current `ξ_i`, a sliding-contact task last in the priority order,
+//! and the right inverses weighted so that the object task moves fingers rather than
+//! contacts ([`HandClikParams::sliding_length`]). Through finger
 //! `i` the object pose is, in closed form, `R_o = R_f R(θ_i) R_c^o(ξ_i)ᵀ`,
 //! `o_o = p_f − R_o c^o(ξ_i)` (`R_f`, `p_f` the fingertip pose from FK), and
 //! `J̃_i [q̇_i; θ̇_i] = G_iᵀ v_o` with `J̃_i = [J_i  J_θ]` (`contact_kinematics`'
@@ -36,10 +41,11 @@
 //! nearest its bound first) and last a [`ManipulabilityTask`] on
 //! `w = Σ_i √det(J_P,i J_P,iᵀ) / w_0` (`w_0` its initial value; climbs towards
 //! `manipulability_target`; its finite-difference gradient is refreshed every
-//! `manipulability_period` steps). Only the *active* tasks are passed to the projection, and at
-//! most `n − m + 1` of them (`n` variables, `m` primary rows): an inactive task neither acts
-//! nor blocks (priority module), and a task beyond that count would only be projected onto
-//! an empty null space.
+//! `manipulability_period` steps), then the sliding-contact tasks. Only the *active* tasks are
+//! passed to the projection, and only while the rows stacked above the newest one (the
+//! primary's `m` and every earlier task's) number at most `n` (`n` variables; `n − m + 1`
+//! one-dimensional tasks): an inactive task neither acts nor blocks (priority module), and a
+//! task beyond that would only be projected onto an empty null space.
 //!
 //! **Integration with re-closure**: explicit Euler, then a (chord-)Newton projection that
 //! makes each finger's object pose equal to its first-order prediction
@@ -874,14 +880,18 @@ impl HandScenario {
                     active.push(j);
                 }
             }
-            // Last, each sliding contact's task (Sec. 4.5 c).
+            // Last, each sliding contact's 2-D task (Sec. 4.5 c), while the rows stacked
+            // above the newest task (the primary's and every earlier task's) leave it a null
+            // space: `m + Σ dim ≤ n`.
             let base = self.task_names.len() - ws.sliding.len();
+            let mut stacked = self.n_rows() + active.len();
             for (s, (_, task)) in ws.sliding.iter().enumerate() {
-                if active.len() >= cap {
+                if stacked > self.n_vars {
                     break;
                 }
                 task.evaluate(x, &mut ws.tasks[base + s])?;
                 active.push(base + s);
+                stacked += task.dim();
             }
             let refs: Vec<&TaskOutput> = active.iter().map(|&j| &ws.tasks[j]).collect();
             let info = augmented_projection(

@@ -8,8 +8,12 @@
 //!   without the secondary tasks of eq. (4.13);
 //! - [`hand_object`] — beyond the thesis: a multi-fingered hand from `hand-model` (the
 //!   DEXMART-like hand by default, or any `Hand` with any number of joints per finger)
-//!   manipulating a sphere or an ellipsoid through hard-finger contacts, with joint-limit
-//!   and manipulability tasks in the null space.
+//!   manipulating a sphere or an ellipsoid through hard-finger or sliding contacts, with
+//!   joint-limit, manipulability and sliding-contact tasks in the null space;
+//! - [`held_grasp`] — the same CLIK from a grasp found elsewhere (a planned grasp of a
+//!   reconstructed object), each contact on its own chart;
+//! - [`sliding_contact`] — contacts that slide over a reconstructed surface, their quadric
+//!   patches re-fitted from the surface as they move.
 //!
 //! Outputs are data (histories, serde summaries); nothing here prints or opens files
 //! (`grasp-reports` writes them). Errors are [`ScenarioError`], which keeps the cause

@@ -368,6 +368,31 @@ fn a_sliding_contact_is_refitted_patch_by_patch_as_on_the_closed_form_surface() 
     assert!(worst < 5e-3, "joint paths differ by {worst} rad");
 }
 
+/// Every contact sliding through the whole default sphere motion (a translation and two 20°
+/// turns): with 5 passive variables per finger the null space holds every active limit task
+/// and the 2-D sliding tasks only while it has room — the run tracks the object and keeps the
+/// chains closed (a sliding task is dropped, not stacked past the variables).
+#[test]
+fn three_sliding_contacts_follow_the_whole_motion() {
+    let mut p = HandScenarioParams::sphere(3);
+    p.clik.sliding_saturation = 0.2;
+    p.sliding = p
+        .fingers
+        .iter()
+        .map(|f| SlidingContact {
+            finger: f.clone(),
+            target: None,
+        })
+        .collect();
+    let sc = HandScenario::new(p).unwrap();
+    assert_eq!(sc.n_variables(), 3 * (4 + 5));
+    let h = sc.run(true).unwrap();
+    let s = summarize_hand(&h, sc.joint_columns().len() * 2);
+    eprintln!("{s:?}");
+    assert!(s.max_pose_error < 1e-4, "{s:?}");
+    assert!(s.max_closure_residual < 1e-9, "{s:?}");
+}
+
 /// A sliding contact's atlas and target are checked.
 #[test]
 fn sliding_contacts_are_checked() {

@@ -502,11 +502,14 @@ fn write_unseen_manipulations(md: &mut String, results: &[UnseenObject]) {
          Each accepted parallel run above is then manipulated as `grasp manipulate --grasp` \
          does (the hand seated from the trajectory's end onto quadric patches of the \
          reconstructed surface offset by the tip radius, CLIK at 1 kHz with the joint-limit and \
-         manipulability tasks, the palm still): `ok` = the object's pose error stays below \
-         1e-3, no joint passes its limit by more than 1e-3 rad, the chains stay closed, the \
-         object stays above the table. Failure codes as in `manipulation.json`.\n\n| object |",
+         manipulability tasks, the palm still), with hard fingers and, marked *sliding*, with \
+         sliding contacts (`--contacts sliding`: every contact variable passive, the contacts \
+         held near their planned points by the lowest-priority task, patches re-fitted as they \
+         slide): `ok` = the object's pose error stays below 1e-3, no joint passes its limit by \
+         more than 1e-3 rad, the chains stay closed, the object stays above the table. Failure \
+         codes as in `manipulation.json`.\n\n| object |",
     );
-    for (name, _) in &tasks {
+    for (name, _, _) in &tasks {
         let _ = write!(md, " {name} ok | failures |");
     }
     md.push_str("\n|---|");
@@ -555,7 +558,7 @@ fn write_unseen_manipulations(md: &mut String, results: &[UnseenObject]) {
         "
 **Summary.** "
     );
-    for ((name, _), (ok, n)) in tasks.iter().zip(&totals) {
+    for ((name, _, _), (ok, n)) in tasks.iter().zip(&totals) {
         let _ = write!(md, "{name}: {ok} of {n} succeed. ");
     }
     let _ = writeln!(

@@ -12,7 +12,8 @@ use std::path::Path;
 
 use grasp_planner::TableIndex;
 use grasp_reports::{
-    HeldManipulationParams, ManipulationTask, PlannedGraspFolder, manipulate_planned_grasp,
+    HeldManipulationParams, HoldContacts, ManipulationTask, PlannedGraspFolder,
+    manipulate_planned_grasp,
 };
 use hand_model::Hand;
 use serde::Serialize;
@@ -81,18 +82,24 @@ pub struct UnseenManipulation {
 }
 
 /// The manipulations each accepted grasp of the unseen set is put through: `grasp run`'s
-/// 5 mm lift, a 1 cm lift and a 10° turn about the vertical.
-pub fn manipulation_tasks() -> [(&'static str, ManipulationTask); 3] {
+/// 5 mm lift, a 1 cm lift and a 10° turn about the vertical with hard fingers, and the last
+/// two again with sliding contacts.
+pub fn manipulation_tasks() -> [(&'static str, ManipulationTask, HoldContacts); 5] {
+    let turn = ManipulationTask::Rotate {
+        axis: [0.0, 0.0, 1.0],
+        angle: 10f64.to_radians(),
+    };
+    let lift = ManipulationTask::Lift { height: 0.01 };
     [
-        ("lift 5 mm", ManipulationTask::Lift { height: 0.005 }),
-        ("lift 1 cm", ManipulationTask::Lift { height: 0.01 }),
         (
-            "turn 10°",
-            ManipulationTask::Rotate {
-                axis: [0.0, 0.0, 1.0],
-                angle: 10f64.to_radians(),
-            },
+            "lift 5 mm",
+            ManipulationTask::Lift { height: 0.005 },
+            HoldContacts::HardFinger,
         ),
+        ("lift 1 cm", lift.clone(), HoldContacts::HardFinger),
+        ("lift 1 cm, sliding", lift, HoldContacts::Sliding),
+        ("turn 10°", turn.clone(), HoldContacts::HardFinger),
+        ("turn 10°, sliding", turn, HoldContacts::Sliding),
     ]
 }
 
@@ -104,9 +111,10 @@ fn manipulate_all(
     let folder = PlannedGraspFolder::from_grasp(g, hand, table_z, "unseen", Path::new("unseen"))?;
     manipulation_tasks()
         .into_iter()
-        .map(|(_, task)| {
+        .map(|(_, task, contacts)| {
             let params = HeldManipulationParams {
                 task,
+                contacts,
                 ..HeldManipulationParams::default()
             };
             let run = manipulate_planned_grasp(&folder, hand, &params)?;
