@@ -102,6 +102,12 @@ fn bench(c: &mut Criterion) {
             .step(&mut sx, k as f64 * sliding.clik.dt, true, &mut sws)
             .expect("step");
     }
+    // Every timed step starts from the same state and workspace: none may re-fit a patch
+    // (which would change the workspace's charts for the next).
+    let probe = sliding
+        .step(&mut sx.clone(), ht, true, &mut sws.clone())
+        .expect("step");
+    assert!(probe.refits.is_empty(), "the timed step re-fits a patch");
     c.bench_function("held_sphere_patches_3_sliding_step_with_tasks", |b| {
         b.iter(|| {
             let mut y = sx.clone();

@@ -35,14 +35,17 @@ pub struct HandClikParams {
     /// Default 5.
     #[serde(default = "default_sliding_gain")]
     pub sliding_gain: f64,
-    /// Distance from its target (chart units, m) above which a sliding contact's commanded
-    /// speed saturates at `sliding_gain × sliding_saturation`. Default 5 mm.
+    /// Distance from its target (chart units: m on a quadric patch, rad on the sphere's and
+    /// the ellipsoid's longitude–latitude charts) above which a sliding contact's commanded
+    /// speed saturates at `sliding_gain × sliding_saturation`. Default 0.005 (5 mm on a
+    /// patch).
     #[serde(default = "default_sliding_saturation")]
     pub sliding_saturation: f64,
     /// How far (m) a sliding contact may slide for the cost of turning a joint by 1 rad: the
     /// weight `(‖∂c/∂ξ_k‖ / sliding_length)²` of each chart coordinate in the weighted right
-    /// inverses, so that the object task moves the fingers rather than sliding the contacts.
-    /// Default 2 mm.
+    /// inverses (`∂c/∂ξ_k` at the grasp's contact, constant over the run: 1 on a patch's
+    /// in-plane coordinates), so that the object task moves the fingers rather than sliding
+    /// the contacts. Default 2 mm.
     #[serde(default = "default_sliding_length")]
     pub sliding_length: f64,
 }

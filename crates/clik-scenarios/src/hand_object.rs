@@ -72,7 +72,7 @@ use crate::error::{ScenarioError, check_positive};
 pub use crate::hand_clik_params::HandClikParams;
 use crate::object_motion::ObjectPath;
 pub use crate::object_motion::{ObjectMotion, ObjectPoseSample, ObjectRotation};
-use crate::reclosure::{ClosureConstraint, ReclosureBuffers, reclose};
+use crate::reclosure::{ClosureConstraint, Factorisation, ReclosureBuffers, reclose};
 pub use crate::sliding_contact::SlidingContact;
 use crate::sliding_contact::{ContactSlide, PatchRefit};
 use clik::ClikError;
@@ -315,7 +315,8 @@ pub struct HandHistoryRow {
     pub t: f64,
     /// Largest `‖e_oi‖` over the fingers.
     pub pose_error: f64,
-    /// The variables, [`HandScenario::variable_names`] order (rad).
+    /// The variables, [`HandScenario::variable_names`] order (rad; a sliding contact's `xi_*`
+    /// in its current chart's units, re-expressed — so jumping — at each patch re-fit).
     pub x: Vec<f64>,
     /// Task activations, [`HandScenario::task_names`] order.
     pub activations: Vec<f64>,
@@ -324,7 +325,7 @@ pub struct HandHistoryRow {
     /// Largest closed-chain residual `‖closure_residual‖∞` of the fingers with respect to the
     /// object pose seen by the first finger (m, rad).
     pub closure_residual: f64,
-    /// The object pose seen through the first finger (palm frame).
+    /// The object pose seen through the first finger (palm frame, m).
     pub object_pose: Isometry3,
     /// Each finger's contact point on its chart (object frame, m).
     pub contact_points: Vec<[f64; 3]>,
@@ -785,7 +786,8 @@ impl HandScenario {
         Ok(())
     }
 
-    /// The object pose seen through each finger's extended chain at `x`.
+    /// The object pose seen through each finger's extended chain at `x`, on the scenario's
+    /// charts (a sliding contact's first patch; after a re-fit, the history's `object_pose`).
     pub fn object_poses(&self, x: &DVector<f64>) -> Result<Vec<Isometry3>, ScenarioError> {
         let mut ws = self.workspace();
         self.evaluate(x, &mut ws, false)?;
@@ -794,7 +796,7 @@ impl HandScenario {
 
     /// The stacked `J̃` (`6 n_f × n`) and the block-diagonal `Gᵀ` (`6 n_f × 6 n_f`) at `x`:
     /// `J̃ ẋ = Gᵀ [v_o,1; …; v_o,n_f]` with `v_o,i` the twist of the object pose seen by finger
-    /// `i` (eq. (4.9)).
+    /// `i` (eq. (4.9)), on the scenario's charts (as [`HandScenario::object_poses`]).
     pub fn stacked_jacobian(
         &self,
         x: &DVector<f64>,
@@ -918,19 +920,20 @@ impl HandScenario {
             )?;
         }
         x.axpy(dt, &ws.xdot, 1.0);
-        report.closure_iterations = reclose(self, x, t, ws)?;
-        report.refits = self.refit_patches(x, t, ws)?;
+        report.closure_iterations = reclose(self, x, t, ws, Factorisation::ReuseStep)?;
+        report.refits = self.refit_patches(x, t + dt, ws)?;
         if !report.refits.is_empty() {
             // The variables re-expressed on a new patch meet the closure only to the fit
-            // difference between the two patches.
-            report.closure_iterations += reclose(self, x, t, ws)?;
+            // difference between the two patches; the step's factorisation has the old
+            // patch's columns.
+            report.closure_iterations += reclose(self, x, t, ws, Factorisation::Fresh)?;
         }
         Ok(report)
     }
 
     /// Gives every sliding contact that passed its patch's re-fit radius a new patch
     /// ([`crate::sliding_contact`]) and re-expresses its contact variables in `x` (and its
-    /// task's target) on it.
+    /// task's target) on it; `t` is the time of `x` (the step's end).
     fn refit_patches(
         &self,
         x: &mut DVector<f64>,

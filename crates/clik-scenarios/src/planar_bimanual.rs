@@ -51,7 +51,7 @@ use super::planar_contact::{
 };
 use super::planar_gripper::{GRIPPER_JOINTS, PlanarGripper};
 use crate::error::{ScenarioError, check_positive};
-use crate::reclosure::{ClosureConstraint, ReclosureBuffers, reclose};
+use crate::reclosure::{ClosureConstraint, Factorisation, ReclosureBuffers, reclose};
 use clik::activation::{BoundSide, Threshold};
 use clik::path::{Segment, SequencedPath};
 use clik::priority::{PriorityWorkspace, augmented_projection};
@@ -708,7 +708,7 @@ impl PlanarBimanual {
             )?;
         }
         x.axpy(dt, &ws.xdot, 1.0);
-        report.closure_iterations = reclose(self, x, t, ws)?;
+        report.closure_iterations = reclose(self, x, t, ws, Factorisation::ReuseStep)?;
         Ok(report)
     }
 

@@ -36,6 +36,16 @@ pub(crate) struct ReclosureBuffers<'w> {
     pub fresh: &'w mut RightInverse,
 }
 
+/// Which factorisation of `J̃` the re-closure starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Factorisation {
+    /// The step's own (right after the Euler step, the chord iteration).
+    ReuseStep,
+    /// A fresh one at the current state (after the state was re-expressed on new charts,
+    /// where the step's columns no longer apply).
+    Fresh,
+}
+
 /// A scenario whose closure constraint the chord-Newton iteration re-imposes.
 pub(crate) trait ClosureConstraint {
     /// The scenario's step workspace.
@@ -68,17 +78,20 @@ pub(crate) trait ClosureConstraint {
 
 /// Re-imposes `c`'s closure constraint on `x` (the state just after the Euler step at time
 /// `t`) and returns the index of the last iteration (0: the Euler step already met the
-/// tolerance). Errors with [`ScenarioError::ClosureFailed`] when the residual stays above
-/// `1e3 ×` the tolerance, and [`ScenarioError::NonFinite`] on a non-finite state.
+/// tolerance). `factorisation` says whether the step's factorisation of `J̃` may be reused.
+/// Errors with [`ScenarioError::ClosureFailed`] when the residual stays above `1e3 ×` the
+/// tolerance, and [`ScenarioError::NonFinite`] on a non-finite state.
 pub(crate) fn reclose<C: ClosureConstraint>(
     c: &C,
     x: &mut DVector<f64>,
     t: f64,
     ws: &mut C::Workspace,
+    factorisation: Factorisation,
 ) -> Result<usize, ScenarioError> {
     let tolerance = c.closure_tolerance();
     let mut residual = f64::INFINITY;
-    let mut fresh = false;
+    // Once fresh, every correction re-factors at the current state (Newton).
+    let mut fresh = factorisation == Factorisation::Fresh;
     let mut iterations = 0;
     for it in 0..MAX_CLOSURE_ITERATIONS {
         let rn = c.closure_residual(x, ws)?;

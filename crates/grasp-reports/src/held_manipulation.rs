@@ -143,8 +143,9 @@ pub struct ContactPatchEntry {
     pub left_patch: bool,
     /// How many times a sliding contact got a new patch (0 for a hard finger).
     pub patch_refits: usize,
-    /// Farthest the contact slid over the object from where it was seated (object frame, m;
-    /// 0 for a hard finger).
+    /// Largest straight-line distance of the tip centre's point on its chart (the surface
+    /// offset by the tip radius) from where it was seated (object frame, m; 0 for a hard
+    /// finger).
     pub max_slide_m: f64,
     /// How far the planned tip was from the patch before seating (m).
     pub seat_distance_m: f64,
@@ -394,8 +395,8 @@ pub fn manipulate_planned_grasp(
             return Ok(done(file, Vec::new()));
         }
     };
-    record_slides(&mut file, &history);
     let run_ms = start.elapsed().as_secs_f64() * 1e3;
+    record_slides(&mut file, &history);
     let samples = sample_run(
         &scenario,
         &history,

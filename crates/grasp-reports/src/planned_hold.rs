@@ -53,8 +53,9 @@ pub enum HoldContacts {
     #[default]
     HardFinger,
     /// Sliding contacts (point contacts without friction, thesis Sec. 4.5 c): each contact may
-    /// slide over the reconstructed surface, re-fitted patch by patch, held near its planned
-    /// point by the lowest-priority sliding-contact task.
+    /// slide over the reconstructed surface, re-fitted patch by patch, held near where it was
+    /// seated (the planned touching point, or within 1 mm of it when a joint limit stopped
+    /// the seating) by the lowest-priority sliding-contact task.
     Sliding,
 }
 
