@@ -229,9 +229,6 @@ pub(crate) struct GraspFinger {
     pub(crate) offset: usize,
     /// Chain length `n_i`.
     pub(crate) n_joints: usize,
-    /// The contact model: which of `η_i = [ξ_i; θ_i]` are passive joints (hard finger: θ_i;
-    /// a sliding contact, point contact without friction: all five).
-    pub(crate) model: ContactModel,
     /// The contact variables at the grasp; the ones the model keeps constant stay so.
     pub(crate) eta: ContactVariables,
     /// The Gauss frame at the grasp's ξ_i (a hard finger's, for the whole motion).
@@ -698,7 +695,7 @@ impl HandScenario {
             ext: self
                 .fingers
                 .iter()
-                .map(|g| ExtendedFingerJacobian::new(g.n_joints, g.model))
+                .map(|g| ExtendedFingerJacobian::new(g.n_joints, g.model()))
                 .collect(),
             jac: DMatrix::zeros(6 * nf, self.n_vars),
             rhs: DVector::zeros(6 * nf),
@@ -1231,28 +1228,22 @@ impl FingerLayout {
                 variable_names.push(joint.name.clone());
                 dofs.push(dof);
             }
-            let model = match slide {
-                Some(_) => ContactModel::Frictionless,
-                // Kinematically any friction coefficient is the same hard finger.
-                None => ContactModel::HardFinger { friction: 1.0 },
-            };
-            for &v in passive_variables(&model) {
-                variable_names.push(match v {
-                    0 | 1 => format!("xi_{name}_{}", v + 1),
-                    _ => format!("theta_{name}_{}", v - 1),
-                });
-            }
             let n_joints = dofs.len();
             let finger = GraspFinger {
                 hand_index: f,
                 dofs,
                 offset,
                 n_joints,
-                model,
                 eta: ContactVariables::default(),
                 gauss: GaussFrame::new(&*charts[i], &nalgebra::Vector2::zeros())?,
                 slide,
             };
+            for &v in finger.passive() {
+                variable_names.push(match v {
+                    0 | 1 => format!("xi_{name}_{}", v + 1),
+                    _ => format!("theta_{name}_{}", v - 1),
+                });
+            }
             offset += finger.block();
             fingers.push(finger);
         }
@@ -1323,10 +1314,20 @@ fn initial_grasp(
 }
 
 impl GraspFinger {
+    /// The contact model, which says which of `η_i = [ξ_i; θ_i]` are passive joints: a
+    /// sliding contact is a point contact without friction (all five), any other a hard
+    /// finger (θ_i; kinematically any friction coefficient is the same hard finger).
+    pub(crate) fn model(&self) -> ContactModel {
+        match self.slide {
+            Some(_) => ContactModel::Frictionless,
+            None => ContactModel::HardFinger { friction: 1.0 },
+        }
+    }
+
     /// Indices into `η = [ξ₁, ξ₂, θ₁, θ₂, θ₃]` of the passive contact variables, in the order
     /// of their columns after the joints.
     pub(crate) fn passive(&self) -> &'static [usize] {
-        passive_variables(&self.model)
+        passive_variables(&self.model())
     }
 
     /// Columns of the finger's block of `x`: `n_i` joints and the passive contact variables.

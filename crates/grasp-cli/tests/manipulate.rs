@@ -67,6 +67,11 @@ fn sphere_grasp() -> &'static Path {
     })
 }
 
+/// The `manipulation.json` a run wrote into `out`.
+fn manipulation_json(out: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("manipulation.json")).unwrap()).unwrap()
+}
+
 fn hand() -> Hand {
     Hand::from_urdf_str(DEXMART_LIKE_URDF, &HandOptions::default()).unwrap()
 }
@@ -163,9 +168,7 @@ fn grasp_manipulate_writes_the_run_of_a_planned_grasp() {
     assert_eq!(code, 0, "{stdout}{stderr}");
     let v: Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["status"], "ok");
-    let m: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("manipulation.json")).unwrap())
-            .unwrap();
+    let m: Value = manipulation_json(&out);
     assert_eq!(m["status"], "ok");
     assert!(m["summary"]["max_pose_error"].as_f64().unwrap() < 1e-4);
     assert!(m["summary"]["min_table_clearance_m"].as_f64().unwrap() > -1e-3);
@@ -350,9 +353,7 @@ fn grasp_manipulate_with_sliding_contacts_reports_the_slides() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{stdout}{stderr}");
-    let m: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("manipulation.json")).unwrap())
-            .unwrap();
+    let m: Value = manipulation_json(&out);
     assert_eq!(m["status"], "ok", "{m}");
     assert_eq!(m["contact_model"], "sliding");
     let slides: Vec<f64> = m["contacts"]
@@ -390,9 +391,7 @@ fn a_task_out_of_reach_fails_with_exit_3() {
     ]);
     assert_eq!(code, 3, "{stdout}{stderr}");
     assert!(stderr.contains("manipulation failed"), "{stderr}");
-    let m: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("manipulation.json")).unwrap())
-            .unwrap();
+    let m: Value = manipulation_json(&out);
     assert_eq!(m["status"], "failed");
     let codes: Vec<&str> = m["reasons"]
         .as_array()
