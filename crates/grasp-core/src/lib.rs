@@ -55,5 +55,5 @@ pub use quality_index::{GraspQualityIndex, GraspQuery};
 pub use surface_grid::SurfaceGrid;
 pub use time_law::{QUINTIC_PEAK_VELOCITY, QuinticTimeLaw};
 pub use twist::Twist;
-pub use visual_hull::VisualHull;
+pub use visual_hull::{TableClippedHull, VisualHull};
 pub use wrench::Wrench;

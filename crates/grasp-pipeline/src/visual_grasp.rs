@@ -23,7 +23,9 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use grasp_core::{GraspQualityIndex, Isometry3, Point3, SurfaceGrid, Unit, Vector3};
+use grasp_core::{
+    GraspQualityIndex, Isometry3, Point3, SurfaceGrid, TableClippedHull, Unit, Vector3,
+};
 use grasp_planner::{
     CandidateCheck, ExecutableGraspIndex, GlobalPlannerParams, GripCentredIndex, HandTrajectory,
     IdleFingerParams, IteratedSearchInfo, LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule,
@@ -52,7 +54,7 @@ use crate::{
 /// planner (a failed publication ends the stage with its error).
 fn shrink_and_publish(
     pre: &PreshapeOut,
-    hull: &SilhouetteHull,
+    hull: &TableClippedHull<SilhouetteHull>,
     recon_params: &recon::ReconParams,
     publisher: &mut SnapshotPublisher<Arc<SurfaceGrid>>,
 ) -> Result<ReconOut, PipelineError> {
@@ -822,6 +824,10 @@ pub fn visual_grasp_from_acquisition(
         .idle_fingers
         .ground_height
         .get_or_insert(table_height);
+    with_ground
+        .reconstruction
+        .table_height
+        .get_or_insert(table_height);
     let params = &with_ground;
     let mut grasp = match params.approach {
         GraspApproach::Parallel { feed } => parallel(acq, hand, params, feed),
@@ -917,7 +923,7 @@ fn parallel(
 ) -> Result<VisualGrasp, PipelineError> {
     let runner = StageRunner::new();
     let (vis_tx, vis_rx) = stage_channel(1);
-    let (hull_tx, hull_rx) = stage_channel::<SilhouetteHull>(1);
+    let (hull_tx, hull_rx) = stage_channel::<TableClippedHull<SilhouetteHull>>(1);
     let (pre_tx, pre_rx) = stage_channel::<Arc<PreshapeOut>>(1);
     let (plan_pre_tx, plan_pre_rx) = stage_channel::<Arc<PreshapeOut>>(1);
     let (publisher, feed) = snapshot_link::<Arc<SurfaceGrid>>(feed_mode, runner.cancellation());
@@ -935,7 +941,10 @@ fn parallel(
             let (silhouettes, centroid) = acq.segment(&params.reconstruction.preshape)?;
             let silhouettes = Arc::new(silhouettes);
             ctx.send(tx, (Arc::clone(&silhouettes), centroid))?;
-            let hull = SilhouetteHull::new(&acq.cameras, &silhouettes)?;
+            let hull = TableClippedHull {
+                hull: SilhouetteHull::new(&acq.cameras, &silhouettes)?,
+                table_height: params.reconstruction.table_height,
+            };
             ctx.send(hull_tx, hull)
         })
         .stage_with(
@@ -1072,8 +1081,11 @@ fn serial(
     let (silhouettes, centroid) = acq
         .segment(&params.reconstruction.preshape)
         .map_err(|e| stage(Stage::Vision, e))?;
-    let hull = SilhouetteHull::new(&acq.cameras, &silhouettes)
-        .map_err(|e| stage(Stage::Vision, e.into()))?;
+    let hull = TableClippedHull {
+        hull: SilhouetteHull::new(&acq.cameras, &silhouettes)
+            .map_err(|e| stage(Stage::Vision, e.into()))?,
+        table_height: params.reconstruction.table_height,
+    };
     let vision_ms = t0.elapsed().as_secs_f64() * 1e3;
     let t1 = Instant::now();
     let pre = preshape_stage(acq, &silhouettes, centroid.point, params)

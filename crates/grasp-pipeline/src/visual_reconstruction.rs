@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use grasp_core::{Ellipsoid, Point3, SurfaceGrid, VisualHull};
+use grasp_core::{Ellipsoid, Point3, SurfaceGrid, TableClippedHull, VisualHull};
 use recon::{Observers, ReconInfo, ReconParams, Reconstruction};
 use serde::Serialize;
 use triangle_mesh::TriangleMesh;
@@ -21,6 +21,11 @@ pub struct VisualReconstructionParams {
     pub preshape: VisualPreshapeParams,
     /// The reticulum and its dynamics (n_s, m, k, b, F_a, ε, caps, snapshot period).
     pub recon: ReconParams,
+    /// The table plane `z = table_height` (`world`, m): the hull is cut there, so the
+    /// reconstructed surface never goes below the table and its bottom lies on it
+    /// ([`grasp_core::TableClippedHull`]). `None`: the table the job knows (the visual grasp
+    /// and `visual_reconstruction` set it), or an uncut hull where none is known.
+    pub table_height: Option<f64>,
 }
 
 /// Wall-clock timings (ms) of the whole job, rendering excluded.
@@ -40,8 +45,8 @@ pub struct ReconstructionTimings {
 pub struct VisualReconstruction {
     /// The preshape stage's results (cameras, views, silhouettes, centroid, ellipsoid).
     pub preshape: VisualPreshape,
-    /// The silhouettes' visual hull.
-    pub hull: SilhouetteHull,
+    /// The silhouettes' visual hull, cut by the table plane.
+    pub hull: TableClippedHull<SilhouetteHull>,
     /// The reconstruction's info (iterations, convergence, reason).
     pub info: ReconInfo,
     /// Extra scaling of the preshaped ellipsoid so that the reticulum starts outside the hull
@@ -67,6 +72,7 @@ pub fn wrapped_reconstruction(
     hull: &dyn VisualHull,
     params: &ReconParams,
 ) -> Result<(Reconstruction, f64), PipelineError> {
+    let centroid = attraction_centre(ellipsoid, centroid, hull);
     let mut factor = 1.0;
     loop {
         let e = ellipsoid
@@ -77,6 +83,26 @@ pub fn wrapped_reconstruction(
             other => return Ok((other?, factor)),
         }
     }
+}
+
+/// The reticulum's attraction centre: the silhouettes' centroid, or — when it lies outside
+/// the hull, as it can under a flat object where the table cuts the hull (the cameras see
+/// the object from above, so the centroid of its silhouettes sinks towards the table) — the
+/// first point straight above it that is inside, in 0.5 mm steps up to the ellipsoid's top.
+/// Where none is, the centroid as it is (the reconstruction then says it is outside).
+fn attraction_centre(ellipsoid: &Ellipsoid, centroid: Point3, hull: &dyn VisualHull) -> Point3 {
+    if hull.contains(&centroid) {
+        return centroid;
+    }
+    let top = ellipsoid.center.z + ellipsoid.semi_axes[0];
+    let mut p = centroid;
+    while p.z < top {
+        p.z += 5e-4;
+        if hull.contains(&p) {
+            return p;
+        }
+    }
+    centroid
 }
 
 impl VisualReconstruction {
@@ -111,9 +137,11 @@ pub fn visual_reconstruction(
     table_height: f64,
     params: &VisualReconstructionParams,
 ) -> Result<VisualReconstruction, PipelineError> {
+    let mut with_table = params.clone();
+    with_table.table_height.get_or_insert(table_height);
     reconstruction_from_preshape(
         visual_preshape(mesh, table_height, &params.preshape)?,
-        params,
+        &with_table,
     )
 }
 
@@ -125,7 +153,10 @@ pub fn reconstruction_from_preshape(
     params: &VisualReconstructionParams,
 ) -> Result<VisualReconstruction, PipelineError> {
     let t0 = Instant::now();
-    let hull = SilhouetteHull::new(&pre.cameras, &pre.silhouettes)?;
+    let hull = TableClippedHull {
+        hull: SilhouetteHull::new(&pre.cameras, &pre.silhouettes)?,
+        table_height: params.table_height,
+    };
     let (mut recon, wrap_factor) = wrapped_reconstruction(
         &pre.preshape.ellipsoid,
         pre.centroid.point,

@@ -141,6 +141,8 @@ fn reconstruct(
     if let Some(views) = &args.views {
         let photos = crate::photo_input::photo_acquisition(views, args.mask_dir.as_deref())?;
         let pre = preshape_from_acquisition(photos, &params.preshape)?;
+        // Photos put the table at z = 0 of `world`.
+        params.table_height.get_or_insert(0.0);
         return Ok((reconstruction_from_preshape(pre, params)?, None));
     }
     check_view_count(args)?;

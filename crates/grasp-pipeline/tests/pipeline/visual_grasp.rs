@@ -226,29 +226,30 @@ fn bad_input_is_reported_with_the_stage() {
     );
 }
 
-/// On the lying egg the parallel grasp is accepted but weak (planar Q3 below 0.3); the
-/// default fallback's global search on the same surface finds a stronger accepted grasp
-/// and replaces it, saying so (`rejected` empty: the first grasp was accepted). With
-/// `weak_q3: 0` only failures fall back, and the parallel grasp stays.
+/// On the scorpion (scaled to 14 cm) the parallel grasp is accepted but weak (planar Q3
+/// below the default bar of 0.35); the default fallback's global search on the same surface
+/// finds a stronger accepted grasp and replaces it, saying so (`rejected` empty: the first
+/// grasp was accepted). With `weak_q3: 0` only failures fall back, and the parallel grasp
+/// stays.
 #[test]
 fn a_weak_parallel_grasp_is_replaced_by_a_stronger_global_one() {
     let hand = hand();
-    let (_, egg) = triangle_mesh::procedural_shapes()
-        .unwrap()
-        .into_iter()
-        .find(|(name, _)| name == "egg lying")
-        .unwrap();
-    let table = egg.bounds().0.z;
+    let mut scorpion = TriangleMesh::load(&repo_fixtures::fixture(
+        "third_party/scorpion_low_resolution.obj",
+    ))
+    .unwrap();
+    scorpion.fit_size(0.14).unwrap();
+    let table = scorpion.bounds().0.z;
     let mut params = lock_step(3);
     params.fallback = VisualGraspParams::default().fallback;
-    let g = visual_grasp(&egg, table, &hand, &params).unwrap();
+    let g = visual_grasp(&scorpion, table, &hand, &params).unwrap();
     let used = g.fallback.as_ref().expect("the weak grasp was replaced");
     assert!(used.rejected.is_empty(), "{used:?}");
-    assert!(used.rejected_q3 < 0.3, "{used:?}");
+    assert!(used.rejected_q3 < 0.35, "{used:?}");
     assert!(g.acceptance.is_ok(), "{:?}", g.acceptance);
     assert!(g.quality.q3_epsilon > used.rejected_q3, "{:?}", g.quality);
     params.fallback = FailureFallback::GlobalSearch { weak_q3: 0.0 };
-    let own = visual_grasp(&egg, table, &hand, &params).unwrap();
+    let own = visual_grasp(&scorpion, table, &hand, &params).unwrap();
     assert!(own.fallback.is_none());
     assert!((own.quality.q3_epsilon - used.rejected_q3).abs() < 1e-12);
 }
