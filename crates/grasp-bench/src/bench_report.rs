@@ -50,8 +50,12 @@ use grasp_pipeline::{
 };
 use grasp_reports::write_planar_bimanual_plots;
 
+use crate::reconstruction_accuracy::{
+    ACCURACY_SAMPLES, HULL_GRID, reconstruction_accuracy_benchmark,
+};
 use crate::unseen_objects::{
-    UnseenObject, UnseenRun, manipulation_tasks, unseen_object_set, unseen_objects_benchmark,
+    UNSEEN_SIZE, UnseenObject, UnseenRun, manipulation_tasks, unseen_object_set,
+    unseen_objects_benchmark,
 };
 
 /// Options of [`bench_report`].
@@ -335,6 +339,120 @@ fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     }
     let i = ((sorted.len() - 1) as f64 * p).round() as usize;
     Some(sorted[i.min(sorted.len() - 1)])
+}
+
+/// The largest `chamfer / hull chamfer` the reconstruction aims at on every object.
+const RECON_HULL_TARGET: f64 = 1.25;
+
+/// The "reconstruction accuracy" section: [`reconstruction_accuracy_benchmark`] over the
+/// unseen set, per object at n_s = 1500, then the growth of accuracy with n_s against time.
+fn reconstruction_accuracy_section(md: &mut String, quick: bool) -> Result<(), PipelineError> {
+    let mut set = unseen_object_set(&fixture(""))?;
+    let (points, grid): (&[usize], f64) = if quick {
+        set.retain(|(n, _)| ["sphere", "koala"].contains(&n.as_str()));
+        (&[1500], 0.002)
+    } else {
+        (&[1500, 6000, 20_000], HULL_GRID)
+    };
+    let rows = reconstruction_accuracy_benchmark(&set, points, grid)?;
+    let _ = writeln!(
+        md,
+        "\n## Reconstruction accuracy — {} unseen objects against their visual hull\n\n\
+         `grasp reconstruct` on the unseen set above (each object {} cm, its lowest point on \
+         the table, 13 views, the default parameters). Every distance is an area-weighted, \
+         two-sided Chamfer distance ({ACCURACY_SAMPLES} samples drawn by area on each \
+         surface, exact point-to-mesh distances; `recon::surface_accuracy`). The *hull* \
+         column is the visual hull's own boundary against the object: marching tetrahedra on \
+         a {:.1} mm grid with every vertex bisected onto the hull (`recon::hull_surface`), so \
+         it is the silhouettes' limit measured, not blurred by half a voxel. *ratio* = \
+         reconstruction / hull (target ≤ {RECON_HULL_TARGET}); *recon–hull* the surface \
+         against the hull's boundary; *outside* the hull's boundary vertices outside the \
+         preshaped ellipsoid (0: it contains the hull, as it must by construction); *lowest* \
+         the lowest surface point above the table.\n",
+        set.len(),
+        UNSEEN_SIZE * 100.0,
+        grid * 1e3,
+    );
+    md.push_str(
+        "| object | ratio | reconstruction (mm) | hull (mm) | recon–hull (mm) | Hausdorff (mm) | \
+         outside | lowest (mm) | iterations | ms |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let mut ratios = Vec::new();
+    for row in rows.iter().filter(|r| r.requested_points == points[0]) {
+        match &row.result {
+            Ok(a) => {
+                ratios.push((row.object.as_str(), a.ratio));
+                let _ = writeln!(
+                    md,
+                    "| {} | {:.2}{} | {:.3} | {:.3} | {:.3} | {:.1} | {} | {:.3} | {} | {:.1} |",
+                    row.object,
+                    a.ratio,
+                    if a.ratio > RECON_HULL_TARGET {
+                        " ✗"
+                    } else {
+                        ""
+                    },
+                    a.chamfer_mm,
+                    a.hull_chamfer_mm,
+                    a.recon_vs_hull_mm,
+                    a.hausdorff_mm,
+                    a.hull_vertices_outside_preshape,
+                    a.lowest_above_table_mm,
+                    a.iterations,
+                    a.recon_ms
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(md, "| {} | refused: {e} | | | | | | | | |", row.object);
+            }
+        }
+    }
+    let within = ratios
+        .iter()
+        .filter(|(_, r)| *r <= RECON_HULL_TARGET)
+        .count();
+    let missed: Vec<String> = ratios
+        .iter()
+        .filter(|(_, r)| *r > RECON_HULL_TARGET)
+        .map(|(n, r)| format!("{n} {r:.2}"))
+        .collect();
+    let _ = writeln!(
+        md,
+        "\n{within} of {} reconstructed objects are within {RECON_HULL_TARGET}× their hull; \
+         above it: {}. The reticulum moves each point towards the centroid (Sec. 3.3), so a \
+         part of the hull that no ray from the centroid reaches first — under a limb, behind \
+         a head or a tail — is bridged, not followed: more points do not reach it (below).\n",
+        ratios.len(),
+        if missed.is_empty() {
+            "none".to_string()
+        } else {
+            missed.join(", ")
+        }
+    );
+    if points.len() > 1 {
+        md.push_str(
+            "| n_s | median ratio | worst ratio (object) | median ms | worst ms |\n\
+             |---|---|---|---|---|\n",
+        );
+        for &n in points {
+            let ok: Vec<(&str, &crate::ReconAccuracy)> = rows
+                .iter()
+                .filter(|r| r.requested_points == n)
+                .filter_map(|r| r.result.as_ref().ok().map(|a| (r.object.as_str(), a)))
+                .collect();
+            let worst = ok.iter().max_by(|a, b| a.1.ratio.total_cmp(&b.1.ratio));
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} |",
+                ok.first().map_or(0, |a| a.1.points),
+                fmt_opt(median(ok.iter().map(|a| a.1.ratio).collect())),
+                worst.map_or("—".into(), |(n, a)| format!("{:.2} ({n})", a.ratio)),
+                fmt_opt(median(ok.iter().map(|a| a.1.recon_ms).collect())),
+                fmt_opt(ok.iter().map(|a| a.1.recon_ms).reduce(f64::max)),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The "unseen objects" section: [`unseen_objects_benchmark`] over [`unseen_object_set`].
@@ -895,6 +1013,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     app_a3_section(&mut md, &hand)?;
     report_progress(task, 2, 5);
     write_unseen_objects(&mut md, &hand, opts.quick)?;
+    reconstruction_accuracy_section(&mut md, opts.quick)?;
     report_progress(task, 3, 5);
     timing_section(&mut md, &hand, &bottle, opts)?;
     report_progress(task, 4, 5);

@@ -9,10 +9,14 @@
 //! library to link: it reads `fixtures/` from the source tree.
 
 mod bench_report;
+mod reconstruction_accuracy;
 mod unseen_objects;
 
 pub use bench_report::{
     BenchOptions, INDEX_DRIVEN_RINGS, bench_report, egg_mesh, rounded_prism_mesh,
+};
+pub use reconstruction_accuracy::{
+    ACCURACY_SAMPLES, HULL_GRID, ReconAccuracy, ReconAccuracyRow, reconstruction_accuracy_benchmark,
 };
 pub use unseen_objects::{
     UNSEEN_SIZE, UnseenObject, UnseenRun, unseen_object_set, unseen_objects_benchmark,

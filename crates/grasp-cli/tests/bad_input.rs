@@ -139,7 +139,7 @@ fn counts_a_flag_can_make_large_are_bounded_before_any_work() {
                 "--out",
                 &out,
             ],
-            &["--hull-voxel", "MAX_HULL_VOXELS"],
+            &["--hull-voxel", "MAX_HULL_CORNERS"],
         );
     }
     // Refused up front, not after a long computation.

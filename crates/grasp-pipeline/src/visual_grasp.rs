@@ -796,38 +796,24 @@ pub fn visual_grasp_from_acquisition(
             message: format!("the table height must be finite, got {table_height}"),
         });
     }
-    // The table is known: the planner's ground-plane barrier keeps the fingertips above it
-    // and the palm placements (local and global) keep the palm above it, unless the caller
-    // set another ground.
+    // The table is known: the planner's ground-plane barrier keeps the fingertips above it,
+    // the palm placements (local and global) keep the palm above it, and the hull and the
+    // preshape's containment are cut at it, unless the caller set another ground.
     let mut with_ground = params.clone();
-    with_ground
-        .planner
-        .reach
-        .ground_height
-        .get_or_insert(table_height);
-    with_ground
-        .planner
-        .palm
-        .table_height
-        .get_or_insert(table_height);
-    with_ground
-        .global
-        .reach
-        .ground_height
-        .get_or_insert(table_height);
-    with_ground
-        .global
-        .palm
-        .table_height
-        .get_or_insert(table_height);
-    with_ground
-        .idle_fingers
-        .ground_height
-        .get_or_insert(table_height);
-    with_ground
-        .reconstruction
-        .table_height
-        .get_or_insert(table_height);
+    let g = &mut with_ground;
+    for height in [
+        &mut g.planner.reach.ground_height,
+        &mut g.planner.palm.table_height,
+        &mut g.global.reach.ground_height,
+        &mut g.global.palm.table_height,
+        &mut g.idle_fingers.ground_height,
+        &mut g.reconstruction.table_height,
+    ] {
+        height.get_or_insert(table_height);
+    }
+    let table = g.reconstruction.table_height;
+    let cut = &mut g.reconstruction.preshape.preshape.table_height;
+    *cut = cut.or(table);
     let params = &with_ground;
     let mut grasp = match params.approach {
         GraspApproach::Parallel { feed } => parallel(acq, hand, params, feed),

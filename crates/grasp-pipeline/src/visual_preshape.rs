@@ -393,13 +393,16 @@ pub fn segment_views(
 
 /// Runs the visual preshape on a synthetic scene: [`acquire_views`], then
 /// [`segment_views`] and [`preshape_from_silhouettes`] (the planes, polyhedron, moments,
-/// ellipsoid, enlargement).
+/// ellipsoid, enlargement; the ellipsoid contains `P` above the table at `table_height`
+/// unless `params.preshape.table_height` names another).
 pub fn visual_preshape(
     mesh: &TriangleMesh,
     table_height: f64,
     params: &VisualPreshapeParams,
 ) -> Result<VisualPreshape, PipelineError> {
-    preshape_from_acquisition(acquire_views(mesh, table_height, params)?, params)
+    let mut on_table = *params;
+    on_table.preshape.table_height.get_or_insert(table_height);
+    preshape_from_acquisition(acquire_views(mesh, table_height, params)?, &on_table)
 }
 
 /// The visual preshape of an acquisition made already (rendered views, or photos with

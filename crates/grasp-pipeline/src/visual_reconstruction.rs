@@ -12,7 +12,7 @@ use vision::SilhouetteHull;
 
 use crate::error::PipelineError;
 use crate::visual_preshape::{VisualPreshape, VisualPreshapeParams, visual_preshape};
-use recon::{SurfaceAccuracy, surface_accuracy};
+use recon::{HullAccuracy, SurfaceAccuracy, surface_accuracy};
 
 /// Parameters of [`visual_reconstruction`].
 #[derive(Debug, Clone, Default)]
@@ -62,17 +62,17 @@ pub struct VisualReconstruction {
     pub timing_ms: ReconstructionTimings,
 }
 
-/// The reconstruction started on `ellipsoid` grown by 5 % steps (up to ×2) until no reticulum
-/// point starts inside `hull`: the preshape's silhouette criterion keeps every silhouette
-/// inside the ellipsoid's outlines, which does not guarantee that the ellipsoid contains the
-/// visual hull (an intersection of cones). Returns the reconstruction and the factor used.
+/// The reconstruction started on `ellipsoid`, pulled towards [`recon::attraction_centre`].
+/// A preshape's ellipsoid contains the visual hull by construction ([`preshape::preshape`]);
+/// an ellipsoid from elsewhere that leaves a reticulum point inside `hull` is grown by 5 %
+/// steps (up to ×2) until none starts inside. Returns the reconstruction and the factor used.
 pub fn wrapped_reconstruction(
     ellipsoid: &Ellipsoid,
     centroid: Point3,
     hull: &dyn VisualHull,
     params: &ReconParams,
 ) -> Result<(Reconstruction, f64), PipelineError> {
-    let centroid = attraction_centre(ellipsoid, centroid, hull);
+    let centroid = recon::attraction_centre(ellipsoid, centroid, hull);
     let mut factor = 1.0;
     loop {
         let e = ellipsoid
@@ -83,26 +83,6 @@ pub fn wrapped_reconstruction(
             other => return Ok((other?, factor)),
         }
     }
-}
-
-/// The reticulum's attraction centre: the silhouettes' centroid, or — when it lies outside
-/// the hull, as it can under a flat object where the table cuts the hull (the cameras see
-/// the object from above, so the centroid of its silhouettes sinks towards the table) — the
-/// first point straight above it that is inside, in 0.5 mm steps up to the ellipsoid's top.
-/// Where none is, the centroid as it is (the reconstruction then says it is outside).
-fn attraction_centre(ellipsoid: &Ellipsoid, centroid: Point3, hull: &dyn VisualHull) -> Point3 {
-    if hull.contains(&centroid) {
-        return centroid;
-    }
-    let top = ellipsoid.center.z + ellipsoid.semi_axes[0];
-    let mut p = centroid;
-    while p.z < top {
-        p.z += 5e-4;
-        if hull.contains(&p) {
-            return p;
-        }
-    }
-    centroid
 }
 
 impl VisualReconstruction {
@@ -122,12 +102,28 @@ impl VisualReconstruction {
         )?)
     }
 
+    /// The limit the silhouettes set, measured: [`recon::hull_accuracy`] on this hull, over
+    /// the initial reticulum's box (the ellipsoid contains the hull), against `mesh`.
+    pub fn hull_accuracy(
+        &self,
+        mesh: &TriangleMesh,
+        spacing: f64,
+        samples: usize,
+    ) -> Result<HullAccuracy, PipelineError> {
+        let start = self.snapshots.first().map(|s| &s.1);
+        Ok(recon::hull_accuracy(
+            &self.hull,
+            start.unwrap_or(&self.surface.points),
+            (&self.surface.points, &self.triangles_u32()),
+            (&mesh.vertices, &mesh.triangles),
+            spacing,
+            samples,
+        )?)
+    }
+
     /// The triangulation with `u32` indices (as meshes store them).
     pub fn triangles_u32(&self) -> Vec<[u32; 3]> {
-        self.triangles
-            .iter()
-            .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
-            .collect()
+        self.triangles.iter().map(|t| t.map(|i| i as u32)).collect()
     }
 }
 
@@ -138,9 +134,11 @@ pub fn visual_reconstruction(
     params: &VisualReconstructionParams,
 ) -> Result<VisualReconstruction, PipelineError> {
     let mut with_table = params.clone();
-    with_table.table_height.get_or_insert(table_height);
+    let table = *with_table.table_height.get_or_insert(table_height);
+    let cut = &mut with_table.preshape.preshape.table_height;
+    cut.get_or_insert(table);
     reconstruction_from_preshape(
-        visual_preshape(mesh, table_height, &params.preshape)?,
+        visual_preshape(mesh, table_height, &with_table.preshape)?,
         &with_table,
     )
 }

@@ -22,7 +22,9 @@ impl Default for EnlargementParams {
 /// What an enlargement did.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnlargementInfo {
-    /// The scale applied to the input ellipsoid's semi-axes: `silhouette_factor × margin`.
+    /// The scale applied to the input ellipsoid's semi-axes: `silhouette_factor × margin`
+    /// from [`enlarge_to_silhouettes`]; [`crate::preshape`] applies
+    /// `max(silhouette_factor × margin, polyhedron_factor × CONTAINMENT_MARGIN)`.
     pub factor: f64,
     /// `max(1, max_rays line_scale)`: the smallest scale ≥ 1 at which every silhouette
     /// boundary ray touches the ellipsoid (no margin).
@@ -33,9 +35,9 @@ pub struct EnlargementInfo {
     pub rays_checked: usize,
     /// Index of the ray that needed the largest scale.
     pub worst_ray: usize,
-    /// The scale (no margin, not clamped at 1) the input ellipsoid would need to contain
-    /// every vertex of the polyhedron `P` (max normalised radius); `None` when not computed.
-    /// [`crate::preshape`] fills it in but does **not** apply it.
+    /// The scale (no margin, not clamped at 1) the input ellipsoid needs to contain every
+    /// vertex of the polyhedron `P` (cut by the table when there is one; max normalised
+    /// radius); `None` when not computed. [`crate::preshape`] fills it in and applies it.
     pub polyhedron_factor: Option<f64>,
 }
 

@@ -66,6 +66,7 @@ mod halfspaces;
 mod initial_grasp;
 mod interior_point;
 mod moments;
+mod outline_cone;
 mod polyhedron;
 mod preshape;
 mod view_cone;
@@ -77,6 +78,10 @@ pub use error::PreshapeError;
 pub use halfspaces::{HalfspaceSystem, bounding_planes};
 pub use initial_grasp::initial_grasp;
 pub use moments::{EIGEN_FLOOR, VertexMoments, ellipsoid_from_moments, vertex_moments};
-pub use polyhedron::{Polyhedron, PolyhedronInfo, PolyhedronParams, polyhedron_vertices};
-pub use preshape::{Preshape, PreshapeParams, preshape};
+pub use outline_cone::{OUTLINE_PLANES, outline_planes};
+pub use polyhedron::{
+    HINT_SLACK, Polyhedron, PolyhedronInfo, PolyhedronParams, polyhedron_vertices,
+    polyhedron_vertices_about, unrefined_vertices,
+};
+pub use preshape::{CONTAINMENT_MARGIN, Preshape, PreshapeParams, preshape};
 pub use view_cone::ViewCone;

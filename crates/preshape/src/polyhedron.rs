@@ -99,6 +99,10 @@ pub struct Polyhedron {
     pub info: PolyhedronInfo,
 }
 
+/// The smallest slack, in units of the length scale `L`, an interior-point hint of
+/// [`polyhedron_vertices_about`] must have from every plane.
+pub const HINT_SLACK: f64 = 0.02;
+
 /// The vertices of `P = {x : A x ≤ d}` (eq. (3.1)), in `world`.
 ///
 /// 1. Reference point `r` = least-squares point of the planes and length scale `L`
@@ -122,8 +126,94 @@ pub fn polyhedron_vertices(
     h: &HalfspaceSystem,
     params: &PolyhedronParams,
 ) -> Result<Polyhedron, PreshapeError> {
+    polyhedron_vertices_about(h, None, params)
+}
+
+/// [`polyhedron_vertices`], with a guess of an interior point: when `hint` lies inside
+/// every plane by at least [`HINT_SLACK`] `× L`, it is the interior point and the LP of
+/// step 2 is skipped (`info.lp_iterations` is then 0, `inscribed_radius` the hint's
+/// smallest slack); otherwise the LP runs as without it. The vertices are the same either
+/// way (to the merge tolerance); only their order may differ.
+pub fn polyhedron_vertices_about(
+    h: &HalfspaceSystem,
+    hint: Option<Point3>,
+    params: &PolyhedronParams,
+) -> Result<Polyhedron, PreshapeError> {
     params.validate()?;
     let h = h.normalized()?;
+    let d = dual_vertices(&h, hint, params)?;
+    let (x0, scale) = (d.interior_point, d.length_scale);
+    let raw: Vec<Point3> = d.raw.iter().map(|v| refine(&h, *v, scale)).collect();
+
+    // 4. Merge and verify.
+    let extent = raw.iter().map(|v| (v - x0).norm()).fold(0.0, f64::max);
+    let merge_tol = params.merge_tolerance * extent;
+    let (vertices, merged) = merge_duplicates(raw, merge_tol);
+    let tol = params.feasibility_tolerance * extent;
+    let mut max_violation = f64::NEG_INFINITY;
+    for (iv, v) in vertices.iter().enumerate() {
+        for (ip, (a, d)) in h.normals.iter().zip(&h.offsets).enumerate() {
+            let viol = a.dot(&v.coords) - d;
+            if viol > tol {
+                return Err(PreshapeError::VertexOutside {
+                    vertex: iv,
+                    plane: ip,
+                    violation: viol,
+                    tolerance: tol,
+                });
+            }
+            max_violation = max_violation.max(viol);
+        }
+    }
+    Ok(Polyhedron {
+        vertices,
+        interior_point: x0,
+        info: PolyhedronInfo {
+            inscribed_radius: d.inscribed_radius,
+            lp_iterations: d.lp_iterations,
+            length_scale: scale,
+            planes: h.len(),
+            active_planes: d.active_planes,
+            facets: d.facets,
+            degenerate_facets: d.degenerate_facets,
+            merged_duplicates: merged,
+            extent,
+            max_violation,
+        },
+    })
+}
+
+/// The vertices of `P = {x : A x ≤ d}` as steps 1–3 of [`polyhedron_vertices`] find them:
+/// one per facet of the dual hull, neither refined nor merged (a vertex where more than
+/// three planes meet appears several times), each exact to rounding. Enough for a maximum
+/// over `P`'s vertices (a convex function's maximum over `P`), at a fraction of the cost
+/// with many planes. `hint` as in [`polyhedron_vertices_about`].
+pub fn unrefined_vertices(
+    h: &HalfspaceSystem,
+    hint: Option<Point3>,
+    params: &PolyhedronParams,
+) -> Result<Vec<Point3>, PreshapeError> {
+    params.validate()?;
+    Ok(dual_vertices(&h.normalized()?, hint, params)?.raw)
+}
+
+/// Steps 1–3 of [`polyhedron_vertices`] on a normalised system.
+struct DualVertices {
+    raw: Vec<Point3>,
+    interior_point: Point3,
+    length_scale: f64,
+    inscribed_radius: f64,
+    lp_iterations: u32,
+    active_planes: usize,
+    facets: usize,
+    degenerate_facets: usize,
+}
+
+fn dual_vertices(
+    h: &HalfspaceSystem,
+    hint: Option<Point3>,
+    params: &PolyhedronParams,
+) -> Result<DualVertices, PreshapeError> {
     let m = h.len();
     if m < 4 {
         return Err(PreshapeError::unbounded(m));
@@ -155,8 +245,22 @@ pub fn polyhedron_vertices(
         return Err(PreshapeError::unbounded(m));
     }
 
-    // 2. Interior point.
-    let cheb = chebyshev_center(&h, &reference, scale, params.search_box)?;
+    // 2. Interior point: the hint when it is well inside, else the Chebyshev centre.
+    let hinted = hint.filter(|x| {
+        x.iter().all(|v| v.is_finite())
+            && h.normals
+                .iter()
+                .zip(&h.offsets)
+                .all(|(a, d)| d - a.dot(&x.coords) >= HINT_SLACK * scale)
+    });
+    let cheb = match hinted {
+        Some(center) => crate::interior_point::ChebyshevCenter {
+            center,
+            radius: f64::INFINITY,
+            iterations: 0,
+        },
+        None => chebyshev_center(h, &reference, scale, params.search_box)?,
+    };
     let x0 = cheb.center;
     let slacks: Vec<f64> = h
         .normals
@@ -213,56 +317,52 @@ pub fn polyhedron_vertices(
         if c.is_nan() || c <= 1.0 / params.search_box {
             return Err(PreshapeError::unbounded(m));
         }
-        raw.push(refine(&h, x0 + nrm * (scale / c), scale));
+        raw.push(x0 + nrm * (scale / c));
     }
     if raw.len() < 4 {
         return Err(PreshapeError::unbounded(m));
     }
+    Ok(DualVertices {
+        raw,
+        interior_point: x0,
+        length_scale: scale,
+        inscribed_radius: inscribed,
+        lp_iterations: cheb.iterations,
+        active_planes: hull.len(),
+        facets: tris.len(),
+        degenerate_facets: degenerate,
+    })
+}
 
-    // 4. Merge and verify.
-    let extent = raw.iter().map(|v| (v - x0).norm()).fold(0.0, f64::max);
-    let merge_tol = params.merge_tolerance * extent;
-    let mut vertices: Vec<Point3> = Vec::with_capacity(raw.len());
-    let mut merged = 0usize;
-    for v in raw {
-        if vertices.iter().any(|w| (w - v).norm() <= merge_tol) {
+/// `points` with every point within `tol` of an earlier kept one dropped (the first of a
+/// cluster is kept, in order), and how many were dropped. The kept points are indexed by
+/// their x coordinate, so a point is compared only with those whose x is within `tol` of
+/// its own (the same answer as comparing with all of them, without the quadratic cost).
+fn merge_duplicates(points: Vec<Point3>, tol: f64) -> (Vec<Point3>, usize) {
+    // f64 → i64 that sorts as `f64::total_cmp` does.
+    let key = |x: f64| {
+        let b = x.to_bits() as i64;
+        b ^ (((b >> 63) as u64) >> 1) as i64
+    };
+    let mut kept: Vec<Point3> = Vec::with_capacity(points.len());
+    let mut by_x: std::collections::BTreeMap<i64, Vec<usize>> = std::collections::BTreeMap::new();
+    let mut merged = 0;
+    for v in points {
+        // ±0 compare equal but sort apart: widen a zero bound to take both.
+        let (lo, hi) = (v.x - tol, v.x + tol);
+        let lo = if lo == 0.0 { -0.0 } else { lo };
+        let hi = if hi == 0.0 { 0.0 } else { hi };
+        let near = by_x
+            .range(key(lo)..=key(hi))
+            .any(|(_, ids)| ids.iter().any(|&i| (kept[i] - v).norm() <= tol));
+        if near {
             merged += 1;
         } else {
-            vertices.push(v);
+            by_x.entry(key(v.x)).or_default().push(kept.len());
+            kept.push(v);
         }
     }
-    let tol = params.feasibility_tolerance * extent;
-    let mut max_violation = f64::NEG_INFINITY;
-    for (iv, v) in vertices.iter().enumerate() {
-        for (ip, (a, d)) in h.normals.iter().zip(&h.offsets).enumerate() {
-            let viol = a.dot(&v.coords) - d;
-            if viol > tol {
-                return Err(PreshapeError::VertexOutside {
-                    vertex: iv,
-                    plane: ip,
-                    violation: viol,
-                    tolerance: tol,
-                });
-            }
-            max_violation = max_violation.max(viol);
-        }
-    }
-    Ok(Polyhedron {
-        vertices,
-        interior_point: x0,
-        info: PolyhedronInfo {
-            inscribed_radius: inscribed,
-            lp_iterations: cheb.iterations,
-            length_scale: scale,
-            planes: m,
-            active_planes: hull.len(),
-            facets: tris.len(),
-            degenerate_facets: degenerate,
-            merged_duplicates: merged,
-            extent,
-            max_violation,
-        },
-    })
+    (kept, merged)
 }
 
 /// Least-squares refinement of a vertex on its active planes (those within `1e-7 L`), kept

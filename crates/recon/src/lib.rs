@@ -47,12 +47,16 @@
 //! [`Integrator`] (dynamics, time step, stability bound), [`AlphaSequence`] (the α law and
 //! the crossing velocity rule), [`surface_quantities`] (normals, volume, volume centroid),
 //! [`SnapshotSlot`]/[`Observers`] (publishing), [`mesh_export`] (PLY/OBJ),
-//! [`bisect_to_hull`] (the ray-bisection reference), [`Reconstruction`] (the run).
+//! [`bisect_to_hull`] (the ray-bisection reference), [`Reconstruction`] (the run),
+//! [`surface_accuracy`] (area-sampled distances to a reference) and [`hull_surface`] (the
+//! visual hull's own boundary, the limit those distances are judged against).
 
 mod alpha_sequence;
+mod attraction_centre;
 mod bisection;
 mod error;
-mod hull_carving;
+mod hull_accuracy;
+mod hull_surface;
 mod integrator;
 pub mod mesh_export;
 pub mod mesh_import;
@@ -64,14 +68,16 @@ mod surface_accuracy;
 pub mod surface_quantities;
 
 pub use alpha_sequence::AlphaSequence;
+pub use attraction_centre::attraction_centre;
 pub use bisection::bisect_to_hull;
 pub use error::ReconError;
-pub use hull_carving::{CarvedHull, MAX_HULL_VOXELS, carve_hull, nearest_point_distances};
+pub use hull_accuracy::{HullAccuracy, MeshRef, hull_accuracy};
+pub use hull_surface::{HullSurface, MAX_HULL_CORNERS, hull_surface};
 pub use integrator::{Integrator, force_limited_time_step, spring_stable_time_step};
 pub use params::ReconParams;
 pub use reconstruction::{ReconInfo, ReconReport, Reconstruction, StopReason};
 pub use reticulum::Reticulum;
 pub use snapshot::{Observers, SnapshotCallback, SnapshotSlot};
 pub use surface_accuracy::{
-    SurfaceAccuracy, point_to_mesh_distances, sample_surface, surface_accuracy,
+    ACCURACY_SAMPLING, SurfaceAccuracy, point_to_mesh_distances, sample_surface, surface_accuracy,
 };

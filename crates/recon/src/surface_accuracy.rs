@@ -1,12 +1,13 @@
 //! Accuracy of a reconstructed surface against a reference mesh (docs/conventions.md, File contracts:
 //! `chamfer_mm`, `hausdorff_mm`).
 //!
-//! Sampling (documented contract): the *reconstruction → reference* direction uses every
-//! vertex of the reconstructed surface; the *reference → reconstruction* direction uses
-//! `samples` points drawn uniformly by area on the reference mesh (seeded, deterministic).
-//! Each point's distance is the exact point-to-triangle-mesh distance (parry `TriMesh`,
-//! BVH-accelerated). Chamfer = the mean of the two directions' mean distances; Hausdorff =
-//! the larger of the two directions' maximum distances.
+//! Sampling (documented contract, [`ACCURACY_SAMPLING`]): each direction draws `samples`
+//! points uniformly **by area** on its source surface (seeded, deterministic: seed 5 on the
+//! reconstruction, 7 on the reference), so a finely tessellated patch weighs what its area
+//! weighs, not what its vertex count does. Each point's distance is the exact
+//! point-to-triangle-mesh distance (parry `TriMesh`, BVH-accelerated). Chamfer = the mean of
+//! the two directions' mean distances; Hausdorff = the largest distance found, over the
+//! samples and over every vertex of both surfaces (vertices catch a spike the samples miss).
 
 use grasp_core::Point3;
 use parry3d_f64::math::Vector as ParryVector;
@@ -17,6 +18,12 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::error::ReconError;
+
+/// How [`surface_accuracy`] samples, in words (written beside the figures in reports).
+pub const ACCURACY_SAMPLING: &str = "both ways area-uniform: N samples of each surface drawn \
+     uniformly by area (seed 5 on the reconstruction, 7 on the reference), exact \
+     point-to-triangle-mesh distance to the other; chamfer = mean of the two means, \
+     hausdorff = largest distance over the samples and every vertex of both surfaces";
 
 /// nalgebra point → parry (glam) vector, parry's point type.
 fn to_parry(p: &Point3) -> ParryVector {
@@ -30,7 +37,7 @@ pub struct SurfaceAccuracy {
     pub chamfer: f64,
     /// Hausdorff distance: max of the two directed maximum distances (m).
     pub hausdorff: f64,
-    /// Mean distance from the reconstruction's vertices to the reference (m).
+    /// Mean distance from the reconstruction (area samples) to the reference (m).
     pub mean_to_reference: f64,
     /// Mean distance from the reference samples to the reconstruction (m).
     pub mean_from_reference: f64,
@@ -117,7 +124,8 @@ pub fn point_to_mesh_distances(
     ))
 }
 
-/// Distances between a reconstructed surface and a reference mesh (see the module docs).
+/// Distances between a reconstructed surface and a reference mesh (see the module docs),
+/// `samples` area-uniform points each way.
 pub fn surface_accuracy(
     recon_vertices: &[Point3],
     recon_triangles: &[[u32; 3]],
@@ -130,13 +138,23 @@ pub fn surface_accuracy(
             message: "both surfaces need triangles".into(),
         });
     }
-    let (to_mean, to_max) =
+    let n = samples.max(1);
+    let to = sample_surface(recon_vertices, recon_triangles, n, 5);
+    let from = sample_surface(reference_vertices, reference_triangles, n, 7);
+    if to.is_empty() || from.is_empty() {
+        return Err(ReconError::Accuracy {
+            message: "a surface has no area to sample (degenerate or NaN triangles)".into(),
+        });
+    }
+    let (to_mean, to_max) = point_to_mesh_distances(&to, reference_vertices, reference_triangles)?;
+    let (from_mean, from_max) = point_to_mesh_distances(&from, recon_vertices, recon_triangles)?;
+    let (_, to_vertex_max) =
         point_to_mesh_distances(recon_vertices, reference_vertices, reference_triangles)?;
-    let samples = sample_surface(reference_vertices, reference_triangles, samples.max(1), 7);
-    let (from_mean, from_max) = point_to_mesh_distances(&samples, recon_vertices, recon_triangles)?;
+    let (_, from_vertex_max) =
+        point_to_mesh_distances(reference_vertices, recon_vertices, recon_triangles)?;
     Ok(SurfaceAccuracy {
         chamfer: 0.5 * (to_mean + from_mean),
-        hausdorff: to_max.max(from_max),
+        hausdorff: to_max.max(from_max).max(to_vertex_max).max(from_vertex_max),
         mean_to_reference: to_mean,
         mean_from_reference: from_mean,
     })
@@ -200,5 +218,65 @@ mod tests {
         assert!(s1.iter().all(|p| (p.coords.norm() - 0.05).abs() < 3e-4));
         assert!(surface_accuracy(&[], &[], &a, &ta, 10).is_err());
         assert!(sample_surface(&a, &[], 10, 1).is_empty());
+    }
+
+    /// A surface whose vertices crowd where it is exact: the left half of a unit square on the
+    /// reference (a 100 × 100 grid, 10 201 vertices), the right half `d` above it (two
+    /// triangles, 4 vertices). Vertex-weighted, the offset half would weigh 4 in 10 205;
+    /// by area it weighs half. Expected, exactly: to = d/2, from = d/2 − d²/2 (a reference
+    /// point right of x = 0.5 is nearer the left half's edge when closer than d).
+    #[test]
+    fn uneven_tessellation_weighs_by_area_not_by_vertex_count() {
+        let d = 0.01;
+        let m = 100;
+        let mut v = Vec::new();
+        let mut t = Vec::new();
+        for j in 0..=m {
+            for i in 0..=m {
+                v.push(Point3::new(
+                    0.5 * i as f64 / m as f64,
+                    j as f64 / m as f64,
+                    0.0,
+                ));
+            }
+        }
+        let at = |i: usize, j: usize| (j * (m + 1) + i) as u32;
+        for j in 0..m {
+            for i in 0..m {
+                t.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+                t.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+            }
+        }
+        let o = v.len() as u32;
+        for (x, y) in [(0.5, 0.0), (1.0, 0.0), (1.0, 1.0), (0.5, 1.0)] {
+            v.push(Point3::new(x, y, d));
+        }
+        t.push([o, o + 1, o + 2]);
+        t.push([o, o + 2, o + 3]);
+        let reference = vec![
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(1.0, 1.0, 0.0),
+            Point3::new(0.0, 1.0, 0.0),
+        ];
+        let rt = [[0, 1, 2], [0, 2, 3]];
+        let acc = surface_accuracy(&v, &t, &reference, &rt, 40_000).unwrap();
+        let expected = 0.5 * (0.5 * d + 0.5 * d - 0.5 * d * d);
+        assert!(
+            (acc.mean_to_reference / (0.5 * d) - 1.0).abs() < 0.02,
+            "{acc:?}"
+        );
+        assert!(
+            (acc.mean_from_reference / (0.5 * d - 0.5 * d * d) - 1.0).abs() < 0.02,
+            "{acc:?}"
+        );
+        assert!(
+            (acc.chamfer / expected - 1.0).abs() < 0.02,
+            "{acc:?} vs {expected}"
+        );
+        assert!((acc.hausdorff - d).abs() < 1e-12, "{acc:?}");
+        // The vertex-weighted figure this replaced: the offset half all but vanishes.
+        let (vertex_mean, _) = point_to_mesh_distances(&v, &reference, &rt).unwrap();
+        assert!(vertex_mean < 0.001 * d, "{vertex_mean}");
     }
 }

@@ -7,11 +7,8 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use grasp_pipeline::grasp_core::{Vector3, VisualHull};
-use grasp_pipeline::recon::{
-    self, MAX_HULL_VOXELS, ReconInfo, StopReason, carve_hull, nearest_point_distances,
-    point_to_mesh_distances, sample_surface,
-};
+use grasp_pipeline::grasp_core::Vector3;
+use grasp_pipeline::recon::{self, ACCURACY_SAMPLING, MAX_HULL_CORNERS, ReconInfo, StopReason};
 use grasp_pipeline::{
     PipelineError, ReconstructionTimings, VisualReconstruction, VisualReconstructionParams,
     check_object_fits, preshape_from_acquisition, reconstruction_from_preshape, report_progress,
@@ -52,20 +49,25 @@ pub struct ReconstructArgs {
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
-    /// Voxel size (m) of the carved visual hull the result is also compared with.
+    /// Grid spacing (m) of the visual hull's boundary mesh the result is also compared with
+    /// (marching tetrahedra, vertices bisected onto the hull).
     #[arg(long, default_value_t = 0.001)]
     hull_voxel: f64,
 }
 
-/// How the surface and the object compare with the carved visual hull (mm).
+/// How the surface and the object compare with the visual hull's boundary (mm).
 #[derive(Debug, Clone, Serialize)]
 struct HullComparison {
-    voxel_mm: f64,
-    boundary_voxels: usize,
+    grid_mm: f64,
+    hull_triangles: usize,
+    /// Grid corners on the hull's box that were inside (0: the box held the whole hull).
+    clipped_corners: usize,
     hull_vs_object_chamfer_mm: f64,
     hull_vs_object_hausdorff_mm: f64,
     recon_vs_hull_chamfer_mm: f64,
     recon_vs_hull_hausdorff_mm: f64,
+    /// `chamfer_mm / hull_vs_object_chamfer_mm`: how far from the silhouettes' limit.
+    recon_over_hull: f64,
     sampling: &'static str,
 }
 
@@ -91,9 +93,10 @@ pub struct ReconstructionFile {
     pictures: Vec<String>,
 }
 
-const ACCURACY_SAMPLING: &str = "recon→object: every reticulum vertex, exact point-to-mesh distance; object→recon: 20000 area-uniform samples of the mesh (seed 7), point-to-mesh distance to the triangulated reticulum; chamfer = mean of the two means, hausdorff = max of the two maxima";
+/// Area samples each way for every figure of the report.
+const ACCURACY_SAMPLES: usize = 20_000;
 const NO_GROUND_TRUTH: &str = "no ground truth: reconstructed from photos, the object's shape is not known, so no accuracy is reported";
-const HULL_SAMPLING: &str = "hull boundary = centres of inside voxels with an outside 6-neighbour; hull→object exact point-to-mesh; object→hull and recon↔hull nearest boundary voxel centre (accurate to half a voxel)";
+const HULL_SAMPLING: &str = "hull boundary = marching tetrahedra on a grid of grid_mm over the initial reticulum's box, each vertex bisected onto the hull to grid/2^24; hull↔object and recon↔hull as chamfer_mm (area-uniform both ways)";
 
 /// `--view-count`: 3 ..= [`vision::MAX_VIEWS`].
 fn check_view_count(args: &ReconstructArgs) -> Result<(), PipelineError> {
@@ -110,7 +113,7 @@ fn check_view_count(args: &ReconstructArgs) -> Result<(), PipelineError> {
     Ok(())
 }
 
-/// `--hull-voxel`: at most [`MAX_HULL_VOXELS`] over the object's padded box of sides
+/// `--hull-voxel`: at most [`MAX_HULL_CORNERS`] over the object's padded box of sides
 /// `box_side` (m).
 fn check_hull_voxel(args: &ReconstructArgs, box_side: Vector3) -> Result<(), PipelineError> {
     let voxels: f64 = box_side
@@ -119,13 +122,13 @@ fn check_hull_voxel(args: &ReconstructArgs, box_side: Vector3) -> Result<(), Pip
         .product();
     if !(args.hull_voxel.is_finite() && args.hull_voxel > 0.0)
         || voxels.is_nan()
-        || voxels > MAX_HULL_VOXELS as f64
+        || voxels > MAX_HULL_CORNERS as f64
     {
         return Err(PipelineError::Usage {
             message: format!(
                 "--hull-voxel {}: must be > 0 and give at most {} voxels over the object's box \
-                 (MAX_HULL_VOXELS); this one gives {voxels:.3e}: use a coarser voxel",
-                args.hull_voxel, MAX_HULL_VOXELS
+                 (MAX_HULL_CORNERS); this one gives {voxels:.3e}: use a coarser voxel",
+                args.hull_voxel, MAX_HULL_CORNERS
             ),
         });
     }
@@ -140,9 +143,10 @@ fn reconstruct(
 ) -> Result<(VisualReconstruction, Option<TriangleMesh>), PipelineError> {
     if let Some(views) = &args.views {
         let photos = crate::photo_input::photo_acquisition(views, args.mask_dir.as_deref())?;
-        let pre = preshape_from_acquisition(photos, &params.preshape)?;
         // Photos put the table at z = 0 of `world`.
-        params.table_height.get_or_insert(0.0);
+        let table = *params.table_height.get_or_insert(0.0);
+        params.preshape.preshape.table_height.get_or_insert(table);
+        let pre = preshape_from_acquisition(photos, &params.preshape)?;
         return Ok((reconstruction_from_preshape(pre, params)?, None));
     }
     check_view_count(args)?;
@@ -186,8 +190,13 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
     // Accuracy against the object, and the carved visual hull as the silhouettes' best.
     let (acc, visual_hull) = match &mesh {
         Some(mesh) => (
-            Some(r.accuracy_against(mesh, 20_000)?),
-            Some(hull_comparison(&r, mesh, args.hull_voxel)?),
+            Some(r.accuracy_against(mesh, ACCURACY_SAMPLES)?),
+            Some(hull_comparison(
+                &r,
+                mesh,
+                args.hull_voxel,
+                ACCURACY_SAMPLES,
+            )?),
         ),
         None => (None, None),
     };
@@ -277,33 +286,26 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
     Ok(Outcome::done(text))
 }
 
-/// The object and the reconstruction against the visual hull carved at `voxel` (m) over
-/// the object's box padded by a quarter of its diagonal (mm; sampling in [`HULL_SAMPLING`]).
+/// The object and the reconstruction against the visual hull's boundary on a grid of
+/// `spacing` (m) (mm; sampling in [`HULL_SAMPLING`]).
 fn hull_comparison(
     r: &VisualReconstruction,
     mesh: &TriangleMesh,
-    voxel: f64,
+    spacing: f64,
+    samples: usize,
 ) -> Result<HullComparison, PipelineError> {
-    let (lo, hi) = mesh.bounds();
-    let pad = Vector3::repeat((hi - lo).norm() * 0.25);
-    let carved = carve_hull(&r.hull as &dyn VisualHull, &(lo - pad), &(hi + pad), voxel)?;
-    let object_samples = sample_surface(&mesh.vertices, &mesh.triangles, 20_000, 11);
-    let (hull_to_obj, hull_to_obj_max) =
-        point_to_mesh_distances(&carved.boundary, &mesh.vertices, &mesh.triangles)?;
-    let (obj_to_hull, obj_to_hull_max) =
-        nearest_point_distances(&object_samples, &carved.boundary)?;
-    let (recon_to_hull, recon_to_hull_max) =
-        nearest_point_distances(&r.surface.points, &carved.boundary)?;
-    let (hull_to_recon, hull_to_recon_max) =
-        point_to_mesh_distances(&carved.boundary, &r.surface.points, &r.triangles_u32())?;
+    let h = r.hull_accuracy(mesh, spacing, samples)?;
+    let recon = r.accuracy_against(mesh, samples)?;
     let mm = |m: f64| m * 1e3;
     Ok(HullComparison {
-        voxel_mm: mm(voxel),
-        boundary_voxels: carved.boundary.len(),
-        hull_vs_object_chamfer_mm: mm(0.5 * (hull_to_obj + obj_to_hull)),
-        hull_vs_object_hausdorff_mm: mm(hull_to_obj_max.max(obj_to_hull_max)),
-        recon_vs_hull_chamfer_mm: mm(0.5 * (recon_to_hull + hull_to_recon)),
-        recon_vs_hull_hausdorff_mm: mm(recon_to_hull_max.max(hull_to_recon_max)),
+        grid_mm: mm(spacing),
+        hull_triangles: h.surface.triangles.len(),
+        clipped_corners: h.surface.clipped_corners,
+        hull_vs_object_chamfer_mm: mm(h.hull_vs_object.chamfer),
+        hull_vs_object_hausdorff_mm: mm(h.hull_vs_object.hausdorff),
+        recon_vs_hull_chamfer_mm: mm(h.recon_vs_hull.chamfer),
+        recon_vs_hull_hausdorff_mm: mm(h.recon_vs_hull.hausdorff),
+        recon_over_hull: recon.chamfer / h.hull_vs_object.chamfer,
         sampling: HULL_SAMPLING,
     })
 }

@@ -56,6 +56,7 @@ fn repeated_free_running_runs_are_accepted() {
             assert!(g.acceptance.checks.min_link_height_m >= -0.001);
             q3.push(g.quality.q3_epsilon);
         }
+        eprintln!("{name}, {fingers} fingers: Q3 {q3:?}");
         let best = q3.iter().copied().fold(0.0, f64::max);
         let worst = q3.iter().copied().fold(f64::INFINITY, f64::min);
         assert!(
