@@ -120,7 +120,7 @@ fn run_on(
 
 /// The loop on the reconstructed sphere agrees with the closed-form sphere (grown by the tip
 /// radius, the surface the tip centres move on): both track the lift-and-turn to 1e-4, and
-/// the joint paths differ by less than 0.03 rad (measured 0.011: the reconstruction is
+/// the joint paths differ by less than 0.03 rad (measured 0.006: the reconstruction is
 /// within about a millimetre of the sphere, so the seated contacts are).
 #[test]
 fn the_reconstructed_sphere_moves_as_the_closed_form_one() {
@@ -278,14 +278,14 @@ fn the_secondary_tasks_act_in_the_null_space() {
 }
 
 /// Sliding contacts widen the null space (every contact variable passive): lifting the
-/// reconstructed sphere by 2 cm drives a hard-finger grasp's joints far past their limits
-/// (by 0.38 rad, measured), while with sliding contacts the joint-limit tasks keep every joint
-/// inside its range (margin +0.016 rad) by letting the contacts slide — which the same run
-/// without the secondary tasks does not (its joints pass their limits). The object follows
-/// the lift in all three runs.
+/// reconstructed sphere by 2.4 cm drives a hard-finger grasp's joints past their limits
+/// (by 0.052 rad, measured), while with sliding contacts the joint-limit tasks keep every
+/// joint inside its range (margin +0.010 rad) by letting the contacts slide — which the same
+/// run without the secondary tasks does not (its joints pass their limits by 0.041 rad).
+/// The object follows the lift in all three runs.
 #[test]
 fn sliding_contacts_let_the_tasks_keep_the_joint_limits() {
-    let task = ManipulationTask::Lift { height: 0.02 };
+    let task = ManipulationTask::Lift { height: 0.024 };
     let (sc, with) = run_on(&task, false, true, HoldContacts::Sliding);
     let (_, without) = run_on(&task, false, false, HoldContacts::Sliding);
     let (hs, hard) = run_on(&task, false, true, HoldContacts::HardFinger);

@@ -28,9 +28,10 @@ use grasp_core::{
 };
 use grasp_planner::{
     CandidateCheck, ExecutableGraspIndex, GlobalPlannerParams, GripCentredIndex, HandTrajectory,
-    IdleFingerParams, IteratedSearchInfo, LocalGrasp, LocalPlanner, LocalPlannerParams, LocalRule,
-    PairMoves, PlannerError, SubGridInfo, TableIndex, TableQuality, TargetVisit, TrajectoryParams,
-    global_search, grasp_trajectory, hold_idle_fingers, table_quality, with_final_contacts,
+    IdleFingerParams, IteratedSearchInfo, LevelClimb, LocalGrasp, LocalPlanner, LocalPlannerParams,
+    LocalRule, PairMoves, PlannerError, SubGridInfo, TableIndex, TableQuality, TargetVisit,
+    TrajectoryParams, better_climb, climb_level_starts, global_search, grasp_trajectory,
+    hold_idle_fingers, table_quality, with_final_contacts,
 };
 use hand_model::Hand;
 use preshape::Preshape;
@@ -199,35 +200,56 @@ fn refine_on_the_final_surface<'h>(
         LocalRule::ForceField if params.refinement.is_some() => {
             if let Some(r) = &params.refinement {
                 let approach = params.planner.approach;
-                let second = r.second_climb == SecondClimb::FromLevelStart;
-                // The climb from the force field's rest point and, side by side
-                // on the core the finished reconstruction left idle, the climb
-                // from a level start; the better reachable end is kept.
-                let (main, level) = std::thread::scope(|scope| {
-                    let level = second.then(|| {
-                        scope.spawn(|| -> Result<_, PipelineError> {
-                            let Some(mut level) = level_start(hand, last, params, approach)? else {
-                                return Ok(None);
-                            };
-                            let index = RefinementIndex::new(r, approach);
-                            let info =
-                                level.polish_index_with(last, &index, r.rings, r.pair_moves)?;
-                            Ok(Some((level, info)))
-                        })
-                    });
+                // The climb from the force field's rest point and the climbs from the
+                // level starts, half of them side by side on the core the finished
+                // reconstruction left idle; the best reachable end is kept.
+                let turns = match r.second_climb {
+                    SecondClimb::FromLevelStarts { turns } => turns,
+                    SecondClimb::None => 0,
+                };
+                let offsets: Vec<f64> = (0..turns)
+                    .map(|t| std::f64::consts::TAU * t as f64 / (turns * params.fingers) as f64)
+                    .collect();
+                let (spare_turns, main_turns) = offsets.split_at(turns.div_ceil(2));
+                let climb = |turns: &[f64]| -> Result<_, PipelineError> {
+                    let index = RefinementIndex::new(r, approach);
+                    let how = LevelClimb {
+                        index: &index,
+                        rings: r.rings,
+                        pair_moves: r.pair_moves,
+                    };
+                    let n = params.fingers;
+                    Ok(climb_level_starts(
+                        hand,
+                        n,
+                        last,
+                        approach,
+                        turns,
+                        how,
+                        params.planner,
+                    )?)
+                };
+                let (main, spare, mine) = std::thread::scope(|scope| {
+                    let spare =
+                        (!spare_turns.is_empty()).then(|| scope.spawn(|| climb(spare_turns)));
                     let index = RefinementIndex::new(r, approach);
                     let main = p.polish_index_with(last, &index, r.rings, r.pair_moves);
-                    let level = level.map(|h| {
+                    let mine = climb(main_turns);
+                    let spare = spare.map(|h| {
                         h.join().unwrap_or_else(|_| {
                             Err(PipelineError::Internal {
-                                what: "the level-start climb panicked".into(),
+                                what: "a level-start climb panicked".into(),
                             })
                         })
                     });
-                    (main, level)
+                    (main, spare, mine)
                 });
                 let main = main?;
-                let level = level.transpose()?;
+                // The better of the two threads' level climbs (the spare core's first).
+                let level = match (spare.transpose()?.flatten(), mine?) {
+                    (Some(a), Some(b)) if better_climb(&b.1, &a.1) => Some(Some(b)),
+                    (a, b) => a.or(b).map(Some),
+                };
                 tracing::debug!(
                     main_value = -main.residual,
                     main_reachable = main.reachable,
@@ -455,25 +477,34 @@ pub struct IndexRefinement {
     /// kept during the climb (default 50°: the palm, standing off along that normal, stays
     /// above the object instead of beside it and through the table).
     pub max_plane_tilt: f64,
-    /// A second climb, on its own thread beside the first, from a level grasp: the surface
-    /// points farthest from the centre of mass in `n` directions 360°/n apart, at its height,
-    /// in the plane normal to the approach. The better reachable end (by the climbed index)
-    /// is kept. Default [`SecondClimb::FromLevelStart`]: the force field's rest point depends
-    /// on which snapshots the free-running planner saw and may sit in a steep plane the climb
-    /// cannot leave; the level start does not depend on the run. Running it only when the
-    /// rest point scored below 0.3 was measured: the default scene's 4-finger Q3 then spread
-    /// over 0.52–0.61 in three free-running runs (15 %), against 0.59 every time.
+    /// Climbs from level grasps beside the one from the rest point: the surface points
+    /// farthest from the centre of mass in `n` directions 360°/n apart, at its height, in
+    /// the plane normal to the approach; `turns` such starts, each turned by
+    /// 360°/(n · turns) from the last ([`grasp_planner::climb_level_starts`]), half of them
+    /// on the core the finished reconstruction leaves idle. The best reachable end (by the
+    /// climbed index) is kept. Default [`SecondClimb::FromLevelStarts`] with 3 turns: the
+    /// force field's rest point depends on which snapshots the free-running planner saw and
+    /// may sit in a steep plane the climb cannot leave; the level starts do not depend on
+    /// the run. Measured: with one level start the bottle-like shape's 4-finger Q3 ended at
+    /// 0.528 or 0.603 from run to run (13 % of the serial search's 0.575) once the hull was
+    /// cut at the table; with 3 it ends at 0.568–0.603, and the YCB bottle's at 0.652
+    /// every time instead of 0.51–0.52, for about one more climb's time (`docs/bench.md`).
+    /// Running the level climb only when the rest point scored below 0.3 was measured too:
+    /// the default scene's 4-finger Q3 then spread over 0.52–0.61 in three runs (15 %).
     pub second_climb: SecondClimb,
 }
 
-/// The second climb of an [`IndexRefinement`].
+/// The climbs besides the rest point's of an [`IndexRefinement`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SecondClimb {
     /// One climb, from the force field's rest point.
     None,
-    /// Also a climb from the level start ([`IndexRefinement::second_climb`]), on its own
-    /// thread.
-    FromLevelStart,
+    /// Also climbs from `turns` level starts ([`IndexRefinement::second_climb`]); `turns:
+    /// 1` is the single level start of earlier versions.
+    FromLevelStarts {
+        /// How many level starts, turned evenly (≥ 1).
+        turns: usize,
+    },
 }
 
 /// The index an [`IndexRefinement`] climbs: the Table 3.1 index restricted to executable
@@ -526,7 +557,7 @@ impl Default for IndexRefinement {
             pair_moves: PairMoves::BestSingleMoves(8),
             max_normal_tilt: 0.8 * 0.5f64.atan(),
             max_plane_tilt: 50f64.to_radians(),
-            second_climb: SecondClimb::FromLevelStart,
+            second_climb: SecondClimb::FromLevelStarts { turns: 3 },
         }
     }
 }
@@ -714,45 +745,6 @@ impl PlannerStart {
             }
             Err(e) => Err(e.into()),
         }
-    }
-}
-
-/// A planner started on `grid` from a level grasp ([`IndexRefinement::restart_below`]):
-/// per finger, the grid point farthest from the surface's centroid along a direction of the
-/// plane normal to `approach`, among the points within 5 mm of that plane through the
-/// centroid (10, 20 mm when none is). `None` when the grid has no centroid, no such points,
-/// or the hand reaches no placement for them.
-fn level_start<'h>(
-    hand: &'h Hand,
-    grid: &SurfaceGrid,
-    params: &VisualGraspParams,
-    approach: Unit<Vector3>,
-) -> Result<Option<LocalPlanner<'h>>, PipelineError> {
-    let Some(com) = grid.centroid() else {
-        return Ok(None);
-    };
-    let (e1, e2) = grasp_planner::plane_basis(&approach);
-    let n = params.fingers;
-    let mut points = Vec::with_capacity(n);
-    for k in 0..n {
-        let a = std::f64::consts::TAU * k as f64 / n as f64;
-        let dir = e1 * a.cos() + e2 * a.sin();
-        let pick = [0.005, 0.01, 0.02].iter().find_map(|&band| {
-            grid.points
-                .iter()
-                .filter(|p| (*p - com).dot(&approach).abs() <= band)
-                .max_by(|a, b| (*a - com).dot(&dir).total_cmp(&(*b - com).dot(&dir)))
-                .copied()
-        });
-        match pick {
-            Some(p) if !points.contains(&p) => points.push(p),
-            _ => return Ok(None),
-        }
-    }
-    match LocalPlanner::with_best_fingers(hand, n, grid, &points, params.planner) {
-        Ok(p) => Ok(Some(p)),
-        Err(PlannerError::Unreachable { .. }) => Ok(None),
-        Err(e) => Err(e.into()),
     }
 }
 

@@ -86,6 +86,7 @@
 mod force_field_rule;
 mod index_rule;
 mod iterated_search;
+mod level_start;
 mod palm_following;
 mod sub_grid;
 mod verification;
@@ -115,6 +116,7 @@ use crate::palm_placement::{PalmPlacementParams, place_palm, plane_normal_toward
 use crate::sub_grid_refinement::{SubGridInfo, SubGridParams, SubGridStop, refine_force_field};
 
 pub use iterated_search::{IteratedSearchInfo, IteratedSearchParams};
+pub use level_start::{LevelClimb, better_climb, climb_level_starts};
 
 /// How many of the improving moves a palm does not reach ([`LocalRule::Index`] at a local
 /// maximum for this palm) are tried with a palm placed for them, best first. Near the edge of
