@@ -421,12 +421,17 @@ fn reconstruction_accuracy_section(md: &mut String, quick: bool) -> Result<(), P
         "\n{within} of {} reconstructed objects are within {RECON_HULL_TARGET}× their hull; \
          above it: {}. The reticulum moves each point towards the centroid (Sec. 3.3), so a \
          part of the hull that no ray from the centroid reaches first — under a limb, behind \
-         a head or a tail — is bridged, not followed: more points do not reach it (below).\n",
+         a head or a tail — is bridged, not followed{}.\n",
         ratios.len(),
         if missed.is_empty() {
             "none".to_string()
         } else {
             missed.join(", ")
+        },
+        if points.len() > 1 {
+            ", and more points do not reach it (the worst ratio against n_s below)"
+        } else {
+            ""
         }
     );
     if points.len() > 1 {

@@ -16,7 +16,8 @@ pub use bench_report::{
     BenchOptions, INDEX_DRIVEN_RINGS, bench_report, egg_mesh, rounded_prism_mesh,
 };
 pub use reconstruction_accuracy::{
-    ACCURACY_SAMPLES, HULL_GRID, ReconAccuracy, ReconAccuracyRow, reconstruction_accuracy_benchmark,
+    ACCURACY_SAMPLES, HULL_GRID, ReconAccuracy, ReconAccuracyRow, TABLE_TOLERANCE,
+    reconstruction_accuracy_benchmark,
 };
 pub use unseen_objects::{
     UNSEEN_SIZE, UnseenObject, UnseenRun, unseen_object_set, unseen_objects_benchmark,

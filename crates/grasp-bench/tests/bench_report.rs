@@ -23,6 +23,8 @@ fn quick_bench_report_has_every_table_and_writes_the_figures() {
         "## App. A.3",
         "| egg-like object |",
         "| prism with smooth lateral corners |",
+        "## Reconstruction accuracy",
+        "| sphere |",
         "## Timing",
         "| parallel |",
         "| serial |",
