@@ -358,7 +358,7 @@ fn reconstruction_accuracy_section(md: &mut String, quick: bool) -> Result<(), P
     let _ = writeln!(
         md,
         "\n## Reconstruction accuracy — {} unseen objects against their visual hull\n\n\
-         `grasp reconstruct` on the unseen set above (each object {} cm, its lowest point on \
+         `grasp reconstruct` on the unseen set above (each object {:.0} cm, its lowest point on \
          the table, 13 views, the default parameters). Every distance is an area-weighted, \
          two-sided Chamfer distance ({ACCURACY_SAMPLES} samples drawn by area on each \
          surface, exact point-to-mesh distances; `recon::surface_accuracy`). The *hull* \
@@ -435,6 +435,7 @@ fn reconstruction_accuracy_section(md: &mut String, quick: bool) -> Result<(), P
         }
     );
     if points.len() > 1 {
+        let ms = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.1}"));
         md.push_str(
             "| n_s | median ratio | worst ratio (object) | median ms | worst ms |\n\
              |---|---|---|---|---|\n",
@@ -450,10 +451,11 @@ fn reconstruction_accuracy_section(md: &mut String, quick: bool) -> Result<(), P
                 md,
                 "| {} | {} | {} | {} | {} |",
                 ok.first().map_or(0, |a| a.1.points),
-                fmt_opt(median(ok.iter().map(|a| a.1.ratio).collect())),
+                median(ok.iter().map(|a| a.1.ratio).collect())
+                    .map_or("—".into(), |v| format!("{v:.2}")),
                 worst.map_or("—".into(), |(n, a)| format!("{:.2} ({n})", a.ratio)),
-                fmt_opt(median(ok.iter().map(|a| a.1.recon_ms).collect())),
-                fmt_opt(ok.iter().map(|a| a.1.recon_ms).reduce(f64::max)),
+                ms(median(ok.iter().map(|a| a.1.recon_ms).collect())),
+                ms(ok.iter().map(|a| a.1.recon_ms).reduce(f64::max)),
             );
         }
     }
