@@ -502,7 +502,7 @@ pub enum SecondClimb {
     /// Also climbs from `turns` level starts ([`IndexRefinement::second_climb`]); `turns:
     /// 1` is the single level start of earlier versions.
     FromLevelStarts {
-        /// How many level starts, turned evenly (≥ 1).
+        /// How many level starts, turned evenly (0: none, as [`SecondClimb::None`]).
         turns: usize,
     },
 }

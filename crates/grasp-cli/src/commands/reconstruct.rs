@@ -87,7 +87,10 @@ pub struct ReconstructionFile {
     /// `null` without a mesh (photos: no ground truth), as the next two.
     chamfer_mm: Option<f64>,
     hausdorff_mm: Option<f64>,
-    accuracy_sampling: &'static str,
+    /// The two directions `chamfer_mm` averages: surface → object, object → surface.
+    mean_to_object_mm: Option<f64>,
+    mean_from_object_mm: Option<f64>,
+    accuracy_sampling: String,
     visual_hull: Option<HullComparison>,
     centroid: [f64; 3],
     pictures: Vec<String>,
@@ -271,10 +274,12 @@ pub fn run(args: &ReconstructArgs) -> Result<Outcome, PipelineError> {
         timing_ms: r.timing_ms,
         chamfer_mm: acc.as_ref().map(|a| mm(a.chamfer)),
         hausdorff_mm: acc.as_ref().map(|a| mm(a.hausdorff)),
+        mean_to_object_mm: acc.as_ref().map(|a| mm(a.mean_to_reference)),
+        mean_from_object_mm: acc.as_ref().map(|a| mm(a.mean_from_reference)),
         accuracy_sampling: if mesh.is_some() {
-            ACCURACY_SAMPLING
+            format!("{ACCURACY_SAMPLING}; N = {ACCURACY_SAMPLES}")
         } else {
-            NO_GROUND_TRUTH
+            NO_GROUND_TRUTH.to_string()
         },
         visual_hull,
         centroid: [c.x, c.y, c.z],
