@@ -1023,6 +1023,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     reconstruction_accuracy_section(&mut md, opts.quick)?;
     report_progress(task, 3, 5);
     timing_section(&mut md, &hand, &bottle, opts)?;
+    batch_quality_section(&mut md, opts.quick)?;
     report_progress(task, 4, 5);
     chapter_4_section(&mut md, &fig_dir, opts)?;
     report_progress(task, 5, 5);
@@ -1188,6 +1189,57 @@ fn app_a3_section(md: &mut String, hand: &Hand) -> Result<(), PipelineError> {
 
 /// Timing: the bottle, 4 fingers, parallel against serial in the same run (medians, the
 /// planner-move groups, the paired speed-up, the targets).
+/// Batch quality at dataset scale: grasps per second of `grasp quality --batch` (in memory)
+/// for the dataset selection and for the full report, in one run.
+fn batch_quality_section(md: &mut String, quick: bool) -> Result<(), PipelineError> {
+    let grasps = if quick { 2_000 } else { 20_000 };
+    let lines = crate::random_grasp_lines(grasps, 1);
+    let selection: grasp_quality::QualityMeasures = "q1,q2,q3,force_closure"
+        .parse()
+        .map_err(PipelineError::from)?;
+    let rows = crate::batch_quality_benchmark(
+        &lines,
+        &[selection, grasp_quality::QualityMeasures::FULL_REPORT],
+    )?;
+    let threads = rayon::current_num_threads();
+    let _ = writeln!(
+        md,
+        "\n## Batch quality — {grasps} random grasps, `grasp quality --batch`\n\n\
+         JSON Lines in memory through `evaluate_batch_measures` (parsing, evaluation on {threads} \
+         threads, writing, in input order), one run each: four hard-finger contacts uniformly \
+         on a 5 cm sphere, μ = 0.5, 8-edge cones (6-D wrenches; `random_grasp_lines`, seed 1). \
+         `--measures` picks what is computed; the full report adds the GWS volume, which needs \
+         the whole hull. The numpy + scipy (qhull) path for the same kind of grasps is \
+         measured beside the CLI by `bench/quality_batch_vs_scipy.py` (Python is not needed \
+         here).\n\n\
+         | measures | grasps | force closure | s | grasps/s |\n|---|---|---|---|---|"
+    );
+    for r in &rows {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.2} | {:.0} |",
+            if r.measures == grasp_quality::QualityMeasures::FULL_REPORT {
+                "full report (adds gws_volume, mirtich_canny)".to_string()
+            } else {
+                format!("`{}`", r.measures)
+            },
+            r.grasps,
+            r.force_closure.map_or("—".into(), |c| c.to_string()),
+            r.seconds,
+            r.grasps_per_second()
+        );
+    }
+    let (sel, full) = (rows[0].grasps_per_second(), rows[1].grasps_per_second());
+    let _ = writeln!(
+        md,
+        "\nTarget (docs/conventions.md): Q1–Q3 and force closure of 4-contact hard-finger grasps \
+         ≥ 10,000 grasps/s on 2 cores — {sel:.0}, {}. The selection is {:.1}× the full report.",
+        if sel >= 10_000.0 { "met" } else { "missed" },
+        sel / full
+    );
+    Ok(())
+}
+
 fn timing_section(
     md: &mut String,
     hand: &Hand,

@@ -4,14 +4,19 @@
 //! `grasp bench` subcommand in release mode and writes `docs/bench.md` and
 //! `docs/bench/*.png`): the thesis' Table 3.1 (local versus global, Q1–Q3), App. A.3
 //! (the discretised Mirtich–Canny rule), the timing of the parallel and serial approaches,
-//! the Chapter 4 manipulation case study, and the unseen-objects benchmark (free-running
+//! the Chapter 4 manipulation case study, batch grasp quality at dataset scale, and the
+//! unseen-objects benchmark (free-running
 //! runs on objects nothing was tuned on, against the serial search). A report, not a
 //! library to link: it reads `fixtures/` from the source tree.
 
+mod batch_quality;
 mod bench_report;
 mod reconstruction_accuracy;
 mod unseen_objects;
 
+pub use batch_quality::{
+    BATCH_SPHERE_RADIUS, BatchQualityRow, batch_quality_benchmark, random_grasp_lines,
+};
 pub use bench_report::{
     BenchOptions, INDEX_DRIVEN_RINGS, bench_report, egg_mesh, rounded_prism_mesh,
 };

@@ -25,6 +25,8 @@ fn quick_bench_report_has_every_table_and_writes_the_figures() {
         "| prism with smooth lateral corners |",
         "## Reconstruction accuracy",
         "| sphere |",
+        "## Batch quality",
+        "| `q1,q2,q3,force_closure` |",
         "## Timing",
         "| parallel |",
         "| serial |",

@@ -274,6 +274,76 @@ fn quality_reports_a_grasp_that_is_not_force_closure() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `--measures`: the report holds exactly the fields named, with the full report's values,
+/// in a single request and in a batch; an unknown name is refused with the list of names
+/// before anything is read.
+#[test]
+fn quality_measures_select_the_reports_fields() {
+    let equilateral = fixture("quality/planar_equilateral.json");
+    let (ok, stdout, stderr) = grasp(&["quality", "--input", &equilateral]);
+    assert!(ok, "{stderr}");
+    let full: Value = serde_json::from_str(&stdout).unwrap();
+    let (ok, stdout, stderr) = grasp(&[
+        "quality",
+        "--input",
+        &equilateral,
+        "--measures",
+        "q3,force_closure",
+    ]);
+    assert!(ok, "{stderr}");
+    let part: Value = serde_json::from_str(&stdout).unwrap();
+    let keys: Vec<&String> = part.as_object().unwrap().keys().collect();
+    assert_eq!(keys, ["force_closure", "q3_epsilon"]); // (`Value` sorts its keys)
+    assert_eq!(part["q3_epsilon"], full["q3_epsilon"]);
+    assert!((part["q3_epsilon"].as_f64().unwrap() - 0.5).abs() < 1e-9);
+
+    let dir = std::env::temp_dir().join(format!("grasp_cli_measures_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let lines = dir.join("batch.jsonl");
+    std::fs::write(
+        &lines,
+        format!(
+            "{full_line}\n{full_line}\n",
+            full_line = {
+                let v: Value =
+                    serde_json::from_str(&std::fs::read_to_string(&equilateral).unwrap()).unwrap();
+                v.to_string()
+            }
+        ),
+    )
+    .unwrap();
+    let lines = lines.to_str().unwrap();
+    let (ok, stdout, stderr) = grasp(&[
+        "quality",
+        "--batch",
+        "--input",
+        lines,
+        "--measures",
+        "q1,q2",
+    ]);
+    assert!(ok, "{stderr}");
+    for line in stdout.lines() {
+        let v: Value = serde_json::from_str(line).unwrap();
+        assert_eq!(v.as_object().unwrap().len(), 2, "{line}");
+        assert_eq!(v["q1_min_singular_value"], full["q1_min_singular_value"]);
+        assert_eq!(v["q2_ellipsoid_volume"], full["q2_ellipsoid_volume"]);
+    }
+    let (ok, _, stderr) = grasp(&[
+        "quality",
+        "--batch",
+        "--input",
+        lines,
+        "--measures",
+        "q1,volume",
+    ]);
+    assert!(!ok);
+    assert!(
+        stderr.contains("unknown measure \"volume\"") && stderr.contains("gws_volume"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// An object the hand cannot grasp (a 14 cm cube: no palm placement reaches it with 3
 /// fingers): exit 3, one line on stderr, `grasp.json` with `status: failed` and its reason.
 #[test]

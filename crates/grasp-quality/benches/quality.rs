@@ -9,8 +9,8 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use grasp_core::{Contact, ContactModel, Point3, Vector3};
 use grasp_quality::{
-    GraspGeometry, QualityWorkspace, evaluate_batch, ferrari_canny, ferrari_canny_full_hull,
-    force_closure, li_sastry_measures,
+    GraspGeometry, QualityMeasures, QualityWorkspace, evaluate_batch, evaluate_batch_measures,
+    ferrari_canny, ferrari_canny_full_hull, force_closure, li_sastry_measures,
 };
 
 fn four_contacts() -> Vec<Contact> {
@@ -81,6 +81,16 @@ fn batch(c: &mut Criterion) {
         b.iter(|| {
             let mut out = Vec::with_capacity(n * 200);
             let s = evaluate_batch(input.as_bytes(), &mut out).unwrap();
+            assert_eq!(s.ok, n);
+            black_box(out.len())
+        })
+    });
+    // The dataset selection: Q1–Q3 and force closure, no GWS volume (no whole hull).
+    let measures: QualityMeasures = "q1,q2,q3,force_closure".parse().unwrap();
+    grp.bench_function("jsonl_2000_grasps_q1_q2_q3_closure", |b| {
+        b.iter(|| {
+            let mut out = Vec::with_capacity(n * 200);
+            let s = evaluate_batch_measures(input.as_bytes(), &mut out, measures).unwrap();
             assert_eq!(s.ok, n);
             black_box(out.len())
         })

@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::QualityError;
+use crate::quality_measures::{MeasuredQuality, QualityMeasures};
 use crate::request::{QualityReport, QualityRequest};
 use crate::workspace::QualityWorkspace;
 
@@ -47,8 +48,22 @@ pub struct BatchSummary {
 /// [`MAX_BATCH_LINE_BYTES`] or not UTF-8 is answered with an error. Errors only on I/O
 /// failure (e.g. a closed output pipe: `ErrorKind::BrokenPipe`).
 pub fn evaluate_batch(
+    input: impl BufRead,
+    output: impl Write,
+) -> Result<BatchSummary, QualityError> {
+    evaluate_batch_measures(input, output, QualityMeasures::FULL_REPORT)
+}
+
+/// [`evaluate_batch`] computing the measures of `measures` only: each report line holds
+/// the fields of those measures ([`MeasuredQuality`]; for
+/// [`QualityMeasures::FULL_REPORT`] the lines are those of [`evaluate_batch`]). Memory stays
+/// bounded whatever the input's length: [`BATCH_CHUNK_LINES`] lines of at most
+/// [`MAX_BATCH_LINE_BYTES`] are held at a time, evaluated on every core (rayon) and written
+/// in input order before the next chunk is read.
+pub fn evaluate_batch_measures(
     mut input: impl BufRead,
     mut output: impl Write,
+    measures: QualityMeasures,
 ) -> Result<BatchSummary, QualityError> {
     let mut summary = BatchSummary::default();
     let mut chunk: Vec<(usize, Line)> = Vec::with_capacity(BATCH_CHUNK_LINES);
@@ -78,7 +93,7 @@ pub fn evaluate_batch(
                 Line::Text(text) if text.trim().is_empty() => {
                     error_line(*line_no, "blank line: no request".into())
                 }
-                Line::Text(text) => evaluate_line(*line_no, text, ws),
+                Line::Text(text) => evaluate_line(*line_no, text, measures, ws),
                 Line::TooLong(bytes) => error_line(
                     *line_no,
                     format!(
@@ -185,8 +200,28 @@ pub fn evaluate_requests(requests: &[QualityRequest]) -> Vec<Result<QualityRepor
         .collect()
 }
 
-fn evaluate_line(line: usize, text: &str, ws: &mut QualityWorkspace) -> (bool, String) {
-    let result = QualityRequest::from_json(text).and_then(|r| r.evaluate(ws));
+/// [`evaluate_requests`] computing the measures of `measures` only
+/// ([`QualityRequest::evaluate_measures`]): one result per request, in input order, in
+/// parallel (rayon) — the library form of [`evaluate_batch_measures`].
+pub fn evaluate_requests_measures(
+    requests: &[QualityRequest],
+    measures: QualityMeasures,
+) -> Vec<Result<MeasuredQuality, QualityError>> {
+    requests
+        .par_iter()
+        .map_init(QualityWorkspace::new, |ws, r| {
+            r.evaluate_measures(measures, ws)
+        })
+        .collect()
+}
+
+fn evaluate_line(
+    line: usize,
+    text: &str,
+    measures: QualityMeasures,
+    ws: &mut QualityWorkspace,
+) -> (bool, String) {
+    let result = QualityRequest::from_json(text).and_then(|r| r.evaluate_measures(measures, ws));
     let json = match result {
         Ok(report) => serde_json::to_string(&report).map(|s| (true, s)),
         Err(e) => serde_json::to_string(&BatchError {

@@ -76,12 +76,13 @@ mod indices;
 mod kinematic_barrier;
 mod li_sastry;
 mod mirtich_canny;
+mod quality_measures;
 mod request;
 mod workspace;
 
 pub use batch::{
     BATCH_CHUNK_LINES, BatchError, BatchSummary, MAX_BATCH_LINE_BYTES, evaluate_batch,
-    evaluate_requests,
+    evaluate_batch_measures, evaluate_requests, evaluate_requests_measures,
 };
 pub use convex_hull::{ConvexHull, HullFacet, HullStatus, MAX_DIM, NearestFacet};
 pub use error::QualityError;
@@ -113,6 +114,7 @@ pub use li_sastry::{
 pub use mirtich_canny::{
     MirtichCannyEvaluation, MirtichCannyIndex, MirtichCannyParams, evaluate_mirtich_canny,
 };
+pub use quality_measures::{MeasuredQuality, QualityMeasure, QualityMeasures};
 pub use request::{
     ContactSpec, DUPLICATE_DISTANCE, MAX_CONE_EDGES, MAX_CONTACTS, MAX_FRICTION,
     MAX_PRIMITIVE_WRENCHES, QualityReport, QualityRequest, ValidatedRequest, mirtich_canny_hook,

@@ -17,6 +17,7 @@ use crate::force_closure::wrenches_span;
 use crate::grasp_matrix::{DEFAULT_CONE_EDGES, GraspGeometry, PlanarFrame};
 use crate::li_sastry::li_sastry_measures;
 use crate::mirtich_canny::{MirtichCannyParams, evaluate_mirtich_canny};
+use crate::quality_measures::{MeasuredQuality, QualityMeasure, QualityMeasures};
 use crate::workspace::QualityWorkspace;
 
 /// Distance (m) at or below which two contacts count as duplicates (same position).
@@ -288,27 +289,68 @@ impl QualityRequest {
     pub fn evaluate(&self, ws: &mut QualityWorkspace) -> Result<QualityReport, QualityError> {
         self.validate()?.evaluate(ws)
     }
+
+    /// Validates and evaluates the measures of `measures` only
+    /// ([`ValidatedRequest::evaluate_measures`]).
+    pub fn evaluate_measures(
+        &self,
+        measures: QualityMeasures,
+        ws: &mut QualityWorkspace,
+    ) -> Result<MeasuredQuality, QualityError> {
+        self.validate()?.evaluate_measures(measures, ws)
+    }
 }
 
 impl ValidatedRequest {
-    /// Q1, Q2, Q3 (+ L∞), the GWS volume and force closure. No step needs a solver to
-    /// converge (force closure is decided by rank and the hull); the one error is a measure
-    /// that overflows `f64` ([`QualityError::NonFiniteResult`], inputs near 1e150 m).
+    /// Q1, Q2, Q3 (+ L∞), the GWS volume and force closure: the full report
+    /// ([`QualityMeasures::FULL_REPORT`]). No step needs a solver to converge (force closure
+    /// is decided by rank and the hull); the one error is a measure that overflows `f64`
+    /// ([`QualityError::NonFiniteResult`], inputs near 1e150 m).
     pub fn evaluate(&self, ws: &mut QualityWorkspace) -> Result<QualityReport, QualityError> {
+        self.evaluate_measures(QualityMeasures::FULL_REPORT, ws)?
+            .try_into()
+    }
+
+    /// The measures of `measures` only (and the L∞ epsilon when the request sets `linf`),
+    /// each as [`evaluate`](Self::evaluate) computes it; the others are `None`, and cost
+    /// nothing (the GWS volume's whole hull is built only when it is asked for). Errors as
+    /// [`evaluate`](Self::evaluate).
+    pub fn evaluate_measures(
+        &self,
+        measures: QualityMeasures,
+        ws: &mut QualityWorkspace,
+    ) -> Result<MeasuredQuality, QualityError> {
+        use QualityMeasure as M;
         let g = &self.geometry;
         let c = &self.contacts;
-        let sv = li_sastry_measures(c, g, None, ws)?;
-        let fc = ferrari_canny(
-            c,
-            g,
-            &WrenchSpace {
-                cone_edges: self.cone_edges,
-                ..WrenchSpace::default()
-            },
-            ws,
-        )?;
-        let q3_linf_epsilon = if self.linf {
-            Some(
+        let mut report = MeasuredQuality::default();
+        if measures.contains(M::Q1) || measures.contains(M::Q2) {
+            let sv = li_sastry_measures(c, g, None, ws)?;
+            report.q1_min_singular_value =
+                measures.contains(M::Q1).then_some(sv.q1_min_singular_value);
+            report.q2_ellipsoid_volume = measures.contains(M::Q2).then_some(sv.q2_ellipsoid_volume);
+        }
+        if measures.contains(M::Q3) || measures.contains(M::ForceClosure) {
+            let fc = ferrari_canny(
+                c,
+                g,
+                &WrenchSpace {
+                    cone_edges: self.cone_edges,
+                    ..WrenchSpace::default()
+                },
+                ws,
+            )?;
+            // The one force-closure rule (module `force_closure`): spanning wrenches and the
+            // origin strictly inside their hull; Q3 is 0 otherwise, so the fields agree.
+            let closure = fc.epsilon > 0.0 && wrenches_span(g.dim(), &ws.wrenches);
+            report.q3_epsilon =
+                measures
+                    .contains(M::Q3)
+                    .then_some(if closure { fc.epsilon } else { 0.0 });
+            report.force_closure = measures.contains(M::ForceClosure).then_some(closure);
+        }
+        if self.linf || measures.contains(M::Q3Linf) {
+            report.q3_linf_epsilon = Some(
                 ferrari_canny(
                     c,
                     g,
@@ -320,31 +362,21 @@ impl ValidatedRequest {
                     ws,
                 )?
                 .epsilon,
-            )
-        } else {
-            None
-        };
-        // The one force-closure rule (module `force_closure`): spanning wrenches and the
-        // origin strictly inside their hull; Q3 is 0 otherwise, so the fields agree.
-        let closure = fc.epsilon > 0.0 && wrenches_span(g.dim(), &ws.wrenches);
-        let (cei_deg, eegi_deg) = mirtich_canny_hook(self);
-        let report = QualityReport {
-            q1_min_singular_value: sv.q1_min_singular_value,
-            q2_ellipsoid_volume: sv.q2_ellipsoid_volume,
-            q3_epsilon: if closure { fc.epsilon } else { 0.0 },
-            q3_linf_epsilon,
-            gws_volume: gws_volume(c, g, None, self.cone_edges, ws)?,
-            force_closure: closure,
-            cei_deg,
-            eegi_deg,
-        };
+            );
+        }
+        if measures.contains(M::GwsVolume) {
+            report.gws_volume = Some(gws_volume(c, g, None, self.cone_edges, ws)?);
+        }
+        if measures.contains(M::MirtichCanny) {
+            (report.cei_deg, report.eegi_deg) = mirtich_canny_hook(self);
+        }
         // Every reported number is finite: a non-finite one is an error, never `null`.
         for (measure, value) in [
-            ("q1_min_singular_value", Some(report.q1_min_singular_value)),
-            ("q2_ellipsoid_volume", Some(report.q2_ellipsoid_volume)),
-            ("q3_epsilon", Some(report.q3_epsilon)),
+            ("q1_min_singular_value", report.q1_min_singular_value),
+            ("q2_ellipsoid_volume", report.q2_ellipsoid_volume),
+            ("q3_epsilon", report.q3_epsilon),
             ("q3_linf_epsilon", report.q3_linf_epsilon),
-            ("gws_volume", Some(report.gws_volume)),
+            ("gws_volume", report.gws_volume),
             ("cei_deg", report.cei_deg),
             ("eegi_deg", report.eegi_deg),
         ] {

@@ -10,6 +10,7 @@ mod grasp_force;
 mod hull_check;
 mod invariance;
 mod json;
+mod measures;
 mod mirtich_canny;
 mod user_index;
 
