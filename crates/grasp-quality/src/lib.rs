@@ -23,7 +23,9 @@
 //!   [`EllipsoidVolume`], [`FerrariCannyEpsilon`].
 //! * The JSON contract of `grasp quality` ([`QualityRequest`] → [`QualityReport`]) and the
 //!   batch evaluators: JSON Lines [`evaluate_batch`], a slice of requests
-//!   [`evaluate_requests`].
+//!   [`evaluate_requests`]; each also for a selection of measures ([`QualityMeasures`] →
+//!   [`MeasuredQuality`]: [`evaluate_batch_measures`], [`evaluate_requests_measures`]), so
+//!   a dataset that needs Q1–Q3 and force closure skips the GWS volume's whole hull.
 //!
 //! Conventions: contacts, normals and the centre are in one frame (usually `object`);
 //! normals point **out of** the object and fingers push along −normal; wrench rows are
