@@ -447,6 +447,10 @@ pub struct ScenarioRun {
     pub without_tasks: History,
     /// The summary.
     pub summary: Summary,
+    /// `ξ₂, ξ₄`: where the two hard-finger contacts (2 and 4, under the bar) hold it, m
+    /// along the bar in the object frame; they do not slide, and task (c) draws the
+    /// sliding contacts to their midpoint.
+    pub hard_contacts: [f64; 2],
 }
 
 /// What one step observed (before integrating).
@@ -838,6 +842,7 @@ pub fn run_planar_bimanual(params: &PlanarBimanualParams) -> Result<ScenarioRun,
         with_tasks,
         without_tasks,
         summary,
+        hard_contacts: [params.geometry.xi[1], params.geometry.xi[3]],
     })
 }
 

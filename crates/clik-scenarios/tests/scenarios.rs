@@ -234,6 +234,25 @@ fn scenario_sliding_contacts_stay_nearer_the_midpoint_with_tasks() {
     assert!(w.final_contact_offset < wo.final_contact_offset);
 }
 
+/// Fig. 4.7 right as the priorities allow it: the hard-finger contacts 2 and 4 stay where the
+/// geometry puts them (−0.85 m, 0.35 m); with the tasks, contact 3 ends on their midpoint
+/// while contact 1 is held at least task (b)'s 0.3 m away by the higher-priority tip
+/// distance, so the two cannot both reach it.
+#[test]
+fn scenario_sliding_contacts_end_one_on_the_midpoint_one_a_tip_distance_away() {
+    let r = scenario_run();
+    assert_eq!(r.hard_contacts, [-0.85, 0.35]);
+    let last = r.with_tasks.rows.last().unwrap();
+    let [o1, o3] = last.contact_offsets;
+    assert!(o3.abs() < 0.02, "contact 3 offset {o3}");
+    assert!(
+        o1 < -0.3 && last.tip_1_3_distance >= 0.3,
+        "{o1} {}",
+        last.tip_1_3_distance
+    );
+    assert!((last.x[XI3] - last.x[XI1] - (o3 - o1)).abs() < 1e-12);
+}
+
 #[test]
 fn scenario_csv_has_named_columns() {
     let r = scenario_run();

@@ -12,7 +12,11 @@
 //! `P_k = (1 − h_k) P_{k−1} + h_k N([J̃; J_1; …; J_k])`
 //!
 //! (`N(A) = I − A†A`, only the tasks with `h_j > 0` stacked). With every `h = 1` this is
-//! exactly (4.13) — `N_{iab}` the projector onto the kernel of the augmented Jacobian — so a
+//! Antonelli's augmented projection, the **corrected form of eq. (4.13)**: task `b`'s term
+//! is projected by `N([J̃; J_a])`, the kernel of the Jacobians *above* it. Eq. (4.13) as
+//! printed projects it by `N_iab`, the kernel of `[J̃; J_a; J_b]`, which contains no motion
+//! task `b` sees (`J_b N_iab = 0`), so the printed law would cancel task `b` altogether; the
+//! kernel of `[J̃; J_a; J_b]` is what a *fourth* task would be projected by. With this form a
 //! lower-priority task cannot disturb a higher one; an inactive task (`h = 0`) neither acts
 //! nor blocks the lower ones; in between, the task's contribution and its blocking of lower
 //! tasks both fade continuously, which is the smooth switching Mansard & Chaumette (2007)

@@ -1435,10 +1435,33 @@ fn chapter_4_section(
     );
     summary_row(md, "with tasks", &s.with_tasks);
     summary_row(md, "without tasks", &s.without_tasks);
+    // Fig. 4.7 right: where the sliding contacts end against the midpoint.
+    let (o1, o3, d13) = run
+        .with_tasks
+        .rows
+        .last()
+        .map_or((f64::NAN, f64::NAN, f64::NAN), |r| {
+            (
+                r.contact_offsets[0],
+                r.contact_offsets[1],
+                r.tip_1_3_distance,
+            )
+        });
+    let [xi2, xi4] = run.hard_contacts;
     let _ = writeln!(
         md,
-        "\nπ/2 = {:.4} rad. Figures (both runs on each):\n",
-        std::f64::consts::FRAC_PI_2
+        "\nπ/2 = {:.4} rad. Eq. (4.13) is used in its corrected form (Antonelli's): task (b) is \
+         projected onto the kernel of the Jacobians above it, `N([J̃; J_a])`; the printed `N_iab`, \
+         the kernel of `[J̃; J_a; J_b]`, would cancel task (b) itself (`J_b N_iab = 0`). \
+         Fig. 4.7 right (`contact_positions.png`, all four contacts): contacts 2 and 4 are hard \
+         fingers fixed at ξ₂ = {xi2:.2} m and ξ₄ = {xi4:.2} m, midpoint {:.2} m; with the tasks, \
+         sliding contact 3 ends {o3:+.3} m from the midpoint and contact 1 {o1:+.3} m, the tips \
+         {d13:.3} m apart. Task (b), tips 1 and 3 at least 0.3 m apart (active below 0.4 m), \
+         ranks above (c), so the two sliding contacts cannot both reach the midpoint: one sits \
+         on it and the other stays a tip distance away, where the thesis' figure shows both \
+         near it. Figures (both runs on each):\n",
+        std::f64::consts::FRAC_PI_2,
+        0.5 * (xi2 + xi4)
     );
     for f in &figures {
         if let Some(name) = f.file_name().and_then(|n| n.to_str()) {

@@ -11,8 +11,9 @@
 //! - `pose_error.png`: the mean planar pose error `‖e_o‖` (m and rad combined, Fig. 4.5);
 //! - `q3.png`: joint `q₃` (rad) with the bound `π/2` (Fig. 4.6);
 //! - `tip_1_3_distance.png`: the signed distance `d₁₃` (m) along the bar with the bound 0.3 m;
-//! - `contact_positions.png`: the sliding contacts' positions `ξ₁`, `ξ₃` along the bar (m,
-//!   object frame) and the midpoint of contacts 2 and 4 they are drawn to (Fig. 4.7).
+//! - `contact_positions.png`: the four contacts along the bar (m, object frame): the
+//!   sliding `ξ₁`, `ξ₃` of both runs, the fixed hard-finger `ξ₂`, `ξ₄`, and the midpoint of
+//!   contacts 2 and 4 that task (c) draws the sliding ones to (Fig. 4.7 right).
 //!
 //! **Scenario 2** (`hand-sphere`, `hand-ellipsoid`, beyond the thesis): the DEXMART-like hand
 //! holding a 2.5 cm sphere with 3 fingers or a (3.0, 2.5, 2.2) cm ellipsoid with 4, translated
@@ -200,6 +201,18 @@ pub fn write_planar_bimanual_plots(
         series("midpoint of contacts 2 and 4", w, (120, 120, 120), |i| {
             midpoint(w, i)
         }),
+    ]);
+    // The hard-finger contacts 2 and 4 hold the bar from below and do not slide.
+    let [xi2, xi4] = run.hard_contacts;
+    contacts.extend([
+        PlotSeries {
+            dash: LineDash::Dashed,
+            ..series("ξ₂ (hard finger, fixed)", w, (90, 90, 90), |_| xi2)
+        },
+        PlotSeries {
+            dash: LineDash::Dashed,
+            ..series("ξ₄ (hard finger, fixed)", w, (160, 160, 160), |_| xi4)
+        },
     ]);
     let plots = [
         (
