@@ -356,6 +356,11 @@ pub struct HistoryRow {
     pub contact_offsets: [f64; 2],
     /// Largest disagreement between the object poses seen by the fingers (closure residual).
     pub closure_residual: f64,
+    /// The CLIK step from this row: `‖dt ẋ‖∞` over the variables (m, rad; 0 on the last row).
+    pub step_size: f64,
+    /// The Newton re-closure's correction after that step, `‖Δx‖∞` (m, rad): how much of
+    /// the motion the closure constraint, not the CLIK law, decided.
+    pub closure_correction: f64,
 }
 
 /// A whole run's history.
@@ -367,7 +372,7 @@ pub struct History {
 
 impl History {
     /// Writes the CSV: `t, pose_error, <variables>, h_<task>…, q3, tip_1_3_distance,
-    /// contact_1_offset, contact_3_offset, closure_residual`.
+    /// contact_1_offset, contact_3_offset, closure_residual, step_size, closure_correction`.
     pub fn write_csv(&self, w: &mut impl Write) -> Result<(), ScenarioError> {
         write!(w, "t,pose_error")?;
         for n in VARIABLE_NAMES {
@@ -378,7 +383,8 @@ impl History {
         }
         writeln!(
             w,
-            ",q3,tip_1_3_distance,contact_1_offset,contact_3_offset,closure_residual"
+            ",q3,tip_1_3_distance,contact_1_offset,contact_3_offset,closure_residual,step_size,\
+             closure_correction"
         )?;
         for r in &self.rows {
             write!(w, "{},{:e}", r.t, r.pose_error)?;
@@ -390,12 +396,14 @@ impl History {
             }
             writeln!(
                 w,
-                ",{},{},{},{},{:e}",
+                ",{},{},{},{},{:e},{:e},{:e}",
                 r.q3,
                 r.tip_1_3_distance,
                 r.contact_offsets[0],
                 r.contact_offsets[1],
-                r.closure_residual
+                r.closure_residual,
+                r.step_size,
+                r.closure_correction
             )?;
         }
         Ok(())
@@ -421,6 +429,11 @@ pub struct RunSummary {
     pub final_contact_offset: f64,
     /// Largest closure residual over the run.
     pub max_closure_residual: f64,
+    /// Largest CLIK step `‖dt ẋ‖∞` (m, rad).
+    pub max_step_size: f64,
+    /// Largest re-closure correction `‖Δx‖∞` after a step (m, rad): against
+    /// `max_step_size`, how little of the motion the re-closure decides.
+    pub max_closure_correction: f64,
     /// Integration steps.
     pub steps: usize,
 }
@@ -462,6 +475,10 @@ pub struct StepReport {
     pub activations: [f64; 3],
     /// Newton iterations of the re-closure.
     pub closure_iterations: usize,
+    /// `‖dt ẋ‖∞` of the step (m, rad).
+    pub step_size: f64,
+    /// `‖Δx‖∞` of the re-closure after it (m, rad).
+    pub closure_correction: f64,
 }
 
 /// Buffers of [`PlanarBimanual::step`].
@@ -477,6 +494,8 @@ pub struct StepWorkspace {
     gt: [[[f64; 3]; 3]; 4],
     /// The pose each finger's estimate is commanded to by the step (re-closure target).
     targets: [[f64; 3]; 4],
+    /// The state after the Euler step, before the re-closure.
+    euler: [f64; N_VARIABLES],
 }
 
 impl Default for StepWorkspace {
@@ -495,6 +514,7 @@ impl Default for StepWorkspace {
             est: [[0.0; 3]; 4],
             gt: [[[0.0; 3]; 3]; 4],
             targets: [[0.0; 3]; 4],
+            euler: [0.0; N_VARIABLES],
         }
     }
 }
@@ -663,6 +683,13 @@ impl PlanarBimanual {
         with_tasks: bool,
         ws: &mut StepWorkspace,
     ) -> Result<StepReport, ScenarioError> {
+        if x.len() != N_VARIABLES {
+            return Err(ScenarioError::DimensionMismatch {
+                what: "planar bimanual state",
+                expected: N_VARIABLES,
+                got: x.len(),
+            });
+        }
         let dt = self.params.dt;
         let k = self.params.gain;
         let (xd, vd) = self.desired(t);
@@ -712,7 +739,13 @@ impl PlanarBimanual {
             )?;
         }
         x.axpy(dt, &ws.xdot, 1.0);
+        report.step_size = dt * ws.xdot.amax();
+        ws.euler.copy_from_slice(x.as_slice());
         report.closure_iterations = reclose(self, x, t, ws, Factorisation::ReuseStep)?;
+        report.closure_correction = x
+            .iter()
+            .zip(&ws.euler)
+            .fold(0.0, |m: f64, (a, b)| m.max((a - b).abs()));
         Ok(report)
     }
 
@@ -749,6 +782,8 @@ impl PlanarBimanual {
             tip_1_3_distance: d13,
             contact_offsets: [x[XI1] - self.midpoint, x[XI3] - self.midpoint],
             closure_residual,
+            step_size: report.step_size,
+            closure_correction: report.closure_correction,
         }
     }
 
@@ -782,7 +817,7 @@ impl PlanarBimanual {
             &StepReport {
                 pose_error,
                 activations: last,
-                closure_iterations: 0,
+                ..StepReport::default()
             },
         ));
         Ok(History { rows })
@@ -813,6 +848,8 @@ pub fn summarize(history: &History) -> RunSummary {
         sum += 0.5 * (a + b);
         s.max_contact_offset = s.max_contact_offset.max(a).max(b);
         s.max_closure_residual = s.max_closure_residual.max(r.closure_residual);
+        s.max_step_size = s.max_step_size.max(r.step_size);
+        s.max_closure_correction = s.max_closure_correction.max(r.closure_correction);
     }
     if let Some(r) = history.rows.last() {
         s.final_contact_offset = 0.5 * (r.contact_offsets[0].abs() + r.contact_offsets[1].abs());

@@ -620,3 +620,17 @@ fn the_hand_scenario_takes_any_hand_and_any_number_of_joints_per_finger() {
         other => panic!("expected a Finger error, got {:?}", other.map(|_| ())),
     }
 }
+
+/// The motion is the CLIK law's: the Newton re-closure after each Euler step corrects the
+/// state by a small fraction of the step (under 1 %), in both runs; each row carries both.
+#[test]
+fn scenario_reclosure_corrects_a_small_fraction_of_each_step() {
+    let r = scenario_run();
+    for s in [&r.summary.with_tasks, &r.summary.without_tasks] {
+        assert!(s.max_step_size > 1e-4, "{s:?}");
+        assert!(s.max_closure_correction > 0.0, "{s:?}");
+        assert!(s.max_closure_correction < 1e-2 * s.max_step_size, "{s:?}");
+    }
+    let row = &r.with_tasks.rows[1000];
+    assert!(row.closure_correction <= row.step_size);
+}

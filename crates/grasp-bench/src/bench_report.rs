@@ -976,13 +976,15 @@ fn contacts_split(contacts: &[(Point3, Unit<Vector3>)]) -> (Vec<Point3>, Vec<Uni
 fn summary_row(md: &mut String, name: &str, s: &RunSummary) {
     let _ = writeln!(
         md,
-        "| {name} | {:.3e} | {:.4} | {:.4} | {} | {:.4} | {:.3e} |",
+        "| {name} | {:.3e} | {:.4} | {:.4} | {} | {:.4} | {:.3e} | {:.2e} / {:.2e} |",
         s.max_pose_error,
         s.max_q3,
         s.min_tip_1_3_distance,
         if s.tips_crossed { "yes" } else { "no" },
         s.mean_contact_offset,
-        s.max_closure_residual
+        s.max_closure_residual,
+        s.max_closure_correction,
+        s.max_step_size
     );
 }
 
@@ -1427,9 +1429,17 @@ fn chapter_4_section(
          with and without the secondary tasks (a) q₃ ≤ π/2, (b) d₁₃ ≥ 0.3 m, (c) sliding \
          contacts to the midpoint of contacts 2 and 4 (eq. (4.13)). Both runs took {clik_ms:.0} \
          ms together ({:.0} ms per 44 s run; target ≤ 1 s). Largest pose-error difference \
-         between the runs: {:.2e} (the tasks act in the null space).\n\n\
+         between the runs: {:.2e}. After every Euler step a Newton re-closure puts the state \
+         back on the closed-chain constraints and enforces the primary task's discrete error \
+         law; the last column gives its largest correction ‖Δx‖∞ (m and rad) against the \
+         largest CLIK step ‖dt ẋ‖∞. The motion is the CLIK law's (the correction is a small \
+         fraction of a step), but the correction is of the order of the pose error itself, so \
+         the agreement of Fig. 4.5's two curves to round-off is the re-closure's: the law \
+         alone (the tasks in the null space of the primary task) makes them agree to about \
+         the correction's size.\n\n\
          | run | max pose error | max q₃ (rad) | min d₁₃ (m) | tips crossed | mean contact \
-         offset (m) | max closure residual |\n|---|---|---|---|---|---|---|",
+         offset (m) | max closure residual | max re-closure correction / max step |\n\
+         |---|---|---|---|---|---|---|---|",
         clik_ms / 2.0,
         s.max_pose_error_difference
     );
