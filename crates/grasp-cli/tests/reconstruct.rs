@@ -5,36 +5,40 @@ use std::process::Command;
 use repo_fixtures::fixture;
 use serde_json::Value;
 
+/// Runs `grasp reconstruct` with `args` and `--out out`, asserts it succeeded and returns
+/// its `report.json`.
+fn reconstruct_report(args: &[&str], out: &std::path::Path) -> Value {
+    let run = Command::new(env!("CARGO_BIN_EXE_grasp"))
+        .arg("reconstruct")
+        .args(args)
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
+}
+
 #[test]
 fn reconstruct_writes_the_surface_report_and_pictures() {
     let dir = std::env::temp_dir().join(format!("grasp_recon_{}", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
-        .args([
-            "reconstruct",
+    let bottle = fixture("third_party/ycb_006_mustard_bottle.obj");
+    let v = reconstruct_report(
+        &[
             "--object",
-            fixture("third_party/ycb_006_mustard_bottle.obj")
-                .to_str()
-                .unwrap(),
-        ])
-        .args([
-            "--out",
-            dir.to_str().unwrap(),
+            bottle.to_str().unwrap(),
             "--points",
             "1000",
             "--view-count",
             "9",
             "--hull-voxel",
             "0.002",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        ],
+        &dir,
     );
-    let v: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     assert_eq!(v["requested_points"], 1000);
     assert_eq!(v["points"], 1026, "31² + 2: the real count is reported");
     assert_eq!(v["views"], 9);
@@ -84,18 +88,10 @@ fn reconstruct_writes_the_surface_report_and_pictures() {
 fn reconstruct_from_photos_reports_no_accuracy() {
     let dir = std::env::temp_dir().join(format!("grasp_recon_photos_{}", std::process::id()));
     let views = fixture("views/ycb_mustard_bottle/cameras.toml");
-    let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
-        .args(["reconstruct", "--views", views.to_str().unwrap()])
-        .args(["--out", dir.to_str().unwrap(), "--points", "800"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let v = reconstruct_report(
+        &["--views", views.to_str().unwrap(), "--points", "800"],
+        &dir,
     );
-    let v: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     assert_eq!(v["views"], 13);
     assert_eq!(v["converged"], true);
     for key in [
@@ -179,19 +175,10 @@ fn the_reports_accuracy_is_area_weighted_on_an_unevenly_tessellated_object() {
     let mesh = dir.join("uneven_sphere.obj");
     std::fs::write(&mesh, uneven_sphere_obj(r, 160)).unwrap();
     let out_dir = dir.join("out");
-    let out = Command::new(env!("CARGO_BIN_EXE_grasp"))
-        .args(["reconstruct", "--object", mesh.to_str().unwrap()])
-        .args(["--out", out_dir.to_str().unwrap(), "--hull-voxel", "0.002"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let v = reconstruct_report(
+        &["--object", mesh.to_str().unwrap(), "--hull-voxel", "0.002"],
+        &out_dir,
     );
-    let v: Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("report.json")).unwrap())
-            .unwrap();
     let to = v["mean_to_object_mm"].as_f64().unwrap();
     let from = v["mean_from_object_mm"].as_f64().unwrap();
     let chamfer = v["chamfer_mm"].as_f64().unwrap();

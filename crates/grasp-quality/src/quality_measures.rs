@@ -64,7 +64,7 @@ impl QualityMeasure {
         }
     }
 
-    fn bit(self) -> u8 {
+    const fn bit(self) -> u8 {
         1 << (self as u8)
     }
 }
@@ -88,7 +88,7 @@ impl QualityMeasures {
     /// This set with `m` added.
     pub const fn with(self, m: QualityMeasure) -> Self {
         Self {
-            bits: self.bits | (1 << (m as u8)),
+            bits: self.bits | m.bit(),
         }
     }
 
