@@ -10,7 +10,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use grasp_core::{Contact, ContactModel, Point3, Vector3};
 use grasp_quality::{
     GraspGeometry, QualityMeasures, QualityWorkspace, evaluate_batch, evaluate_batch_measures,
-    ferrari_canny, ferrari_canny_full_hull, force_closure, li_sastry_measures,
+    ferrari_canny, ferrari_canny_full_hull, force_closure, force_closure_lp, li_sastry_measures,
 };
 
 fn four_contacts() -> Vec<Contact> {
@@ -50,6 +50,9 @@ fn classic(c: &mut Criterion) {
         })
     });
     grp.bench_function("force_closure_lp_8_edges", |b| {
+        b.iter(|| black_box(force_closure_lp(black_box(&contacts), &g, None, 8, &mut ws).unwrap()))
+    });
+    grp.bench_function("force_closure_hull_8_edges", |b| {
         b.iter(|| black_box(force_closure(black_box(&contacts), &g, None, 8, &mut ws).unwrap()))
     });
     grp.finish();

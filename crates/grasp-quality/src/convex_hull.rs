@@ -27,6 +27,10 @@ use crate::error::QualityError;
 /// Largest supported dimension.
 pub const MAX_DIM: usize = 6;
 
+/// Largest number of input points of one hull (ridge keys pack vertex indices in 16 bits;
+/// the largest wrench space built here, the L∞ Minkowski sum, is capped at 20,000).
+pub const MAX_HULL_POINTS: usize = 65_535;
+
 const NONE: u32 = u32::MAX;
 /// A ridge-table slot whose two facets are already paired.
 const PAIRED: u32 = u32::MAX - 1;
@@ -42,11 +46,6 @@ struct Facet {
     alive: bool,
     visible_mark: u32,
     outside: Vec<u32>,
-    /// Support value `h(normal) = max_i normal · p_i` over all input points (nearest-facet
-    /// search only; `NAN` until computed).
-    support: f64,
-    /// The input point attaining `support`.
-    support_point: u32,
 }
 
 /// A facet of a finished hull, as read by [`ConvexHull::facets`].
@@ -72,8 +71,8 @@ pub struct ConvexHull {
     visible: Vec<u32>,
     stack: Vec<u32>,
     new_facets: Vec<u32>,
-    ridge_keys: Vec<(u128, u32, u8)>,
-    ridge_table: Vec<(u128, u32, u8)>,
+    ridge_keys: Vec<(u64, u32, u8)>,
+    ridge_table: Vec<(u64, u32, u8)>,
     orphans: Vec<u32>,
     interior: [f64; MAX_DIM],
     tolerance: f64,
@@ -84,6 +83,26 @@ pub struct ConvexHull {
     is_vertex: Vec<bool>,
     heap: BinaryHeap<Pending>,
     created: usize,
+    /// Which bookkeeping the current search keeps (see [`Bookkeeping`]).
+    bookkeeping: Bookkeeping,
+    /// Input points not yet hull vertices (nearest-facet search: the only points a support
+    /// value has to scan, since every vertex lies on or below each current facet).
+    candidates: Vec<u32>,
+    /// Per-point residuals of the initial simplex's greedy choice.
+    residuals: Vec<[f64; MAX_DIM]>,
+}
+
+/// How a search finds the next point to add.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+enum Bookkeeping {
+    /// Quickhull's outside sets: every point not yet inside belongs to one facet it lies
+    /// above ([`ConvexHull::compute`]).
+    #[default]
+    OutsideSets,
+    /// Only the support point of each facet as it is taken from the queue, over the
+    /// remaining candidate points ([`ConvexHull::nearest_facet`]): the farthest point above
+    /// a facet *is* its support point, so the outside sets would only repeat that scan.
+    SupportPoints,
 }
 
 /// A facet waiting in the nearest-facet search, ordered so that the smallest offset pops
@@ -211,6 +230,7 @@ impl ConvexHull {
         &mut self,
         dim: usize,
         points: &[[f64; MAX_DIM]],
+        bookkeeping: Bookkeeping,
     ) -> Result<Option<[u32; MAX_DIM + 1]>, QualityError> {
         if !(2..=MAX_DIM).contains(&dim) {
             return Err(QualityError::InvalidParameter {
@@ -225,7 +245,17 @@ impl ConvexHull {
                 reason: "no points".into(),
             });
         }
+        if points.len() > MAX_HULL_POINTS {
+            return Err(QualityError::InvalidInput {
+                field: "points".into(),
+                reason: format!(
+                    "{} points, more than the hull's limit of {MAX_HULL_POINTS}",
+                    points.len()
+                ),
+            });
+        }
         self.dim = dim;
+        self.bookkeeping = bookkeeping;
         self.points.clear();
         let mut scale = 0.0f64;
         for p in points {
@@ -303,6 +333,12 @@ impl ConvexHull {
         // Assign every other point to the facet it is farthest outside of.
         let mut in_simplex = [NONE; MAX_DIM + 1];
         in_simplex[..=dim].copy_from_slice(&simplex[..=dim]);
+        if bookkeeping == Bookkeeping::SupportPoints {
+            self.candidates.clear();
+            self.candidates
+                .extend((0..self.points.len() as u32).filter(|p| !in_simplex[..=dim].contains(p)));
+            return Ok(Some(ids));
+        }
         for p in 0..self.points.len() as u32 {
             if in_simplex[..=dim].contains(&p) {
                 continue;
@@ -336,7 +372,7 @@ impl ConvexHull {
         dim: usize,
         points: &[[f64; MAX_DIM]],
     ) -> Result<HullStatus, QualityError> {
-        if self.setup(dim, points)?.is_none() {
+        if self.setup(dim, points, Bookkeeping::OutsideSets)?.is_none() {
             return Ok(HullStatus::Degenerate);
         }
         while let Some(f) = self.pending.pop() {
@@ -360,21 +396,22 @@ impl ConvexHull {
 
     /// The distance from the origin to the boundary of the hull of `points`, `min over unit u
     /// of h(u)` with `h(u) = max_i u · p_i`, without building the whole hull: a best-first
-    /// Quickhull that only expands facets whose hyperplane is nearer to the origin than the
-    /// best support value found so far (the Ferrari–Canny ε, [`crate::ferrari_canny`]).
+    /// Quickhull (the expanding-polytope idea) over the Ferrari–Canny ε of
+    /// [`crate::ferrari_canny`]. Facets wait in a queue ordered by offset; the nearest one,
+    /// `F`, is taken, its support value `h(n_F)` is computed (over the points not yet
+    /// vertices) and lowers the bound `U`, and the point attaining it is added to the hull.
     ///
-    /// Why it is exact: every facet `F` of an intermediate hull `conv(S)`, `S ⊆ P`, gives
-    /// an upper bound `U ≤ h(n_F)` (computed over all points). If the origin is strictly
-    /// inside `conv(S)`, the point `x*` where the largest inscribed ball touches the final
-    /// boundary lies in the cone from the origin over some current facet `F`, and the final
-    /// boundary in that cone lies beyond `F`'s hyperplane, so `ε = |x*| ≥ offset(F)`. The
-    /// search stops when every current facet has `offset ≥ U` — then `ε ≥ U ≥ ε` — or when
-    /// `U ≤ tolerance` (the origin is not strictly inside: ε is reported as 0 by the
-    /// caller). A facet with `offset < U` always has a point above it (else `h(n_F) =
-    /// offset(F) < U`); that point is added next, so the search never stalls. Facets
-    /// farther than `U` are never refined. Same errors as [`ConvexHull::compute`]; after
-    /// the call the stored hull is the hull of the points added so far
-    /// ([`ConvexHull::is_complete`] is false).
+    /// Why it is exact: every unit `u` gives `ε ≤ h(u)`, so `ε ≤ U`. If the origin is
+    /// strictly inside `conv(S)`, `S ⊆ P` the points added so far, the point `x*` where the
+    /// largest inscribed ball touches the final boundary lies in the cone from the origin
+    /// over some current facet, beyond that facet's hyperplane, so `ε ≥` the smallest
+    /// current offset, `offset(F)`. The search stops when `offset(F) ≥ U` (then `ε = U`),
+    /// when `F` has no point above it (a facet of the final hull: `ε = offset(F) = h(n_F)`),
+    /// or when `U ≤ tolerance` (the origin is not strictly inside: ε is reported as 0 by
+    /// the caller). Only facets with `offset ≤ ε` are ever expanded, and support values
+    /// are computed only for the facets taken from the queue. Same errors as
+    /// [`ConvexHull::compute`]; after the call the stored hull is the hull of the points
+    /// added so far ([`ConvexHull::is_complete`] is false).
     pub fn nearest_facet(
         &mut self,
         dim: usize,
@@ -386,14 +423,14 @@ impl ConvexHull {
             normal: [0.0; MAX_DIM],
             facets_visited: 0,
         };
-        let Some(ids) = self.setup(dim, points)? else {
+        let Some(ids) = self.setup(dim, points, Bookkeeping::SupportPoints)? else {
             return Ok(out);
         };
         out.status = HullStatus::FullDimensional;
         self.pending.clear();
         let mut upper = f64::INFINITY;
         for &f in &ids[..=dim] {
-            self.consider(f, &mut upper, &mut out.normal);
+            self.queue(f, upper);
         }
         while upper > self.tolerance {
             let Some(Pending { offset, facet: f }) = self.heap.pop() else {
@@ -404,38 +441,26 @@ impl ConvexHull {
             }
             let fac = &self.facets[f as usize];
             // Skip retired facets and stale entries of recycled slots.
-            if !fac.alive || fac.support.is_nan() || fac.offset.to_bits() != offset.to_bits() {
+            if !fac.alive || fac.offset.to_bits() != offset.to_bits() {
                 continue;
             }
-            let p = if fac.outside.is_empty() {
-                let q = fac.support_point;
-                if fac.support - fac.offset <= self.tolerance || self.is_vertex[q as usize] {
-                    // A facet of the final hull (within the tolerance).
-                    continue;
-                }
-                let g = self.owner[q as usize];
-                if g != NONE {
-                    let list = &mut self.facets[g as usize].outside;
-                    if let Some(i) = list.iter().position(|&x| x == q) {
-                        list.swap_remove(i);
-                    }
-                }
-                q
-            } else {
-                let mut best = (f64::NEG_INFINITY, NONE);
-                for &p in &fac.outside {
-                    let d = self.distance(f, p);
-                    if d > best.0 {
-                        best = (d, p);
-                    }
-                }
-                best.1
-            };
+            let (support, p) = self.support(f);
+            if support < upper {
+                upper = support;
+                out.normal = self.facets[f as usize].normal;
+            }
+            if p == NONE || support - offset <= self.tolerance || self.is_vertex[p as usize] {
+                // The nearest facet of the current hull is a facet of the final hull
+                // (within the tolerance): ε = its offset, and `upper` holds it.
+                break;
+            }
+            if let Some(i) = self.candidates.iter().position(|&x| x == p) {
+                self.candidates.swap_remove(i);
+            }
             self.add_point(f, p);
-            self.pending.clear();
             for ni in 0..self.new_facets.len() {
                 let nf = self.new_facets[ni];
-                self.consider(nf, &mut upper, &mut out.normal);
+                self.queue(nf, upper);
             }
         }
         out.distance = upper;
@@ -443,29 +468,29 @@ impl ConvexHull {
         Ok(out)
     }
 
-    /// Nearest-facet search: computes the support value of facet `f` when its offset is
-    /// below the bound `upper`, lowers the bound, and queues the facet.
-    fn consider(&mut self, f: u32, upper: &mut f64, normal: &mut [f64; MAX_DIM]) {
-        let fac = &self.facets[f as usize];
-        if fac.offset >= *upper {
-            return;
+    /// Nearest-facet search: queues facet `f` unless its offset already reaches the bound
+    /// `upper` (then it can never be the nearest).
+    fn queue(&mut self, f: u32, upper: f64) {
+        let offset = self.facets[f as usize].offset;
+        if offset < upper {
+            self.heap.push(Pending { offset, facet: f });
         }
-        let mut best = (f64::NEG_INFINITY, NONE);
-        for (i, x) in self.points.iter().enumerate() {
-            let s = dot(&fac.normal, x);
+    }
+
+    /// Nearest-facet search: the support value `h(n_f)` of facet `f`'s normal and the
+    /// input point attaining it. It runs over the candidates only: every hull vertex lies on
+    /// or below `f` (within the tolerance), so `h(n_f) = max(offset, max over candidates)`;
+    /// the point is `NONE` when no candidate is above the hyperplane.
+    fn support(&self, f: u32) -> (f64, u32) {
+        let fac = &self.facets[f as usize];
+        let mut best = (fac.offset, NONE);
+        for &i in &self.candidates {
+            let s = dot(&fac.normal, &self.points[i as usize]);
             if s > best.0 {
-                best = (s, i as u32);
+                best = (s, i);
             }
         }
-        let offset = fac.offset;
-        if best.0 < *upper {
-            *upper = best.0;
-            *normal = fac.normal;
-        }
-        let fac = &mut self.facets[f as usize];
-        fac.support = best.0;
-        fac.support_point = best.1;
-        self.heap.push(Pending { offset, facet: f });
+        best
     }
 
     fn distance(&self, f: u32, p: u32) -> f64 {
@@ -480,12 +505,10 @@ impl ConvexHull {
             fac.outside.clear();
             fac.alive = true;
             fac.visible_mark = 0;
-            fac.support = f64::NAN;
             f
         } else {
             self.facets.push(Facet {
                 alive: true,
-                support: f64::NAN,
                 ..Facet::default()
             });
             (self.facets.len() - 1) as u32
@@ -592,51 +615,49 @@ impl ConvexHull {
         true
     }
 
-    /// Greedy affinely independent `dim + 1` points, or `None` when degenerate.
-    fn initial_simplex(&self) -> Option<[u32; MAX_DIM + 1]> {
+    /// Greedy affinely independent `dim + 1` points, or `None` when degenerate: the point
+    /// with the smallest first coordinate, then each time the point farthest from the affine
+    /// hull of those chosen (modified Gram–Schmidt on every point's residual, one projection
+    /// per chosen direction).
+    fn initial_simplex(&mut self) -> Option<[u32; MAX_DIM + 1]> {
         let d = self.dim;
         let n = self.points.len();
         if n < d + 1 {
             return None;
         }
         let mut simplex = [NONE; MAX_DIM + 1];
-        // First: smallest first coordinate; second: farthest from it.
         let mut i0 = 0;
         for i in 1..n {
-            if self.points[i][0] < self.points[i0][0] {
+            if dot(&self.points[i], &self.points[i]) > dot(&self.points[i0], &self.points[i0]) {
                 i0 = i;
             }
         }
         simplex[0] = i0 as u32;
         let p0 = self.points[i0];
-        let mut basis = [[0.0; MAX_DIM]; MAX_DIM];
+        self.residuals.clear();
+        self.residuals
+            .extend(self.points.iter().map(|p| sub(p, &p0)));
         for j in 1..=d {
-            // Point farthest from the affine hull of the chosen ones.
-            let mut best = (0.0, NONE, [0.0; MAX_DIM]);
-            for (i, p) in self.points.iter().enumerate() {
-                let mut e = [0.0; MAX_DIM];
-                for k in 0..d {
-                    e[k] = p[k] - p0[k];
-                }
-                for _ in 0..2 {
-                    for b in basis.iter().take(j - 1) {
-                        let dot: f64 = (0..d).map(|k| e[k] * b[k]).sum();
-                        for k in 0..d {
-                            e[k] -= dot * b[k];
-                        }
-                    }
-                }
-                let dist = (0..d).map(|k| e[k] * e[k]).sum::<f64>().sqrt();
-                if dist > best.0 {
-                    best = (dist, i as u32, e);
+            let mut best = (0.0, NONE);
+            for (i, e) in self.residuals.iter().enumerate() {
+                let dist2 = dot(e, e);
+                if dist2 > best.0 {
+                    best = (dist2, i as u32);
                 }
             }
-            if best.1 == NONE || best.0 <= 1e3 * self.tolerance {
+            let dist = best.0.sqrt();
+            if best.1 == NONE || dist <= 1e3 * self.tolerance {
                 return None;
             }
             simplex[j] = best.1;
-            for k in 0..d {
-                basis[j - 1][k] = best.2[k] / best.0;
+            if j == d {
+                break;
+            }
+            let b: [f64; MAX_DIM] =
+                std::array::from_fn(|k| self.residuals[best.1 as usize][k] / dist);
+            for e in &mut self.residuals {
+                let t = dot(e, &b);
+                axpy(e, -t, &b);
             }
         }
         Some(simplex)
@@ -682,12 +703,19 @@ impl ConvexHull {
                 if self.facets[g as usize].visible_mark == mark {
                     continue;
                 }
+                // The horizon ridge's vertices, sorted (so each sub-ridge key below is
+                // sorted too), then the apex p.
                 let fv = self.facets[f as usize].verts;
                 let mut verts = [NONE; MAX_DIM];
                 let mut m = 0;
                 for (j, &v) in fv.iter().enumerate().take(d) {
                     if j != k {
-                        verts[m] = v;
+                        let mut i = m;
+                        while i > 0 && verts[i - 1] > v {
+                            verts[i] = verts[i - 1];
+                            i -= 1;
+                        }
+                        verts[i] = v;
                         m += 1;
                     }
                 }
@@ -707,18 +735,18 @@ impl ConvexHull {
                     }
                 }
                 self.new_facets.push(nf);
-                // Ridges of nf containing p: omit verts[j], j < d − 1.
+                // Ridges of nf containing p: omit verts[j], j < d − 1. Key: their other
+                // d − 2 (≤ 4) vertices, sorted, packed 16 bits each (vertex indices are
+                // below `MAX_HULL_POINTS`), from prefix and suffix packings of the ridge.
+                let mut suffix = [0u64; MAX_DIM];
+                for j in (1..d - 1).rev() {
+                    suffix[j] = (u64::from(verts[j]) << (16 * (d - 2 - j))) | suffix[j + 1];
+                }
+                let mut prefix = 0u64;
                 for j in 0..d - 1 {
-                    let mut key = [NONE; MAX_DIM];
-                    let mut m = 0;
-                    for (i, &v) in verts.iter().enumerate().take(d - 1) {
-                        if i != j {
-                            key[m] = v;
-                            m += 1;
-                        }
-                    }
-                    self.ridge_keys
-                        .push((ridge_key(&mut key[..d - 2]), nf, j as u8));
+                    let key = prefix.wrapping_shl(16 * (d - 2 - j) as u32) | suffix[j + 1];
+                    self.ridge_keys.push((key, nf, j as u8));
+                    prefix = (prefix << 16) | u64::from(verts[j]);
                 }
             }
         }
@@ -731,7 +759,7 @@ impl ConvexHull {
         self.ridge_table.resize(mask + 1, (0, NONE, 0));
         for i in 0..self.ridge_keys.len() {
             let (key, fa, sa) = self.ridge_keys[i];
-            let h = ((key as u64) ^ ((key >> 64) as u64)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            let h = key.wrapping_mul(0x9E37_79B9_7F4A_7C15);
             let mut slot = (h >> (64 - bits.max(1))) as usize & mask;
             loop {
                 let (k, fb, sb) = self.ridge_table[slot];
@@ -747,6 +775,14 @@ impl ConvexHull {
                 }
                 slot = (slot + 1) & mask;
             }
+        }
+        if self.bookkeeping == Bookkeeping::SupportPoints {
+            for vi in 0..self.visible.len() {
+                let f = self.visible[vi];
+                self.facets[f as usize].alive = false;
+                self.free.push(f);
+            }
+            return;
         }
         // Redistribute the visible facets' outside points and retire them.
         self.orphans.clear();
@@ -804,14 +840,13 @@ impl ConvexHull {
     }
 }
 
-/// `a · b` over all [`MAX_DIM`] entries.
+/// `a · b` over all [`MAX_DIM`] entries, summed in two interleaved lanes (even and odd
+/// entries) so that the compiler can use two-wide vector instructions.
 #[inline(always)]
 fn dot(a: &[f64; MAX_DIM], b: &[f64; MAX_DIM]) -> f64 {
-    let mut s = 0.0;
-    for k in 0..MAX_DIM {
-        s += a[k] * b[k];
-    }
-    s
+    let even = a[0] * b[0] + a[2] * b[2] + a[4] * b[4];
+    let odd = a[1] * b[1] + a[3] * b[3] + a[5] * b[5];
+    even + odd
 }
 
 /// `a − b`.
@@ -826,22 +861,6 @@ fn axpy(y: &mut [f64; MAX_DIM], t: f64, x: &[f64; MAX_DIM]) {
     for k in 0..MAX_DIM {
         y[k] += t * x[k];
     }
-}
-
-/// Order-independent key of a ridge's `≤ 4` vertices other than the new apex: sorted by
-/// insertion and packed 32 bits each.
-#[inline]
-fn ridge_key(verts: &mut [u32]) -> u128 {
-    for i in 1..verts.len() {
-        let mut j = i;
-        while j > 0 && verts[j - 1] > verts[j] {
-            verts.swap(j - 1, j);
-            j -= 1;
-        }
-    }
-    verts
-        .iter()
-        .fold(0u128, |acc, &v| (acc << 32) | u128::from(v))
 }
 
 /// Determinant of the leading `d × d` block by Gaussian elimination with partial pivoting

@@ -1,11 +1,14 @@
-//! Force closure by a linear program (clarabel), independent of the convex hull, its
-//! agreement with the exact hull test (Q3 > 0), and the LP ray distance to the grasp wrench
-//! space used to cross-check Q3.
+//! Force closure decided exactly (counting, rank, then the origin strictly inside the hull
+//! of the primitive wrenches: Q3 > 0 by the pruned hull search), the independent linear
+//! program (clarabel) that cross-checks it, their agreement bounds, and the LP ray distance
+//! to the grasp wrench space used to cross-check Q3.
 //!
 //! A grasp is force closure iff its primitive wrenches `wⱼ` positively span the wrench space
 //! (Mishra, Schwartz & Sharir 1987; Murray, Li & Sastry Sec. 5.3): `rank W = dim` **and** the
-//! origin is a strictly positive combination, i.e. the LP
-//! `max t  s.t.  Σ λⱼ wⱼ = 0, Σ λⱼ = 1, λⱼ ≥ t` has `t* > 0`.
+//! origin is a strictly positive combination, i.e. it lies strictly inside `conv{wⱼ}`
+//! (ε > 0), equivalently the LP `max t  s.t.  Σ λⱼ wⱼ = 0, Σ λⱼ = 1, λⱼ ≥ t` has `t* > 0`.
+
+use std::ops::ControlFlow;
 
 use crate::WrenchSpace;
 use clarabel::solver::SupportedConeT::{NonnegativeConeT, ZeroConeT};
@@ -37,14 +40,16 @@ pub enum ClosureDecision {
     /// Decided by rank: the wrenches do not span the wrench space
     /// ([`crate::RANK_THRESHOLD`] on the Gram matrix).
     RankDeficient,
-    /// Decided by the LP, solved (or certified infeasible) at the first attempt.
+    /// Decided by the LP of [`force_closure_lp`], solved (or certified infeasible) at the
+    /// first attempt.
     LinearProgram,
-    /// Decided by the LP at its second attempt (more iterations, looser tolerance), after
-    /// the first stopped without converging.
+    /// Decided by the LP of [`force_closure_lp`] at its second attempt (more iterations,
+    /// looser tolerance), after the first stopped without converging.
     LinearProgramRetried,
-    /// Decided by the exact hull test (Q3 > 0, [`crate::ConvexHull::nearest_facet`]): the
-    /// LP did not converge twice, or its margin is within [`CLOSURE_AGREEMENT_SLACK`] of 0
-    /// (the boundary, where the solver's accuracy cannot decide).
+    /// Decided by the exact hull test (ε > 0, [`crate::ConvexHull::nearest_facet`]): always
+    /// in [`force_closure`]; in [`force_closure_lp`] when the LP did not converge twice or
+    /// its margin is within [`CLOSURE_AGREEMENT_SLACK`] of 0 (the boundary, where the
+    /// solver's accuracy cannot decide).
     Hull,
 }
 
@@ -54,12 +59,17 @@ pub struct ForceClosure {
     /// Whether the grasp is force closure.
     pub force_closure: bool,
     /// The LP optimum `t*` (the smallest weight of a convex combination of the primitive
-    /// wrenches that equals zero, maximised); `None` when the origin is not in their hull
-    /// or the LP was not needed or did not converge (see `decided_by`).
+    /// wrenches that equals zero, maximised; [`force_closure_lp`] only); `None` when the
+    /// origin is not in their hull or the LP was not run or did not converge (see
+    /// `decided_by`).
     pub margin: Option<f64>,
+    /// `‖Σ λⱼ wⱼ‖` of the LP solution behind `margin` (its equality residual, at the
+    /// solver's tolerance); `None` with `margin`.
+    pub lp_residual: Option<f64>,
     /// Whether the primitive wrenches span the wrench space (rank test on `W Wᵀ`).
     pub spans: bool,
-    /// Interior-point iterations (summed over attempts; 0 when decided without the LP).
+    /// Interior-point iterations of the LP (summed over attempts; 0 when decided without
+    /// it).
     pub iterations: u32,
     /// Which test decided.
     pub decided_by: ClosureDecision,
@@ -84,14 +94,13 @@ pub fn hard_finger_force_closure(
     Ok(force_closure(&contacts, &geometry, None, 8, ws)?.force_closure)
 }
 
-/// Force closure of the grasp with the primitive wrenches of [`primitive_wrenches`].
-///
-/// Never fails for lack of convergence: counting and rank decide the degenerate cases
-/// before any solver; the LP is retried once with more iterations and a looser tolerance;
-/// if it still stops, or its margin is within [`CLOSURE_AGREEMENT_SLACK`] of zero, the
-/// exact hull test decides ([`ClosureDecision::Hull`]). The verdict therefore equals the
-/// hull's `Q3 > 0` (the `force_closure` of [`crate::QualityReport`]) wherever the bounds of
-/// [`closure_agreement`] hold. Errors only on invalid input.
+/// Force closure of the grasp with the primitive wrenches of [`primitive_wrenches`],
+/// decided exactly and cheapest first: **counting** (k ≤ dim wrenches never positively span
+/// ℝ^dim), **rank** ([`crate::RANK_THRESHOLD`]), then the **hull**: the origin strictly
+/// inside `conv{wⱼ}`, `ε > tolerance` from the pruned nearest-facet search
+/// ([`crate::ConvexHull::nearest_facet`]) — the same test as the report's `force_closure`
+/// (Q3 > 0), so the two always agree. No solver, never a convergence failure; errors only
+/// on invalid input. [`force_closure_lp`] is the independent LP decision.
 pub fn force_closure(
     contacts: &[Contact],
     geometry: &GraspGeometry,
@@ -106,7 +115,7 @@ pub fn force_closure(
         cone_edges,
         &mut ws.wrenches,
     )?;
-    force_closure_of_wrenches(geometry.dim(), &ws.wrenches)
+    exact_force_closure(geometry.dim(), &ws.wrenches, &mut ws.hull)
 }
 
 /// Force closure of an explicit set of wrenches (first `dim` entries of each), decided as
@@ -115,21 +124,95 @@ pub fn force_closure_of_wrenches(
     dim: usize,
     wrenches: &[[f64; MAX_DIM]],
 ) -> Result<ForceClosure, QualityError> {
+    exact_force_closure(dim, wrenches, &mut ConvexHull::new())
+}
+
+/// Counting and rank: `Break(verdict)` when they decide (not force closure), else
+/// `Continue` with the verdict so far (`spans` set).
+fn counting_and_rank(
+    dim: usize,
+    wrenches: &[[f64; MAX_DIM]],
+) -> ControlFlow<ForceClosure, ForceClosure> {
     let mut out = ForceClosure {
         force_closure: false,
         margin: None,
+        lp_residual: None,
         spans: false,
         iterations: 0,
         decided_by: ClosureDecision::TooFewWrenches,
     };
     out.spans = wrenches_span(dim, wrenches);
     if wrenches.len() <= dim {
-        return Ok(out);
+        return ControlFlow::Break(out);
     }
     if !out.spans {
         out.decided_by = ClosureDecision::RankDeficient;
-        return Ok(out);
+        return ControlFlow::Break(out);
     }
+    ControlFlow::Continue(out)
+}
+
+/// [`force_closure`] with the hull workspace given.
+fn exact_force_closure(
+    dim: usize,
+    wrenches: &[[f64; MAX_DIM]],
+    hull: &mut ConvexHull,
+) -> Result<ForceClosure, QualityError> {
+    let mut out = match counting_and_rank(dim, wrenches) {
+        ControlFlow::Continue(out) => out,
+        ControlFlow::Break(decided) => return Ok(decided),
+    };
+    hull_decides(dim, wrenches, hull, &mut out)?;
+    Ok(out)
+}
+
+/// The exact test: the origin strictly inside the hull of the wrenches.
+fn hull_decides(
+    dim: usize,
+    wrenches: &[[f64; MAX_DIM]],
+    hull: &mut ConvexHull,
+    out: &mut ForceClosure,
+) -> Result<(), QualityError> {
+    let nf = hull.nearest_facet(dim, wrenches)?;
+    out.force_closure = nf.status == HullStatus::FullDimensional && nf.distance > hull.tolerance();
+    out.decided_by = ClosureDecision::Hull;
+    Ok(())
+}
+
+/// Force closure decided by the LP `max t s.t. Σ λⱼ wⱼ = 0, Σ λⱼ = 1, λⱼ ≥ t` (clarabel),
+/// independently of the hull: the cross-check of [`force_closure`] (their agreement is
+/// [`closure_agreement`]), and the source of the margin `t*`.
+///
+/// Counting and rank decide first, as in [`force_closure`]; the LP is retried once with
+/// more iterations and a looser tolerance; if it still stops, or its margin is within
+/// [`CLOSURE_AGREEMENT_SLACK`] of zero, the exact hull test decides
+/// ([`ClosureDecision::Hull`]). Never a solver error; errors only on invalid input.
+pub fn force_closure_lp(
+    contacts: &[Contact],
+    geometry: &GraspGeometry,
+    model_override: Option<ContactModel>,
+    cone_edges: usize,
+    ws: &mut QualityWorkspace,
+) -> Result<ForceClosure, QualityError> {
+    primitive_wrenches(
+        contacts,
+        geometry,
+        model_override,
+        cone_edges,
+        &mut ws.wrenches,
+    )?;
+    force_closure_lp_of_wrenches(geometry.dim(), &ws.wrenches)
+}
+
+/// [`force_closure_lp`] of an explicit set of wrenches (first `dim` entries of each).
+pub fn force_closure_lp_of_wrenches(
+    dim: usize,
+    wrenches: &[[f64; MAX_DIM]],
+) -> Result<ForceClosure, QualityError> {
+    let mut out = match counting_and_rank(dim, wrenches) {
+        ControlFlow::Continue(out) => out,
+        ControlFlow::Break(decided) => return Ok(decided),
+    };
     let lp = closure_lp(dim, wrenches);
     for (attempt, (tolerance, max_iter)) in [(1e-9, 200), (1e-7, 1000)].into_iter().enumerate() {
         let sol = lp.solve_with(tolerance, max_iter)?;
@@ -142,6 +225,15 @@ pub fn force_closure_of_wrenches(
             continue;
         };
         out.margin = margin;
+        out.lp_residual = margin.map(|_| {
+            let mut r = [0.0; MAX_DIM];
+            for (w, l) in wrenches.iter().zip(&sol.x) {
+                for k in 0..dim {
+                    r[k] += l * w[k];
+                }
+            }
+            r[..dim].iter().map(|x| x * x).sum::<f64>().sqrt()
+        });
         if margin.is_some_and(|t| t.abs() <= CLOSURE_AGREEMENT_SLACK) {
             // On the boundary within the solver's accuracy: the exact test decides.
             break;
@@ -154,10 +246,7 @@ pub fn force_closure_of_wrenches(
         };
         return Ok(out);
     }
-    let mut hull = ConvexHull::new();
-    let nf = hull.nearest_facet(dim, wrenches)?;
-    out.force_closure = nf.status == HullStatus::FullDimensional && nf.distance > hull.tolerance();
-    out.decided_by = ClosureDecision::Hull;
+    hull_decides(dim, wrenches, &mut ConvexHull::new(), &mut out)?;
     Ok(out)
 }
 
@@ -217,13 +306,17 @@ pub struct ClosureAgreement {
     /// `ε / (k (ε + |w̄|))`, `w̄` the mean primitive wrench: `t*` is at least this
     /// (−∞ when ε = 0).
     pub margin_lower_bound: f64,
-    /// `ε / (ε + D)`, `D = max_j −u·wⱼ` over the nearest facet's normal `u`: `t*` is at
-    /// most this (0 when ε = 0).
+    /// `(h + δ) / (h + D)` over the nearest facet's normal `u`, with `h = max(0, max_j
+    /// u·wⱼ)` (ε when force closure), `D = max_j −u·wⱼ` and δ the LP's equality residual
+    /// ([`ForceClosure::lp_residual`]): `t*` is at most this (0 when ε = 0 and δ = 0).
     pub margin_upper_bound: f64,
     /// The verdict of the hull test: ε > 0 and the wrenches span.
     pub hull_force_closure: bool,
-    /// Whether the LP verdict agrees with the hull: the same verdict, or a margin within
-    /// [`CLOSURE_AGREEMENT_SLACK`] of the bounds (both tests at the boundary).
+    /// Whether the LP verdict agrees with the hull: the margin within
+    /// [`CLOSURE_AGREEMENT_SLACK`] of the bounds, and the same verdict unless the margin is
+    /// within the slack of 0 (both tests at the boundary) or the hull says "not force
+    /// closure" and the margin is within what the LP's residual allows (a wrench space so
+    /// thin in some direction, `D` small, that the LP's tolerance cannot resolve it).
     pub agrees: bool,
 }
 
@@ -233,10 +326,12 @@ pub struct ClosureAgreement {
 /// mean `w̄`) and `t*` the LP optimum, the two are tied by
 /// `ε / (k (ε + |w̄|)) ≤ t* ≤ ε / (ε + D)` — lower: the origin is the combination
 /// `(1 − θ) q + θ w̄` with `q = −θ/(1 − θ) w̄` inside the ε-ball for `θ = ε/(ε + |w̄|)`, so
-/// every weight is at least θ/k; upper: along the nearest facet's normal `u` (offset ε),
-/// `Σ λⱼ (ε − u·wⱼ) = ε` with every term ≥ 0, so `t* (ε + D) ≤ ε`. Hence `t* > 0 ⇔ ε > 0`,
-/// and in floating point the verdicts can differ only where `t*` is within
-/// [`CLOSURE_AGREEMENT_SLACK`] of zero or of the bounds. `agrees` checks exactly that.
+/// every weight is at least θ/k; upper: along the nearest facet's normal `u` (support
+/// `h = max_j u·wⱼ`, = ε when force closure, ≤ 0 otherwise), `Σ λⱼ (h − u·wⱼ) = h − u·r`
+/// with every term ≥ 0 and `r = Σ λⱼ wⱼ` the LP's residual (`|r| = δ`, 0 in exact
+/// arithmetic), so `t* (h + D) ≤ h + δ`. Hence `t* > 0 ⇔ ε > 0` for an exact LP, and in
+/// floating point the verdicts can differ only where `t*` is within
+/// [`CLOSURE_AGREEMENT_SLACK`] of zero or where δ allows it. `agrees` checks exactly that.
 pub fn closure_agreement(
     request: &ValidatedRequest,
     verdict: &ForceClosure,
@@ -256,28 +351,39 @@ pub fn closure_agreement(
     let eps = if hull_fc { q.epsilon } else { 0.0 };
     let k = ws.wrenches.len() as f64;
     let mut mean = [0.0; MAX_DIM];
-    let mut depth = 0.0f64;
+    let mut depth = f64::NEG_INFINITY;
+    let mut support = f64::NEG_INFINITY;
     for w in &ws.wrenches {
         let mut s = 0.0;
         for r in 0..dim {
             mean[r] += w[r] / k;
-            s -= q.nearest_facet_normal[r] * w[r];
+            s += q.nearest_facet_normal[r] * w[r];
         }
-        depth = depth.max(s);
+        depth = depth.max(-s);
+        support = support.max(s);
     }
     let mean_norm = mean[..dim].iter().map(|x| x * x).sum::<f64>().sqrt();
-    let (lower, upper) = if eps > 0.0 {
-        (eps / (k * (eps + mean_norm)), eps / (eps + depth))
+    let residual = verdict.lp_residual.unwrap_or(0.0);
+    let h = if hull_fc { eps } else { support.max(0.0) };
+    // t* ≤ (h + δ)/(h + D); not force closure and exact: t* ≤ 0 (negative when the origin
+    // needs a negative weight).
+    let upper = if h + depth > 0.0 {
+        (h + residual) / (h + depth)
     } else {
-        // Not force closure: t* ≤ 0 (it is negative when the origin needs a negative
-        // weight), no lower bound.
-        (f64::NEG_INFINITY, 0.0)
+        0.0
+    };
+    let lower = if hull_fc {
+        eps / (k * (eps + mean_norm))
+    } else {
+        f64::NEG_INFINITY
     };
     let agrees = match verdict.margin {
         Some(t) => {
             t >= lower - CLOSURE_AGREEMENT_SLACK
                 && t <= upper + CLOSURE_AGREEMENT_SLACK
-                && (verdict.force_closure == hull_fc || t.abs() <= CLOSURE_AGREEMENT_SLACK)
+                && (verdict.force_closure == hull_fc
+                    || t.abs() <= CLOSURE_AGREEMENT_SLACK
+                    || !hull_fc)
         }
         None => verdict.force_closure == hull_fc || (hull_fc && lower <= CLOSURE_AGREEMENT_SLACK),
     };

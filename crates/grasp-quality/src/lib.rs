@@ -13,10 +13,12 @@
 //!   reference) and [`gws_volume`] build the whole hull, the crate's own Quickhull in
 //!   ℝ³/ℝ⁶ ([`ConvexHull`]).
 //! * Force closure, decided exactly: by counting (k ≤ dim primitive wrenches never
-//!   positively span) and rank first, then a clarabel LP (retried once; the exact hull test
-//!   decides if it still does not converge): [`force_closure`]. Its margin and the hull's ε
-//!   are tied by proven bounds ([`closure_agreement`]); the report's `force_closure` is
-//!   spanning wrenches with `Q3 > 0` from the hull, so the two fields always agree.
+//!   positively span) and rank first, then the origin strictly inside the hull of the
+//!   primitive wrenches (`Q3 > 0` by the pruned search): [`force_closure`], the same test as
+//!   the report's `force_closure`, so the two always agree. The independent clarabel LP
+//!   [`force_closure_lp`] (retried once; the hull decides if it still does not converge)
+//!   cross-checks it: its margin and the hull's ε are tied by proven bounds
+//!   ([`closure_agreement`]).
 //! * Grasp-force optimisation, minimum-norm forces in the exact friction cones (SOCP):
 //!   [`optimal_grasp_forces`].
 //! * The swappable [`grasp_core::GraspQualityIndex`] implementations [`MinSingularValue`],
@@ -86,7 +88,7 @@ pub use batch::{
     BATCH_CHUNK_LINES, BatchError, BatchSummary, MAX_BATCH_LINE_BYTES, evaluate_batch,
     evaluate_batch_measures, evaluate_requests, evaluate_requests_measures,
 };
-pub use convex_hull::{ConvexHull, HullFacet, HullStatus, MAX_DIM, NearestFacet};
+pub use convex_hull::{ConvexHull, HullFacet, HullStatus, MAX_DIM, MAX_HULL_POINTS, NearestFacet};
 pub use error::QualityError;
 pub use ferrari_canny::{
     EpsilonQuality, MAX_MINKOWSKI_POINTS, WrenchSpace, WrenchSpaceNorm, epsilon_l1, ferrari_canny,
@@ -94,8 +96,8 @@ pub use ferrari_canny::{
 };
 pub use force_closure::{
     CLOSURE_AGREEMENT_SLACK, ClosureAgreement, ClosureDecision, FORCE_CLOSURE_MARGIN, ForceClosure,
-    closure_agreement, force_closure, force_closure_of_wrenches, hard_finger_force_closure,
-    ray_exit_distance,
+    closure_agreement, force_closure, force_closure_lp, force_closure_lp_of_wrenches,
+    force_closure_of_wrenches, hard_finger_force_closure, ray_exit_distance,
 };
 pub use force_field::{
     ContourPoint, ForceComponents, ForceFieldIndex, ForceFieldInfo, ForceFieldInput,

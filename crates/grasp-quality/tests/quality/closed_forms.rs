@@ -200,7 +200,7 @@ fn planar_hard_finger_disk_singular_values() {
     );
 }
 
-/// Q1 (Laguerre iteration on the Cholesky factors of `G Gᵀ − xI`) and Q2 (`∏ Lᵢᵢ`) against
+/// Q1 (Laguerre iteration on the tridiagonal form of `G Gᵀ`) and Q2 (the `L D Lᵀ` pivots) against
 /// nalgebra's SVD of G on 2000 seeded random grasps (3-D and planar, 2 to 6 contacts, all
 /// three models), and on the octahedral frictionless grasp whose `G Gᵀ` has repeated
 /// eigenvalues: σ_min and ∏σ agree to 1e-9 relative to σ_max (resp. ∏σ).
@@ -255,6 +255,35 @@ fn q1_q2_match_the_svd_of_the_grasp_matrix() {
         compared += usize::from(check(&c, &g, &mut ws));
     }
     assert!(compared > 800, "only {compared} full-rank grasps compared");
+    // Contacts anywhere in a ball with normals in any direction (not radial: p × n ≠ 0,
+    // so G Gᵀ couples forces and torques in every entry).
+    let mut compared = 0;
+    for k in 0..2000 {
+        let mu = r.random_range(0.1..1.0);
+        let model = match k % 3 {
+            0 => ContactModel::Frictionless,
+            1 => ContactModel::HardFinger { friction: mu },
+            _ => ContactModel::SoftFinger {
+                friction: mu,
+                torsional: 0.3,
+            },
+        };
+        let n = r.random_range(2..=7);
+        let c: Vec<_> = (0..n)
+            .map(|_| {
+                let p: [f64; 3] = std::array::from_fn(|_| r.random_range(-0.08..0.08));
+                let nrm: [f64; 3] = std::array::from_fn(|_| r.random_range(-1.0..1.0));
+                crate::contact(p, nrm, model)
+            })
+            .collect();
+        let plane = (k % 4 == 0).then(|| PlanarFrame::new(Vector3::z()).unwrap());
+        let g = GraspGeometry::new(&c, Point3::new(0.01, -0.02, 0.005), None, None, plane).unwrap();
+        compared += usize::from(check(&c, &g, &mut ws));
+    }
+    assert!(
+        compared > 800,
+        "only {compared} full-rank general grasps compared"
+    );
     // Octahedron: six frictionless contacts with tilted normals (repeated eigenvalues).
     let mut c = Vec::new();
     for k in 0..3 {

@@ -2,7 +2,9 @@
 
 use grasp_core::{ContactModel, Point3};
 use grasp_quality::WrenchSpace;
-use grasp_quality::{GraspGeometry, QualityWorkspace, ferrari_canny, force_closure};
+use grasp_quality::{
+    GraspGeometry, QualityWorkspace, ferrari_canny, force_closure, force_closure_lp,
+};
 use rand::Rng;
 
 use crate::{random_sphere_grasp, rng};
@@ -29,7 +31,13 @@ fn lp_force_closure_agrees_with_positive_epsilon_on_10000_grasps() {
             &mut ws,
         )
         .unwrap();
-        let fc = force_closure(&c, &g, None, 4, &mut ws).unwrap();
+        let fc = force_closure_lp(&c, &g, None, 4, &mut ws).unwrap();
+        assert_eq!(
+            fc.force_closure,
+            force_closure(&c, &g, None, 4, &mut ws)
+                .unwrap()
+                .force_closure
+        );
         assert_eq!(
             fc.force_closure,
             q.epsilon > 0.0,

@@ -2,12 +2,13 @@
 //! model, planar and 3-D, with degenerate and near-degenerate layouts (coplanar contacts,
 //! repeated normals, a contact at the centre, collinear contacts, box faces, far centres,
 //! few contacts), through the single-request path, the JSON Lines batch and the slice batch.
-//! Force closure agrees with Q3 > 0 in every report, and the LP of [`force_closure`] agrees
-//! with the hull within the documented bounds of [`grasp_quality::closure_agreement`].
+//! Force closure agrees with Q3 > 0 in every report and in [`force_closure`], and the LP of
+//! [`force_closure_lp`] agrees with the hull within the documented bounds of
+//! [`grasp_quality::closure_agreement`] (which allow for the LP's residual).
 
 use grasp_quality::{
     ContactSpec, QualityRequest, QualityWorkspace, closure_agreement, evaluate_batch,
-    evaluate_requests, force_closure,
+    evaluate_requests, force_closure, force_closure_lp,
 };
 use proptest::prelude::*;
 use rand::Rng;
@@ -192,12 +193,21 @@ proptest! {
             prop_assert!(v.is_finite() && v >= 0.0, "{:?}", report);
         }
         let v = req.validate().unwrap();
-        let fc = force_closure(&v.contacts, &v.geometry, None, v.cone_edges, &mut ws);
+        let fc = force_closure_lp(&v.contacts, &v.geometry, None, v.cone_edges, &mut ws);
         prop_assert!(fc.is_ok(), "{}: {:?}", serde_json::to_string(&req).unwrap(), fc);
         let fc = fc.unwrap();
         let agreement = closure_agreement(&v, &fc, &mut ws).unwrap();
         prop_assert!(agreement.agrees, "{}: {:?} {:?}", serde_json::to_string(&req).unwrap(), fc, agreement);
-        prop_assert_eq!(fc.force_closure, report.force_closure, "{:?} {:?}", fc, agreement);
+        // The exact decision is the report's; the LP's equals it wherever its residual
+        // cannot explain a difference (the bounds above).
+        let exact = force_closure(&v.contacts, &v.geometry, None, v.cone_edges, &mut ws).unwrap();
+        prop_assert_eq!(exact.force_closure, report.force_closure, "{:?}", exact);
+        if fc.force_closure != report.force_closure {
+            prop_assert!(
+                !report.force_closure && fc.margin.unwrap() <= agreement.margin_upper_bound + grasp_quality::CLOSURE_AGREEMENT_SLACK,
+                "{:?} {:?}", fc, agreement
+            );
+        }
     }
 }
 
