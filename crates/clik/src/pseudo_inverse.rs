@@ -16,7 +16,14 @@
 //! enabled) and then applies `J†` and the null-space projector `N = I − J†J` of eq. (4.11)
 //! to vectors without forming any n × n matrix. [`pseudo_inverse`] is the general SVD
 //! version for any shape and rank, returning the explicit matrix.
+//!
+//! Libraries, by measurement (`cargo bench -p clik --bench factorisation`, nalgebra beside
+//! faer in one run at the sizes the hand scenarios factor, 18 × 21 … 33 × 35): the product
+//! `(J W^{-1/2})(J W^{-1/2})ᵀ` is faer's `matmul` (1.4–2.3× faster than nalgebra's `gemm`);
+//! the m × m Cholesky and the symmetric eigenvalues stay nalgebra's (faster up to m ≈ 33;
+//! faer's Cholesky wins only from m ≈ 60, its eigenvalues at no size measured).
 
+use faer::{Accum, Mat, Par};
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
 use crate::error::{ClikError, check_non_negative, check_positive};
@@ -107,6 +114,9 @@ pub struct RightInverse {
     /// Cholesky of `J W⁻¹ Jᵀ` (the exact projector), when damping is active.
     chol_exact: Option<Cholesky<f64, Dyn>>,
     m: DMatrix<f64>,
+    /// `J W^{-1/2}` and the product `M` in faer's layout (the Gram product).
+    scaled: Mat<f64>,
+    gram: Mat<f64>,
     tmp_m: DVector<f64>,
     tmp_n: DVector<f64>,
     info: PseudoInverseInfo,
@@ -121,6 +131,8 @@ impl RightInverse {
             chol: None,
             chol_exact: None,
             m: DMatrix::zeros(rows, rows),
+            scaled: Mat::zeros(rows, cols),
+            gram: Mat::zeros(rows, rows),
             tmp_m: DVector::zeros(rows),
             tmp_n: DVector::zeros(cols),
             info: PseudoInverseInfo::default(),
@@ -146,7 +158,7 @@ impl RightInverse {
                 got: m,
             });
         }
-        if j.iter().any(|v| !v.is_finite()) {
+        if j.as_slice().iter().any(|v| !v.is_finite()) {
             return Err(ClikError::NonFinite { what: "Jacobian" });
         }
         damping.validate()?;
@@ -170,15 +182,31 @@ impl RightInverse {
             }
             None => self.w_inv.fill(1.0),
         }
-        // M = J W⁻¹ Jᵀ (symmetric m × m).
-        for r in 0..m {
-            for s in r..m {
-                let mut acc = 0.0;
-                for c in 0..n {
-                    acc += self.j[(r, c)] * self.j[(s, c)] * self.w_inv[c];
-                }
-                self.m[(r, s)] = acc;
-                self.m[(s, r)] = acc;
+        // M = (J W^{-1/2})(J W^{-1/2})ᵀ = J W⁻¹ Jᵀ (symmetric m × m; its lower triangle
+        // mirrored so that M is exactly symmetric).
+        for c in 0..n {
+            let s = self.w_inv[c].sqrt();
+            let src = &self.j.as_slice()[c * m..(c + 1) * m];
+            for (dst, &v) in self.scaled.col_as_slice_mut(c).iter_mut().zip(src) {
+                *dst = v * s;
+            }
+        }
+        faer::linalg::matmul::matmul(
+            self.gram.as_mut(),
+            Accum::Replace,
+            self.scaled.as_ref(),
+            self.scaled.transpose(),
+            1.0,
+            Par::Seq,
+        );
+        for s in 0..m {
+            let col = self.gram.col_as_slice(s);
+            self.m.as_mut_slice()[s * m..(s + 1) * m].copy_from_slice(col);
+        }
+        // Mirror the lower triangle (the product is symmetric only up to rounding).
+        for s in 0..m {
+            for r in s + 1..m {
+                self.m[(s, r)] = self.m[(r, s)];
             }
         }
         let scale = (0..m)
@@ -190,10 +218,11 @@ impl RightInverse {
             lambda: 0.0,
         };
         // Cheap exit: λ_min(M) ≥ 1/trace(M⁻¹), so when that bound already clears ε² no
-        // damping is needed and the eigenvalues are not computed.
+        // damping is needed and the eigenvalues are not computed. trace(M⁻¹) = ‖L⁻¹‖²_F
+        // (forward substitutions only).
         if damping.enabled() {
             if let Some(c) = Cholesky::new(self.m.clone()) {
-                let bound = 1.0 / c.inverse().trace();
+                let bound = 1.0 / inverse_frobenius_squared(c.l_dirty(), &mut self.tmp_m);
                 if bound.is_finite() && bound >= damping.epsilon * damping.epsilon {
                     info.sigma_min = bound.sqrt();
                     self.chol = Some(c);
@@ -326,6 +355,30 @@ impl RightInverse {
         }
         Ok(out)
     }
+}
+
+/// `‖L⁻¹‖²_F` of the lower-triangular `l` (entries above the diagonal ignored), one column
+/// of `L⁻¹` at a time by column-oriented forward substitution into `x` (length m): m³/6
+/// multiply-adds, no allocation. Equals `trace(M⁻¹)` for `M = L Lᵀ`.
+fn inverse_frobenius_squared(l: &DMatrix<f64>, x: &mut DVector<f64>) -> f64 {
+    let m = l.nrows();
+    let data = l.as_slice();
+    let x = x.as_mut_slice();
+    let mut total = 0.0;
+    for j in 0..m {
+        x[j..].fill(0.0);
+        x[j] = 1.0;
+        for k in j..m {
+            let col = &data[k * m..(k + 1) * m];
+            let xk = x[k] / col[k];
+            x[k] = xk;
+            total += xk * xk;
+            for (xi, lik) in x[k + 1..].iter_mut().zip(&col[k + 1..]) {
+                *xi -= lik * xk;
+            }
+        }
+    }
+    total
 }
 
 pub(crate) fn check_len(what: &'static str, expected: usize, got: usize) -> Result<(), ClikError> {
