@@ -13,8 +13,8 @@
 //!
 //! [`ferrari_canny`] finds ε without the whole hull by the best-first pruned Quickhull of
 //! [`crate::ConvexHull::nearest_facet`] (exact: it only skips facets provably farther than
-//! a support value already found; for 4 contacts × 8 edges in 6-D it creates 355 facets
-//! where the full hull keeps 958 and is ~8× faster). [`ferrari_canny_full_hull`] builds every facet (the
+//! a support value already found; for random 4-contact grasps with 8-edge cones in 6-D it
+//! creates about 200 facets where the full hull keeps about 1000, and is 6–8× faster). [`ferrari_canny_full_hull`] builds every facet (the
 //! reference, and the GWS volume). Both are exact up to the hull's tolerance (1e-11
 //! relative) and rounding.
 
