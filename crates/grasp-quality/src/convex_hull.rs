@@ -92,6 +92,15 @@ pub struct ConvexHull {
     residuals: Vec<[f64; MAX_DIM]>,
 }
 
+/// What a best-first search is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum SearchGoal {
+    /// ε itself ([`ConvexHull::nearest_facet`]).
+    Epsilon,
+    /// Only whether ε exceeds the tolerance ([`ConvexHull::contains_origin_strictly`]).
+    Interior,
+}
+
 /// How a search finds the next point to add.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 enum Bookkeeping {
@@ -417,6 +426,35 @@ impl ConvexHull {
         dim: usize,
         points: &[[f64; MAX_DIM]],
     ) -> Result<NearestFacet, QualityError> {
+        self.search(dim, points, SearchGoal::Epsilon)
+            .map(|(out, _)| out)
+    }
+
+    /// Whether the origin lies strictly inside the hull of `points` — `ε > tolerance`, the
+    /// same verdict as [`ConvexHull::nearest_facet`]'s `distance > tolerance` on a
+    /// full-dimensional hull — by the same best-first search, stopped as soon as it is
+    /// decided: `true` once the nearest facet of the current hull is farther than the
+    /// tolerance (the current hull, inside the final one, already holds a ball of that
+    /// radius), `false` once a support value or a final facet's offset is within it.
+    /// `false` for a degenerate hull. Same errors as [`ConvexHull::compute`].
+    pub fn contains_origin_strictly(
+        &mut self,
+        dim: usize,
+        points: &[[f64; MAX_DIM]],
+    ) -> Result<bool, QualityError> {
+        self.search(dim, points, SearchGoal::Interior)
+            .map(|(out, inside)| out.status == HullStatus::FullDimensional && inside)
+    }
+
+    /// The best-first search of [`ConvexHull::nearest_facet`]; with
+    /// [`SearchGoal::Interior`] it stops at the first proof either way. Returns the result
+    /// and, for the interior goal, the verdict.
+    fn search(
+        &mut self,
+        dim: usize,
+        points: &[[f64; MAX_DIM]],
+        goal: SearchGoal,
+    ) -> Result<(NearestFacet, bool), QualityError> {
         let mut out = NearestFacet {
             status: HullStatus::Degenerate,
             distance: 0.0,
@@ -424,9 +462,10 @@ impl ConvexHull {
             facets_visited: 0,
         };
         let Some(ids) = self.setup(dim, points, Bookkeeping::SupportPoints)? else {
-            return Ok(out);
+            return Ok((out, false));
         };
         out.status = HullStatus::FullDimensional;
+        let mut inside = false;
         self.pending.clear();
         let mut upper = f64::INFINITY;
         for &f in &ids[..=dim] {
@@ -443,6 +482,11 @@ impl ConvexHull {
             // Skip retired facets and stale entries of recycled slots.
             if !fac.alive || fac.offset.to_bits() != offset.to_bits() {
                 continue;
+            }
+            if goal == SearchGoal::Interior && offset > self.tolerance {
+                // Every current facet is at least this far: the origin is strictly inside.
+                inside = true;
+                break;
             }
             let (support, p) = self.support(f);
             if support < upper {
@@ -465,7 +509,8 @@ impl ConvexHull {
         }
         out.distance = upper;
         out.facets_visited = self.created;
-        Ok(out)
+        // Every other exit leaves ε = `upper` (see `nearest_facet`).
+        Ok((out, inside || upper > self.tolerance))
     }
 
     /// Nearest-facet search: queues facet `f` unless its offset already reaches the bound

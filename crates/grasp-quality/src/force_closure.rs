@@ -15,7 +15,7 @@ use clarabel::solver::SupportedConeT::{NonnegativeConeT, ZeroConeT};
 use grasp_core::{Contact, ContactModel, Point3, Unit, Vector3};
 
 use crate::conic::{ConicProblem, infeasible, solved};
-use crate::convex_hull::{ConvexHull, HullStatus, MAX_DIM};
+use crate::convex_hull::{ConvexHull, MAX_DIM};
 use crate::error::QualityError;
 use crate::ferrari_canny::ferrari_canny;
 use crate::grasp_matrix::{GraspGeometry, primitive_wrenches};
@@ -173,8 +173,7 @@ fn hull_decides(
     hull: &mut ConvexHull,
     out: &mut ForceClosure,
 ) -> Result<(), QualityError> {
-    let nf = hull.nearest_facet(dim, wrenches)?;
-    out.force_closure = nf.status == HullStatus::FullDimensional && nf.distance > hull.tolerance();
+    out.force_closure = hull.contains_origin_strictly(dim, wrenches)?;
     out.decided_by = ClosureDecision::Hull;
     Ok(())
 }

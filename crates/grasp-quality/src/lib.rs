@@ -14,8 +14,9 @@
 //!   ℝ³/ℝ⁶ ([`ConvexHull`]).
 //! * Force closure, decided exactly: by counting (k ≤ dim primitive wrenches never
 //!   positively span) and rank first, then the origin strictly inside the hull of the
-//!   primitive wrenches (`Q3 > 0` by the pruned search): [`force_closure`], the same test as
-//!   the report's `force_closure`, so the two always agree. The independent clarabel LP
+//!   primitive wrenches ([`ConvexHull::contains_origin_strictly`], the pruned search stopped
+//!   as soon as it is decided): [`force_closure`], the same verdict as the report's
+//!   `force_closure` (Q3 > 0), so the two always agree. The independent clarabel LP
 //!   [`force_closure_lp`] (retried once; the hull decides if it still does not converge)
 //!   cross-checks it: its margin and the hull's ε are tied by proven bounds
 //!   ([`closure_agreement`]).

@@ -166,3 +166,77 @@ fn pruned_nearest_facet_equals_full_hull_epsilon() {
         "visited {visited} vs full {full_facets}"
     );
 }
+
+/// The early-stopping interior test decides exactly what the nearest-facet search's
+/// `distance > tolerance` decides, on 3000 seeded grasps (3–6 hard/soft fingers, 6-D and
+/// planar, 4–8 edges, both outcomes), and on the same wrenches with the origin moved to a
+/// random point near the hull's boundary (shifted wrench sets).
+#[test]
+fn origin_interior_test_agrees_with_the_nearest_facet_search() {
+    let mut r = rng(77);
+    let mut ws = QualityWorkspace::new();
+    let mut hull = ConvexHull::new();
+    let (mut inside, mut outside) = (0, 0);
+    for k in 0..3000 {
+        let n = r.random_range(3..=6);
+        let mu = r.random_range(0.1..1.0);
+        let model = if k % 5 == 4 {
+            ContactModel::SoftFinger {
+                friction: mu,
+                torsional: 0.2,
+            }
+        } else {
+            ContactModel::HardFinger { friction: mu }
+        };
+        let c = random_sphere_grasp(&mut r, n, model);
+        let plane = (k % 4 == 3).then(|| PlanarFrame::new(Vector3::z()).unwrap());
+        let g = GraspGeometry::new(&c, Point3::origin(), None, None, plane).unwrap();
+        let edges = r.random_range(4..=8);
+        ferrari_canny(
+            &c,
+            &g,
+            &WrenchSpace {
+                cone_edges: edges,
+                ..WrenchSpace::default()
+            },
+            &mut ws,
+        )
+        .unwrap();
+        let d = g.dim();
+        let mut w: Vec<[f64; MAX_DIM]> = ws.wrenches().to_vec();
+        if k % 2 == 1 {
+            // Move the origin: subtract a random combination of the wrenches, scaled so that
+            // it lands inside, near the boundary or outside.
+            let s = r.random_range(0.5..1.5);
+            let mut shift = [0.0; MAX_DIM];
+            let pick = r.random_range(0..w.len());
+            for i in 0..d {
+                shift[i] = s * w[pick][i];
+            }
+            for x in &mut w {
+                for i in 0..d {
+                    x[i] -= shift[i];
+                }
+            }
+        }
+        let nf = hull.nearest_facet(d, &w).unwrap();
+        let expected = nf.status == HullStatus::FullDimensional && nf.distance > hull.tolerance();
+        let got = hull.contains_origin_strictly(d, &w).unwrap();
+        assert_eq!(
+            got,
+            expected,
+            "grasp {k}: distance {} tolerance {}",
+            nf.distance,
+            hull.tolerance()
+        );
+        if got {
+            inside += 1;
+        } else {
+            outside += 1;
+        }
+    }
+    assert!(
+        inside > 500 && outside > 500,
+        "inside {inside}, outside {outside}"
+    );
+}
