@@ -471,3 +471,36 @@ pub fn pseudo_inverse(
         },
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `‖L⁻¹‖²_F` equals `trace(M⁻¹)` from nalgebra's inverse, for SPD matrices with one
+    /// small eigenvalue (a near-dependent priority level) and without.
+    #[test]
+    fn inverse_frobenius_is_the_trace_of_the_inverse() {
+        for (k, m) in [1usize, 3, 7, 18, 21, 33].into_iter().enumerate() {
+            let mut st = 11 + k as u64;
+            let a = DMatrix::from_fn(m, m + 2, |_, _| {
+                st = st
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((st >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
+            });
+            for small in [None, Some(1e-4)] {
+                let mut j = a.clone();
+                if let (Some(s), true) = (small, m > 1) {
+                    let first = j.row(0).clone_owned();
+                    j.set_row(m - 1, &(first + j.row(m - 1) * s));
+                }
+                let mm = &j * j.transpose();
+                let c = Cholesky::new(mm).unwrap();
+                let mut x = DVector::zeros(m);
+                let s1 = inverse_frobenius_squared(c.l_dirty(), &mut x);
+                let t = c.inverse().trace();
+                assert!((s1 - t).abs() <= 1e-8 * t, "m {m}: {s1} vs {t}");
+            }
+        }
+    }
+}
