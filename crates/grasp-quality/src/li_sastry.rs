@@ -87,7 +87,12 @@ fn gram<const N: usize>(columns: &[[f64; 6]]) -> [[f64; N]; N] {
 /// pivots, or `None` when a pivot is not positive (`a` not positive definite). The pivots
 /// keep the determinant's relative accuracy on graded matrices (force rows against
 /// scaled torque rows), which a reduction to tridiagonal form would not.
-fn ldl_determinant<const N: usize>(a: &[[f64; N]; N]) -> Option<f64> {
+///
+/// A pivot at or below `floor` also gives `None`: pivot k is `1 / (B⁻¹)_kk` for the
+/// leading k × k block B, so it is at least λ_min(B) ≥ λ_min(a); a pivot ≤ `floor` proves
+/// λ_min(a) ≤ `floor` ([`smallest_eigenvalue`] passes `RANK_THRESHOLD · trace`, the rank
+/// rule).
+fn ldl_determinant<const N: usize>(a: &[[f64; N]; N], floor: f64) -> Option<f64> {
     let mut l = [[0.0; N]; N];
     let mut dpiv = [0.0; N];
     let mut det = 1.0;
@@ -96,7 +101,7 @@ fn ldl_determinant<const N: usize>(a: &[[f64; N]; N]) -> Option<f64> {
         for k in 0..j {
             dj -= l[j][k] * l[j][k] * dpiv[k];
         }
-        if dj.is_nan() || dj <= 0.0 {
+        if dj.is_nan() || dj <= floor {
             return None;
         }
         dpiv[j] = dj;
@@ -209,7 +214,7 @@ fn characteristic<const N: usize>(d: &[f64; N], e: &[f64; N], x: f64) -> (f64, f
 /// not positive definite (a pivot ≤ 0).
 fn smallest_eigenvalue<const N: usize>(a: &[[f64; N]; N]) -> (f64, f64, f64) {
     let trace: f64 = (0..N).map(|i| a[i][i]).sum();
-    let Some(det) = ldl_determinant(a) else {
+    let Some(det) = ldl_determinant(a, RANK_THRESHOLD * trace) else {
         return (0.0, trace, 0.0);
     };
     let inv = 1.0 / trace;
