@@ -466,7 +466,6 @@ impl ConvexHull {
         };
         out.status = HullStatus::FullDimensional;
         let mut inside = false;
-        self.pending.clear();
         let mut upper = f64::INFINITY;
         for &f in &ids[..=dim] {
             self.queue(f, upper);

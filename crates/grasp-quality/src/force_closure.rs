@@ -97,9 +97,9 @@ pub fn hard_finger_force_closure(
 /// Force closure of the grasp with the primitive wrenches of [`primitive_wrenches`],
 /// decided exactly and cheapest first: **counting** (k ≤ dim wrenches never positively span
 /// ℝ^dim), **rank** ([`crate::RANK_THRESHOLD`]), then the **hull**: the origin strictly
-/// inside `conv{wⱼ}`, `ε > tolerance` from the pruned nearest-facet search
-/// ([`crate::ConvexHull::nearest_facet`]) — the same test as the report's `force_closure`
-/// (Q3 > 0), so the two always agree. No solver, never a convergence failure; errors only
+/// inside `conv{wⱼ}` ([`crate::ConvexHull::contains_origin_strictly`]: the pruned
+/// nearest-facet search, stopped once decided) — the same verdict as the report's
+/// `force_closure` (Q3 > 0, `ε > tolerance`), so the two always agree. No solver, never a convergence failure; errors only
 /// on invalid input. [`force_closure_lp`] is the independent LP decision.
 pub fn force_closure(
     contacts: &[Contact],

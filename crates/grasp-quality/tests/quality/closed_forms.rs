@@ -237,17 +237,18 @@ fn q1_q2_match_the_svd_of_the_grasp_matrix() {
             false
         }
     };
+    // The three contact models in turn.
+    let model_for = |k: usize, mu: f64| match k % 3 {
+        0 => ContactModel::Frictionless,
+        1 => ContactModel::HardFinger { friction: mu },
+        _ => ContactModel::SoftFinger {
+            friction: mu,
+            torsional: 0.3,
+        },
+    };
     let mut compared = 0;
     for k in 0..2000 {
-        let mu = r.random_range(0.1..1.0);
-        let model = match k % 3 {
-            0 => ContactModel::Frictionless,
-            1 => ContactModel::HardFinger { friction: mu },
-            _ => ContactModel::SoftFinger {
-                friction: mu,
-                torsional: 0.3,
-            },
-        };
+        let model = model_for(k, r.random_range(0.1..1.0));
         let n = r.random_range(2..=6);
         let c = random_sphere_grasp(&mut r, n, model);
         let plane = (k % 4 == 0).then(|| PlanarFrame::new(Vector3::z()).unwrap());
@@ -259,15 +260,7 @@ fn q1_q2_match_the_svd_of_the_grasp_matrix() {
     // so G Gᵀ couples forces and torques in every entry).
     let mut compared = 0;
     for k in 0..2000 {
-        let mu = r.random_range(0.1..1.0);
-        let model = match k % 3 {
-            0 => ContactModel::Frictionless,
-            1 => ContactModel::HardFinger { friction: mu },
-            _ => ContactModel::SoftFinger {
-                friction: mu,
-                torsional: 0.3,
-            },
-        };
+        let model = model_for(k, r.random_range(0.1..1.0));
         let n = r.random_range(2..=7);
         let c: Vec<_> = (0..n)
             .map(|_| {

@@ -99,15 +99,7 @@ fn pruned_nearest_facet_equals_full_hull_epsilon() {
     let (mut positive, mut zero, mut visited, mut full_facets) = (0, 0, 0usize, 0usize);
     for k in 0..3000 {
         let n = r.random_range(3..=6);
-        let mu = r.random_range(0.1..1.0);
-        let model = if k % 5 == 4 {
-            ContactModel::SoftFinger {
-                friction: mu,
-                torsional: 0.2,
-            }
-        } else {
-            ContactModel::HardFinger { friction: mu }
-        };
+        let model = hard_or_soft(k, r.random_range(0.1..1.0));
         let c = random_sphere_grasp(&mut r, n, model);
         let plane = (k % 4 == 3).then(|| PlanarFrame::new(Vector3::z()).unwrap());
         let planar = plane.is_some();
@@ -179,15 +171,7 @@ fn origin_interior_test_agrees_with_the_nearest_facet_search() {
     let (mut inside, mut outside) = (0, 0);
     for k in 0..3000 {
         let n = r.random_range(3..=6);
-        let mu = r.random_range(0.1..1.0);
-        let model = if k % 5 == 4 {
-            ContactModel::SoftFinger {
-                friction: mu,
-                torsional: 0.2,
-            }
-        } else {
-            ContactModel::HardFinger { friction: mu }
-        };
+        let model = hard_or_soft(k, r.random_range(0.1..1.0));
         let c = random_sphere_grasp(&mut r, n, model);
         let plane = (k % 4 == 3).then(|| PlanarFrame::new(Vector3::z()).unwrap());
         let g = GraspGeometry::new(&c, Point3::origin(), None, None, plane).unwrap();
@@ -239,4 +223,16 @@ fn origin_interior_test_agrees_with_the_nearest_facet_search() {
         inside > 500 && outside > 500,
         "inside {inside}, outside {outside}"
     );
+}
+
+/// Every fifth grasp soft-fingered (torsion 0.2), the others hard fingers, friction `mu`.
+fn hard_or_soft(k: usize, mu: f64) -> ContactModel {
+    if k % 5 == 4 {
+        ContactModel::SoftFinger {
+            friction: mu,
+            torsional: 0.2,
+        }
+    } else {
+        ContactModel::HardFinger { friction: mu }
+    }
 }
