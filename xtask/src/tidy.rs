@@ -74,6 +74,10 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
         ],
     ),
     (
+        "grasp-dataset",
+        &["grasp-core", "grasp-pipeline", "grasp-reports"],
+    ),
+    (
         "grasp-bench",
         &[
             "grasp-core",
@@ -95,9 +99,15 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
             "grasp-pipeline",
             "grasp-reports",
             "grasp-bench",
+            "grasp-dataset",
         ],
     ),
     ("xtask", &[]),
+    // The Python bindings: the composition layers, as the CLI.
+    (
+        "floatgrasp-python",
+        &["grasp-pipeline", "grasp-reports", "grasp-dataset"],
+    ),
     // The committed test data's locations (tests, benches and the bench report).
     ("repo-fixtures", &[]),
     // A user's index crate: the vocabulary, and the pipeline to run it.
@@ -116,6 +126,9 @@ pub const RESTRICTED: &[(&str, &[&str])] = &[
     ("image", &["vision", "grasp-reports", "grasp-cli"]),
     // The 3-D scene file is a report.
     ("gltf", &["grasp-reports"]),
+    // Tables of results are the dataset runner's.
+    ("parquet", &["grasp-dataset"]),
+    ("arrow", &["grasp-dataset"]),
 ];
 
 /// The most code lines (not blank, not a `//` comment, not in a `#[cfg(test)]` module)

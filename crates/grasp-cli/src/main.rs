@@ -12,13 +12,11 @@ use clap::{Parser, Subcommand};
 
 mod checks;
 mod commands;
-mod oblique_camera;
 mod outcome;
 mod photo_input;
 mod progress_display;
-mod written_grasp;
 
-use commands::{bench, hand, manipulate, plan, quality, reconstruct, run, views};
+use commands::{batch, bench, hand, manipulate, plan, quality, reconstruct, run, views};
 use outcome::{EXIT_INPUT_ERROR, EXIT_NO_GRASP, write_stdout};
 use progress_display::{ProgressDisplay, ProgressStyleKind};
 use tracing_subscriber::Layer;
@@ -73,6 +71,11 @@ enum Command {
     /// planar-bimanual|hand-sphere|hand-ellipsoid --out DIR` runs a closed-form scenario
     /// (`history.csv`, `summary.json`, plots).
     Manipulate(manipulate::ManipulateArgs),
+    /// Plan every object of a dataset manifest (JSON Lines) into a folder, resumably and by
+    /// shard (`--shard I/N`, or a Slurm array's or Kubernetes Indexed Job's environment):
+    /// one result line per object (`part-*.jsonl`) and a Parquet table; `grasp batch merge
+    /// --out DIR` joins the shards into `results.jsonl` and `results.parquet`.
+    Batch(batch::BatchArgs),
     /// Regenerate the benchmark report (used by `cargo xtask bench`).
     #[command(hide = true)]
     Bench(bench::BenchArgs),
@@ -111,6 +114,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Run(args) => run::run(args),
         Command::Quality(args) => quality::run(args),
+        Command::Batch(args) => batch::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Manipulate(args) => manipulate::run(args),
     };

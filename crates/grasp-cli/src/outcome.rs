@@ -1,6 +1,7 @@
 //! What a subcommand produced, and how it reaches stdout and the exit code.
 
 use grasp_pipeline::PipelineError;
+use grasp_reports::pretty_json;
 use serde::Serialize;
 
 /// Exit code of a usage or input error (as clap's own usage errors).
@@ -30,23 +31,6 @@ impl Outcome {
     /// A successful outcome printing `report` as pretty JSON.
     pub fn json(report: &impl Serialize) -> Result<Self, PipelineError> {
         Ok(Self::done(pretty_json(report)?))
-    }
-}
-
-/// `value` as pretty JSON; a value that cannot be serialised (a non-string map key) is an
-/// internal error.
-pub fn pretty_json(value: &impl Serialize) -> Result<String, PipelineError> {
-    serde_json::to_string_pretty(value).map_err(serialisation_error)
-}
-
-/// `value` as one line of JSON (errors as [`pretty_json`]).
-pub fn compact_json(value: &impl Serialize) -> Result<String, PipelineError> {
-    serde_json::to_string(value).map_err(serialisation_error)
-}
-
-fn serialisation_error(e: serde_json::Error) -> PipelineError {
-    PipelineError::Internal {
-        what: format!("serialising a report: {e}"),
     }
 }
 

@@ -16,7 +16,12 @@
 //!   `history.csv`, `summary.json` and plots;
 //! - [`manipulate_planned_grasp`]: the hand of a planned grasp ([`PlannedGraspFolder`], a
 //!   `grasp plan` output) moving the reconstructed object (`grasp manipulate --grasp`),
-//!   written by [`write_held_manipulation`].
+//!   written by [`write_held_manipulation`];
+//! - [`plan_object`]: one object's grasp planned and written as its folder (`grasp.json`
+//!   with its `status`, trajectories, `surface.ply`, `grasp.png`, `scene.glb`;
+//!   [`write_grasp`]), from an [`ObjectGraspRequest`] — a `grasp plan --object` call or one
+//!   line of a dataset manifest — after the checks that fail fast ([`check_fingers`],
+//!   [`check_points`], [`check_writable`]).
 //!
 //! ```
 //! use grasp_reports::HandReport;
@@ -33,10 +38,16 @@ mod held_manipulation;
 mod held_manipulation_files;
 mod manipulation_report;
 mod manipulation_task;
+mod object_grasp_request;
+mod oblique_camera;
 pub mod pictures;
+mod plan_checks;
+mod planned_grasp_files;
 mod planned_grasp_folder;
 mod planned_hold;
 mod plots;
+mod reconstruction_files;
+mod report_files;
 
 pub use grasp_scene::{
     CONTACT_NORMAL_LENGTH, GraspScene, ROOT_NODE, SceneError, SceneFinger, SceneMotion, scene_glb,
@@ -54,10 +65,25 @@ pub use manipulation_report::{
     write_hand_scenario, write_planar_bimanual, write_planar_bimanual_plots,
 };
 pub use manipulation_task::ManipulationTask;
+pub use object_grasp_request::{
+    ApproachKind, FeedKind, ObjectGraspRequest, grasp_approach, grip_tolerance, plan_object,
+};
+pub use oblique_camera::{oblique_photo, oblique_view, oblique_view_framing};
 pub use pictures::{
     GraspAnnotations, SCALE_BAR_M, annotate_grasp_picture, caption_picture, ellipsoid_overlay,
     grasp_picture, reticulum_picture, silhouette_picture,
 };
+pub use plan_checks::{
+    check_fingers, check_kcm, check_points, check_writable, load_hand, load_object,
+};
+pub use planned_grasp_files::{
+    ContactEntry, GraspFile, GraspSource, PlannedEntry, QualityEntry, ReasonEntry, write_grasp,
+};
 pub use planned_grasp_folder::PlannedGraspFolder;
 pub use planned_hold::{HoldContacts, PlannedHold, PlannedHoldError};
 pub use plots::{LineDash, LinePlot, PlotSeries};
+pub use reconstruction_files::{
+    ReconstructionFile, ReconstructionRequest, check_hull_voxel, check_view_count, hull_box_side,
+    write_reconstruction, write_reconstruction_files,
+};
+pub use report_files::{compact_json, create_file, io_err, pretty_json, save_png, write_text};

@@ -8,8 +8,9 @@ use grasp_bench::{BenchOptions, bench_report};
 use grasp_pipeline::PipelineError;
 use serde::Serialize;
 
-use crate::checks::{io_err, write_text};
-use crate::outcome::{Outcome, compact_json};
+use grasp_reports::{compact_json, io_err, write_text};
+
+use crate::outcome::Outcome;
 
 /// Arguments of `grasp bench`.
 #[derive(Debug, Args)]

@@ -10,8 +10,8 @@ use grasp_pipeline::PipelineError;
 use grasp_pipeline::hand_model::{Hand, HandOptions};
 use grasp_reports::HandReport;
 
-use crate::checks::io_err;
 use crate::outcome::Outcome;
+use grasp_reports::io_err;
 
 /// Arguments of `grasp hand`.
 #[derive(Debug, Args)]

@@ -21,8 +21,8 @@ use grasp_reports::{
 };
 use serde::Serialize;
 
-use crate::checks::{check_writable, load_hand};
 use crate::outcome::Outcome;
+use grasp_reports::{check_writable, load_hand};
 
 /// `--scenario`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -195,7 +195,7 @@ pub fn run(args: &ManipulateArgs) -> Result<Outcome, PipelineError> {
             .out
             .as_ref()
             .ok_or_else(|| usage("--scenario needs --out DIR".into()))?;
-        check_writable(out)?;
+        check_writable("--out", out)?;
         let report = run_manipulation(scenario, out)?;
         return Outcome::json(&ManipulateSummary {
             scenario: scenario.name(),
@@ -215,7 +215,7 @@ pub fn run(args: &ManipulateArgs) -> Result<Outcome, PipelineError> {
     }
     let task = task_from_args(&args.task, args.height, &args.axis, args.angle_deg)?;
     let out = args.out.clone().unwrap_or_else(|| dir.join("manipulation"));
-    check_writable(&out)?;
+    check_writable("--out", &out)?;
     let folder = PlannedGraspFolder::load(dir)?;
     let hand = load_hand(args.hand.as_deref())?;
     let params = HeldManipulationParams {

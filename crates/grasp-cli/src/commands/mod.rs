@@ -1,5 +1,6 @@
 //! One module per subcommand: its clap arguments and its `run`.
 
+pub mod batch;
 pub mod bench;
 pub mod hand;
 pub mod manipulate;

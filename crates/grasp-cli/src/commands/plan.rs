@@ -8,13 +8,16 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use grasp_pipeline::grasp_planner::TableIndex;
 use grasp_pipeline::{
-    FailureFallback, FeedMode, GraspApproach, IndexRefinement, PipelineError, PlannerRule,
-    VisualGraspParams, grasp_quality,
+    FailureFallback, GraspApproach, IndexRefinement, PipelineError, PlannerRule, VisualGraspParams,
+    grasp_quality,
 };
 
-use crate::checks::{check_fingers, check_points, check_writable, load_hand};
-use crate::outcome::{Outcome, pretty_json};
-use crate::written_grasp::{GraspSource, write_grasp};
+use grasp_reports::{
+    ApproachKind, FeedKind, GraspSource, check_fingers, check_kcm, check_points, check_writable,
+    grasp_approach, grip_tolerance, load_hand, pretty_json, write_grasp,
+};
+
+use crate::outcome::Outcome;
 
 /// What moves the fingertips in the parallel approach (`--rule`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -136,11 +139,6 @@ pub struct PlanArgs {
     out: PathBuf,
 }
 
-/// The grip tolerance of the index-driven rules: 1 cm when the centre of mass is enforced.
-fn grip_tolerance(k_cm: f64) -> Option<f64> {
-    (k_cm > 0.0).then_some(0.01)
-}
-
 impl RuleArg {
     /// The planner rule.
     pub fn rule(self, k_cm: f64) -> PlannerRule {
@@ -180,16 +178,15 @@ impl RefineArg {
 
 /// The approach of `--approach` with the feed of `--feed`.
 pub fn approach(approach: ApproachArg, feed: FeedArg) -> GraspApproach {
-    let feed = match feed {
-        FeedArg::FreeRunning => FeedMode::FreeRunning,
-        FeedArg::LockStep => FeedMode::LockStep { capacity: 4 },
+    let approach = match approach {
+        ApproachArg::Parallel => ApproachKind::Parallel,
+        ApproachArg::Serial => ApproachKind::Serial,
     };
-    match approach {
-        ApproachArg::Parallel => GraspApproach::Parallel { feed },
-        ApproachArg::Serial => GraspApproach::Serial {
-            index: TableIndex::Epsilon,
-        },
-    }
+    let feed = match feed {
+        FeedArg::FreeRunning => FeedKind::FreeRunning,
+        FeedArg::LockStep => FeedKind::LockStep,
+    };
+    grasp_approach(approach, feed)
 }
 
 /// The object of `grasp plan`: a mesh, or photos with their cameras; with what `grasp.json`
@@ -233,14 +230,15 @@ impl GraspInput {
 /// Checks the arguments, plans, writes and prints `grasp.json`.
 pub fn run(args: &PlanArgs) -> Result<Outcome, PipelineError> {
     let hand = load_hand(args.hand.as_deref())?;
-    check_fingers(args.fingers, &hand, args.rule == RuleArg::MirtichCanny)?;
-    if !(args.kcm.is_finite() && args.kcm >= 0.0) {
-        return Err(PipelineError::Usage {
-            message: format!("--kcm {}: expected a finite value >= 0", args.kcm),
-        });
-    }
-    check_points(args.points)?;
-    check_writable(&args.out)?;
+    check_fingers(
+        "--fingers",
+        args.fingers,
+        &hand,
+        args.rule == RuleArg::MirtichCanny,
+    )?;
+    check_kcm("--kcm", args.kcm)?;
+    check_points("--points", args.points)?;
+    check_writable("--out", &args.out)?;
     let input = GraspInput::load(args)?;
     let mut params = VisualGraspParams {
         fingers: args.fingers,

@@ -8,8 +8,8 @@ use std::path::PathBuf;
 use clap::Args;
 use grasp_pipeline::{PipelineError, grasp_quality};
 
-use crate::checks::io_err;
 use crate::outcome::Outcome;
+use grasp_reports::io_err;
 
 /// Arguments of `grasp quality`.
 #[derive(Debug, Args)]

@@ -16,9 +16,11 @@ use grasp_reports::{
 };
 use serde::Serialize;
 
-use crate::checks::{check_writable, load_hand, write_text};
-use crate::outcome::{Outcome, pretty_json};
-use crate::written_grasp::{GraspFile, GraspSource, write_grasp};
+use grasp_reports::{
+    GraspFile, GraspSource, check_writable, load_hand, pretty_json, write_grasp, write_text,
+};
+
+use crate::outcome::Outcome;
 
 /// Arguments of `grasp run`.
 #[derive(Debug, Args)]
@@ -41,7 +43,7 @@ const SCENE: &str = "embedded bottle-like object (12 cm, body radius 3 cm) on a 
 
 /// Plans both grasps, writes the report folder and prints the summary table.
 pub fn run(args: &RunArgs) -> Result<Outcome, PipelineError> {
-    check_writable(&args.out)?;
+    check_writable("--out", &args.out)?;
     let mesh = triangle_mesh::bottle_like_mesh(64, 64)?;
     let hand = load_hand(None)?;
     let mut grasps = Vec::new();
@@ -53,7 +55,7 @@ pub fn run(args: &RunArgs) -> Result<Outcome, PipelineError> {
             ..VisualGraspParams::default()
         };
         let out = args.out.join(format!("grasp_{fingers}_fingers"));
-        check_writable(&out)?;
+        check_writable("--out", &out)?;
         let file = write_grasp(
             GraspSource::Mesh(&mesh),
             &hand,

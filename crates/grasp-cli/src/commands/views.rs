@@ -15,8 +15,9 @@ use grasp_pipeline::{
 use grasp_reports::{ellipsoid_overlay, silhouette_picture};
 use serde::Serialize;
 
-use crate::checks::{io_err, save_png, write_text};
-use crate::outcome::{Outcome, pretty_json};
+use grasp_reports::{io_err, pretty_json, save_png, write_text};
+
+use crate::outcome::Outcome;
 
 /// Arguments of `grasp views`.
 #[derive(Debug, Args)]
@@ -164,7 +165,7 @@ fn save_jpeg<I>(
 where
     I: image::PixelWithColorType + image::Pixel<Subpixel = u8>,
 {
-    let file = crate::checks::create_file(path)?;
+    let file = grasp_reports::create_file(path)?;
     image::codecs::jpeg::JpegEncoder::new_with_quality(
         std::io::BufWriter::new(file),
         PHOTO_JPEG_QUALITY,

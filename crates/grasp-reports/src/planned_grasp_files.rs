@@ -16,15 +16,14 @@ use grasp_pipeline::{
     RejectReason, Stage, StageTimings, VisualGrasp, VisualGraspParams, grasp_quality, visual_grasp,
     visual_grasp_from_acquisition,
 };
-use grasp_reports::{
+use serde::Serialize;
+
+use crate::oblique_camera::{oblique_photo, oblique_view};
+use crate::report_files::{create_file, io_err, pretty_json, save_png, write_text};
+use crate::{
     GraspAnnotations, GraspScene, SceneError, SceneFinger, annotate_grasp_picture, grasp_picture,
     write_scene_glb,
 };
-use serde::Serialize;
-
-use crate::checks::{create_file, io_err, save_png, write_text};
-use crate::oblique_camera::{oblique_photo, oblique_view};
-use crate::outcome::pretty_json;
 
 /// One reason a grasp was not accepted: a failed check's code (docs/conventions.md) or
 /// `no_grasp_planned`, and the message with the measured value.
@@ -175,7 +174,7 @@ fn is_planning_failure(e: &PipelineError) -> bool {
 #[derive(Debug, Clone, Copy)]
 pub enum GraspSource<'a> {
     /// A mesh, rendered by the simulated eye-in-hand camera, on the table at its lowest point.
-    Mesh(&'a triangle_mesh::TriangleMesh),
+    Mesh(&'a grasp_pipeline::triangle_mesh::TriangleMesh),
     /// Photos with their calibrated cameras (`grasp plan --views`), the table at z = 0.
     Photos(&'a Acquisition),
 }

@@ -2,8 +2,8 @@
 
 use grasp_pipeline::PipelineError;
 use grasp_pipeline::grasp_core::{Camera, Point3, Vector3};
+use grasp_pipeline::triangle_mesh::TriangleMesh;
 use grasp_pipeline::vision::{self, CameraModel, SceneParams, VisionError};
-use triangle_mesh::TriangleMesh;
 
 /// A 640 × 480 pinhole camera (f = 525 px) looking at the centre of the object's bounding
 /// box from `direction` (world frame, need not be unit), 1.6 box diagonals away, and its
