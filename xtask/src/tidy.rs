@@ -237,8 +237,8 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The crate a source path belongs to (`crates/<name>/...`, `examples/<name>/...` or
-/// `xtask`).
+/// The crate a source path belongs to (`crates/<name>/...`, `examples/<name>/...`,
+/// `python/...` (the bindings, `floatgrasp-python`) or `xtask`).
 fn crate_of(root: &Path, path: &Path) -> String {
     let rel = path.strip_prefix(root).unwrap_or(path);
     let mut parts = rel
@@ -246,6 +246,7 @@ fn crate_of(root: &Path, path: &Path) -> String {
         .map(|c| c.as_os_str().to_string_lossy().into_owned());
     match parts.next().as_deref() {
         Some("crates" | "examples") => parts.next().unwrap_or_default(),
+        Some("python") => "floatgrasp-python".to_string(),
         Some(other) => other.to_string(),
         None => String::new(),
     }
@@ -447,7 +448,8 @@ pub fn check_unused_dependencies(
 }
 
 /// Markdown and script files of the repository the link rule reads: the README, `docs/`,
-/// every crate's and example's README, the fuzz and fixtures READMEs, `.ci/run`.
+/// every crate's and example's README, the fuzz, fixtures, Python and deploy READMEs,
+/// `.ci/run`.
 fn documentation_files(root: &Path) -> anyhow::Result<Vec<PathBuf>> {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
         if !dir.exists() {
@@ -467,7 +469,9 @@ fn documentation_files(root: &Path) -> anyhow::Result<Vec<PathBuf>> {
         Ok(())
     }
     let mut out = vec![root.join("README.md"), root.join(".ci/run")];
-    for dir in ["docs", "crates", "examples", "fuzz", "fixtures"] {
+    for dir in [
+        "docs", "crates", "examples", "fuzz", "fixtures", "python", "deploy",
+    ] {
         walk(&root.join(dir), &mut out)?;
     }
     out.retain(|p| p.is_file());
@@ -567,6 +571,7 @@ pub fn check_all(root: &Path) -> anyhow::Result<Vec<Violation>> {
     rust_files(&root.join("crates"), &mut files)?;
     rust_files(&root.join("xtask"), &mut files)?;
     rust_files(&root.join("examples"), &mut files)?;
+    rust_files(&root.join("python"), &mut files)?;
     files.sort();
     for path in files {
         let text = std::fs::read_to_string(&path)

@@ -24,11 +24,12 @@ fn the_workspace_keeps_its_architecture_invariants() {
 fn every_crate_of_the_design_exists() {
     let root = workspace_root();
     // Every crate of the architecture's map (docs/architecture.md) but xtask lives under
-    // crates/, or examples/ for the users' example crates.
+    // crates/, or examples/ for the users' example crates; the Python bindings in python/.
     for name in ALLOWED.iter().map(|(k, _)| *k).filter(|k| *k != "xtask") {
         let dir = ["crates", "examples"]
             .iter()
             .map(|d| root.join(d).join(name))
+            .chain((name == "floatgrasp-python").then(|| root.join("python")))
             .find(|d| d.join("Cargo.toml").is_file())
             .unwrap_or_else(|| panic!("{name}: no crates/{name} or examples/{name}"));
         assert!(

@@ -59,11 +59,14 @@ use crate::unseen_objects::{
 };
 
 /// Options of [`bench_report`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct BenchOptions {
     /// Shrink the work for a test: only `k_cm = 1`, 6 global plane directions instead of 24,
     /// one timing repetition instead of 3. The report says it is a quick run.
     pub quick: bool,
+    /// The `grasp` binary, for the dataset section's `grasp batch` processes (the CLI gives
+    /// itself); `None` leaves that section unmeasured.
+    pub grasp_binary: Option<std::path::PathBuf>,
 }
 
 /// The thesis' Table 3.1: `[bottle, teddy bear] × [Q1 local, Q1 global, Q2 local, Q2 global,
@@ -1026,6 +1029,7 @@ pub fn bench_report(out_dir: &Path, opts: &BenchOptions) -> Result<String, Pipel
     report_progress(task, 3, 5);
     timing_section(&mut md, &hand, &bottle, opts)?;
     batch_quality_section(&mut md, opts.quick)?;
+    dataset_section(&mut md, opts)?;
     report_progress(task, 4, 5);
     chapter_4_section(&mut md, &fig_dir, opts)?;
     report_progress(task, 5, 5);
@@ -1238,6 +1242,94 @@ fn batch_quality_section(md: &mut String, quick: bool) -> Result<(), PipelineErr
          ≥ 10,000 grasps/s on 2 cores — {sel:.0}, {}. The selection is {:.1}× the full report.",
         if sel >= 10_000.0 { "met" } else { "missed" },
         sel / full
+    );
+    Ok(())
+}
+
+/// The "Datasets" section: `grasp batch` over the unseen-object set with 1 and 2 worker
+/// processes ([`crate::measure_throughput`]), 3 runs each (1 in a quick run), and the
+/// projection to a cluster.
+fn dataset_section(md: &mut String, opts: &BenchOptions) -> Result<(), PipelineError> {
+    let set = unseen_object_set(&fixture(""))?;
+    let _ = writeln!(
+        md,
+        "\n## Datasets — `grasp batch` over the {} unseen objects, 1 and 2 workers\n",
+        set.len()
+    );
+    let Some(grasp) = &opts.grasp_binary else {
+        md.push_str("Not measured: the report was computed without the `grasp` binary.\n");
+        return Ok(());
+    };
+    let dir = std::env::temp_dir().join(format!("grasp_bench_dataset_{}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    let manifest = crate::write_dataset(&set, &dir.join("meshes"))?;
+    let reps = if opts.quick { 1 } else { 3 };
+    let mut runs: Vec<Vec<crate::ThroughputRun>> = vec![Vec::new(), Vec::new()];
+    for rep in 0..reps {
+        for (slot, workers) in [1usize, 2].into_iter().enumerate() {
+            let out = dir.join(format!("out_{workers}_{rep}"));
+            runs[slot].push(crate::measure_throughput(
+                grasp,
+                &manifest,
+                set.len(),
+                workers,
+                &out,
+            )?);
+        }
+    }
+    let _ = fs::remove_dir_all(&dir);
+    let _ = writeln!(
+        md,
+        "The unseen-object set above written as OBJ files and listed in a manifest (one line \
+         per object, the defaults of `grasp plan`), planned by `grasp batch` processes on this \
+         2-core machine: **1 worker** = one process over the whole manifest, **2 workers** = \
+         `--shard 0/2` and `--shard 1/2` at once (every grasp already runs reconstruction and \
+         planning on two threads, so two workers share the cores). Runs per configuration: {reps}, \
+         alternating, a fresh output folder per run; every object's files are written \
+         (`grasp.json`, trajectories, surface, pictures, `scene.glb`), every result line \
+         flushed to disk. Then `grasp batch merge` (`results.jsonl`, `results.parquet`).\n\n\
+         | workers | objects | s per run | objects/min (median) | objects/min (range) | merge s |\n\
+         |---|---|---|---|---|---|"
+    );
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut rates = Vec::new();
+    for r in &runs {
+        let per_min: Vec<f64> = r
+            .iter()
+            .map(crate::ThroughputRun::objects_per_minute)
+            .collect();
+        let lo = per_min.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = per_min.iter().copied().fold(0.0, f64::max);
+        let m = median(per_min.clone());
+        rates.push(m);
+        let secs: Vec<String> = r.iter().map(|x| format!("{:.1}", x.seconds)).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {m:.0} | {lo:.0}–{hi:.0} | {:.2} |",
+            r[0].workers,
+            r[0].objects,
+            secs.join(", "),
+            median(r.iter().map(|x| x.merge_seconds).collect())
+        );
+    }
+    let (r1, r2) = (rates[0], rates[1]);
+    let nodes = 750.0;
+    let objects = 1_000_000.0;
+    let _ = writeln!(
+        md,
+        "\n2 workers give {:.2}× the objects per minute of 1. **Projection.** Objects are \
+         independent (no shared state but the output folder), so the cost grows linearly with \
+         their number: N objects on M machines like this one, each with 2 workers, take about \
+         N / (M × {r2:.0}) minutes — e.g. 1,000,000 objects on 750 such nodes \
+         (1,500 cores, Dex-Net's scale) about {:.0} minutes, plus the merge, which reads each \
+         result line once. A node with more cores runs about one worker per 2 cores at the \
+         per-worker rate measured here ({:.0} objects/min for one worker alone).",
+        r2 / r1,
+        objects / (nodes * r2),
+        r1
     );
     Ok(())
 }

@@ -15,7 +15,14 @@ fn png_size(path: &Path) -> (u32, u32) {
 fn quick_bench_report_has_every_table_and_writes_the_figures() {
     let dir = std::env::temp_dir().join(format!("grasp_bench_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let md = bench_report(&dir, &BenchOptions { quick: true }).unwrap();
+    let md = bench_report(
+        &dir,
+        &BenchOptions {
+            quick: true,
+            grasp_binary: None,
+        },
+    )
+    .unwrap();
     for heading in [
         "## Table 3.1",
         "**k_cm = 1**",

@@ -31,7 +31,12 @@ struct Written {
 
 /// Computes the report and writes it.
 pub fn run(args: &BenchArgs) -> Result<Outcome, PipelineError> {
-    let markdown = bench_report(&args.out, &BenchOptions { quick: args.quick })?;
+    // The dataset section runs `grasp batch` processes: this binary.
+    let options = BenchOptions {
+        quick: args.quick,
+        grasp_binary: std::env::current_exe().ok(),
+    };
+    let markdown = bench_report(&args.out, &options)?;
     std::fs::create_dir_all(&args.out).map_err(io_err(&args.out))?;
     let path = args.out.join("bench.md");
     write_text(&path, &markdown)?;
