@@ -2,7 +2,7 @@
 """Plan the grasp of every mesh of a folder as Ray tasks, resumably.
 
 Each mesh (``.obj``, ``.stl``) becomes one line of ``OUT/manifest.jsonl`` (its ``id`` the
-file's stem, ``fit_size`` and ``fingers`` as given) and one Ray task that calls the
+file's name, ``fit_size``, ``fingers`` and ``feed`` as given) and one Ray task that calls the
 bindings (``floatgrasp.dataset.plan_entry``) and returns the object's result line. Only the
 driver writes: it appends each result to ``OUT/part-ray.jsonl`` as soon as it arrives
 (flushed to disk), so a crashed worker, a cancelled task or a killed driver loses at most
@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 from typing import Any, Callable, Dict, List, Optional
 
@@ -36,7 +37,15 @@ MESH_SUFFIXES = (".obj", ".stl")
 WRITER = "ray"
 
 
-def build_manifest(mesh_dir: str, out: str, fit_size: Optional[float], fingers: int) -> str:
+def mesh_id(file_name: str) -> str:
+    """The object id of a mesh file: its name, with what an id may not hold replaced by
+    ``_`` (an id names the object's result folder)."""
+    return re.sub(r"[^A-Za-z0-9._-]", "_", file_name)[:128]
+
+
+def build_manifest(
+    mesh_dir: str, out: str, fit_size: Optional[float], fingers: int, feed: str
+) -> str:
     """Writes ``out/manifest.jsonl``, one line per mesh of ``mesh_dir`` (sorted by name)."""
     meshes = sorted(f for f in os.listdir(mesh_dir) if f.lower().endswith(MESH_SUFFIXES))
     if not meshes:
@@ -46,7 +55,8 @@ def build_manifest(mesh_dir: str, out: str, fit_size: Optional[float], fingers: 
         o: Dict[str, Any] = {
             "mesh": os.path.abspath(os.path.join(mesh_dir, m)),
             "fingers": fingers,
-            "id": os.path.splitext(m)[0],
+            "feed": feed,
+            "id": mesh_id(m),
         }
         if fit_size is not None:
             o["fit_size"] = fit_size
@@ -70,19 +80,25 @@ def plan_dataset(
     *,
     fit_size: Optional[float] = 0.14,
     fingers: int = 3,
+    feed: str = "free-running",
     on_submitted: Optional[Callable[[Dict[Any, dataset.Entry]], None]] = None,
 ) -> Dict[str, Any]:
     """Plans every mesh of ``mesh_dir`` not yet in ``out`` (Ray must be initialised);
     returns the merge summary with ``planned`` (this run) and ``lost`` (tasks that ended
     without a result: a crashed worker or a cancelled task; a rerun plans them)."""
     os.makedirs(out, exist_ok=True)
-    manifest = build_manifest(mesh_dir, out, fit_size, fingers)
+    manifest = build_manifest(mesh_dir, out, fit_size, fingers, feed)
     log = dataset.ResultLog(out, WRITER)
     lost = []
     planned = 0
     try:
         done = dataset.done_keys(out)
-        todo = [e for e in dataset.read_manifest(manifest) if e.key not in done]
+        # A repeated object (first_index != index) is planned once, by its first line.
+        todo = [
+            e
+            for e in dataset.read_manifest(manifest)
+            if e.first_index == e.index and e.key not in done
+        ]
         base = os.path.dirname(manifest)
         pending = {plan_task.remote(tuple(e), base, out): e for e in todo}
         if on_submitted is not None:
@@ -112,6 +128,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--fit-size", type=float, default=None,
                     help="scale each mesh to this largest side (m), e.g. 0.14")
     ap.add_argument("--fingers", type=int, default=3)
+    ap.add_argument("--feed", default="free-running", choices=["free-running", "lock-step"])
     ap.add_argument("--address", default=None, help="a Ray cluster to join (e.g. auto)")
     ap.add_argument("--num-cpus", type=int, default=None,
                     help="CPUs of the local cluster (default: every core)")
@@ -120,7 +137,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         ray.init(address=args.address)
     else:
         ray.init(num_cpus=args.num_cpus)
-    summary = plan_dataset(args.mesh_dir, args.out, fit_size=args.fit_size, fingers=args.fingers)
+    summary = plan_dataset(
+        args.mesh_dir, args.out, fit_size=args.fit_size, fingers=args.fingers, feed=args.feed
+    )
     print(json.dumps(summary, indent=2))
     return 0 if not summary["lost"] and not summary.get("missing") else 1
 

@@ -63,6 +63,10 @@ def _vec3(v: Any, name: str) -> list:
     return a.tolist()
 
 
+def _measure_list(measures: Union[str, Iterable[str]]) -> str:
+    return measures if isinstance(measures, str) else ",".join(measures)
+
+
 def quality(
     positions: Any,
     normals: Any,
@@ -77,7 +81,7 @@ def quality(
     object_radius: Optional[float] = None,
     torque_scale: Optional[float] = None,
     linf: bool = False,
-    measures: Optional[Iterable[str]] = None,
+    measures: Optional[Union[str, Iterable[str]]] = None,
 ) -> Dict[str, Any]:
     """The quality indices of one grasp, as ``grasp quality`` computes them.
 
@@ -118,7 +122,7 @@ def quality(
         request["object_radius"] = float(object_radius)
     if torque_scale is not None:
         request["torque_scale"] = float(torque_scale)
-    listed = None if measures is None else ",".join(measures)
+    listed = None if measures is None else _measure_list(measures)
     return json.loads(_native.quality_json(json.dumps(request), listed))
 
 
@@ -133,7 +137,7 @@ def quality_batch(
     planar: bool = False,
     plane_normal: Optional[Any] = None,
     torsional_friction: float = 0.0,
-    measures: Iterable[str] = ("q1", "q2", "q3", "force_closure"),
+    measures: Union[str, Iterable[str]] = ("q1", "q2", "q3", "force_closure"),
 ) -> Dict[str, np.ndarray]:
     """The quality indices of ``B`` grasps of ``k`` contacts each, in parallel on every core.
 
@@ -171,7 +175,7 @@ def quality_batch(
         cone_edges=int(cone_edges),
         planar=bool(planar),
         plane_normal=plane,
-        measures=",".join(measures),
+        measures=_measure_list(measures),
     )
 
 

@@ -26,9 +26,12 @@ ResultLog = _native.ResultLog
 
 
 class Entry(NamedTuple):
-    """One object of a manifest: its index, its key and its line (JSON) as written."""
+    """One object of a manifest: its index, the index of the first line with the same key
+    (``first_index == index`` unless the line repeats an earlier object, which is planned
+    once), its key and its line (JSON) as written."""
 
     index: int
+    first_index: int
     key: str
     line: str
 

@@ -6,21 +6,25 @@
 
 use std::path::PathBuf;
 
-use grasp_dataset::{ResultLog, merge, parse_entry, plan_entry, read_manifest, read_results};
+use grasp_dataset::{ResultLog, merge, parse_entry, plan_entry, read_keys, read_manifest};
 use pyo3::prelude::*;
 
 use crate::to_py_err;
 
-/// The manifest's objects as `(index, key, line)`: `line` the entry's fields as written
-/// (JSON), for [`plan_manifest_line`].
+/// The manifest's objects as `(index, first_index, key, line)`: `first_index` the index of
+/// the first line with the same key (a repeated object is planned once), `line` the
+/// entry's fields as written (JSON), for [`plan_manifest_line`].
 #[pyfunction]
-fn manifest_entries(path: PathBuf) -> PyResult<Vec<(usize, String, String)>> {
-    let entries = read_manifest(&path).map_err(to_py_err)?;
+fn manifest_entries(
+    py: Python<'_>,
+    path: PathBuf,
+) -> PyResult<Vec<(usize, usize, String, String)>> {
+    let entries = py.detach(|| read_manifest(&path)).map_err(to_py_err)?;
     entries
         .into_iter()
         .map(|e| {
             let line = serde_json::to_string(&e.fields).map_err(to_py_err)?;
-            Ok((e.index, e.key, line))
+            Ok((e.index, e.first_index, e.key, line))
         })
         .collect()
 }
@@ -37,15 +41,17 @@ fn plan_manifest_line(
     out: PathBuf,
 ) -> PyResult<String> {
     let entry = parse_entry(line, index, &base_dir).map_err(to_py_err)?;
-    let result = py.detach(|| plan_entry(&entry, &out));
+    let result = py.detach(|| crate::guarded(|| Ok(plan_entry(&entry, &out))))?;
     serde_json::to_string(&result).map_err(to_py_err)
 }
 
 /// The keys of every object some result log of `out` holds.
 #[pyfunction]
-fn done_keys(out: PathBuf) -> PyResult<Vec<String>> {
-    let (results, _) = read_results(&out).map_err(to_py_err)?;
-    Ok(results.into_iter().map(|r| r.key).collect())
+fn done_keys(py: Python<'_>, out: PathBuf) -> PyResult<Vec<String>> {
+    let keys = py.detach(|| read_keys(&out)).map_err(to_py_err)?;
+    let mut keys: Vec<String> = keys.into_iter().collect();
+    keys.sort();
+    Ok(keys)
 }
 
 /// Merges the result logs of `out` into `results.jsonl` and `results.parquet`; returns the
@@ -71,11 +77,13 @@ pub struct PyResultLog {
 impl PyResultLog {
     /// Opens (creating) writer `writer`'s log in `out`.
     #[new]
-    fn new(out: PathBuf, writer: &str) -> PyResult<Self> {
-        let (log, results) = ResultLog::open(&out, writer).map_err(to_py_err)?;
+    fn new(py: Python<'_>, out: PathBuf, writer: &str) -> PyResult<Self> {
+        let (log, keys) = py
+            .detach(|| ResultLog::open(&out, writer))
+            .map_err(to_py_err)?;
         Ok(Self {
             log: Some(log),
-            keys: results.into_iter().map(|r| r.key).collect(),
+            keys,
         })
     }
 
@@ -87,14 +95,14 @@ impl PyResultLog {
 
     /// The log's file.
     #[getter]
-    fn path(&self) -> PyResult<PathBuf> {
-        Ok(self.open_log()?.path().to_path_buf())
+    fn path(&self) -> PyResult<String> {
+        Ok(self.open_log()?.path().display().to_string())
     }
 
     /// Appends one result line (as [`plan_manifest_line`] returns it), flushed to disk.
-    fn append_line(&mut self, line: &str) -> PyResult<()> {
+    fn append_line(&mut self, py: Python<'_>, line: &str) -> PyResult<()> {
         match self.log.as_mut() {
-            Some(log) => log.append_line(line).map_err(to_py_err),
+            Some(log) => py.detach(|| log.append_line(line)).map_err(to_py_err),
             None => Err(to_py_err("the result log is closed")),
         }
     }

@@ -27,6 +27,22 @@ pub(crate) fn to_py_err(e: impl std::fmt::Display) -> PyErr {
     FloatgraspError::new_err(e.to_string())
 }
 
+/// Runs `work` and turns a panic inside it into a `FloatgraspError` (an internal error: the
+/// libraries return errors for bad input; a panic is a bug to report), so no call of the
+/// bindings raises Python's `PanicException`.
+pub(crate) fn guarded<T>(work: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|panic| {
+        let what = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic without a message".into());
+        Err(to_py_err(format!(
+            "internal error (please report it): {what}"
+        )))
+    })
+}
+
 /// The module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {

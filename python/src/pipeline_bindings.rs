@@ -9,16 +9,14 @@ use std::path::PathBuf;
 use grasp_reports::{ObjectGraspRequest, ReconstructionRequest, plan_object, write_reconstruction};
 use pyo3::prelude::*;
 
-use crate::to_py_err;
+use crate::{guarded, to_py_err};
 
 /// Plans the object of `request_json` into the folder `out`; returns `grasp.json`'s content
 /// as JSON (status `ok` or `failed` with its reasons; bad input raises).
 #[pyfunction]
 fn plan_json(py: Python<'_>, request_json: &str, out: PathBuf) -> PyResult<String> {
     let request: ObjectGraspRequest = serde_json::from_str(request_json).map_err(to_py_err)?;
-    let file = py
-        .detach(|| plan_object(&request, &out))
-        .map_err(to_py_err)?;
+    let file = py.detach(|| guarded(|| plan_object(&request, &out).map_err(to_py_err)))?;
     serde_json::to_string(&file).map_err(to_py_err)
 }
 
@@ -27,9 +25,8 @@ fn plan_json(py: Python<'_>, request_json: &str, out: PathBuf) -> PyResult<Strin
 #[pyfunction]
 fn reconstruct_json(py: Python<'_>, request_json: &str, out: PathBuf) -> PyResult<String> {
     let request: ReconstructionRequest = serde_json::from_str(request_json).map_err(to_py_err)?;
-    let report = py
-        .detach(|| write_reconstruction(&request, &out))
-        .map_err(to_py_err)?;
+    let report =
+        py.detach(|| guarded(|| write_reconstruction(&request, &out).map_err(to_py_err)))?;
     serde_json::to_string(&report).map_err(to_py_err)
 }
 

@@ -4,7 +4,8 @@
 //! the GIL released.
 
 use grasp_pipeline::grasp_quality::{
-    ContactSpec, QualityMeasures, QualityRequest, QualityWorkspace, evaluate_requests_measures,
+    ContactSpec, MeasuredQuality, QualityMeasure, QualityMeasures, QualityRequest,
+    QualityWorkspace, evaluate_requests_measures,
 };
 use numpy::{IntoPyArray, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::prelude::*;
@@ -36,8 +37,8 @@ fn quality_json(py: Python<'_>, request_json: &str, measures: Option<&str>) -> P
 
 /// The measures of `B` grasps: `positions` and `normals` `(B, k, 3)` (object frame, m;
 /// normals outward), `centers` `(B, 3)`; the other options as in a request, shared by
-/// every grasp. Returns a dict of numpy arrays of length `B`, one per measured field
-/// (NaN, or False for `force_closure`, where the grasp is invalid), plus `valid` (bool) and
+/// every grasp. Returns a dict of numpy arrays of length `B`, one per field of the measures
+/// asked for (NaN, or False for `force_closure`, where the grasp is invalid), plus `valid` (bool) and
 /// `errors` (a list of `B` strings, empty where valid).
 #[pyfunction]
 #[pyo3(signature = (positions, normals, centers, *, contact_model, friction, torsional_friction, cone_edges, planar, plane_normal, measures=None))]
@@ -91,35 +92,35 @@ fn quality_batch<'py>(
         .collect();
     let results = py.detach(|| evaluate_requests_measures(&requests, measures));
     let out = PyDict::new(py);
-    let column = |get: &dyn Fn(&grasp_pipeline::grasp_quality::MeasuredQuality) -> Option<f64>| {
-        let values: Vec<f64> = results
-            .iter()
-            .map(|r| r.as_ref().ok().and_then(get).unwrap_or(f64::NAN))
-            .collect();
-        let any = results
-            .iter()
-            .any(|r| r.as_ref().ok().and_then(get).is_some());
-        (any, values)
-    };
-    type Getter = fn(&grasp_pipeline::grasp_quality::MeasuredQuality) -> Option<f64>;
-    let floats: [(&str, Getter); 6] = [
-        ("q1_min_singular_value", |m| m.q1_min_singular_value),
-        ("q2_ellipsoid_volume", |m| m.q2_ellipsoid_volume),
-        ("q3_epsilon", |m| m.q3_epsilon),
-        ("gws_volume", |m| m.gws_volume),
-        ("cei_deg", |m| m.cei_deg),
-        ("eegi_deg", |m| m.eegi_deg),
+    type Getter = fn(&MeasuredQuality) -> Option<f64>;
+    // The columns follow the measures asked for, whatever the grasps gave (NaN where a
+    // grasp is invalid, or where a measure is undefined, e.g. Mirtich-Canny beyond three
+    // contacts).
+    let floats: [(&str, QualityMeasure, Getter); 7] = [
+        ("q1_min_singular_value", QualityMeasure::Q1, |m| {
+            m.q1_min_singular_value
+        }),
+        ("q2_ellipsoid_volume", QualityMeasure::Q2, |m| {
+            m.q2_ellipsoid_volume
+        }),
+        ("q3_epsilon", QualityMeasure::Q3, |m| m.q3_epsilon),
+        ("q3_linf_epsilon", QualityMeasure::Q3Linf, |m| {
+            m.q3_linf_epsilon
+        }),
+        ("gws_volume", QualityMeasure::GwsVolume, |m| m.gws_volume),
+        ("cei_deg", QualityMeasure::MirtichCanny, |m| m.cei_deg),
+        ("eegi_deg", QualityMeasure::MirtichCanny, |m| m.eegi_deg),
     ];
-    for (name, get) in floats {
-        let (any, values) = column(&get);
-        if any {
+    for (name, measure, get) in floats {
+        if measures.contains(measure) {
+            let values: Vec<f64> = results
+                .iter()
+                .map(|r| r.as_ref().ok().and_then(get).unwrap_or(f64::NAN))
+                .collect();
             out.set_item(name, values.into_pyarray(py))?;
         }
     }
-    if results
-        .iter()
-        .any(|r| r.as_ref().is_ok_and(|m| m.force_closure.is_some()))
-    {
+    if measures.contains(QualityMeasure::ForceClosure) {
         let fc: Vec<bool> = results
             .iter()
             .map(|r| {

@@ -99,24 +99,33 @@ def test_third_party_hand_loads():
     assert all(j.shape == (6, len(q)) for j in h.jacobians(q))
 
 
-def test_against_pinocchio(hand):
+def test_against_pinocchio():
     pin = pytest.importorskip("pinocchio")
-    from floatgrasp._native import Hand  # noqa: F401  (same class)
-    import floatgrasp as fg
 
     urdf = str(THIRD_PARTY / "allegro_hand_right.urdf")
-    h = fg.Hand.from_urdf(urdf)
+    h = floatgrasp.Hand.from_urdf(urdf)
     model = pin.buildModelFromUrdf(urdf)
     data = model.createData()
     q = h.mid_configuration()
     qp = pin.neutral(model)
     for name, value in zip(h.joint_names, q):
-        j = model.getJointId(name)
-        qp[model.joints[j].idx_q] = value
+        qp[model.joints[model.getJointId(name)].idx_q] = value
     pin.forwardKinematics(model, data, qp)
+    pin.computeJointJacobians(model, data, qp)
     pin.updateFramePlacements(model, data)
     palm = model.getFrameId(h.palm_link)
-    for f, pose in zip(h.fingers, h.fingertip_poses(q)):
+    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    # The palm does not move with q (no joint above it), so palm-frame velocities are the
+    # world-aligned ones rotated into the palm's axes.
+    assert np.allclose(pin.getFrameJacobian(model, data, palm, world), 0.0)
+    r_palm = data.oMf[palm].rotation
+    for f, pose, jac in zip(h.fingers, h.fingertip_poses(q), h.jacobians(q)):
         tip = model.getFrameId(f["tip_link"])
         rel = data.oMf[palm].inverse() * data.oMf[tip]
         np.testing.assert_allclose(pose[:3, 3], rel.translation, atol=1e-9)
+        np.testing.assert_allclose(pose[:3, :3], rel.rotation, atol=1e-9)
+        jp = pin.getFrameJacobian(model, data, tip, world)
+        for c, name in enumerate(h.joint_names):
+            v = model.joints[model.getJointId(name)].idx_v
+            np.testing.assert_allclose(jac[:3, c], r_palm.T @ jp[:3, v], atol=1e-9)
+            np.testing.assert_allclose(jac[3:, c], r_palm.T @ jp[3:, v], atol=1e-9)

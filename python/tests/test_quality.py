@@ -113,3 +113,13 @@ def test_q3_agrees_with_scipy_qhull():
         assert b["q3_epsilon"][g] == pytest.approx(q3, rel=1e-7, abs=1e-9)
         if q3 > 1e-9:
             assert bool(b["force_closure"][g]) == fc
+
+
+def test_batch_columns_follow_the_measures_asked_for():
+    empty = floatgrasp.quality_batch(np.zeros((0, 4, 3)), np.zeros((0, 4, 3)), center=[0, 0, 0])
+    assert {"q1_min_singular_value", "q3_epsilon", "force_closure"} <= set(empty)
+    assert len(empty["q3_epsilon"]) == 0 and empty["errors"] == []
+    p, n = random_sphere_grasps(5, 4, seed=5)
+    bad = floatgrasp.quality_batch(p, np.zeros_like(n), center=[0, 0, 0], measures="q3,gws_volume")
+    assert set(bad) == {"q3_epsilon", "gws_volume", "valid", "errors"}
+    assert np.isnan(bad["gws_volume"]).all() and not bad["valid"].any()

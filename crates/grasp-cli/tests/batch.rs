@@ -31,7 +31,7 @@ fn grasp(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String) {
     )
 }
 
-/// A manifest of five real meshes and one missing file, in `dir`.
+/// A manifest of five real meshes, one missing file and a repeated line, in `dir`.
 fn manifest(dir: &Path) -> PathBuf {
     let meshes = [
         "ycb_006_mustard_bottle.obj",
@@ -44,19 +44,25 @@ fn manifest(dir: &Path) -> PathBuf {
     for m in meshes {
         let path = fixture(&format!("third_party/{m}"));
         text.push_str(&format!(
-            "{{\"mesh\": {:?}, \"fit_size\": 0.14}}\n",
+            "{{\"mesh\": {:?}, \"fit_size\": 0.14, \"feed\": \"lock-step\"}}\n",
             path.display().to_string()
         ));
     }
     text.push_str("{\"mesh\": \"no_such_mesh.obj\", \"id\": \"missing\"}\n");
+    // Object 6 repeats object 0: one object, planned once (by shard 0, object 0's).
+    let first = text.lines().nth(1).unwrap().to_string();
+    text.push_str(&first);
+    text.push('\n');
     let path = dir.join("objects.jsonl");
     std::fs::write(&path, text).unwrap();
     path
 }
 
+/// The complete lines of a result log (a line being written has no newline yet).
 fn lines(path: &Path) -> Vec<serde_json::Value> {
-    std::fs::read_to_string(path)
-        .unwrap_or_default()
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let complete = text.rfind('\n').map_or(0, |p| p + 1);
+    text[..complete]
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect()
@@ -120,6 +126,8 @@ fn shards_killed_and_resumed_then_merged() {
     );
     assert_eq!(code, 0, "{stderr}");
     let s0: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(s0["shard_objects"], 3);
+    assert_eq!(s0["repeated_lines"], 1);
     assert_eq!(s0["already_done"], before);
     assert_eq!(s0["planned"], 3 - before);
     let shard0 = lines(&part0);
@@ -140,7 +148,7 @@ fn shards_killed_and_resumed_then_merged() {
     let (code, stdout, stderr) = grasp(&["batch", "merge", "--out", o, "--manifest", m], &[]);
     assert_eq!(code, 0, "{stderr}");
     let merged: serde_json::Value = serde_json::from_str(&stdout).unwrap();
-    assert_eq!(merged["objects"], 6);
+    assert_eq!(merged["objects"], 6, "seven lines, six objects");
     assert_eq!(merged["duplicates"], 0);
     assert_eq!(merged["missing"], serde_json::json!([]));
     assert_eq!(merged["errors"], 1);
@@ -167,7 +175,8 @@ fn shards_killed_and_resumed_then_merged() {
             .unwrap()
             .contains("no_such_mesh.obj")
     );
-    // The Parquet table: a file with the magic bytes at both ends, one row per object.
+    // The Parquet table: a Parquet file (magic bytes at both ends); its rows are read back
+    // by the Python tests (pyarrow).
     let table = std::fs::read(out.join("results.parquet")).unwrap();
     assert!(table.starts_with(b"PAR1") && table.ends_with(b"PAR1"));
     std::fs::remove_dir_all(&dir).ok();

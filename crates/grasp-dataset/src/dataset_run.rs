@@ -14,7 +14,7 @@ use crate::error::DatasetError;
 use crate::manifest::read_manifest;
 use crate::object_result::{ResultStatus, plan_entry};
 use crate::parquet_table::{FlatRow, write_parquet};
-use crate::result_log::{ResultLog, read_results};
+use crate::result_log::{ResultLog, for_each_result, read_keys};
 use crate::shard::Shard;
 
 /// What a shard run did.
@@ -22,9 +22,9 @@ use crate::shard::Shard;
 pub struct ShardSummary {
     /// The shard, `I/N`.
     pub shard: String,
-    /// Objects of the manifest.
+    /// Objects of the manifest (its lines; a repeated object counts once per line).
     pub manifest_objects: usize,
-    /// Objects of this shard.
+    /// Objects of this shard (first lines of their key only).
     pub shard_objects: usize,
     /// Of those, already in a result log (skipped).
     pub already_done: usize,
@@ -36,6 +36,9 @@ pub struct ShardSummary {
     pub failed: usize,
     /// Of the planned: could not be planned.
     pub errors: usize,
+    /// Lines of this shard that repeat an earlier line's object (planned by that line's
+    /// shard, not again).
+    pub repeated_lines: usize,
     /// The shard's result log.
     pub results: PathBuf,
     /// The shard's Parquet table (every result of its log).
@@ -58,13 +61,13 @@ pub fn run_shard(
     let (mut log, own) = ResultLog::open(out, &writer)?;
     // Done: any complete result of any log in the folder (a previous run with other shards
     // included); this log's own lines were read under its lock.
-    let (others, _) = read_results(out)?;
-    let done: std::collections::HashSet<String> = others
+    let mut done = read_keys(out)?;
+    done.extend(own);
+    let in_shard: Vec<_> = entries.iter().filter(|e| shard.contains(e.index)).collect();
+    let mine: Vec<_> = in_shard
         .iter()
-        .chain(own.iter())
-        .map(|r| r.key.clone())
+        .filter(|e| e.first_index == e.index)
         .collect();
-    let mine: Vec<_> = entries.iter().filter(|e| shard.contains(e.index)).collect();
     let todo: Vec<_> = mine.iter().filter(|e| !done.contains(&e.key)).collect();
     let mut summary = ShardSummary {
         shard: shard.to_string(),
@@ -75,18 +78,14 @@ pub fn run_shard(
         ok: 0,
         failed: 0,
         errors: 0,
+        repeated_lines: in_shard.len() - mine.len(),
         results: log.path().to_path_buf(),
         table: out.join(format!("part-{writer}.parquet")),
         elapsed_s: 0.0,
     };
-    let mut seen = std::collections::HashSet::new();
     let task = "batch: objects";
     for (k, entry) in todo.iter().enumerate() {
         report_progress(task, k, todo.len());
-        // Two identical lines are one object: plan it once.
-        if !seen.insert(entry.key.clone()) {
-            continue;
-        }
         let result = plan_entry(entry, out);
         log.append(&result)?;
         summary.planned += 1;
@@ -98,10 +97,14 @@ pub fn run_shard(
         on_result(&result);
     }
     report_progress(task, todo.len(), todo.len());
-    drop(log);
-    let (_, own) = ResultLog::open(out, &writer)?;
-    let rows: Vec<FlatRow> = own.iter().map(FlatRow::of).collect();
+    // The shard's table, from its log read one line at a time, the log still held.
+    let mut rows = Vec::new();
+    for_each_result(log.path(), |r, _| {
+        rows.push(FlatRow::of(&r));
+        Ok(())
+    })?;
     write_parquet(&rows, &summary.table)?;
+    drop(log);
     summary.elapsed_s = start.elapsed().as_secs_f64();
     Ok(summary)
 }

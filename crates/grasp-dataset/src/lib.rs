@@ -49,5 +49,5 @@ pub use manifest::{
 pub use merge::{MergeSummary, merge};
 pub use object_result::{ObjectResult, ResultReason, ResultStatus, object_folder, plan_entry};
 pub use parquet_table::{FlatRow, ROWS_PER_GROUP, schema, write_parquet};
-pub use result_log::{PART_PREFIX, ResultLog, part_path, read_results};
+pub use result_log::{PART_PREFIX, ResultLog, for_each_result, part_path, read_keys, result_logs};
 pub use shard::{MAX_SHARDS, Shard};

@@ -28,9 +28,13 @@ pub struct ManifestEntry {
     /// count): the order of the merged results and the shard it belongs to.
     pub index: usize,
     /// What identifies it across runs, shards and merges: the line's `id`, or else a
-    /// 64-bit FNV-1a hash (16 hex digits) of its request with every default filled in, so
-    /// two lines asking for the same thing are one object.
+    /// 64-bit FNV-1a hash (16 hex digits) of its request as written (paths as in the
+    /// manifest, so the key does not depend on where the manifest is read from) with every
+    /// default filled in: two lines asking for the same thing are one object.
     pub key: String,
+    /// The index of the first line with this key (`index` itself for the first): a repeated
+    /// object is planned once, by the shard of its first line.
+    pub first_index: usize,
     /// The request, paths resolved against the manifest's folder.
     pub request: ObjectGraspRequest,
     /// The line's fields as written (repeated in the result line).
@@ -42,7 +46,9 @@ pub struct ManifestEntry {
 pub fn read_manifest(path: &Path) -> Result<Vec<ManifestEntry>, DatasetError> {
     let file = std::fs::File::open(path).map_err(DatasetError::io(path))?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut entries = Vec::new();
+    let mut entries: Vec<ManifestEntry> = Vec::new();
+    // key -> (first index, its line number, its request as JSON)
+    let mut seen: std::collections::HashMap<String, (usize, usize, String)> = Default::default();
     for (n, line) in std::io::BufReader::new(file).lines().enumerate() {
         let line = line.map_err(DatasetError::io(path))?;
         let text = line.trim().trim_start_matches('\u{feff}');
@@ -60,7 +66,24 @@ pub fn read_manifest(path: &Path) -> Result<Vec<ManifestEntry>, DatasetError> {
                 text.len()
             )));
         }
-        entries.push(parse_entry(text, entries.len(), &base).map_err(bad)?);
+        let mut entry = parse_entry(text, entries.len(), &base).map_err(bad)?;
+        let request = serde_json::to_string(&entry.request).unwrap_or_default();
+        match seen.get(&entry.key) {
+            Some((first, first_line, first_request)) => {
+                if *first_request != request {
+                    return Err(bad(format!(
+                        "id {:?} is also on line {first_line} with another request; an id \
+                         names one object (its result folder): give each object its own",
+                        entry.key
+                    )));
+                }
+                entry.first_index = *first;
+            }
+            None => {
+                seen.insert(entry.key.clone(), (entry.index, n + 1, request));
+            }
+        }
+        entries.push(entry);
     }
     Ok(entries)
 }
@@ -84,15 +107,16 @@ pub fn parse_entry(text: &str, index: usize, base: &Path) -> Result<ManifestEntr
     };
     let mut request: ObjectGraspRequest =
         serde_json::from_value(Value::Object(request_fields)).map_err(|e| e.to_string())?;
-    request.mesh = resolve(base, &request.mesh);
-    request.hand = request.hand.as_deref().map(|h| resolve(base, h));
     let key = match id {
         Some(id) => id,
         None => request_key(&request),
     };
+    request.mesh = resolve(base, &request.mesh);
+    request.hand = request.hand.as_deref().map(|h| resolve(base, h));
     Ok(ManifestEntry {
         index,
         key,
+        first_index: index,
         request,
         fields,
     })
@@ -115,8 +139,8 @@ fn resolve(base: &Path, p: &Path) -> PathBuf {
     }
 }
 
-/// The key of a request without `id`: FNV-1a (64 bits) of its JSON with every default
-/// filled in, as 16 hex digits.
+/// The key of a request without `id`: FNV-1a (64 bits) of its JSON (paths as written in
+/// the manifest) with every default filled in, as 16 hex digits.
 pub fn request_key(request: &ObjectGraspRequest) -> String {
     // Serialising a plain struct of paths and numbers cannot fail.
     let canonical = serde_json::to_string(request).unwrap_or_default();
@@ -154,6 +178,14 @@ mod tests {
         assert_eq!(same.key, e.key);
         let other = parse_entry(r#"{"mesh": "m/koala.obj"}"#, 0, Path::new("/d")).unwrap();
         assert_ne!(other.key, e.key);
+        // Wherever the manifest is read from, the key is the same.
+        let moved = parse_entry(
+            r#"{"mesh": "m/koala.obj", "fit_size": 0.14}"#,
+            3,
+            Path::new("/mnt/x"),
+        )
+        .unwrap();
+        assert_eq!(moved.key, e.key);
     }
 
     #[test]
@@ -171,5 +203,44 @@ mod tests {
         assert!(e.contains("parallel"), "{e}");
         let e = parse_entry(r#"{"mesh": "a.obj", "id": "koala"}"#, 0, base).unwrap();
         assert_eq!(e.key, "koala");
+    }
+}
+
+#[cfg(test)]
+mod manifest_file_tests {
+    use super::*;
+
+    fn manifest(name: &str, text: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("grasp_manifest_{}_{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("objects.jsonl");
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    #[test]
+    fn repeated_objects_point_at_their_first_line() {
+        let path = manifest(
+            "repeat",
+            "# a comment\n{\"mesh\": \"a.obj\"}\n\n{\"mesh\": \"b.obj\"}\n{\"mesh\": \"a.obj\", \"fingers\": 3}\n",
+        );
+        let e = read_manifest(&path).unwrap();
+        assert_eq!(e.iter().map(|x| x.index).collect::<Vec<_>>(), [0, 1, 2]);
+        assert_eq!(
+            e.iter().map(|x| x.first_index).collect::<Vec<_>>(),
+            [0, 1, 0]
+        );
+        assert_eq!(e[2].key, e[0].key);
+    }
+
+    #[test]
+    fn an_id_names_one_object() {
+        let path = manifest(
+            "id",
+            "{\"mesh\": \"a.obj\", \"id\": \"x\"}\n{\"mesh\": \"b.obj\", \"id\": \"x\"}\n",
+        );
+        let err = read_manifest(&path).unwrap_err().to_string();
+        assert!(err.contains(":2:") && err.contains("line 1"), "{err}");
     }
 }

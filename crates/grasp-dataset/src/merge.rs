@@ -1,20 +1,20 @@
 //! The shards' results joined ([`merge`]): every complete line of every result log of the
 //! output folder, one per object (the first line of a key, in log-name then line order,
-//! wins; the dropped duplicates are counted), in manifest order, written as
-//! `results.jsonl` and `results.parquet` (through temporary files renamed into place).
+//! wins; the dropped duplicates are counted), in manifest order, copied as written into
+//! `results.jsonl`, and `results.parquet` (both through temporary files renamed into place).
 //! With the manifest, the objects that no log holds are listed.
 
-use std::collections::{HashMap, HashSet};
-use std::io::Write;
+use std::collections::HashSet;
+use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
 use crate::error::DatasetError;
 use crate::manifest::read_manifest;
-use crate::object_result::ResultStatus;
+use crate::object_result::{ObjectResult, ResultStatus};
 use crate::parquet_table::{FlatRow, write_parquet};
-use crate::result_log::read_results;
+use crate::result_log::{locate_results, result_logs};
 
 /// What [`merge`] wrote.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -41,41 +41,69 @@ pub struct MergeSummary {
 }
 
 /// Merges the result logs of `out` (see the module docs); `manifest` lists what is missing.
+/// Memory stays small whatever the dataset: a first pass reads each line's index and key
+/// only, the second copies the chosen lines one at a time.
 pub fn merge(out: &Path, manifest: Option<&Path>) -> Result<MergeSummary, DatasetError> {
-    let (mut results, parts) = read_results(out)?;
+    let parts = result_logs(out)?;
+    // First pass: where each key's first result is.
+    let mut chosen: Vec<(usize, usize, std::ops::Range<u64>)> = Vec::new();
     let mut seen = HashSet::new();
-    let before = results.len();
-    results.retain(|r| seen.insert(r.key.clone()));
-    let duplicates = before - results.len();
-    results.sort_by_key(|r| r.index);
+    let mut duplicates = 0;
+    for (p, part) in parts.iter().enumerate() {
+        for (key, range) in locate_results(part)? {
+            if seen.insert(key.key) {
+                chosen.push((key.index, p, range));
+            } else {
+                duplicates += 1;
+            }
+        }
+    }
+    chosen.sort_by_key(|(index, p, r)| (*index, *p, r.start));
     let missing = match manifest {
         Some(m) => {
             let entries = read_manifest(m)?;
-            let mut listed = HashMap::new();
-            for e in &entries {
-                listed.entry(e.key.clone()).or_insert(e.index);
-            }
-            let mut missing: Vec<(usize, String)> = listed
-                .into_iter()
-                .filter(|(k, _)| !seen.contains(k))
-                .map(|(k, i)| (i, k))
-                .collect();
-            missing.sort();
-            Some(missing.into_iter().map(|(_, k)| k).collect())
+            Some(
+                entries
+                    .iter()
+                    .filter(|e| e.first_index == e.index && !seen.contains(&e.key))
+                    .map(|e| e.key.clone())
+                    .collect(),
+            )
         }
         None => None,
     };
+    // Second pass: the chosen lines, in manifest order, copied as written.
     let path = out.join("results.jsonl");
-    let tmp = out.join("results.jsonl.tmp");
+    let tmp = out.join(format!("results.jsonl.{}.tmp", std::process::id()));
     let mut w =
         std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(DatasetError::io(&tmp))?);
-    for r in &results {
-        let line = serde_json::to_string(r).map_err(|e| DatasetError::Result {
-            path: path.clone(),
+    let mut files = parts
+        .iter()
+        .map(|p| std::fs::File::open(p).map_err(DatasetError::io(p)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut rows = Vec::with_capacity(chosen.len());
+    let (mut ok, mut failed, mut errors) = (0, 0, 0);
+    let mut line = Vec::new();
+    for (_, p, range) in &chosen {
+        let file = &mut files[*p];
+        line.resize((range.end - range.start) as usize, 0);
+        file.seek(SeekFrom::Start(range.start))
+            .and_then(|_| file.read_exact(&mut line))
+            .map_err(DatasetError::io(&parts[*p]))?;
+        let r: ObjectResult = serde_json::from_slice(&line).map_err(|e| DatasetError::Result {
+            path: parts[*p].clone(),
             line: 0,
             message: e.to_string(),
         })?;
-        writeln!(w, "{line}").map_err(DatasetError::io(&tmp))?;
+        match r.status {
+            ResultStatus::Ok => ok += 1,
+            ResultStatus::Failed => failed += 1,
+            ResultStatus::Error => errors += 1,
+        }
+        rows.push(FlatRow::of(&r));
+        w.write_all(&line)
+            .and_then(|()| w.write_all(b"\n"))
+            .map_err(DatasetError::io(&tmp))?;
     }
     w.into_inner()
         .map_err(|e| DatasetError::Io {
@@ -86,15 +114,13 @@ pub fn merge(out: &Path, manifest: Option<&Path>) -> Result<MergeSummary, Datase
         .map_err(DatasetError::io(&tmp))?;
     std::fs::rename(&tmp, &path).map_err(DatasetError::io(&path))?;
     let table = out.join("results.parquet");
-    let rows: Vec<FlatRow> = results.iter().map(FlatRow::of).collect();
     write_parquet(&rows, &table)?;
-    let count = |s| results.iter().filter(|r| r.status == s).count();
     Ok(MergeSummary {
         parts: parts.len(),
-        objects: results.len(),
-        ok: count(ResultStatus::Ok),
-        failed: count(ResultStatus::Failed),
-        errors: count(ResultStatus::Error),
+        objects: rows.len(),
+        ok,
+        failed,
+        errors,
         duplicates,
         missing,
         results: path,

@@ -75,14 +75,25 @@ pub fn object_folder(key: &str) -> String {
     format!("objects/{key}")
 }
 
-/// Plans `entry` and writes its grasp folder under `out` (`objects/KEY`), as `grasp plan`
-/// would; never fails: an input error or a panic of the planner becomes a result with
+/// Plans `entry` and writes its grasp folder under `out` (`objects/KEY`, emptied first), as
+/// `grasp plan` would; never fails: an input error or a panic of the planner becomes a result with
 /// status `error` and its reason, so a dataset run goes on.
 pub fn plan_entry(entry: &ManifestEntry, out: &Path) -> ObjectResult {
     let folder = object_folder(&entry.key);
     let start = Instant::now();
+    let dir = out.join(&folder);
+    // A folder left by a run killed while planning this object: start it afresh, so its
+    // files are all of one planning.
+    let cleared = match std::fs::remove_dir_all(&dir) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
+        _ => Ok(()),
+    };
     let planned = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        plan_object(&entry.request, &out.join(&folder))
+        cleared.map_err(|source| grasp_pipeline::PipelineError::Io {
+            path: dir.clone(),
+            source,
+        })?;
+        plan_object(&entry.request, &dir)
     }));
     let (status, reasons, grasp) = match planned {
         Ok(Ok(file)) => {

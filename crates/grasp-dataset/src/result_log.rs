@@ -3,11 +3,16 @@
 //! driver), each line one [`ObjectResult`] written whole with one `write` and flushed to
 //! disk before the next object starts. A run killed mid-way leaves at most one torn line at
 //! the end of its log: readers ignore it and [`ResultLog::open`] cuts it off, so a
-//! half-written result is never counted and the object is planned again.
+//! half-written result is never counted and the object is planned again. A write that
+//! fails is cut back off too, so the log never holds a broken complete line.
 
+use std::collections::HashSet;
 use std::fs::File;
-use std::io::{Read, Seek, SeekFrom, Write};
+use std::io::{BufRead, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use serde::de::DeserializeOwned;
 
 use crate::error::DatasetError;
 use crate::object_result::ObjectResult;
@@ -20,19 +25,28 @@ pub fn part_path(dir: &Path, writer: &str) -> PathBuf {
     dir.join(format!("{PART_PREFIX}{writer}.jsonl"))
 }
 
-/// One writer's result log, held (an exclusive file lock) while it is open.
+/// One writer's result log, held (an exclusive file lock where the file system has them)
+/// while it is open.
 #[derive(Debug)]
 pub struct ResultLog {
     path: PathBuf,
     file: File,
 }
 
+/// What identifies a result line, read without the rest of it.
+#[derive(Debug, Deserialize)]
+pub(crate) struct ResultKey {
+    pub index: usize,
+    pub key: String,
+}
+
 impl ResultLog {
     /// Opens (or creates) writer `writer`'s log in `dir` (created if needed), cuts off a torn
-    /// last line, and returns it with the results it already holds. Another process holding
-    /// the same log is [`DatasetError::Busy`]; a valid writer name is 1 to 64 letters,
-    /// digits, `-` or `_`.
-    pub fn open(dir: &Path, writer: &str) -> Result<(ResultLog, Vec<ObjectResult>), DatasetError> {
+    /// last line, and returns it with the keys of the results it already holds. Another
+    /// process holding the same log is [`DatasetError::Busy`]; on a file system without
+    /// file locks (some cluster mounts) the log opens unlocked, with a warning. A valid
+    /// writer name is 1 to 64 letters, digits, `-` or `_`.
+    pub fn open(dir: &Path, writer: &str) -> Result<(ResultLog, Vec<String>), DatasetError> {
         if !(1..=64).contains(&writer.len())
             || !writer
                 .chars()
@@ -55,21 +69,29 @@ impl ResultLog {
         match file.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => return Err(DatasetError::Busy { path }),
+            Err(std::fs::TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {
+                tracing::warn!(
+                    "{}: this file system has no file locks; make sure no other run writes \
+                     this shard",
+                    path.display()
+                );
+            }
             Err(std::fs::TryLockError::Error(e)) => {
                 return Err(DatasetError::Io { path, source: e });
             }
         }
-        let mut bytes = Vec::new();
-        file.read_to_end(&mut bytes)
-            .map_err(DatasetError::io(&path))?;
-        let (results, complete) = parse_log(&path, &bytes)?;
-        if complete < bytes.len() {
-            file.set_len(complete as u64)
-                .map_err(DatasetError::io(&path))?;
+        let mut keys = Vec::new();
+        let complete = scan_lines(&path, |n, body, _| {
+            keys.push(parse_line::<ResultKey>(&path, n, body)?.key);
+            Ok(())
+        })?;
+        let length = file.metadata().map_err(DatasetError::io(&path))?.len();
+        if complete < length {
+            file.set_len(complete).map_err(DatasetError::io(&path))?;
         }
-        file.seek(SeekFrom::Start(complete as u64))
+        file.seek(SeekFrom::Start(complete))
             .map_err(DatasetError::io(&path))?;
-        Ok((ResultLog { path, file }, results))
+        Ok((ResultLog { path, file }, keys))
     }
 
     /// The log's file.
@@ -79,68 +101,95 @@ impl ResultLog {
 
     /// Appends `result` as one line and flushes it to disk.
     pub fn append(&mut self, result: &ObjectResult) -> Result<(), DatasetError> {
-        let mut line = serde_json::to_string(result).map_err(|e| DatasetError::Result {
+        let line = serde_json::to_string(result).map_err(|e| DatasetError::Result {
             path: self.path.clone(),
             line: 0,
             message: e.to_string(),
         })?;
-        line.push('\n');
-        self.append_line(&line)
+        self.write_line(line.as_bytes())
     }
 
-    /// Appends one result line already serialised (`line`, one JSON object ending in `\n`;
-    /// checked) and flushes it to disk.
+    /// Appends one result line already serialised (`line`, one JSON object, with or
+    /// without its final `\n`; checked to be a result) and flushes it to disk.
     pub fn append_line(&mut self, line: &str) -> Result<(), DatasetError> {
         let body = line.strip_suffix('\n').unwrap_or(line);
-        if body.contains('\n') {
-            return Err(DatasetError::Result {
-                path: self.path.clone(),
-                line: 0,
-                message: "a result line holds no newline".into(),
-            });
-        }
-        serde_json::from_str::<ObjectResult>(body).map_err(|e| DatasetError::Result {
+        let bad = |message: String| DatasetError::Result {
             path: self.path.clone(),
             line: 0,
-            message: e.to_string(),
-        })?;
-        let mut bytes = Vec::with_capacity(body.len() + 1);
-        bytes.extend_from_slice(body.as_bytes());
-        bytes.push(b'\n');
-        self.file
-            .write_all(&bytes)
-            .and_then(|()| self.file.sync_data())
-            .map_err(DatasetError::io(&self.path))
-    }
-}
-
-/// The complete lines of a log as results, and the length of the complete part (a torn
-/// last line — no final newline — is not counted).
-fn parse_log(path: &Path, bytes: &[u8]) -> Result<(Vec<ObjectResult>, usize), DatasetError> {
-    let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
-    let text = std::str::from_utf8(&bytes[..complete]).map_err(|e| DatasetError::Result {
-        path: path.to_path_buf(),
-        line: 0,
-        message: format!("not UTF-8: {e}"),
-    })?;
-    let mut results = Vec::new();
-    for (n, line) in text.lines().enumerate() {
-        if line.trim().is_empty() {
-            continue;
+            message,
+        };
+        if body.contains('\n') {
+            return Err(bad("a result line holds no newline".into()));
         }
-        let r = serde_json::from_str(line).map_err(|e| DatasetError::Result {
-            path: path.to_path_buf(),
-            line: n + 1,
-            message: e.to_string(),
-        })?;
-        results.push(r);
+        serde_json::from_str::<ObjectResult>(body).map_err(|e| bad(e.to_string()))?;
+        self.write_line(body.as_bytes())
     }
-    Ok((results, complete))
+
+    fn write_line(&mut self, body: &[u8]) -> Result<(), DatasetError> {
+        let start = self
+            .file
+            .stream_position()
+            .map_err(DatasetError::io(&self.path))?;
+        let mut bytes = Vec::with_capacity(body.len() + 1);
+        bytes.extend_from_slice(body);
+        bytes.push(b'\n');
+        let written = self
+            .file
+            .write_all(&bytes)
+            .and_then(|()| self.file.sync_data());
+        if let Err(e) = written {
+            // Cut the partial line back off, so the log stays a list of whole results.
+            let _ = self
+                .file
+                .set_len(start)
+                .and_then(|()| self.file.seek(SeekFrom::Start(start)).map(|_| ()));
+            return Err(DatasetError::Io {
+                path: self.path.clone(),
+                source: e,
+            });
+        }
+        Ok(())
+    }
 }
 
-/// Every result of every log in `dir` (complete lines only; logs in name order, lines in
-/// order), with the logs read. A missing folder has none.
-pub fn read_results(dir: &Path) -> Result<(Vec<ObjectResult>, Vec<PathBuf>), DatasetError> {
+/// Calls `each(line number, body, start offset)` for every complete, non-blank line of the
+/// file at `path`, reading it line by line (memory: one line); returns the length of its
+/// complete lines (a torn last line — no final newline — is neither passed nor counted).
+fn scan_lines(
+    path: &Path,
+    mut each: impl FnMut(usize, &[u8], u64) -> Result<(), DatasetError>,
+) -> Result<u64, DatasetError> {
+    let file = File::open(path).map_err(DatasetError::io(path))?;
+    let mut reader = std::io::BufReader::new(file);
+    let mut line = Vec::new();
+    let mut offset = 0u64;
+    for n in 1.. {
+        line.clear();
+        let read = reader
+            .read_until(b'\n', &mut line)
+            .map_err(DatasetError::io(path))?;
+        if read == 0 || line.last() != Some(&b'\n') {
+            break;
+        }
+        let body = &line[..line.len() - 1];
+        if !body.iter().all(u8::is_ascii_whitespace) {
+            each(n, body, offset)?;
+        }
+        offset += read as u64;
+    }
+    Ok(offset)
+}
+
+fn parse_line<T: DeserializeOwned>(path: &Path, n: usize, body: &[u8]) -> Result<T, DatasetError> {
+    serde_json::from_slice(body).map_err(|e| DatasetError::Result {
+        path: path.to_path_buf(),
+        line: n,
+        message: e.to_string(),
+    })
+}
+
+/// The result logs of `dir`, in name order (none for a missing folder).
+pub fn result_logs(dir: &Path) -> Result<Vec<PathBuf>, DatasetError> {
     let mut parts = Vec::new();
     match std::fs::read_dir(dir) {
         Ok(entries) => {
@@ -162,10 +211,38 @@ pub fn read_results(dir: &Path) -> Result<(Vec<ObjectResult>, Vec<PathBuf>), Dat
         }
     }
     parts.sort();
-    let mut results = Vec::new();
-    for part in &parts {
-        let bytes = std::fs::read(part).map_err(DatasetError::io(part))?;
-        results.extend(parse_log(part, &bytes)?.0);
+    Ok(parts)
+}
+
+/// Where each result of a log is: (index, key, byte range of its line), complete lines
+/// only, each line read for its index and key alone.
+pub(crate) fn locate_results(
+    path: &Path,
+) -> Result<Vec<(ResultKey, std::ops::Range<u64>)>, DatasetError> {
+    let mut out = Vec::new();
+    scan_lines(path, |n, body, start| {
+        out.push((parse_line(path, n, body)?, start..start + body.len() as u64));
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// The keys of every result some log of `dir` holds (complete lines only; each line read
+/// for its key alone).
+pub fn read_keys(dir: &Path) -> Result<HashSet<String>, DatasetError> {
+    let mut keys = HashSet::new();
+    for part in result_logs(dir)? {
+        keys.extend(locate_results(&part)?.into_iter().map(|(k, _)| k.key));
     }
-    Ok((results, parts))
+    Ok(keys)
+}
+
+/// Every result of the log at `path`, one at a time, to `each` with its line as written
+/// (complete lines only).
+pub fn for_each_result(
+    path: &Path,
+    mut each: impl FnMut(ObjectResult, &[u8]) -> Result<(), DatasetError>,
+) -> Result<(), DatasetError> {
+    scan_lines(path, |n, body, _| each(parse_line(path, n, body)?, body))?;
+    Ok(())
 }

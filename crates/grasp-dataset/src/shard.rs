@@ -1,8 +1,10 @@
 //! Which part of the manifest one run plans ([`Shard`]): given as `I/N`, or read from the
 //! environment of the engine that runs it — a Kubernetes Indexed Job
 //! (`JOB_COMPLETION_INDEX`, with the total in `FLOATGRASP_SHARD_COUNT`, which the Job sets
-//! to its `completions`) or a Slurm job array (`SLURM_ARRAY_TASK_ID`, counted from
-//! `SLURM_ARRAY_TASK_MIN`, of `SLURM_ARRAY_TASK_COUNT`). Object `k` of the manifest belongs
+//! to its `completions`) or a Slurm job array (`SLURM_ARRAY_TASK_ID` of
+//! `FLOATGRASP_SHARD_COUNT` when that is set — then a task resubmitted alone, `sbatch
+//! --array=7`, is still shard 7 — else counted from `SLURM_ARRAY_TASK_MIN` of
+//! `SLURM_ARRAY_TASK_COUNT`). Object `k` of the manifest belongs
 //! to shard `k mod N`, so shards are balanced whatever the manifest's order.
 
 use crate::error::DatasetError;
@@ -73,7 +75,11 @@ impl Shard {
                 }),
             }
         };
+        let total = number("FLOATGRASP_SHARD_COUNT")?;
         if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
+            if let Some(count) = total {
+                return Shard::new(id, count).map(Some);
+            }
             let count = number("SLURM_ARRAY_TASK_COUNT")?.ok_or_else(|| DatasetError::Shard {
                 spec: format!("SLURM_ARRAY_TASK_ID={id}"),
                 reason:
@@ -88,7 +94,7 @@ impl Shard {
             return Shard::new(index, count).map(Some);
         }
         if let Some(index) = number("JOB_COMPLETION_INDEX")? {
-            let count = number("FLOATGRASP_SHARD_COUNT")?.ok_or_else(|| DatasetError::Shard {
+            let count = total.ok_or_else(|| DatasetError::Shard {
                 spec: format!("JOB_COMPLETION_INDEX={index}"),
                 reason: "FLOATGRASP_SHARD_COUNT is not set: set it to the Job's completions".into(),
             })?;
@@ -170,6 +176,20 @@ mod tests {
         assert_eq!(
             Shard::from_environment(k8s).unwrap(),
             Some(Shard { index: 2, count: 4 })
+        );
+        // A Slurm task resubmitted alone keeps its shard when the total is given.
+        let alone = env(&[
+            ("SLURM_ARRAY_TASK_ID", "7"),
+            ("SLURM_ARRAY_TASK_MIN", "7"),
+            ("SLURM_ARRAY_TASK_COUNT", "1"),
+            ("FLOATGRASP_SHARD_COUNT", "32"),
+        ]);
+        assert_eq!(
+            Shard::from_environment(alone).unwrap(),
+            Some(Shard {
+                index: 7,
+                count: 32
+            })
         );
         let e = Shard::from_environment(env(&[("JOB_COMPLETION_INDEX", "2")])).unwrap_err();
         assert!(e.to_string().contains("FLOATGRASP_SHARD_COUNT"), "{e}");
