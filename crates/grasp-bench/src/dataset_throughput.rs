@@ -11,6 +11,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::Instant;
 
 use grasp_pipeline::PipelineError;
+use grasp_reports::io_err;
 use triangle_mesh::TriangleMesh;
 
 /// One measured configuration: `workers` shard processes over the whole manifest.
@@ -33,13 +34,6 @@ impl ThroughputRun {
     }
 }
 
-fn io(path: &Path) -> impl Fn(std::io::Error) -> PipelineError + '_ {
-    move |source| PipelineError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
 /// Writes `mesh` as a Wavefront OBJ at `path`.
 fn write_obj(mesh: &TriangleMesh, path: &Path) -> Result<(), PipelineError> {
     let mut text = String::new();
@@ -49,12 +43,12 @@ fn write_obj(mesh: &TriangleMesh, path: &Path) -> Result<(), PipelineError> {
     for t in &mesh.triangles {
         let _ = writeln!(text, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
     }
-    std::fs::write(path, text).map_err(io(path))
+    std::fs::write(path, text).map_err(io_err(path))
 }
 
 /// Writes every object of `set` into `dir` and a manifest listing them; returns its path.
 pub fn write_dataset(set: &[(String, TriangleMesh)], dir: &Path) -> Result<PathBuf, PipelineError> {
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    std::fs::create_dir_all(dir).map_err(io_err(dir))?;
     let mut manifest = String::new();
     for (k, (_, mesh)) in set.iter().enumerate() {
         let file = format!("object_{k:02}.obj");
@@ -62,7 +56,7 @@ pub fn write_dataset(set: &[(String, TriangleMesh)], dir: &Path) -> Result<PathB
         let _ = writeln!(manifest, "{{\"mesh\": \"{file}\"}}");
     }
     let path = dir.join("objects.jsonl");
-    std::fs::write(&path, manifest).map_err(io(&path))?;
+    std::fs::write(&path, manifest).map_err(io_err(&path))?;
     Ok(path)
 }
 
@@ -74,11 +68,11 @@ fn spawn(grasp: &Path, args: &[&str]) -> Result<Child, PipelineError> {
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
-        .map_err(io(grasp))
+        .map_err(io_err(grasp))
 }
 
 fn wait(grasp: &Path, mut child: Child) -> Result<(), PipelineError> {
-    let status = child.wait().map_err(io(grasp))?;
+    let status = child.wait().map_err(io_err(grasp))?;
     if !status.success() {
         return Err(PipelineError::Internal {
             what: format!("`grasp batch` exited with {status}"),
