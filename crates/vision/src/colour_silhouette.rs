@@ -43,6 +43,7 @@
 use image::{GrayImage, RgbImage};
 
 use crate::error::VisionError;
+use crate::gaussian_blur::gaussian_blur;
 use crate::renderer::RenderedView;
 use crate::silhouette::{
     Polarity, Silhouette, SilhouetteParams, extract_silhouette, silhouette_at,
@@ -217,7 +218,7 @@ pub fn extract_colour_silhouette(
 
 fn pre_blur(image: &RgbImage, sigma: f64) -> RgbImage {
     if sigma > 0.0 {
-        imageproc::filter::gaussian_blur_f32(image, sigma as f32)
+        gaussian_blur(image, sigma as f32)
     } else {
         image.clone()
     }

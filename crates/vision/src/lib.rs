@@ -40,6 +40,7 @@ mod camera_model;
 mod colour_silhouette;
 mod detection;
 mod error;
+mod gaussian_blur;
 mod image_source;
 mod photo_look;
 mod renderer;

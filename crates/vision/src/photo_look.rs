@@ -18,6 +18,7 @@ use image::{GrayImage, RgbImage};
 
 use crate::camera_model::CameraModel;
 use crate::error::VisionError;
+use crate::gaussian_blur::gaussian_blur;
 use crate::renderer::{RenderedView, SceneParams, noisy_bytes, project_all, rasterize};
 use triangle_mesh::TriangleMesh;
 
@@ -217,7 +218,7 @@ pub(crate) fn render_photo(
             |_, i| buf[i] = 255,
         );
         if look.shadow_softness_px > 0.0 {
-            hard = imageproc::filter::gaussian_blur_f32(&hard, look.shadow_softness_px as f32);
+            hard = gaussian_blur(&hard, look.shadow_softness_px as f32);
         }
         for (s, p) in shade.iter_mut().zip(hard.as_raw()) {
             *s = f32::from(*p) / 255.0;
@@ -302,7 +303,7 @@ fn finish(
     let bytes = noisy_bytes(rgb, params, stream);
     let mut image = RgbImage::from_raw(w, h, bytes).expect("buffer has 3·w·h values");
     if params.blur_sigma > 0.0 {
-        image = imageproc::filter::gaussian_blur_f32(&image, params.blur_sigma as f32);
+        image = gaussian_blur(&image, params.blur_sigma as f32);
     }
     let mut jpeg = Vec::new();
     let codec = |e: image::ImageError| VisionError::Image {

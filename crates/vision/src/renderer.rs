@@ -17,6 +17,7 @@ use rayon::prelude::*;
 
 use crate::camera_model::CameraModel;
 use crate::error::VisionError;
+use crate::gaussian_blur::gaussian_blur;
 use crate::photo_look::{PhotoLook, render_photo};
 use triangle_mesh::TriangleMesh;
 
@@ -228,14 +229,33 @@ pub(crate) fn rasterize(
         let inv_area = 1.0 / area;
         for y in y0..=y1 {
             let py = y as f64 + 0.5;
-            for x in x0..=x1 {
+            // A triangle's pixels in a row are contiguous (it is convex): the scan ends at
+            // the first pixel outside after one inside.
+            let mut entered = false;
+            // (Worth its three divisions only on wide triangles: the shadow's fan, close-ups.)
+            let wide = x1 - x0 > 16;
+            let entry = if wide { row_entry(a, b, c, py) } else { None };
+            let start = entry.map_or(x0, |left| {
+                // A pixel whose centre lies more than a pixel left of where the row line
+                // enters the triangle fails the exact test below (its weights are off by
+                // far more than rounding), so the scan may start there.
+                let first = (left - 1.5).floor();
+                if first > x0 as f64 { first as i64 } else { x0 }
+            });
+            for x in start..=x1 {
                 let px = x as f64 + 0.5;
                 let w0 = ((b.0 - px) * (c.1 - py) - (b.1 - py) * (c.0 - px)) * inv_area;
                 let w1 = ((c.0 - px) * (a.1 - py) - (c.1 - py) * (a.0 - px)) * inv_area;
                 let w2 = 1.0 - w0 - w1;
-                if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+                // One branch, not three: `|`, not `||` (the same test).
+                let outside = (w0 < 0.0) | (w1 < 0.0) | (w2 < 0.0);
+                if outside {
+                    if entered {
+                        break;
+                    }
                     continue;
                 }
+                entered = true;
                 let z = w0 * iz[0] + w1 * iz[1] + w2 * iz[2];
                 let idx = (y * w + x) as usize;
                 if z > inv_depth[idx] {
@@ -245,6 +265,31 @@ pub(crate) fn rasterize(
             }
         }
     }
+}
+
+/// The smallest x at which the line `y = py` meets an edge of the triangle `a b c` (pixel
+/// coordinates), counting an edge whose y-range reaches within 1e-6 px of the line at its
+/// nearer end; `None` when the line misses the triangle's y-range by more than that. Used
+/// only to skip pixels far to the left of the triangle: the rasteriser keeps its exact
+/// test for every pixel it visits.
+fn row_entry(a: (f64, f64), b: (f64, f64), c: (f64, f64), py: f64) -> Option<f64> {
+    let mut left: Option<f64> = None;
+    for (p, q) in [(a, b), (b, c), (c, a)] {
+        let (lo, hi) = (p.1.min(q.1), p.1.max(q.1));
+        if py < lo - 1e-6 || py > hi + 1e-6 {
+            continue;
+        }
+        // A nearly horizontal edge: its leftmost end (interpolating would amplify the
+        // rounding of `py − p.y` by 1/(q.y − p.y)).
+        let x = if hi - lo > 1e-6 {
+            let t = ((py - p.1) / (q.1 - p.1)).clamp(0.0, 1.0);
+            p.0 + t * (q.0 - p.0)
+        } else {
+            p.0.min(q.0)
+        };
+        left = Some(left.map_or(x, |l| l.min(x)));
+    }
+    left
 }
 
 pub(crate) fn project_all(
@@ -444,10 +489,18 @@ pub(crate) fn noisy_bytes(mut values: Vec<f32>, params: &SceneParams, stream: u6
     if params.noise_sigma > 0.0 {
         add_noise(&mut values, params.noise_sigma, params.seed, stream);
     }
-    values
-        .iter()
-        .map(|g| g.round().clamp(0.0, 255.0) as u8)
-        .collect()
+    values.iter().map(|&g| level(g)).collect()
+}
+
+/// `g.round().clamp(0.0, 255.0) as u8` (halves away from zero), without the libm call
+/// `f32::round` is on x86-64's baseline: truncation and the exact fraction `g − ⌊g⌋`
+/// (exact for 0 < g < 2²³), so the loop vectorises.
+#[inline]
+fn level(g: f32) -> u8 {
+    // NaN clamps to NaN and casts to 0, as `round` then `as u8` does.
+    let c = g.clamp(0.0, 255.0);
+    let t = c as i32;
+    (t + i32::from(c - t as f32 >= 0.5)) as u8
 }
 
 fn render_one(
@@ -483,16 +536,17 @@ fn render_one(
             *px = g + a + sy * b;
         }
     }
+    // One depth buffer, for the shadow and then for the object.
+    let mut depth = vec![0.0; n];
     if let Some((shadow_mesh, darkening)) = shadow {
         let (scam, spx) = project_all(camera, &shadow_mesh.vertices);
-        let mut sdepth = vec![0.0; n];
         let mut shadowed = vec![false; n];
         rasterize(
             camera,
             &scam,
             &spx,
             &shadow_mesh.triangles,
-            &mut sdepth,
+            &mut depth,
             |_, i| shadowed[i] = true,
         );
         for (g, s) in gray.iter_mut().zip(&shadowed) {
@@ -501,7 +555,7 @@ fn render_one(
             }
         }
     }
-    let mut depth = vec![0.0; n];
+    depth.fill(0.0);
     let mut mask = GrayImage::new(w, h);
     {
         let m = mask.as_mut();
@@ -513,7 +567,7 @@ fn render_one(
     let bytes = noisy_bytes(gray, params, view as u64);
     let mut image = GrayImage::from_raw(w, h, bytes).expect("buffer has w·h pixels");
     if params.blur_sigma > 0.0 {
-        image = imageproc::filter::gaussian_blur_f32(&image, params.blur_sigma as f32);
+        image = gaussian_blur(&image, params.blur_sigma as f32);
     }
     Ok(RenderedView {
         image,
@@ -521,4 +575,34 @@ fn render_one(
         colour: None,
         empty_table: None,
     })
+}
+
+#[cfg(test)]
+mod level_tests {
+    use super::level;
+
+    #[test]
+    fn level_is_round_then_clamp() {
+        let mut g = -3.0f32;
+        while g < 260.0 {
+            for v in [
+                g,
+                f32::from_bits(g.to_bits() + 1),
+                f32::from_bits(g.to_bits().wrapping_sub(1)),
+            ] {
+                assert_eq!(level(v), v.round().clamp(0.0, 255.0) as u8, "{v}");
+            }
+            g += 0.125;
+        }
+        for v in [
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            0.49999997,
+            254.49998,
+            254.5,
+        ] {
+            assert_eq!(level(v), v.round().clamp(0.0, 255.0) as u8, "{v}");
+        }
+    }
 }
