@@ -1,12 +1,13 @@
 //! Reconstruction benchmarks (docs/conventions.md, Performance targets): n_s = 1500 on an analytic sphere hull to
 //! equilibrium next to the per-point ray-bisection reference, and the cost of 20
-//! iterations for n_s = n² + 2, n ∈ {20, 40, 80, 160, 320}, to show linear scaling.
+//! iterations for n_s = n² + 2, n ∈ {20, 40, 80, 160, 320}, to show linear scaling; time to
+//! equilibrium with explicit and implicit (faer sparse Cholesky) springs, n_s 1523 … 102 402.
 
 use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use grasp_core::{Ellipsoid, Point3, VisualHull};
-use recon::{Observers, ReconParams, Reconstruction, bisect_to_hull};
+use recon::{Observers, ReconParams, Reconstruction, SpringIntegration, bisect_to_hull};
 
 /// A 5 cm sphere hull with an exact membership test.
 struct Sphere {
@@ -76,5 +77,39 @@ fn scaling(cr: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, equilibrium, scaling);
+/// Time to equilibrium with the springs explicit (the default) and implicit (faer's sparse
+/// Cholesky of `(m + dt b) I + dt² k L`, factored once per run and counted in the time),
+/// n_s = 1523 … 102 402, on the same sphere: the two take the same steps (the step is set
+/// by the attraction and the displacement cap, not the springs), so the comparison is the
+/// cost of a step plus the factorisation.
+fn spring_integration(cr: &mut Criterion) {
+    let (hull, start) = setup();
+    let mut g = cr.benchmark_group("spring_integration");
+    g.sample_size(10);
+    for n in [39usize, 78, 159, 320] {
+        let ns = n * n + 2;
+        for (name, springs) in [
+            ("explicit", SpringIntegration::Explicit),
+            ("implicit_faer_sparse_cholesky", SpringIntegration::Implicit),
+        ] {
+            let params = ReconParams {
+                n_points: ns,
+                spring_integration: springs,
+                max_time: None,
+                ..ReconParams::default()
+            };
+            g.bench_function(format!("{name}/n_s={ns}"), |b| {
+                b.iter(|| {
+                    let mut r = Reconstruction::new(&start, hull.c, &hull, params.clone()).unwrap();
+                    let info = r.run(&hull, Observers::default());
+                    assert!(info.converged);
+                    black_box(info.iterations)
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, equilibrium, scaling, spring_integration);
 criterion_main!(benches);

@@ -90,6 +90,13 @@ pub enum ReconError {
         /// What is wrong.
         message: String,
     },
+    /// The implicit springs' system matrix could not be factored (it is symmetric positive
+    /// definite for positive mass, so this means non-finite parameters slipped through).
+    #[error("implicit springs: {message}")]
+    SpringFactorisation {
+        /// What failed.
+        message: String,
+    },
     /// An error from the shared vocabulary crate.
     #[error(transparent)]
     Core(#[from] grasp_core::CoreError),

@@ -3,6 +3,7 @@
 use std::time::Duration;
 
 use crate::error::{ReconError, positive};
+use crate::implicit_springs::SpringIntegration;
 use crate::reticulum::Reticulum;
 
 /// Parameters of the elastic reticulum (thesis Sec. 3.3). SI units.
@@ -58,6 +59,11 @@ pub struct ReconParams {
     pub max_time: Option<Duration>,
     /// Publish a snapshot every this many steps (default 10; 0 = only at the end).
     pub snapshot_every: usize,
+    /// How the springs and the damper are integrated (default
+    /// [`SpringIntegration::Explicit`]; [`SpringIntegration::Implicit`] factors the
+    /// implicit system once with faer's sparse Cholesky and measures slower, see
+    /// [`crate::ImplicitSprings`] for why).
+    pub spring_integration: SpringIntegration,
     /// Whether initial points already inside the hull are an error
     /// ([`ReconError::EllipsoidNotWrapping`], default `true`). If `false` they are counted
     /// in [`crate::ReconInfo::initially_inside`], a warning is logged, and they start with
@@ -82,6 +88,7 @@ impl Default for ReconParams {
             max_iterations: 20_000,
             max_time: Some(Duration::from_secs(10)),
             snapshot_every: 10,
+            spring_integration: SpringIntegration::Explicit,
             reject_initially_inside: true,
         }
     }

@@ -8,6 +8,7 @@ use grasp_core::{Ellipsoid, Point3, SurfaceGrid, Unit, Vector3, VisualHull};
 
 use crate::alpha_sequence::AlphaSequence;
 use crate::error::ReconError;
+use crate::implicit_springs::{ImplicitSprings, SpringIntegration};
 use crate::integrator::{Integrator, force_limited_time_step, spring_stable_time_step};
 use crate::params::ReconParams;
 use crate::reticulum::Reticulum;
@@ -97,6 +98,8 @@ pub struct Reconstruction {
     reticulum: Reticulum,
     centroid: Point3,
     integrator: Integrator,
+    /// The factored implicit step, under [`SpringIntegration::Implicit`].
+    implicit: Option<ImplicitSprings>,
     alpha_law: AlphaSequence,
     positions: Vec<Point3>,
     velocities: Vec<Vector3>,
@@ -179,6 +182,10 @@ impl Reconstruction {
             attraction: params.attraction,
             max_speed: max_step / dt,
         };
+        let implicit = match params.spring_integration {
+            SpringIntegration::Implicit => Some(ImplicitSprings::new(&reticulum, &integrator)?),
+            _ => None,
+        };
         let alpha_law = AlphaSequence {
             epsilon: params.epsilon,
             restitution: params.crossing_restitution,
@@ -189,6 +196,7 @@ impl Reconstruction {
             params,
             centroid,
             integrator,
+            implicit,
             alpha_law,
             velocities: vec![Vector3::zeros(); n],
             alpha,
@@ -213,13 +221,23 @@ impl Reconstruction {
     }
 
     fn advance<H: VisualHull + ?Sized>(&mut self, hull: &H, oracle: &mut Duration) -> usize {
-        self.integrator.step(
-            &self.reticulum,
-            &self.centroid,
-            &self.alpha,
-            &mut self.positions,
-            &mut self.velocities,
-        );
+        match &mut self.implicit {
+            Some(implicit) => implicit.step(
+                &self.integrator,
+                &self.reticulum,
+                &self.centroid,
+                &self.alpha,
+                &mut self.positions,
+                &mut self.velocities,
+            ),
+            None => self.integrator.step(
+                &self.reticulum,
+                &self.centroid,
+                &self.alpha,
+                &mut self.positions,
+                &mut self.velocities,
+            ),
+        }
         let t0 = Instant::now();
         hull.contains_batch(&self.positions, &mut self.inside_now);
         *oracle += t0.elapsed();

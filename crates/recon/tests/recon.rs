@@ -8,7 +8,7 @@ use grasp_core::{Ellipsoid, Matrix3, Point3, SurfaceGrid, Vector3, VisualHull};
 use proptest::prelude::*;
 use recon::{
     Observers, ReconError, ReconInfo, ReconParams, ReconReport, Reconstruction, Reticulum,
-    SnapshotSlot, StopReason, bisect_to_hull, mesh_export,
+    SnapshotSlot, SpringIntegration, StopReason, bisect_to_hull, mesh_export,
 };
 
 /// A solid sphere.
@@ -129,6 +129,41 @@ fn sphere_converges_onto_the_hull_with_thesis_parameters() {
     assert!(bmax <= 1e-6, "bisection {bmean} {bmax}");
     let (dmean, _) = mean_max(bis.iter().zip(rec.positions()).map(|(a, b)| (a - b).norm()));
     assert!(dmean < 1e-4, "recon vs bisection {dmean}");
+}
+
+/// The implicit springs (faer's sparse Cholesky, factored once) reach the same equilibrium
+/// in the same number of steps on the sphere, at two sizes of the reticulum: at the
+/// attraction-limited step the springs are far from stiff, so the two schemes differ only
+/// by O(dt²) per step, and the steps are set by the displacement cap and the α bisection.
+#[test]
+fn implicit_springs_reach_the_same_equilibrium_in_the_same_steps() {
+    let (hull, start) = sphere_case();
+    for n_points in [402, 1500] {
+        let explicit = ReconParams {
+            n_points,
+            ..ReconParams::default()
+        };
+        let implicit = ReconParams {
+            spring_integration: SpringIntegration::Implicit,
+            ..explicit.clone()
+        };
+        let (a, ia) = run(&start, hull.c, &hull, explicit);
+        let (b, ib) = run(&start, hull.c, &hull, implicit);
+        assert!(ia.converged && ib.converged, "{ia:?} {ib:?}");
+        assert_eq!(ia.iterations, ib.iterations);
+        let (_, gap) = mean_max(
+            a.positions()
+                .iter()
+                .zip(b.positions())
+                .map(|(p, q)| (p - q).norm()),
+        );
+        let (_, off) = mean_max(b.positions().iter().map(|p| hull.distance(p)));
+        assert!(
+            gap < 1e-5,
+            "n_s {n_points}: the two surfaces differ by {gap} m"
+        );
+        assert!(off <= 1e-4, "n_s {n_points}: {off} m off the sphere");
+    }
 }
 
 #[test]
