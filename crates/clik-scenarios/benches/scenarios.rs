@@ -3,7 +3,8 @@
 //! scenario 2 (the DEXMART-like hand and a sphere, 3 hard fingers; target ≤ 30 µs); the same
 //! step of a held grasp on quadric patches fitted to a sampled sphere (a reconstructed
 //! surface's charts) beside it, and that held grasp's whole 6.6 s motion (a translation and
-//! two 20° turns) at 1 kHz, observation included.
+//! two 20° turns) at 1 kHz, observation included; one step with the tasks against the
+//! hand's size (3, 4 and 5 fingers on the sphere, group `hand_step_vs_fingers`).
 //!
 //! `cargo bench -p clik-scenarios --bench scenarios -- --warm-up-time 1 --measurement-time 2`
 
@@ -76,6 +77,32 @@ fn bench(c: &mut Criterion) {
             black_box(hs.step(&mut y, ht, false, &mut hws).expect("step"))
         })
     });
+    // A whole step against the hand's size: 3 to 5 fingers on the sphere (the variables
+    // are the hand's joints plus each hard finger's contact angle), with the tasks, at
+    // t = 0.5 s of the default motion (`docs/scaling.md`).
+    let mut sg = c.benchmark_group("hand_step_vs_fingers");
+    for count in [3usize, 4, 5] {
+        let sc = HandScenario::new(HandScenarioParams::sphere(count)).expect("hand scenario");
+        let mut x = sc.initial_configuration().clone();
+        let mut ws = sc.workspace();
+        let steps = (0.5 / sc.clik.dt) as usize;
+        for k in 0..steps {
+            sc.step(&mut x, k as f64 * sc.clik.dt, true, &mut ws)
+                .expect("step");
+        }
+        let t = steps as f64 * sc.clik.dt;
+        eprintln!("{count} fingers: {} variables", sc.n_variables());
+        sg.bench_function(
+            format!("fingers={count}/variables={}", sc.n_variables()),
+            |b| {
+                b.iter(|| {
+                    let mut y = x.clone();
+                    black_box(sc.step(&mut y, t, true, &mut ws).expect("step"))
+                })
+            },
+        );
+    }
+    sg.finish();
     // The same grasp held on quadric patches of a 1500-point sampled sphere (the charts of a
     // reconstructed surface), the same motion: one step at the same state, side by side.
     let params = HandScenarioParams::sphere(3);

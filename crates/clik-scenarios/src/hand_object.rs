@@ -167,10 +167,10 @@ pub struct HandScenarioParams {
 
 impl HandScenarioParams {
     fn preset(object: HandObject, n_fingers: usize) -> Self {
-        let fingers: &[&str] = if n_fingers >= 4 {
-            &["thumb", "index", "ring", "little"]
-        } else {
-            &["thumb", "index", "little"]
+        let fingers: &[&str] = match n_fingers {
+            5.. => &["thumb", "index", "middle", "ring", "little"],
+            4 => &["thumb", "index", "ring", "little"],
+            _ => &["thumb", "index", "little"],
         };
         Self {
             object,
@@ -194,8 +194,9 @@ impl HandScenarioParams {
         }
     }
 
-    /// A sphere of radius 2.5 cm held by 3 (thumb, index, little) or 4 (thumb, index, ring,
-    /// little) fingers; other counts are kept as given and rejected by the run.
+    /// A sphere of radius 2.5 cm held by 3 (thumb, index, little), 4 (thumb, index, ring,
+    /// little) or 5 fingers; a count below 3 keeps the 3-finger list cut to it, which the
+    /// run rejects, as it does more than 5 named fingers.
     pub fn sphere(n_fingers: usize) -> Self {
         let mut p = Self::preset(HandObject::Sphere { radius: 0.025 }, n_fingers);
         p.object_position = [0.0, 0.08, 0.06];
@@ -203,7 +204,7 @@ impl HandScenarioParams {
         p
     }
 
-    /// An ellipsoid of semi-axes (3.0, 2.5, 2.2) cm held by 3 or 4 fingers (as
+    /// An ellipsoid of semi-axes (3.0, 2.5, 2.2) cm held by 3 to 5 fingers (as
     /// [`HandScenarioParams::sphere`]).
     pub fn ellipsoid(n_fingers: usize) -> Self {
         let mut p = Self::preset(
@@ -1120,7 +1121,7 @@ pub fn run_hand_scenario(params: &HandScenarioParams) -> Result<HandScenarioRun,
 }
 
 impl HandScenarioParams {
-    /// Checks every parameter: the CLIK's ([`HandClikParams::validate`]), 3 or 4 fingers,
+    /// Checks every parameter: the CLIK's ([`HandClikParams::validate`]), 3 to 5 fingers,
     /// finite positions and translations (the motion is checked when the scenario is built).
     pub fn validate(&self) -> Result<(), ScenarioError> {
         self.clik.validate()?;
@@ -1146,15 +1147,16 @@ impl HandScenarioParams {
     }
 }
 
-/// 3 or 4 grasping fingers.
+/// 3 to 5 grasping fingers (two hard fingers leave the object free to turn about the line
+/// through their contacts, so the object-pose task of eq. (4.10) could not be tracked).
 pub(crate) fn check_finger_count(n: usize) -> Result<(), ScenarioError> {
-    if (3..=4).contains(&n) {
+    if (3..=5).contains(&n) {
         Ok(())
     } else {
         Err(ScenarioError::InvalidParameter {
             name: "fingers (count)",
             value: n as f64,
-            expected: "3 or 4 grasping fingers",
+            expected: "3 to 5 grasping fingers",
         })
     }
 }

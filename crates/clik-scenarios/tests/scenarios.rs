@@ -408,6 +408,17 @@ mod hand_scenario {
         }
     }
 
+    /// All five fingers of the DEXMART-like hand (35 variables: 20 joints and 15 contact
+    /// angles) hold the sphere through the default motion: the object pose is tracked, the
+    /// chains stay closed, and the tasks keep the joints inside limits that the run without
+    /// them passes (measured: margin +0.011 rad with them, −0.205 rad without).
+    #[test]
+    fn five_fingers_track_and_hold_limits() {
+        let run = run_hand_scenario(&HandScenarioParams::sphere(5)).unwrap();
+        assert_eq!(run.with_tasks.rows[0].x.len(), 35);
+        check_claims(&run, 0.01);
+    }
+
     #[test]
     fn history_csv_and_summary_json() {
         let run = sphere_run();
