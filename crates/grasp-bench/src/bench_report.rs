@@ -1645,6 +1645,32 @@ mod tests {
         assert!(width_near(0.02) > 1.2 * width_near(-0.02));
     }
 
+    /// The App. A.3 egg grasp (the Mirtich–Canny rule, lock-step, no fallback) holds the
+    /// ground plane: every contact and every link of the hand above the table it lies on
+    /// (measured: contacts 16.5 mm and more above it, the lowest link 2.3 mm), and the
+    /// acceptance test passes.
+    #[test]
+    fn the_egg_grasp_stays_above_the_table() {
+        let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &Default::default())
+            .unwrap();
+        let egg = egg_mesh();
+        let params = VisualGraspParams {
+            fingers: 3,
+            rule: PlannerRule::MirtichCanny(MirtichCannyParams {
+                phi_cei_deg: 15.0,
+                phi_eegi_deg: 10.0,
+            }),
+            approach: lock_step(),
+            fallback: FailureFallback::None,
+            ..VisualGraspParams::default()
+        };
+        let g = visual_grasp(&egg, egg.bounds().0.z, &hand, &params).unwrap();
+        let checks = &g.acceptance.checks;
+        assert!(g.acceptance.is_ok(), "{:?}", g.acceptance);
+        assert!(checks.min_contact_height_m > 0.005, "{checks:?}");
+        assert!(checks.min_link_height_m > 0.0, "{checks:?}");
+    }
+
     #[test]
     fn the_prism_cross_section_has_the_stated_sides() {
         let prism = rounded_prism_mesh().unwrap();
