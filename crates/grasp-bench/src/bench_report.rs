@@ -1651,8 +1651,7 @@ mod tests {
     /// acceptance test passes.
     #[test]
     fn the_egg_grasp_stays_above_the_table() {
-        let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &Default::default())
-            .unwrap();
+        let hand = Hand::from_urdf_str(hand_model::DEXMART_LIKE_URDF, &Default::default()).unwrap();
         let egg = egg_mesh();
         let params = VisualGraspParams {
             fingers: 3,

@@ -106,13 +106,7 @@ impl ImplicitSprings {
             for &j in reticulum.neighbours(i) {
                 laplacian += x - positions[j];
             }
-            let to_c = centroid - x;
-            let d = to_c.norm();
-            let pull = if d > 0.0 {
-                to_c * (alpha[i] * integrator.attraction / d)
-            } else {
-                Vector3::zeros()
-            };
+            let pull = integrator.pull(&x, centroid, alpha[i]);
             let r = v * integrator.mass + (pull - laplacian * k) * dt;
             for c in 0..3 {
                 self.rhs[(i, c)] = r[c];
@@ -120,15 +114,13 @@ impl ImplicitSprings {
         }
         self.llt
             .solve_in_place_with_conj(Conj::No, self.rhs.as_mut());
-        let vmax2 = integrator.max_speed * integrator.max_speed;
         for (i, (x, v)) in positions.iter_mut().zip(velocities.iter_mut()).enumerate() {
-            let mut nv = Vector3::new(self.rhs[(i, 0)], self.rhs[(i, 1)], self.rhs[(i, 2)]);
-            let s2 = nv.norm_squared();
-            if s2 > vmax2 {
-                nv *= integrator.max_speed / s2.sqrt();
-            }
-            *v = nv;
-            *x += nv * dt;
+            *v = integrator.capped(Vector3::new(
+                self.rhs[(i, 0)],
+                self.rhs[(i, 1)],
+                self.rhs[(i, 2)],
+            ));
+            *x += *v * dt;
         }
     }
 }

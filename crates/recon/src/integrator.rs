@@ -69,30 +69,41 @@ impl Integrator {
     ) {
         let h_over_m = self.dt / self.mass;
         let damp = 1.0 / (1.0 + self.dt * self.damping / self.mass);
-        let vmax2 = self.max_speed * self.max_speed;
         for (i, v) in velocities.iter_mut().enumerate() {
             let x = positions[i];
             let mut spring = Vector3::zeros();
             for &j in reticulum.neighbours(i) {
                 spring += positions[j] - x;
             }
-            let to_c = centroid - x;
-            let d = to_c.norm();
-            let pull = if d > 0.0 {
-                to_c * (alpha[i] * self.attraction / d)
-            } else {
-                Vector3::zeros()
-            };
-            let mut nv = (*v + (pull + spring * self.stiffness) * h_over_m) * damp;
-            let s2 = nv.norm_squared();
-            if s2 > vmax2 {
-                nv *= self.max_speed / s2.sqrt();
-            }
-            *v = nv;
+            let pull = self.pull(&x, centroid, alpha[i]);
+            *v = self.capped((*v + (pull + spring * self.stiffness) * h_over_m) * damp);
         }
         for (x, v) in positions.iter_mut().zip(velocities.iter()) {
             *x += v * self.dt;
         }
+    }
+}
+
+impl Integrator {
+    /// The attraction `α F_a n(x)` on a point at `x` (N): `n(x)` the unit vector from `x`
+    /// toward `centroid`, zero at the centroid itself.
+    pub(crate) fn pull(&self, x: &Point3, centroid: &Point3, alpha: f64) -> Vector3 {
+        let to_c = centroid - x;
+        let d = to_c.norm();
+        if d > 0.0 {
+            to_c * (alpha * self.attraction / d)
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// `v` scaled down to the speed cap `v_max` when it is faster.
+    pub(crate) fn capped(&self, mut v: Vector3) -> Vector3 {
+        let s2 = v.norm_squared();
+        if s2 > self.max_speed * self.max_speed {
+            v *= self.max_speed / s2.sqrt();
+        }
+        v
     }
 }
 
