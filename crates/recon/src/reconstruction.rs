@@ -90,7 +90,7 @@ impl From<&ReconInfo> for ReconReport {
 
 /// The elastic reticulum and its state: positions, velocities, α, the inside flags and
 /// the step workspace (all owned, allocated once in [`new`](Self::new); steps allocate
-/// nothing). Everything is in the frame of the ellipsoid and the hull oracle (normally
+/// nothing, but for the scratch of faer's solve under [`SpringIntegration::Implicit`]). Everything is in the frame of the ellipsoid and the hull oracle (normally
 /// world), metres.
 #[derive(Debug, Clone)]
 pub struct Reconstruction {
