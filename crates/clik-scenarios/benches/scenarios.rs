@@ -10,7 +10,9 @@
 
 use std::hint::black_box;
 
-use clik_scenarios::hand_object::{HandScenario, HandScenarioParams, ObjectMotion};
+use clik_scenarios::hand_object::{
+    HandScenario, HandScenarioParams, HandStepWorkspace, ObjectMotion,
+};
 use clik_scenarios::held_grasp::{HeldContact, HeldGrasp, HeldGraspParams};
 use clik_scenarios::planar_bimanual::{PlanarBimanual, PlanarBimanualParams, StepWorkspace};
 use clik_scenarios::sliding_contact::{ContactChart, PatchAtlas, Sliding};
@@ -47,13 +49,7 @@ fn bench(c: &mut Criterion) {
     });
     // Scenario 2: advance to t = 3.3 s (first rotation, joint-limit tasks engaged).
     let hs = HandScenario::new(HandScenarioParams::sphere(3)).expect("hand scenario");
-    let mut hx = hs.initial_configuration().clone();
-    let mut hws = hs.workspace();
-    let hn = (3.3 / hs.clik.dt) as usize;
-    for k in 0..hn {
-        hs.step(&mut hx, k as f64 * hs.clik.dt, true, &mut hws)
-            .expect("step");
-    }
+    let (hx, mut hws, hn) = advanced(&hs, 3.3);
     let ht = hn as f64 * hs.clik.dt;
     c.bench_function("hand_sphere_3_fingers_step_with_tasks", |b| {
         b.iter(|| {
@@ -83,13 +79,7 @@ fn bench(c: &mut Criterion) {
     let mut sg = c.benchmark_group("hand_step_vs_fingers");
     for count in [3usize, 4, 5] {
         let sc = HandScenario::new(HandScenarioParams::sphere(count)).expect("hand scenario");
-        let mut x = sc.initial_configuration().clone();
-        let mut ws = sc.workspace();
-        let steps = (0.5 / sc.clik.dt) as usize;
-        for k in 0..steps {
-            sc.step(&mut x, k as f64 * sc.clik.dt, true, &mut ws)
-                .expect("step");
-        }
+        let (x, mut ws, steps) = advanced(&sc, 0.5);
         let t = steps as f64 * sc.clik.dt;
         eprintln!("{count} fingers: {} variables", sc.n_variables());
         sg.bench_function(
@@ -154,6 +144,19 @@ fn bench(c: &mut Criterion) {
 
 /// `reference`'s grasp held on quadric patches fitted to 1500 points sampled on its sphere
 /// (Fibonacci lattice, radial normals), moving along `motion`.
+/// The scenario's state after the steps with the tasks up to `until` (s), its workspace,
+/// and the number of steps taken.
+fn advanced(sc: &HandScenario, until: f64) -> (nalgebra::DVector<f64>, HandStepWorkspace, usize) {
+    let mut x = sc.initial_configuration().clone();
+    let mut ws = sc.workspace();
+    let steps = (until / sc.clik.dt) as usize;
+    for k in 0..steps {
+        sc.step(&mut x, k as f64 * sc.clik.dt, true, &mut ws)
+            .expect("step");
+    }
+    (x, ws, steps)
+}
+
 fn held_on_patches(
     reference: &HandScenario,
     params: &HandScenarioParams,
