@@ -70,6 +70,16 @@ pub enum PlannerError {
         /// Why.
         reason: String,
     },
+    /// An exhaustive search's candidate set is larger than its limit.
+    #[error(
+        "the search has more than {limit} candidates (at least {tuples}); raise the limit or constrain the set"
+    )]
+    SearchTooLarge {
+        /// Candidates counted when the limit was passed.
+        tuples: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// An error of the hand model.
     #[error(transparent)]
     Hand(#[from] hand_model::HandError),

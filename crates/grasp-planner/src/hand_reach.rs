@@ -451,6 +451,42 @@ impl<'h> HandReach<'h> {
         Ok(candidate)
     }
 
+    /// Whether planner finger `k` reaches surface point `point` (world, outward `normal`)
+    /// from this palm **by itself**: both ends of its final approach (floating and touching)
+    /// within the IK tolerance, no link of the finger on the palm or below the ground plane
+    /// (when set), the tip clear of both — every check of [`evaluate`](Self::evaluate) but
+    /// those against the other fingers, which depend on where they are. Memoised with
+    /// `evaluate` (the same IK solution is used by both).
+    pub fn reaches_alone(
+        &mut self,
+        k: usize,
+        point: &Point3,
+        normal: &Unit<Vector3>,
+    ) -> Result<bool, PlannerError> {
+        let f = *self.fingers.get(k).ok_or(PlannerError::FingerCount {
+            requested: k + 1,
+            available: self.fingers.len(),
+        })?;
+        let key = memo_key(k, point, normal);
+        if !self.coupled
+            && let Some(r) = self.memo.get(&key)
+        {
+            return Ok(r.reachable && r.static_clearance > 0.0);
+        }
+        let mut ws = match self.scratch.take() {
+            Some(ws) => ws,
+            None => ReachScratch::new(self.hand, &self.q),
+        };
+        let r = self.finger_reach(&mut ws, f, point, normal);
+        self.scratch = Some(ws);
+        let r = r?;
+        let alone = r.reachable && r.static_clearance > 0.0;
+        if !self.coupled {
+            self.memo.insert(key, r);
+        }
+        Ok(alone)
+    }
+
     /// The evaluation of planner finger `k` (hand finger `f`) from its memoised part `reach`
     /// and the other fingers' current joints (on a coupled hand, their tips from `coupled`:
     /// the kinematics at the candidate's configuration).

@@ -24,6 +24,7 @@
 mod contour;
 mod error;
 mod executable_grasp_index;
+mod fixed_palm_search;
 mod global_planner;
 mod grip_centred_index;
 mod hand_reach;
@@ -37,6 +38,9 @@ pub mod trajectory;
 pub use contour::{contour_of, rings_of};
 pub use error::PlannerError;
 pub use executable_grasp_index::ExecutableGraspIndex;
+pub use fixed_palm_search::{
+    FixedPalmOptimum, FixedPalmSearch, FixedPalmSearchParams, fixed_palm_search,
+};
 pub use global_planner::{
     CandidateCheck, GlobalGrasp, GlobalPlannerParams, GlobalSearchInfo, PlaneFamily, global_search,
     hemisphere_directions, planar_candidates,
@@ -46,8 +50,8 @@ pub use hand_reach::{HandReach, HandReachParams, ReachCandidate, tip_radius, tou
 pub use idle_finger_posture::{IdleFingerParams, IdleFingerPosture, hold_idle_fingers};
 pub use local_planner::{
     IteratedSearchInfo, IteratedSearchParams, LevelClimb, LocalGrasp, LocalPlanner,
-    LocalPlannerParams, LocalRule, PairMoves, SnapshotInfo, SnapshotStop, TargetVisit,
-    best_fingers_near, better_climb, climb_level_starts, plane_basis,
+    LocalPlannerParams, LocalRule, PairMoves, PalmFollowing, SnapshotInfo, SnapshotStop,
+    TargetVisit, best_fingers_near, better_climb, climb_level_starts, plane_basis,
 };
 pub use palm_placement::{
     PalmPlacement, PalmPlacementParams, TABLE_CLEARANCE, place_palm, plane_normal_toward,
@@ -56,7 +60,10 @@ pub use palm_placement::{
 pub use sub_grid_refinement::{
     SubGridGrasp, SubGridInfo, SubGridParams, SubGridStop, refine_force_field,
 };
-pub use table_quality::{TABLE_FRICTION, TableIndex, TableQuality, table_quality};
+pub use table_quality::{
+    ConventionIndex, TABLE_FRICTION, TableConvention, TableIndex, TableQuality, table_quality,
+    table_quality_under,
+};
 pub use trajectory::{
     FingerTargets, HandTrajectory, SurfaceTarget, TrajectoryInfo, TrajectoryParams,
     grasp_trajectory, plan_trajectory, with_final_contacts,

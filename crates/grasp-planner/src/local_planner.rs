@@ -30,7 +30,7 @@
 //!    the points the field wants are out of reach *from this palm*, the ideal arm follows:
 //!    the palm is placed for the wanted targets (the same rule, reachability and the
 //!    barriers of this palm ignored) and, if the hand reaches all of them from there, the
-//!    palm and the fingers move together and the optimisation goes on (a palm placement). On a discretised surface the force can
+//!    palm and the fingers move together and the optimisation goes on (a palm placement). (Beyond the thesis; [`PalmFollowing::Off`] gives the thesis' planner, whose fingers stop there.) On a discretised surface the force can
 //!    stay above σ_f while the wanted displacement is shorter than a grid step, and the
 //!    finger hops back and forth: when a configuration repeats, the moves that closed the
 //!    cycle become *tabu* for this placement, the other fingers go on, and the best
@@ -172,6 +172,21 @@ pub struct LocalPlannerParams {
     /// costs O(n² C²) index evaluations for n fingers and C contour points — most of an
     /// index pass on 4-ring contours.
     pub pair_moves: PairMoves,
+    /// Whether the ideal arm follows the moves a rule wants beyond the current palm's reach
+    /// (module doc; default [`PalmFollowing::BeyondReach`]).
+    pub palm_following: PalmFollowing,
+}
+
+/// The ideal arm's following ([`LocalPlannerParams::palm_following`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PalmFollowing {
+    /// When the fingers stop because the points the rule wants are out of this palm's
+    /// reach, the palm is placed for them and the climb goes on (beyond the thesis).
+    #[default]
+    BeyondReach,
+    /// The thesis' planner: the palm is placed for the targets at each placement of a
+    /// snapshot and the fingers climb from it; a move out of its reach is not taken.
+    Off,
 }
 
 /// Two-finger moves of an index-driven step ([`LocalPlannerParams::pair_moves`]).
@@ -205,6 +220,7 @@ impl Default for LocalPlannerParams {
             sub_grid: Some(SubGridParams::default()),
             iterated_search: Some(IteratedSearchParams::default()),
             pair_moves: PairMoves::default(),
+            palm_following: PalmFollowing::default(),
         }
     }
 }
@@ -518,7 +534,16 @@ impl<'h> LocalPlanner<'h> {
             self.verify(grid, snapshot, &mut info)?;
             info.reachable = fit_reachable;
             let wanted = self.climb_for_this_palm(grid, com, rule, snapshot, &mut info)?;
-            if self.follow_beyond_reach(grid, (com, rule), snapshot, &placed, &wanted, &mut info)? {
+            if self.params.palm_following == PalmFollowing::BeyondReach
+                && self.follow_beyond_reach(
+                    grid,
+                    (com, rule),
+                    snapshot,
+                    &placed,
+                    &wanted,
+                    &mut info,
+                )?
+            {
                 // The fingers moved with a palm placed for them; go on from there.
                 continue;
             }

@@ -74,44 +74,147 @@ fn contacts_of(contacts: &[(Point3, Unit<Vector3>)]) -> Vec<Contact> {
         .collect()
 }
 
-fn geometry(contacts: &[Contact], com: Point3) -> Result<GraspGeometry, QualityError> {
-    let pts: Vec<Point3> = contacts.iter().map(|c| c.position).collect();
-    let normal = plane_normal_toward(&pts, &Vector3::z_axis());
-    GraspGeometry::new(
-        contacts,
-        com,
-        None,
-        None,
-        Some(PlanarFrame::new(normal.into_inner())?),
-    )
+/// How Table 3.1's indices are formed. The thesis states no convention for its Q1–Q3
+/// (planar or spatial wrenches, the torque scale, friction), so the faithful table is
+/// computed under each of these as a hypothesis and compared with the thesis' pattern.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case", tag = "convention")]
+#[non_exhaustive]
+pub enum TableConvention {
+    /// The module's convention: planar wrenches (f_x, f_y, τ_z) in the contacts'
+    /// least-squares plane, projected normals re-normalised, Q1/Q2 frictionless, Q3 hard
+    /// finger μ = 0.5; torques scaled by 1/ρ with ρ the largest centre-of-mass-to-contact
+    /// distance **of each grasp**.
+    PlanarGraspRadius,
+    /// The same, with one ρ for every grasp of the object (m): a grasp near the centre of
+    /// mass is no longer rescaled to the same torque arm as a wide one.
+    PlanarObjectRadius {
+        /// ρ (m, > 0), e.g. the largest centroid-to-point distance of the surface.
+        radius: f64,
+    },
+    /// The same, torques unscaled (N·m per N of contact force, lengths in metres).
+    PlanarUnscaled,
+    /// Spatial wrenches (6-D): Q1 and Q2 of the 6 × 3n hard-finger grasp matrix (Li &
+    /// Sastry: the normal and two tangents of every contact; a frictionless 6 × n matrix has
+    /// rank ≤ n < 6 for n ≤ 5 fingers, so Q1 would vanish), Q3 the 6-D L1 Ferrari–Canny
+    /// epsilon with μ = 0.5 cones of [`DEFAULT_CONE_EDGES`] edges; torques scaled by 1/ρ with
+    /// one ρ for the object.
+    SpatialObjectRadius {
+        /// ρ (m, > 0).
+        radius: f64,
+    },
+}
+
+impl TableConvention {
+    /// A short name for tables and logs.
+    pub fn label(&self) -> &'static str {
+        match self {
+            TableConvention::PlanarGraspRadius => "planar, ρ per grasp",
+            TableConvention::PlanarObjectRadius { .. } => "planar, ρ of the object",
+            TableConvention::PlanarUnscaled => "planar, unscaled torques",
+            TableConvention::SpatialObjectRadius { .. } => {
+                "3-D with friction cones, ρ of the object"
+            }
+        }
+    }
+}
+
+/// One Table 3.1 index under one [`TableConvention`] (a [`GraspQualityIndex`], so a search
+/// can maximise it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConventionIndex {
+    /// Which index.
+    pub index: TableIndex,
+    /// Under which convention.
+    pub convention: TableConvention,
+}
+
+impl GraspQualityIndex for ConventionIndex {
+    fn name(&self) -> &str {
+        self.index.name()
+    }
+
+    fn evaluate(&self, query: &GraspQuery<'_>) -> Result<f64, CoreError> {
+        value_under(
+            self.index,
+            self.convention,
+            query.contacts,
+            query.center_of_mass,
+        )
+        .map_err(|e| core_error(self.index.name(), e))
+    }
+}
+
+fn core_error(name: &str, e: QualityError) -> CoreError {
+    match e {
+        QualityError::Core(c) => c,
+        other => CoreError::QualityUndefined {
+            index: name.into(),
+            reason: other.to_string(),
+        },
+    }
+}
+
+fn geometry(
+    contacts: &[Contact],
+    com: Point3,
+    convention: TableConvention,
+) -> Result<GraspGeometry, QualityError> {
+    let planar = || {
+        let pts: Vec<Point3> = contacts.iter().map(|c| c.position).collect();
+        let normal = plane_normal_toward(&pts, &Vector3::z_axis());
+        PlanarFrame::new(normal.into_inner())
+    };
+    match convention {
+        TableConvention::PlanarGraspRadius => {
+            GraspGeometry::new(contacts, com, None, None, Some(planar()?))
+        }
+        TableConvention::PlanarObjectRadius { radius } => {
+            GraspGeometry::new(contacts, com, Some(radius), None, Some(planar()?))
+        }
+        TableConvention::PlanarUnscaled => {
+            GraspGeometry::new(contacts, com, None, Some(1.0), Some(planar()?))
+        }
+        TableConvention::SpatialObjectRadius { radius } => {
+            GraspGeometry::new(contacts, com, Some(radius), None, None)
+        }
+    }
 }
 
 fn value(index: TableIndex, contacts: &[Contact], com: Point3) -> Result<f64, QualityError> {
-    let g = geometry(contacts, com)?;
+    value_under(index, TableConvention::PlanarGraspRadius, contacts, com)
+}
+
+fn value_under(
+    index: TableIndex,
+    convention: TableConvention,
+    contacts: &[Contact],
+    com: Point3,
+) -> Result<f64, QualityError> {
+    let g = geometry(contacts, com, convention)?;
+    let hard = ContactModel::HardFinger {
+        friction: TABLE_FRICTION,
+    };
+    // Q1/Q2: frictionless in the plane; in 3-D the hard-finger basis (see the variant).
+    let li_sastry_model = if matches!(convention, TableConvention::SpatialObjectRadius { .. }) {
+        hard
+    } else {
+        ContactModel::Frictionless
+    };
     WORKSPACE.with(|ws| {
         let ws = &mut ws.borrow_mut();
         match index {
             TableIndex::MinSingularValue => {
-                Ok(
-                    li_sastry_measures(contacts, &g, Some(ContactModel::Frictionless), ws)?
-                        .q1_min_singular_value,
-                )
+                Ok(li_sastry_measures(contacts, &g, Some(li_sastry_model), ws)?
+                    .q1_min_singular_value)
             }
             TableIndex::EllipsoidVolume => {
                 Ok(
-                    li_sastry_measures(contacts, &g, Some(ContactModel::Frictionless), ws)?
+                    li_sastry_measures(contacts, &g, Some(li_sastry_model), ws)?
                         .q2_ellipsoid_volume,
                 )
             }
-            TableIndex::Epsilon => epsilon_l1(
-                contacts,
-                &g,
-                Some(ContactModel::HardFinger {
-                    friction: TABLE_FRICTION,
-                }),
-                DEFAULT_CONE_EDGES,
-                ws,
-            ),
+            TableIndex::Epsilon => epsilon_l1(contacts, &g, Some(hard), DEFAULT_CONE_EDGES, ws),
         }
     })
 }
@@ -130,6 +233,20 @@ pub fn table_quality(
     })
 }
 
+/// Q1, Q2 and Q3 of the contacts about `com` under `convention`.
+pub fn table_quality_under(
+    contacts: &[(Point3, Unit<Vector3>)],
+    com: Point3,
+    convention: TableConvention,
+) -> Result<TableQuality, QualityError> {
+    let c = contacts_of(contacts);
+    Ok(TableQuality {
+        q1_min_singular_value: value_under(TableIndex::MinSingularValue, convention, &c, com)?,
+        q2_ellipsoid_volume: value_under(TableIndex::EllipsoidVolume, convention, &c, com)?,
+        q3_epsilon: value_under(TableIndex::Epsilon, convention, &c, com)?,
+    })
+}
+
 impl GraspQualityIndex for TableIndex {
     fn name(&self) -> &str {
         match self {
@@ -140,12 +257,6 @@ impl GraspQualityIndex for TableIndex {
     }
 
     fn evaluate(&self, query: &GraspQuery<'_>) -> Result<f64, CoreError> {
-        value(*self, query.contacts, query.center_of_mass).map_err(|e| match e {
-            QualityError::Core(c) => c,
-            other => CoreError::QualityUndefined {
-                index: self.name().into(),
-                reason: other.to_string(),
-            },
-        })
+        value(*self, query.contacts, query.center_of_mass).map_err(|e| core_error(self.name(), e))
     }
 }

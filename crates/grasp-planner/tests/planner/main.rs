@@ -1,5 +1,6 @@
 //! Integration tests of grasp-planner (one binary, one module per topic).
 
+mod fixed_palm;
 mod global;
 mod idle_fingers;
 mod local;
