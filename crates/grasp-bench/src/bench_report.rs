@@ -50,6 +50,7 @@ use grasp_pipeline::{
 };
 use grasp_reports::write_planar_bimanual_plots;
 
+use crate::faithful_table::{FaithfulEntry, faithful_row, write_faithful_section};
 use crate::reconstruction_accuracy::{
     ACCURACY_SAMPLES, HULL_GRID, reconstruction_accuracy_benchmark,
 };
@@ -71,7 +72,7 @@ pub struct BenchOptions {
 
 /// The thesis' Table 3.1: `[bottle, teddy bear] × [Q1 local, Q1 global, Q2 local, Q2 global,
 /// Q3 local, Q3 global]`, for `k_cm = 1` then `k_cm = 0`.
-const THESIS_TABLE_3_1: [[[f64; 6]; 2]; 2] = [
+pub const THESIS_TABLE_3_1: [[[f64; 6]; 2]; 2] = [
     [
         [0.016, 0.016, 0.091, 0.101, 0.438, 0.438],
         [0.292, 0.320, 0.536, 0.690, 0.426, 0.482],
@@ -1049,7 +1050,11 @@ fn table_3_1_section(
     bottle: &TriangleMesh,
     opts: &BenchOptions,
 ) -> Result<(), PipelineError> {
-    md.push_str("\n## Table 3.1 — local (parallel) vs global (serial) grasp quality\n\n");
+    md.push_str("\n## Table 3.1 — local (parallel) vs global (serial) grasp quality\n");
+    let koala_src = TriangleMesh::load(&fixture("koala_low_resolution.obj"))?;
+    let ks: &[f64] = if opts.quick { &[1.0] } else { &[1.0, 0.0] };
+    faithful_section(md, hand, bottle, &koala_src, ks);
+    md.push_str("\n### Ours — the lattice search with a palm placed per candidate\n\n");
     md.push_str(
         "Local: the parallel approach (force field, eq. (3.2); lock-step feed, deterministic). \
          Global: the serial search (Sec. 3.6) over the same final surface with the same \
@@ -1062,15 +1067,15 @@ fn table_3_1_section(
          and conventions, so its absolute numbers are not comparable with ours: the \
          **local/global ratios** are what compares.\n\n\
          Two readings of \"local\". The thesis' protocol judges the one force-field grasp by \
-         all three indices, each against its own global optimum; the **balanced** column \
-         bounds that protocol — no single candidate of the global search comes closer to all \
-         three optima at once — so a ratio target above it cannot be met by any planner \
-         returning one grasp. The second table runs the parallel planner driven by each index \
+         all three indices, each against its own global optimum; the **balanced** column is \
+         the best smallest ratio any one candidate *of this lattice* reaches on the three \
+         indices at once, under these conventions — it bounds nothing else: the lattice is \
+         not the thesis' set (it does not contain the local grasps; the index-driven rows beat \
+         it), and from one palm over every combination of points the ratios are those of the \
+         table above. The second table runs the parallel planner driven by each index \
          itself (`PlannerRule::Table`): local search against global search for the same \
          index, under the same constraints.\n",
     );
-    let koala_src = TriangleMesh::load(&fixture("koala_low_resolution.obj"))?;
-    let ks: &[f64] = if opts.quick { &[1.0] } else { &[1.0, 0.0] };
     let mut koala_notes: Vec<String> = Vec::new();
     let mut koala_size: Option<f64> = None;
     let mut tables: Vec<(f64, Vec<TableRow>)> = Vec::new();
@@ -1133,6 +1138,50 @@ fn table_3_1_section(
         }
     }
     Ok(())
+}
+
+/// Table 3.1 as the thesis ran it ([`crate::faithful_table`]): the bottle with 4 fingers and
+/// the koala with 3 (the first of [`KOALA_SIZES`] the thesis' planner manages), per k_cm of
+/// `ks`.
+fn faithful_section(
+    md: &mut String,
+    hand: &Hand,
+    bottle: &TriangleMesh,
+    koala_src: &TriangleMesh,
+    ks: &[f64],
+) {
+    let mut entries = Vec::new();
+    for &k_cm in ks {
+        let k_index = if k_cm > 0.0 { 0 } else { 1 };
+        entries.push(FaithfulEntry {
+            object: "bottle (YCB 006, 19 cm, 4 fingers)".into(),
+            thesis_row: 0,
+            k_index,
+            result: faithful_row(bottle, hand, 4, k_cm).map_err(|e| e.to_string()),
+        });
+        let mut koala = Err("no size tried".to_string());
+        let mut name = String::new();
+        for size in KOALA_SIZES {
+            let mut mesh = koala_src.clone();
+            if let Err(e) = mesh.fit_size(size) {
+                koala = Err(e.to_string());
+                continue;
+            }
+            name = format!("teddy analogue (koala, {:.0} cm, 3 fingers)", size * 100.0);
+            koala = faithful_row(&mesh, hand, 3, k_cm).map_err(|e| e.to_string());
+            if koala.is_ok() {
+                break;
+            }
+        }
+        entries.push(FaithfulEntry {
+            object: name,
+            thesis_row: 1,
+            k_index,
+            result: koala,
+        });
+        tracing::info!(k_cm, "faithful Table 3.1 done");
+    }
+    write_faithful_section(md, &entries, &THESIS_TABLE_3_1);
 }
 
 /// App. A.3: the discretised Mirtich–Canny rule on an egg and a rounded prism.

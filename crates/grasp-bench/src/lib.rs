@@ -13,6 +13,7 @@
 mod batch_quality;
 mod bench_report;
 mod dataset_throughput;
+mod faithful_table;
 mod reconstruction_accuracy;
 mod unseen_objects;
 
@@ -20,9 +21,13 @@ pub use batch_quality::{
     BATCH_SPHERE_RADIUS, BatchQualityRow, batch_quality_benchmark, random_grasp_lines,
 };
 pub use bench_report::{
-    BenchOptions, INDEX_DRIVEN_RINGS, bench_report, egg_mesh, rounded_prism_mesh,
+    BenchOptions, INDEX_DRIVEN_RINGS, THESIS_TABLE_3_1, bench_report, egg_mesh, rounded_prism_mesh,
 };
 pub use dataset_throughput::{ThroughputRun, measure_throughput, write_dataset};
+pub use faithful_table::{
+    FAITHFUL_GRIP_TOLERANCE, FaithfulCell, FaithfulEntry, FaithfulRow, faithful_conventions,
+    faithful_row, thesis_local_grasp, thesis_ratios, write_faithful_section,
+};
 pub use reconstruction_accuracy::{
     ACCURACY_SAMPLES, HULL_GRID, ReconAccuracy, ReconAccuracyRow, TABLE_TOLERANCE,
     reconstruction_accuracy_benchmark,

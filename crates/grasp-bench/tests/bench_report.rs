@@ -25,6 +25,8 @@ fn quick_bench_report_has_every_table_and_writes_the_figures() {
     .unwrap();
     for heading in [
         "## Table 3.1",
+        "### As the thesis ran it",
+        "**Which convention reproduces the thesis' pattern**",
         "**k_cm = 1**",
         "| object | Q1 local | Q1 global | Q2 local | Q2 global | Q3 local | Q3 global |",
         "## App. A.3",
@@ -46,7 +48,8 @@ fn quick_bench_report_has_every_table_and_writes_the_figures() {
     }
     // Quick mode skips k_cm = 0; the bottle row carries numbers (thesis values in brackets).
     assert!(!md.contains("**k_cm = 0**"));
-    let bottle = md
+    let ours = &md[md.find("### Ours").expect("the lattice tables")..];
+    let bottle = ours
         .lines()
         .find(|l| l.starts_with("| bottle"))
         .expect("a bottle row");

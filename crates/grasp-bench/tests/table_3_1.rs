@@ -105,3 +105,27 @@ fn on_the_ycb_bottle_the_grip_centred_q2_ascent_reaches_the_global_search() {
     let (l, g) = bottle_local_and_global(1.0, TableIndex::EllipsoidVolume);
     assert!(l >= 0.9 * g, "local {l:.3} global {g:.3}");
 }
+
+#[test]
+fn as_the_thesis_ran_it_the_local_grasp_is_in_the_set_and_no_ratio_exceeds_one() {
+    // Table 3.1's faithful reading on the bottle, k_cm = 1: the thesis' planner against the
+    // exhaustive search from its own palm, under every convention.
+    let hand = hand();
+    let root = repo_fixtures::fixture("");
+    let mesh = TriangleMesh::load(&root.join("third_party/ycb_006_mustard_bottle.obj")).unwrap();
+    let row = grasp_bench::faithful_row(&mesh, &hand, 4, 1.0).unwrap();
+    assert_eq!(row.local_in_set, Ok(()), "{:?}", row.local_in_set);
+    assert!(row.local_grip_mm <= 1e3 * grasp_bench::FAITHFUL_GRIP_TOLERANCE);
+    assert!(row.tuples > 1000, "{}", row.tuples);
+    assert_eq!(row.cells.len(), 4);
+    for cell in &row.cells {
+        for (k, r) in cell.ratios().iter().enumerate() {
+            let r = r.unwrap_or_else(|| panic!("{:?} Q{}: no optimum", cell.convention, k + 1));
+            assert!(r <= 1.0 + 1e-9, "{:?} Q{}: {r}", cell.convention, k + 1);
+        }
+    }
+    // Under the 3-D convention Q1 of the force field's grasp is within 20 % of the optimum
+    // (the thesis' Q1 pattern: local = global on the bottle).
+    let spatial = &row.cells[3];
+    assert!(spatial.ratios()[0].unwrap() > 0.8, "{:?}", spatial.ratios());
+}
