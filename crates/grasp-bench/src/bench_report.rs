@@ -35,7 +35,8 @@ use std::time::Instant;
 
 use grasp_core::{GraspQualityIndex, Point3, Unit, Vector3};
 use grasp_planner::{
-    GlobalPlannerParams, LocalPlannerParams, PlaneFamily, TableIndex, TableQuality, global_search,
+    FinalPass, GlobalPlannerParams, IndexMoves, LocalPlannerParams, PalmFollowing, PlaneFamily,
+    TableIndex, TableQuality, global_search,
 };
 use grasp_quality::{MirtichCannyParams, evaluate_mirtich_canny};
 use hand_model::{Hand, HandOptions};
@@ -1189,14 +1190,22 @@ fn app_a3_section(md: &mut String, hand: &Hand) -> Result<(), PipelineError> {
     md.push_str("\n## App. A.3 — discretised Mirtich–Canny index (3 fingers)\n\n");
     md.push_str(
         "The local planner driven by the discretised Mirtich–Canny index (App. A.2, \
-         Φ_CEI = 15°, Φ_EEGI = 10°, steepest ascent on each snapshot, a final pass with 4-ring \
-         steps on the last, then the iterated local search of the Table 3.1 rows); the final \
-         contacts' CEI \
-         and EEGI (`evaluate_mirtich_canny`). Objects built here: an egg 6 cm long lying on \
-         the table, its +x end blunter; an equilateral triangular prism (6 cm sides, 6 cm tall, \
-         standing) with lateral edges rounded at 8 mm.\n\n\
-         | object | CEI (°) | EEGI (°) | admissible | prism area (cm²) | thesis CEI (°) | \
-         thesis EEGI (°) |\n|---|---|---|---|---|---|---|\n",
+         Φ_CEI = 15°, Φ_EEGI = 10°), under two rules. **Thesis' rule** (App. A as written, \
+         `IndexMoves::AllFingersTogether`): at each step every combination of the three \
+         fingers' contours (each finger at its point or one of its reachable, collision-free \
+         2-ring contour points) is a candidate; those with CEI > Φ_CEI or EEGI > Φ_EEGI are \
+         discarded; the largest prism among the rest is taken; a snapshot ends when the grasp \
+         is unchanged or every candidate is discarded; no final pass — run without palm \
+         following as the thesis' planner, and with our palm following. **Ours**: steepest \
+         ascent of the index (a discarded grasp scores minus its excess over the thresholds, \
+         so a climb is led toward admissibility), single then paired moves, the palm \
+         following, a final pass with 4-ring steps, then the iterated local search of the \
+         Table 3.1 rows. The final contacts' CEI and EEGI (`evaluate_mirtich_canny`); \
+         *lowest*: the lowest contact above the table. Objects built here: an egg 6 cm long \
+         lying on the table, its +x end blunter; an equilateral triangular prism (6 cm sides, \
+         6 cm tall, standing) with lateral edges rounded at 8 mm.\n\n\
+         | object | rule | CEI (°) | EEGI (°) | admissible | prism area (cm²) | lowest (mm) | \
+         reachable | thesis CEI (°) | thesis EEGI (°) |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let mc = MirtichCannyParams {
         phi_cei_deg: 15.0,
@@ -1206,36 +1215,63 @@ fn app_a3_section(md: &mut String, hand: &Hand) -> Result<(), PipelineError> {
         ("egg-like object", egg_mesh()),
         ("prism with smooth lateral corners", rounded_prism_mesh()?),
     ];
+    let thesis_rule = |following: PalmFollowing| LocalPlannerParams {
+        index_moves: IndexMoves::AllFingersTogether {
+            discard_below: Some(0.0),
+        },
+        palm_following: following,
+        final_pass: FinalPass::Off,
+        ..LocalPlannerParams::default()
+    };
+    let rules = [
+        (
+            "thesis' rule, no palm following",
+            thesis_rule(PalmFollowing::Off),
+        ),
+        (
+            "thesis' rule, palm following",
+            thesis_rule(PalmFollowing::BeyondReach),
+        ),
+        ("ours", LocalPlannerParams::default()),
+    ];
     for ((name, mesh), (t_cei, t_eegi)) in objects.iter().zip(THESIS_A3) {
-        let params = VisualGraspParams {
-            fingers: 3,
-            rule: PlannerRule::MirtichCanny(mc),
-            approach: lock_step(),
-            fallback: FailureFallback::None,
-            ..VisualGraspParams::default()
-        };
-        let result = visual_grasp(mesh, mesh.bounds().0.z, hand, &params).and_then(|g| {
-            let (p, n) = contacts_split(&g.contacts);
-            Ok(evaluate_mirtich_canny(&mc, &p, &n)?)
-        });
-        match result {
-            Ok(e) => {
-                let _ = writeln!(
-                    md,
-                    "| {name} | {:.2} | {:.2} | {} | {} | {t_cei} | {t_eegi} |",
-                    e.cei_deg,
-                    e.eegi_deg,
-                    if e.admissible { "yes" } else { "no" },
-                    e.prism_area
-                        .map_or_else(|| "—".to_string(), |a| format!("{:.2}", a * 1e4)),
-                );
-            }
-            Err(e) => {
-                let _ = writeln!(
-                    md,
-                    "| {name} | failed: {} | | | | {t_cei} | {t_eegi} |",
-                    e.to_string().replace('|', "/")
-                );
+        for (rule, planner) in &rules {
+            let params = VisualGraspParams {
+                fingers: 3,
+                rule: PlannerRule::MirtichCanny(mc),
+                approach: lock_step(),
+                fallback: FailureFallback::None,
+                planner: *planner,
+                ..VisualGraspParams::default()
+            };
+            let table = mesh.bounds().0.z;
+            let result = visual_grasp(mesh, table, hand, &params).and_then(|g| {
+                let (p, n) = contacts_split(&g.contacts);
+                let lowest = p.iter().map(|p| p.z).fold(f64::INFINITY, f64::min) - table;
+                Ok((evaluate_mirtich_canny(&mc, &p, &n)?, lowest, g.reachable))
+            });
+            match result {
+                Ok((e, lowest, reachable)) => {
+                    let _ = writeln!(
+                        md,
+                        "| {name} | {rule} | {:.2} | {:.2} | {} | {} | {:.1} | {} | {t_cei} | \
+                         {t_eegi} |",
+                        e.cei_deg,
+                        e.eegi_deg,
+                        if e.admissible { "yes" } else { "no" },
+                        e.prism_area
+                            .map_or_else(|| "—".to_string(), |a| format!("{:.2}", a * 1e4)),
+                        lowest * 1e3,
+                        if reachable { "yes" } else { "no" },
+                    );
+                }
+                Err(e) => {
+                    let _ = writeln!(
+                        md,
+                        "| {name} | {rule} | failed: {} | | | | | | {t_cei} | {t_eegi} |",
+                        e.to_string().replace('|', "/")
+                    );
+                }
             }
         }
     }

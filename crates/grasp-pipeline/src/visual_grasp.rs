@@ -27,11 +27,11 @@ use grasp_core::{
     GraspQualityIndex, Isometry3, Point3, SurfaceGrid, TableClippedHull, Unit, Vector3,
 };
 use grasp_planner::{
-    CandidateCheck, ExecutableGraspIndex, GlobalPlannerParams, GripCentredIndex, HandTrajectory,
-    IdleFingerParams, IteratedSearchInfo, LevelClimb, LocalGrasp, LocalPlanner, LocalPlannerParams,
-    LocalRule, PairMoves, PlannerError, SubGridInfo, TableIndex, TableQuality, TargetVisit,
-    TrajectoryParams, better_climb, climb_level_starts, global_search, grasp_trajectory,
-    hold_idle_fingers, table_quality, with_final_contacts,
+    CandidateCheck, ExecutableGraspIndex, FinalPass, GlobalPlannerParams, GripCentredIndex,
+    HandTrajectory, IdleFingerParams, IteratedSearchInfo, LevelClimb, LocalGrasp, LocalPlanner,
+    LocalPlannerParams, LocalRule, PairMoves, PlannerError, SubGridInfo, TableIndex, TableQuality,
+    TargetVisit, TrajectoryParams, better_climb, climb_level_starts, global_search,
+    grasp_trajectory, hold_idle_fingers, table_quality, with_final_contacts,
 };
 use hand_model::Hand;
 use preshape::Preshape;
@@ -311,6 +311,7 @@ fn refine_on_the_final_surface<'h>(
                 tracing::warn!("sub-grid refinement failed, keeping the grid contacts: {e}");
             }
         }
+        LocalRule::Index(_) if params.planner.final_pass == FinalPass::Off => {}
         LocalRule::Index(index) => {
             // Wider steps on the final surface (beyond the thesis).
             p.polish_index(last, index, 2 * params.planner.contour_rings)?;

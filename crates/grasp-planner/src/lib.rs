@@ -49,9 +49,9 @@ pub use grip_centred_index::GripCentredIndex;
 pub use hand_reach::{HandReach, HandReachParams, ReachCandidate, tip_radius, touching_point};
 pub use idle_finger_posture::{IdleFingerParams, IdleFingerPosture, hold_idle_fingers};
 pub use local_planner::{
-    IteratedSearchInfo, IteratedSearchParams, LevelClimb, LocalGrasp, LocalPlanner,
-    LocalPlannerParams, LocalRule, PairMoves, PalmFollowing, SnapshotInfo, SnapshotStop,
-    TargetVisit, best_fingers_near, better_climb, climb_level_starts, plane_basis,
+    FinalPass, IndexMoves, IteratedSearchInfo, IteratedSearchParams, LevelClimb, LocalGrasp,
+    LocalPlanner, LocalPlannerParams, LocalRule, PairMoves, PalmFollowing, SnapshotInfo,
+    SnapshotStop, TargetVisit, best_fingers_near, better_climb, climb_level_starts, plane_basis,
 };
 pub use palm_placement::{
     PalmPlacement, PalmPlacementParams, TABLE_CLEARANCE, place_palm, plane_normal_toward,

@@ -175,6 +175,44 @@ pub struct LocalPlannerParams {
     /// Whether the ideal arm follows the moves a rule wants beyond the current palm's reach
     /// (module doc; default [`PalmFollowing::BeyondReach`]).
     pub palm_following: PalmFollowing,
+    /// The moves an index-driven step chooses among (default
+    /// [`IndexMoves::SteepestAscent`]).
+    pub index_moves: IndexMoves,
+    /// The passes that end an index-driven plan on the final surface (default
+    /// [`FinalPass::WiderContours`]); the pipeline reads it.
+    pub final_pass: FinalPass,
+}
+
+/// The moves of an index-driven step ([`LocalPlannerParams::index_moves`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum IndexMoves {
+    /// The one best improving single-finger move, else two fingers together
+    /// ([`LocalPlannerParams::pair_moves`]).
+    #[default]
+    SteepestAscent,
+    /// App. A's rule as the thesis writes it: every combination of the fingers' contours
+    /// (each finger at its current point or one of its reachable contour points, all moving
+    /// at once); combinations whose index is below `discard_below` are discarded (the
+    /// Mirtich–Canny index is negative exactly when CEI > Φ_CEI or EEGI > Φ_EEGI, so
+    /// `Some(0.0)` discards those); the best remaining combination is taken if it raises
+    /// the index, and the snapshot ends when it does not or when every combination is
+    /// discarded. Costs ∏ (C_k + 1) index evaluations per step for contours of C_k points.
+    AllFingersTogether {
+        /// The smallest index value of a candidate (`None`: none is discarded).
+        discard_below: Option<f64>,
+    },
+}
+
+/// The passes that end an index-driven plan ([`LocalPlannerParams::final_pass`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FinalPass {
+    /// A pass with contours twice as wide ([`LocalPlanner::polish_index`]), then the
+    /// iterated local search when [`LocalPlannerParams::iterated_search`] is set (beyond
+    /// the thesis).
+    #[default]
+    WiderContours,
+    /// None: the plan ends with the last snapshot (the thesis).
+    Off,
 }
 
 /// The ideal arm's following ([`LocalPlannerParams::palm_following`]).
@@ -221,6 +259,8 @@ impl Default for LocalPlannerParams {
             iterated_search: Some(IteratedSearchParams::default()),
             pair_moves: PairMoves::default(),
             palm_following: PalmFollowing::default(),
+            index_moves: IndexMoves::default(),
+            final_pass: FinalPass::default(),
         }
     }
 }
@@ -607,7 +647,7 @@ impl<'h> LocalPlanner<'h> {
                     self.force_field_step(grid, com, &tabu, info, &mut lookahead)?
                 }
                 LocalRule::Index(index) => {
-                    self.index_step(grid, com, index, info, &mut index_wanted)?
+                    self.index_step(grid, com, (index, &reach), info, &mut index_wanted)?
                 }
             };
             let RuleStep::Moves(moved) = step else {

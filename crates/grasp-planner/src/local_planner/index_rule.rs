@@ -7,6 +7,10 @@ use super::*;
 /// A single-finger move scored by the index: `(index value, finger, contour index)`.
 type ScoredMove = (f64, usize, usize);
 
+/// A move of several fingers at once scored by the index: `(index value, [(finger,
+/// contour index)])`.
+type JointMove = (f64, Vec<(usize, usize)>);
+
 /// Per finger, the index value of each of its evaluable single moves:
 /// `(value, contour index)`.
 type SingleMoveValues = Vec<Vec<(f64, usize)>>;
@@ -19,13 +23,33 @@ impl<'h> LocalPlanner<'h> {
         &mut self,
         grid: &SurfaceGrid,
         com: Point3,
-        index: &dyn GraspQualityIndex,
+        (index, reach): (&dyn GraspQualityIndex, &HandReach<'_>),
         info: &mut SnapshotInfo,
         index_wanted: &mut Vec<(usize, usize)>,
     ) -> Result<RuleStep, PlannerError> {
         let current = self.index_value(grid, com, index, &self.targets)?;
         info.residual = -current;
         let mut trial = self.targets.clone();
+        if let IndexMoves::AllFingersTogether { discard_below } = self.params.index_moves {
+            let best = self.best_joint_move(
+                grid,
+                (com, reach),
+                index,
+                current,
+                discard_below,
+                &mut trial,
+            )?;
+            return Ok(match best {
+                Some((v, moves)) => {
+                    info.residual = -v;
+                    RuleStep::Moves(moves)
+                }
+                None => {
+                    *index_wanted = self.wanted_index_moves(grid, com, index, current);
+                    RuleStep::AtRest
+                }
+            });
+        }
         let (single, mut single_values) =
             self.best_single_move(grid, com, index, current, &mut trial);
         let pair_candidates = self.pair_candidates(&mut single_values);
@@ -89,6 +113,113 @@ impl<'h> LocalPlanner<'h> {
             }
         }
         (best, single)
+    }
+
+    /// App. A's step ([`IndexMoves::AllFingersTogether`]): over every combination of each
+    /// finger's current point and reachable, collision-free contour points (distinct points), the best one
+    /// whose value is at least `discard_below` (when set) and raises the index above
+    /// `current`, as `(value, moves)` — the fingers that change, `(finger, contour index)`
+    /// (ties: the first combination in finger-major order). `trial` is restored.
+    fn best_joint_move(
+        &self,
+        grid: &SurfaceGrid,
+        (com, reach): (Point3, &HandReach<'_>),
+        index: &dyn GraspQualityIndex,
+        current: f64,
+        discard_below: Option<f64>,
+        trial: &mut [usize],
+    ) -> Result<Option<JointMove>, PlannerError> {
+        // Per finger: `None` (stay) then its reachable contour points clear of the palm, the
+        // ground and the other fingers where they are (the barriers' hard limits).
+        let cap = self.params.reach.unreachable_magnitude;
+        let options: Vec<Vec<Option<usize>>> = (0..self.fingers.len())
+            .map(|k| {
+                std::iter::once(None)
+                    .chain(
+                        (0..self.contours[k].len())
+                            .filter(|&c| {
+                                let cand = &self.candidates[k][c];
+                                cand.reachable && cand.collision < cap
+                            })
+                            .map(Some),
+                    )
+                    .collect()
+            })
+            .collect();
+        let start = trial.to_vec();
+        let mut choice = vec![0usize; options.len()];
+        // Every admissible, improving combination: `(value, choice)`.
+        let mut better: Vec<(f64, Vec<usize>)> = Vec::new();
+        loop {
+            for (k, &o) in choice.iter().enumerate() {
+                trial[k] = options[k][o].map_or(start[k], |c| self.contours[k][c]);
+            }
+            let distinct =
+                (0..trial.len()).all(|a| (a + 1..trial.len()).all(|b| trial[a] != trial[b]));
+            if distinct
+                && choice.iter().any(|&o| o != 0)
+                && let Ok(v) = self.index_value(grid, com, index, trial)
+                && discard_below.is_none_or(|d| v >= d)
+                && raises(v, current)
+            {
+                better.push((v, choice.clone()));
+            }
+            // The next combination (the last finger fastest).
+            let mut k = options.len();
+            loop {
+                if k == 0 {
+                    trial.copy_from_slice(&start);
+                    break;
+                }
+                k -= 1;
+                choice[k] += 1;
+                if choice[k] < options[k].len() {
+                    break;
+                }
+                choice[k] = 0;
+            }
+            if choice.iter().all(|&o| o == 0) {
+                break;
+            }
+        }
+        // Best first (ties: enumeration order); the first the hand holds with every finger
+        // placed together wins.
+        better.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (v, choice) in better {
+            let moves: Vec<(usize, usize)> = choice
+                .iter()
+                .enumerate()
+                .filter_map(|(k, &o)| options[k][o].map(|c| (k, c)))
+                .collect();
+            if self.jointly_clear(grid, reach, &moves)? {
+                return Ok(Some((v, moves)));
+            }
+        }
+        Ok(None)
+    }
+
+    /// Whether the fingers, after `moves` (`(finger, contour index)`) all at once, each
+    /// reach their targets clear of the palm, the ground and one another.
+    fn jointly_clear(
+        &self,
+        grid: &SurfaceGrid,
+        reach: &HandReach<'_>,
+        moves: &[(usize, usize)],
+    ) -> Result<bool, PlannerError> {
+        let cap = self.params.reach.unreachable_magnitude;
+        let mut trial_reach = reach.clone();
+        let mut targets = self.targets.clone();
+        for &(k, c) in moves {
+            trial_reach.commit(k, &self.candidates[k][c])?;
+            targets[k] = self.contours[k][c];
+        }
+        for (k, &j) in targets.iter().enumerate() {
+            let cand = trial_reach.evaluate(k, &grid.points[j], &grid.normals[j])?;
+            if !cand.reachable || cand.collision >= cap {
+                return Ok(false);
+            }
+        }
+        Ok(true)
     }
 
     /// The contour points each finger may take in a pair move ([`PairMoves`]): all of

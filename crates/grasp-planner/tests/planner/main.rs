@@ -3,6 +3,7 @@
 mod fixed_palm;
 mod global;
 mod idle_fingers;
+mod joint_moves;
 mod local;
 mod reach;
 mod surfaces;
