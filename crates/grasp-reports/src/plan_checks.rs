@@ -85,8 +85,11 @@ pub fn check_kcm(name: &str, k_cm: f64) -> Result<(), PipelineError> {
 }
 
 /// Creates the folder `out` (option `name`) and writes and removes a probe file in it, so
-/// an unwritable folder is reported before any computation.
+/// an unwritable folder is reported before any computation. The probe's name is unique to
+/// the process and the call, so shards of one `grasp batch` starting together in a shared
+/// folder do not remove each other's probe.
 pub fn check_writable(name: &str, out: &Path) -> Result<(), PipelineError> {
+    static CALLS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let fix = |source: std::io::Error| PipelineError::Usage {
         message: format!(
             "{name} {}: cannot write there ({source}); choose a writable folder",
@@ -94,8 +97,36 @@ pub fn check_writable(name: &str, out: &Path) -> Result<(), PipelineError> {
         ),
     };
     std::fs::create_dir_all(out).map_err(fix)?;
-    let probe = out.join(".grasp-write-probe");
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let probe = out.join(format!(".grasp-write-probe-{}-{call}", std::process::id()));
     std::fs::write(&probe, b"").map_err(fix)?;
     std::fs::remove_file(&probe).map_err(fix)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::check_writable;
+
+    #[test]
+    fn concurrent_checks_of_one_folder_do_not_remove_each_others_probe() {
+        // Shards of one batch start together in a shared output folder.
+        let dir = std::env::temp_dir().join(format!("grasp_probe_race_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::thread::scope(|s| {
+            for _ in 0..8 {
+                s.spawn(|| {
+                    for _ in 0..200 {
+                        check_writable("--out", &dir).unwrap();
+                    }
+                });
+            }
+        });
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            0,
+            "a probe was left"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
