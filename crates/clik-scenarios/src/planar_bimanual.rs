@@ -294,6 +294,24 @@ pub struct PlanarBimanualParams {
     pub variable_weights: [f64; N_VARIABLES],
     /// Newton tolerance of the re-closure (m, rad). Default 1e-12.
     pub closure_tolerance: f64,
+    /// Whether each Euler step is followed by the Newton re-closure (default
+    /// [`Reclosure::Newton`]; [`Reclosure::Off`] shows what the CLIK law alone does).
+    #[serde(default)]
+    pub reclosure: Reclosure,
+}
+
+/// The step after the Euler update ([`PlanarBimanualParams::reclosure`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reclosure {
+    /// The Newton projection of the module doc.
+    #[default]
+    Newton,
+    /// None: `x ← x + dt ẋ` only. The closed-chain constraints then drift by the Euler
+    /// step's second-order error, and the pose errors with and without the secondary tasks
+    /// agree only as far as eq. (4.10)'s null-space projection keeps the tasks out of the
+    /// primary task.
+    Off,
 }
 
 impl Default for PlanarBimanualParams {
@@ -333,6 +351,7 @@ impl Default for PlanarBimanualParams {
                 w
             },
             closure_tolerance: 1e-12,
+            reclosure: Reclosure::default(),
         }
     }
 }
@@ -741,6 +760,9 @@ impl PlanarBimanual {
         x.axpy(dt, &ws.xdot, 1.0);
         report.step_size = dt * ws.xdot.amax();
         ws.euler.copy_from_slice(x.as_slice());
+        if self.params.reclosure == Reclosure::Off {
+            return Ok(report);
+        }
         report.closure_iterations = reclose(self, x, t, ws, Factorisation::ReuseStep)?;
         report.closure_correction = x
             .iter()

@@ -645,3 +645,32 @@ fn scenario_reclosure_corrects_a_small_fraction_of_each_step() {
     let row = &r.with_tasks.rows[1000];
     assert!(row.closure_correction <= row.step_size);
 }
+
+#[test]
+fn without_the_reclosure_the_chain_drifts_and_the_tasks_reach_the_pose_error() {
+    // Fig. 4.5 from the CLIK law alone (Euler steps of eq. (4.10), no Newton projection).
+    let newton = &scenario_run().summary;
+    let law = run_planar_bimanual(&PlanarBimanualParams {
+        reclosure: clik_scenarios::planar_bimanual::Reclosure::Off,
+        ..PlanarBimanualParams::default()
+    })
+    .unwrap();
+    let l = &law.summary;
+    assert_eq!(l.with_tasks.max_closure_correction, 0.0);
+    // The chain drifts far beyond the Newton tolerance...
+    assert!(l.with_tasks.max_closure_residual > 1e-7, "{l:?}");
+    assert!(newton.with_tasks.max_closure_residual < 1e-9, "{newton:?}");
+    // ...but without the tasks the law's own error dynamics are the re-closed run's.
+    assert_relative_eq!(
+        l.without_tasks.max_pose_error,
+        newton.without_tasks.max_pose_error,
+        max_relative = 0.02
+    );
+    // With the tasks, their motion leaks into the pose error through the drift: the two
+    // curves of Fig. 4.5 agree to round-off only with the re-closure.
+    assert!(newton.max_pose_error_difference < 1e-10, "{newton:?}");
+    assert!(
+        l.max_pose_error_difference > l.without_tasks.max_pose_error,
+        "{l:?}"
+    );
+}

@@ -43,7 +43,9 @@ use hand_model::{Hand, HandOptions};
 use triangle_mesh::TriangleMesh;
 
 use clik_scenarios::hand_object::{HandScenarioParams, run_hand_scenario};
-use clik_scenarios::planar_bimanual::{PlanarBimanualParams, RunSummary, run_planar_bimanual};
+use clik_scenarios::planar_bimanual::{
+    PlanarBimanualParams, Reclosure, RunSummary, run_planar_bimanual,
+};
 
 use grasp_pipeline::{
     FailureFallback, FeedMode, GraspApproach, GraspStatus, PipelineError, PlannerRule,
@@ -1611,9 +1613,8 @@ fn chapter_4_section(
          law; the last column gives its largest correction ‖Δx‖∞ (m and rad) against the \
          largest CLIK step ‖dt ẋ‖∞. The motion is the CLIK law's (the correction is a small \
          fraction of a step), but the correction is of the order of the pose error itself, so \
-         the agreement of Fig. 4.5's two curves to round-off is the re-closure's: the law \
-         alone (the tasks in the null space of the primary task) makes them agree to about \
-         the correction's size.\n\n\
+         the agreement of Fig. 4.5's two curves to round-off is the re-closure's (the law \
+         alone is measured below the table).\n\n\
          | run | max pose error | max q₃ (rad) | min d₁₃ (m) | tips crossed | mean contact \
          offset (m) | max closure residual | max re-closure correction / max step |\n\
          |---|---|---|---|---|---|---|---|",
@@ -1622,6 +1623,35 @@ fn chapter_4_section(
     );
     summary_row(md, "with tasks", &s.with_tasks);
     summary_row(md, "without tasks", &s.without_tasks);
+    // Fig. 4.5 from the CLIK law alone: the same pair of runs without the re-closure.
+    let law = run_planar_bimanual(&PlanarBimanualParams {
+        reclosure: Reclosure::Off,
+        ..PlanarBimanualParams::default()
+    })?;
+    let l = &law.summary;
+    let leak = l.max_pose_error_difference / l.without_tasks.max_pose_error;
+    let _ = writeln!(
+        md,
+        "\n**Without the re-closure** (`Reclosure::Off`: Euler steps of eq. (4.10) only, the \
+         CLIK law alone): the largest pose error is {:.3e} with the tasks and {:.3e} without; \
+         their largest difference {:.2e}, {leak:.1}× the error without the tasks; the closed \
+         chain drifts to a closure residual of {:.2e} / {:.2e}. {}",
+        l.with_tasks.max_pose_error,
+        l.without_tasks.max_pose_error,
+        l.max_pose_error_difference,
+        l.with_tasks.max_closure_residual,
+        l.without_tasks.max_closure_residual,
+        if leak > 0.1 {
+            "The continuous law keeps the tasks out of the primary task (they act in its null \
+             space), but each Euler step's second-order error moves the chain off its closure, \
+             and the tasks' larger motion makes that error reach the pose error: Fig. 4.5's \
+             equality is the law's only in continuous time; in the discrete run it is the \
+             re-closure's."
+        } else {
+            "The law alone reproduces Fig. 4.5's equality to that fraction; the re-closure \
+             takes it to round-off."
+        },
+    );
     // Fig. 4.7 right: where the sliding contacts end against the midpoint.
     let (o1, o3, d13) = run
         .with_tasks
