@@ -1143,8 +1143,9 @@ fn table_3_1_section(
     Ok(())
 }
 
-/// Table 3.1 as the thesis ran it ([`crate::faithful_table`]): the bottle with 4 fingers and
-/// the koala with 3 (the first of [`KOALA_SIZES`] the thesis' planner manages), per k_cm of
+/// Table 3.1 as the thesis ran it ([`crate::faithful_table`]): the thesis' small round
+/// bottle (the embedded bottle-like object) and the YCB bottle with 4 fingers, and the koala
+/// with 3 (the first of [`KOALA_SIZES`] the thesis' planner manages), per k_cm of
 /// `ks`.
 fn faithful_section(
     md: &mut String,
@@ -1154,8 +1155,19 @@ fn faithful_section(
     ks: &[f64],
 ) {
     let mut entries = Vec::new();
+    // The thesis' small round bottle: the embedded bottle-like object.
+    let small_bottle = triangle_mesh::bottle_like_mesh(64, 64);
     for &k_cm in ks {
         let k_index = if k_cm > 0.0 { 0 } else { 1 };
+        entries.push(FaithfulEntry {
+            object: "small round bottle (the embedded bottle-like object, 12 cm, 4 fingers)".into(),
+            thesis_row: 0,
+            k_index,
+            result: small_bottle
+                .as_ref()
+                .map_err(|e| e.to_string())
+                .and_then(|m| faithful_row(m, hand, 4, k_cm).map_err(|e| e.to_string())),
+        });
         entries.push(FaithfulEntry {
             object: "bottle (YCB 006, 19 cm, 4 fingers)".into(),
             thesis_row: 0,
